@@ -1,0 +1,54 @@
+"""The one place that imports numba.
+
+Compiled kernels are cached on disk (``cache=True``).  numba invalidates a cached kernel
+only when the file of the kernel itself changes, not when a law it calls in another module
+does; so the cache directory is keyed by a hash of every compiled module's source, and an
+edit anywhere gives a fresh compile.  ``WMRCTL_CACHE_DIR`` overrides the location.
+"""
+from __future__ import annotations
+
+import hashlib
+import os
+from pathlib import Path
+
+_PKG = Path(__file__).resolve().parent
+_JIT_SOURCES = (
+    "layout.py", "_jit.py", "model.py", "references.py", "disturbances.py", "rbf.py",
+    "observer.py", "controllers/__init__.py", "controllers/common.py",
+    "controllers/dsc.py", "controllers/nndsc.py", "engine.py",
+)
+
+
+def source_hash() -> str:
+    """sha256 (first 16 hex digits) of the sources that make up the compiled engine."""
+    h = hashlib.sha256()
+    for name in _JIT_SOURCES:
+        p = _PKG / name
+        h.update(name.encode())
+        if p.exists():
+            h.update(p.read_bytes())
+    return h.hexdigest()[:16]
+
+
+def cache_dir() -> Path:
+    base = os.environ.get("WMRCTL_CACHE_DIR")
+    root = Path(base) if base else Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "wmrctl"
+    return root / f"numba-{source_hash()}"
+
+
+if "NUMBA_CACHE_DIR" not in os.environ:
+    try:
+        d = cache_dir()
+        d.mkdir(parents=True, exist_ok=True)
+        os.environ["NUMBA_CACHE_DIR"] = str(d)
+    except OSError:  # read-only home: numba falls back to no cache
+        pass
+
+import numba  # noqa: E402
+
+njit = numba.njit
+prange = numba.prange
+get_num_threads = numba.get_num_threads
+set_num_threads = numba.set_num_threads
+
+__all__ = ["njit", "prange", "get_num_threads", "set_num_threads", "cache_dir", "source_hash"]

@@ -1,0 +1,80 @@
+r"""RBF neural-network DSC: (25), (26), (28), (29), (32), (33) of Luo et al. (2014).
+
+.. math::
+    u_1 &= \frac{\hat k}{(\hat k^2+\varepsilon) b_1}\left(-\hat\theta_1^T\xi_1(S_1) - k_1 S_1\right) \\
+    \dot{\hat\theta}_1 &= \eta_1(\xi_1 S_1 - m_1\hat\theta_1),\qquad
+    \dot{\hat k} = \eta_3(S_1 u_1 - m_3 \hat k) \\
+    u_{ND} &= \frac{\hat k}{(\hat k^2+\varepsilon) 2 b_2}
+        \left(\hat\theta_2^T\xi_2(S_3) + k_3 S_3 + b_2\hat k u_1 - \dot\alpha_f\right) \\
+    \dot{\hat\theta}_2 &= \eta_2(\xi_2 S_3 - m_2\hat\theta_2)
+
+b1 and b2 are nominal.  As printed, (26) drives k_hat to the attracting equilibrium
+k_hat = 0 (see docs/paper.md); the project's safeguard ``k_projection`` (off by default)
+stops k_hat' from pushing k_hat out of [k_min, k_max].
+"""
+from __future__ import annotations
+
+from .._jit import njit
+from .. import rbf
+from ..layout import (
+    N_FIXED, P_B1, P_B2, P_EPS, P_ETA1, P_ETA2, P_ETA3, P_K1, P_K3, P_K_MAX, P_K_MIN,
+    P_KPROJ, P_M1, P_M2, P_M3, P_MU_MAX, P_MU_MIN, P_SIGMA, X_ALPHA_F, X_K_HAT, X_OMEGA, X_V,
+)
+from .common import filter_rate, virtual_control
+
+
+@njit(cache=True)
+def k_hat_rate(S1, u1, k_hat, p):
+    """(26)/(33) k_hat' = eta3 (S1 u1 - m3 k_hat), with the optional projection."""
+    rate = p[P_ETA3] * (S1 * u1 - p[P_M3] * k_hat)
+    if p[P_KPROJ] == 1.0:
+        # project's safeguard, not in the paper: keep k_hat inside [k_min, k_max]
+        if (k_hat <= p[P_K_MIN] and rate < 0.0) or (k_hat >= p[P_K_MAX] and rate > 0.0):
+            rate = 0.0
+    return rate
+
+
+@njit(cache=True)
+def law(t, x, p, yd, yd_dot, yr, yr_dot, work, dx):
+    """Return ``(u1, u_ND)``; write the rates of alpha_f, k_hat, theta1_hat, theta2_hat."""
+    n = (x.shape[0] - N_FIXED) // 2
+    theta1 = x[N_FIXED:N_FIXED + n]
+    theta2 = x[N_FIXED + n:N_FIXED + 2 * n]
+    xi = work[:n]
+    k_hat = x[X_K_HAT]
+    if p[P_KPROJ] == 1.0:
+        k_hat = min(max(k_hat, p[P_K_MIN]), p[P_K_MAX])
+    gain = k_hat / (k_hat * k_hat + p[P_EPS])
+    mu_min = p[P_MU_MIN]
+    mu_max = p[P_MU_MAX]
+    sigma = p[P_SIGMA]
+
+    # (23) velocity surface, (8) basis xi_1(S1)
+    S1 = x[X_V] - yd
+    rbf.basis(S1, mu_min, mu_max, sigma, xi)
+    # (25) velocity control
+    u1 = gain / p[P_B1] * (-rbf.output(theta1, xi) - p[P_K1] * S1)
+    # (26) weight law theta1_hat
+    eta1 = p[P_ETA1]
+    m1 = p[P_M1]
+    for i in range(n):
+        dx[N_FIXED + i] = eta1 * (xi[i] * S1 - m1 * theta1[i])
+    # (26)/(33) k_hat law
+    dx[X_K_HAT] = k_hat_rate(S1, u1, x[X_K_HAT], p)
+
+    # (28) virtual control and (29) filter
+    alpha = virtual_control(x, p, yr, yr_dot)
+    alpha_f_dot = filter_rate(x, p, alpha)
+    dx[X_ALPHA_F] = alpha_f_dot
+    # (30) heading-rate surface, basis xi_2(S3)
+    S3 = x[X_OMEGA] - x[X_ALPHA_F]
+    rbf.basis(S3, mu_min, mu_max, sigma, xi)
+    b2 = p[P_B2]
+    # (32) heading control
+    u_nd = gain / (2.0 * b2) * (rbf.output(theta2, xi) + p[P_K3] * S3 + b2 * k_hat * u1 - alpha_f_dot)
+    # (33) weight law theta2_hat
+    eta2 = p[P_ETA2]
+    m2 = p[P_M2]
+    for i in range(n):
+        dx[N_FIXED + n + i] = eta2 * (xi[i] * S3 - m2 * theta2[i])
+    return u1, u_nd

@@ -1,0 +1,269 @@
+r"""Closed-loop simulator: fixed-step RK4 over the whole state (plant, filter, RBF
+weights, k_hat, observer), compiled with numba, with a leading batch axis.
+
+The closed loop of Luo et al. (2014) is assembled here from the separate laws: the
+controller (``controllers.dsc`` or ``controllers.nndsc``) gives u1 and u_ND; with the
+observer on, (19) gives d_hat and (20)-(21) u2 = u_ND - u_D, otherwise u2 = u_ND; the
+decoupling (4) gives u_r, u_l; the plant (3) integrates.  Each law is written once, in
+its own module, and both the RK4 kernel and the ``solve_ivp`` cross-check call it.
+
+A scenario whose state becomes non-finite or leaves ``|x| < divergence_limit`` stops
+there and is marked ``STATUS_DIVERGED`` with its time; the other scenarios go on.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ._jit import njit, prange
+from .controllers import dsc, nndsc
+from .controllers.common import virtual_control
+from .disturbances import disturbance
+from .layout import (
+    CTRL_NNDSC, N_FIXED, N_OUT, O_ALPHA_F, O_D, O_DHAT, O_KHAT, O_OMEGA, O_PHI, O_PHIREF,
+    O_T, O_U1, O_U2, O_UL, O_UR, O_V, O_VREF, O_X, O_Y, P_CTRL, P_DIV_LIMIT, P_K, P_OBS,
+    P_PHIREF, P_UD_KHAT, P_VREF, STATUS_DIVERGED, STATUS_OK, X_ALPHA_F, X_K_HAT, X_OMEGA,
+    X_PHI, X_POSX, X_POSY, X_V, X_Z,
+)
+from .model import plant_rhs
+from . import observer
+from .references import reference
+
+N_AUX = 8  # u1, u2, u_r, u_l, d, d_hat, y_d, y_r
+
+
+@njit(cache=True)
+def closed_loop(t, x, p, table, work, u, dx, aux):
+    """Right-hand side of the whole closed loop for one scenario, ``(t, x, ., params)``.
+
+    Writes the state derivative into ``dx`` and ``[u1, u2, u_r, u_l, d, d_hat, y_d, y_r]``
+    into ``aux``; ``work`` and ``u`` are scratch buffers.
+    """
+    for i in range(dx.shape[0]):
+        dx[i] = 0.0
+    yd, yd_dot, _ = reference(t, p, P_VREF)
+    yr, yr_dot, _ = reference(t, p, P_PHIREF)
+    if p[P_CTRL] == CTRL_NNDSC:
+        u1, u_nd = nndsc.law(t, x, p, yd, yd_dot, yr, yr_dot, work, dx)
+    else:
+        u1, u_nd = dsc.law(t, x, p, yd, yd_dot, yr, yr_dot, work, dx)
+    u2 = u_nd
+    dh = np.nan
+    if p[P_OBS] == 1.0:
+        # (19) observer output
+        dh = observer.d_hat(x, p)
+        k_used = x[X_K_HAT] if p[P_UD_KHAT] == 1.0 else p[P_K]
+        # (20), (21) u2 = u_ND - u_D, u_D = -d_hat / (2 b2 k)
+        u2 = u_nd - observer.compensation(dh, k_used, p)
+        # (19) observer state
+        dx[X_Z] = observer.Z_dot(x, u1, u2, p)
+    # (4) decoupling
+    u_r = u1 - u2
+    u_l = u2
+    d = disturbance(t, x, table)
+    u[0] = u_r
+    u[1] = u_l
+    u[2] = d
+    plant_rhs(t, x, u, p, dx)
+    aux[0] = u1
+    aux[1] = u2
+    aux[2] = u_r
+    aux[3] = u_l
+    aux[4] = d
+    aux[5] = dh
+    aux[6] = yd
+    aux[7] = yr
+
+
+@njit(cache=True)
+def _record(row, t, x, aux, has_khat):
+    row[O_T] = t
+    row[O_V] = x[X_V]
+    row[O_VREF] = aux[6]
+    row[O_PHI] = x[X_PHI]
+    row[O_PHIREF] = aux[7]
+    row[O_OMEGA] = x[X_OMEGA]
+    row[O_U1] = aux[0]
+    row[O_U2] = aux[1]
+    row[O_UR] = aux[2]
+    row[O_UL] = aux[3]
+    row[O_D] = aux[4]
+    row[O_DHAT] = aux[5]
+    row[O_KHAT] = x[X_K_HAT] if has_khat else np.nan
+    row[O_X] = x[X_POSX]
+    row[O_Y] = x[X_POSY]
+    row[O_ALPHA_F] = x[X_ALPHA_F]
+
+
+@njit(cache=True)
+def rk4_one(x0, p, table, dt, n_steps, sample_every, out):
+    """Integrate one scenario with classical RK4; fill ``out`` (samples x N_OUT).
+
+    Returns ``(status, t_end)``.
+    """
+    n = x0.shape[0]
+    x = x0.copy()
+    xt = np.empty(n)
+    k1 = np.empty(n)
+    k2 = np.empty(n)
+    k3 = np.empty(n)
+    k4 = np.empty(n)
+    work = np.empty(max((n - N_FIXED) // 2, 1))
+    u = np.empty(3)
+    aux = np.empty(N_AUX)
+    has_khat = p[P_CTRL] == CTRL_NNDSC
+    limit = p[P_DIV_LIMIT]
+    h2 = 0.5 * dt
+    h6 = dt / 6.0
+    n_samples = out.shape[0]
+    for i in range(n_steps + 1):
+        t = i * dt
+        closed_loop(t, x, p, table, work, u, k1, aux)
+        if i % sample_every == 0:
+            _record(out[i // sample_every], t, x, aux, has_khat)
+        if i == n_steps:
+            break
+        for j in range(n):
+            xt[j] = x[j] + h2 * k1[j]
+        closed_loop(t + h2, xt, p, table, work, u, k2, aux)
+        for j in range(n):
+            xt[j] = x[j] + h2 * k2[j]
+        closed_loop(t + h2, xt, p, table, work, u, k3, aux)
+        for j in range(n):
+            xt[j] = x[j] + dt * k3[j]
+        closed_loop(t + dt, xt, p, table, work, u, k4, aux)
+        bad = False
+        for j in range(n):
+            x[j] = x[j] + h6 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
+            if not (abs(x[j]) < limit):  # also catches NaN
+                bad = True
+        if bad:
+            first = (i + 1) // sample_every
+            if (i + 1) % sample_every != 0:
+                first += 1
+            for s in range(first, n_samples):
+                for c in range(out.shape[1]):
+                    out[s, c] = np.nan
+                out[s, O_T] = s * sample_every * dt
+            return STATUS_DIVERGED, (i + 1) * dt
+    return STATUS_OK, n_steps * dt
+
+
+@njit(cache=True, parallel=True)
+def rk4_batch(x0, P, D, dt, n_steps, sample_every, out, status, t_end):
+    """RK4 over a batch: row ``b`` of ``x0``, ``P``, ``D`` is one scenario."""
+    for b in prange(x0.shape[0]):
+        s, te = rk4_one(x0[b], P[b], D[b], dt, n_steps, sample_every, out[b])
+        status[b] = s
+        t_end[b] = te
+
+
+@njit(cache=True)
+def initial_state(plant0, p, n_nodes, k_hat0, theta1_0, theta2_0, d_hat0):
+    """Full closed-loop initial state: alpha_f(0) = alpha(0) (29), Z(0) from d_hat(0)."""
+    x = np.zeros(N_FIXED + 2 * n_nodes)
+    x[X_V] = plant0[0]
+    x[X_PHI] = plant0[1]
+    x[X_OMEGA] = plant0[2]
+    x[X_POSX] = plant0[3]
+    x[X_POSY] = plant0[4]
+    yr, yr_dot, _ = reference(0.0, p, P_PHIREF)
+    x[X_ALPHA_F] = virtual_control(x, p, yr, yr_dot)  # (29) alpha_f(0) = alpha(0)
+    x[X_K_HAT] = k_hat0
+    x[X_Z] = observer.Z0(x, p, d_hat0)
+    for i in range(n_nodes):
+        x[N_FIXED + i] = theta1_0
+        x[N_FIXED + n_nodes + i] = theta2_0
+    return x
+
+
+@dataclass
+class Batch:
+    """Scenarios that share a time grid and a state size, as flat arrays."""
+
+    x0: np.ndarray          # (B, n)
+    P: np.ndarray           # (B, N_PARAMS)
+    D: np.ndarray           # (B, n_dist, 6)
+    dt: float
+    n_steps: int
+    sample_every: int
+
+    @property
+    def n_samples(self) -> int:
+        return self.n_steps // self.sample_every + 1
+
+
+@dataclass
+class Result:
+    """Sampled trajectories of a batch: ``out[b, s, OUT_COLUMNS.index(name)]``."""
+
+    out: np.ndarray         # (B, n_samples, N_OUT)
+    status: np.ndarray      # (B,) int
+    t_end: np.ndarray       # (B,) time reached (duration, or divergence time)
+    engine_s: float = 0.0
+    info: dict = field(default_factory=dict)
+
+
+def run_rk4(batch: Batch) -> Result:
+    """Advance every scenario of ``batch`` with the compiled RK4 kernel."""
+    B = batch.x0.shape[0]
+    out = np.empty((B, batch.n_samples, N_OUT))
+    status = np.zeros(B, dtype=np.int64)
+    t_end = np.zeros(B)
+    t0 = time.perf_counter()
+    rk4_batch(np.ascontiguousarray(batch.x0), np.ascontiguousarray(batch.P),
+              np.ascontiguousarray(batch.D), float(batch.dt), int(batch.n_steps),
+              int(batch.sample_every), out, status, t_end)
+    return Result(out=out, status=status, t_end=t_end, engine_s=time.perf_counter() - t0)
+
+
+def run_solve_ivp(batch: Batch, method: str = "RK45", rtol: float = 1e-6,
+                  atol: float = 1e-9, max_step: float = np.inf) -> Result:
+    """Cross-check: integrate each scenario with ``scipy.integrate.solve_ivp``.
+
+    The right-hand side is the same compiled :func:`closed_loop`; only the integrator
+    differs.  Slow (one Python call per evaluation) and, with the sgn() friction, prone
+    to stalling at tight tolerances: meant for checking, not for sweeps.
+    """
+    from scipy.integrate import solve_ivp
+
+    B, n = batch.x0.shape
+    S = batch.n_samples
+    t_eval = np.arange(S) * batch.sample_every * batch.dt
+    T = batch.n_steps * batch.dt
+    out = np.full((B, S, N_OUT), np.nan)
+    status = np.zeros(B, dtype=np.int64)
+    t_end = np.zeros(B)
+    t0 = time.perf_counter()
+    for b in range(B):
+        p = batch.P[b]
+        table = batch.D[b]
+        work = np.empty(max((n - N_FIXED) // 2, 1))
+        u = np.empty(3)
+        aux = np.empty(N_AUX)
+        limit = p[P_DIV_LIMIT]
+
+        def f(t, x):
+            dx = np.empty(n)
+            closed_loop(t, x, p, table, work, u, dx, aux)
+            return dx
+
+        def blow_up(t, x):
+            return limit - np.max(np.abs(x))
+        blow_up.terminal = True
+
+        sol = solve_ivp(f, (0.0, T), batch.x0[b], method=method, t_eval=t_eval,
+                        rtol=rtol, atol=atol, max_step=max_step, events=blow_up)
+        has_khat = p[P_CTRL] == CTRL_NNDSC
+        dx = np.empty(n)
+        for s in range(sol.t.shape[0]):
+            closed_loop(sol.t[s], sol.y[:, s], p, table, work, u, dx, aux)
+            _record(out[b, s], sol.t[s], sol.y[:, s], aux, has_khat)
+        out[b, :, O_T] = t_eval
+        ok = sol.status == 0 and sol.t.shape[0] == S and np.all(np.isfinite(sol.y))
+        status[b] = STATUS_OK if ok else STATUS_DIVERGED
+        t_end[b] = sol.t[-1] if sol.t.shape[0] else 0.0
+    return Result(out=out, status=status, t_end=t_end, engine_s=time.perf_counter() - t0,
+                  info={"method": method, "rtol": rtol, "atol": atol})

@@ -1,0 +1,121 @@
+"""Index layout of the closed-loop state, the parameter vector and the sampled output.
+
+Every compiled kernel reads scenarios as flat float64 arrays; this module is the one
+place that says which slot holds what.  The constants are plain module-level ints, so
+numba folds them into the compiled code.
+
+State of one scenario (length ``N_FIXED + 2 * l`` for ``l`` RBF nodes)::
+
+    v, phi, omega, x, y, alpha_f, k_hat, Z, theta1_hat[0:l], theta2_hat[0:l]
+
+Controllers that do not use a slot leave its derivative at zero.
+"""
+
+# --- closed-loop state -------------------------------------------------------------
+X_V = 0          # x1 = v, linear velocity (m/s)
+X_PHI = 1        # x2 = phi, heading (rad)
+X_OMEGA = 2      # x3 = phi', heading rate (rad/s)
+X_POSX = 3       # path x, integrated from x' = v cos(phi) (m)
+X_POSY = 4       # path y, integrated from y' = v sin(phi) (m)
+X_ALPHA_F = 5    # filtered virtual control alpha_f, (29)
+X_K_HAT = 6      # k_hat, (26)/(33)
+X_Z = 7          # observer auxiliary variable Z, (13)/(19)
+N_FIXED = 8      # theta1_hat starts here, theta2_hat follows after l entries
+
+
+def state_size(n_nodes: int) -> int:
+    """Length of the closed-loop state for ``n_nodes`` RBF nodes per network."""
+    return N_FIXED + 2 * n_nodes
+
+
+# --- controller codes -----------------------------------------------------------------
+CTRL_DSC = 0
+CTRL_NNDSC = 1
+
+# --- reference codes (v_d and phi_d) -------------------------------------------------
+REF_CONSTANT = 0
+REF_STEP = 1
+REF_RAMP = 2
+REF_SINE = 3
+REF_WIDTH = 6    # [type, offset, amplitude, omega, phase, t0]
+
+# --- disturbance codes ---------------------------------------------------------------
+DIST_NONE = 0
+DIST_FRICTION = 1
+DIST_STEP = 2
+DIST_SINE = 3
+DIST_WIDTH = 6   # [type, start, p1, p2, p3, p4]
+FRICTION_ON_HEADING_RATE = 0.0
+FRICTION_ON_LINEAR_VELOCITY = 1.0
+
+# --- parameter vector ----------------------------------------------------------------
+# true plant (k * k_scale, c * c_scale), used only by the plant
+P_A1C_TRUE = 0
+P_B1K_TRUE = 1
+P_A2C_TRUE = 2
+P_B2K_TRUE = 3
+# nominal model, the only values controllers and observer know
+P_A1 = 4
+P_B1 = 5
+P_A2 = 6
+P_B2 = 7
+P_K = 8
+P_C = 9
+# controller
+P_CTRL = 10
+P_K1 = 11
+P_K2 = 12
+P_K3 = 13
+P_TAU = 14
+P_M1 = 15
+P_M2 = 16
+P_M3 = 17
+P_ETA1 = 18
+P_ETA2 = 19
+P_ETA3 = 20
+P_EPS = 21
+P_NODES = 22
+P_MU_MIN = 23
+P_MU_MAX = 24
+P_SIGMA = 25
+P_KPROJ = 26     # 1.0: project k_hat onto [k_min, k_max] (project safeguard, off by default)
+P_K_MIN = 27
+P_K_MAX = 28
+# observer and compensation
+P_OBS = 29       # 1.0: observer (19) and compensation (20)-(22) on
+P_C1 = 30
+P_C2 = 31
+P_UD_KHAT = 32   # 1.0: u_D uses k_hat instead of the nominal k
+# integration
+P_DIV_LIMIT = 33
+# references
+P_VREF = 34                      # REF_WIDTH slots
+P_PHIREF = P_VREF + REF_WIDTH    # REF_WIDTH slots
+N_PARAMS = P_PHIREF + REF_WIDTH
+
+# --- sampled output columns ----------------------------------------------------------
+OUT_COLUMNS = (
+    "t", "v", "v_ref", "phi", "phi_ref", "omega", "u1", "u2", "u_r", "u_l",
+    "d", "d_hat", "k_hat", "x", "y", "alpha_f",
+)
+O_T = 0
+O_V = 1
+O_VREF = 2
+O_PHI = 3
+O_PHIREF = 4
+O_OMEGA = 5
+O_U1 = 6
+O_U2 = 7
+O_UR = 8
+O_UL = 9
+O_D = 10
+O_DHAT = 11
+O_KHAT = 12
+O_X = 13
+O_Y = 14
+O_ALPHA_F = 15
+N_OUT = len(OUT_COLUMNS)
+
+# --- run status ----------------------------------------------------------------------
+STATUS_OK = 0
+STATUS_DIVERGED = 1
