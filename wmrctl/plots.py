@@ -1,0 +1,127 @@
+"""Figures like the paper's (Figures 4-10 of Luo et al. 2014) from finished time series.
+
+Plots only draw: they take columns already computed (``timeseries.csv`` content) and
+never compute a metric.  Each function takes ``runs``, a mapping of label to a dict of
+columns, so the same code draws one run (``simulate``) or an overlay (``compare``).
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _save(fig, path: Path) -> Path:
+    fig.tight_layout()
+    fig.savefig(path, dpi=110, metadata={"Software": None})
+    _plt().close(fig)
+    return path
+
+
+def _styles(n):
+    return ["-", "--", "-.", ":"] * (n // 4 + 1)
+
+
+def tracking(runs: dict, signal: str, ref: str, ylabel: str, title: str, path: Path) -> Path:
+    """Signal against its reference (the paper's Figures 4 and 5)."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(7, 4))
+    first = next(iter(runs.values()))
+    ax.plot(first["t"], first[ref], color="k", lw=1.0, label="reference")
+    for (label, ts), ls in zip(runs.items(), _styles(len(runs))):
+        ax.plot(ts["t"], ts[signal], ls, lw=1.2, label=label)
+    ax.set(title=title, xlabel="time t (s)", ylabel=ylabel)
+    ax.grid(alpha=0.3)
+    ax.legend()
+    return _save(fig, path)
+
+
+def error(runs: dict, signal: str, ref: str, ylabel: str, title: str, path: Path,
+          inset_from: float | None = None) -> Path:
+    """Tracking error ``signal - ref`` (the paper's Figures 6, 7, 8 and 10)."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for (label, ts), ls in zip(runs.items(), _styles(len(runs))):
+        ax.plot(ts["t"], ts[signal] - ts[ref], ls, lw=1.2, label=label)
+    ax.axhline(0.0, color="k", lw=0.6)
+    ax.set(title=title, xlabel="time t (s)", ylabel=ylabel)
+    ax.grid(alpha=0.3)
+    ax.legend()
+    if inset_from is not None:
+        ins = ax.inset_axes([0.45, 0.5, 0.5, 0.4])
+        for (label, ts), ls in zip(runs.items(), _styles(len(runs))):
+            m = ts["t"] >= inset_from
+            ins.plot(ts["t"][m], (ts[signal] - ts[ref])[m], ls, lw=1.0)
+        ins.set_title(f"t >= {inset_from:g} s", fontsize=8)
+        ins.tick_params(labelsize=7)
+        ins.grid(alpha=0.3)
+    return _save(fig, path)
+
+
+def inputs(runs: dict, title: str, path: Path) -> Path:
+    """Wheel inputs u_r and u_l after the decoupling (4)."""
+    plt = _plt()
+    fig, axes = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
+    for (label, ts), ls in zip(runs.items(), _styles(len(runs))):
+        axes[0].plot(ts["t"], ts["u_r"], ls, lw=1.0, label=label)
+        axes[1].plot(ts["t"], ts["u_l"], ls, lw=1.0, label=label)
+    axes[0].set(title=title, ylabel="u_r (V)")
+    axes[1].set(xlabel="time t (s)", ylabel="u_l (V)")
+    for a in axes:
+        a.grid(alpha=0.3)
+        a.legend()
+    return _save(fig, path)
+
+
+def disturbance(runs: dict, title: str, path: Path) -> Path:
+    """Real disturbance d against the observer's d_hat (the paper's Figure 9)."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(7, 4))
+    first = next(iter(runs.values()))
+    ax.plot(first["t"], first["d"], color="k", lw=1.2, label="real d")
+    for (label, ts), ls in zip(runs.items(), _styles(len(runs))):
+        if np.all(np.isnan(ts["d_hat"])):
+            continue
+        ax.plot(ts["t"], ts["d_hat"], ls, lw=1.2, label=f"observed d_hat ({label})")
+    ax.set(title=title, xlabel="time t (s)", ylabel="d (rad/s^2)")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    return _save(fig, path)
+
+
+def path_xy(runs: dict, title: str, path: Path) -> Path:
+    """Path in the plane, x' = v cos(phi), y' = v sin(phi) (not in the paper)."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(6, 5))
+    for (label, ts), ls in zip(runs.items(), _styles(len(runs))):
+        ax.plot(ts["x"], ts["y"], ls, lw=1.2, label=label)
+    ax.set(title=title, xlabel="x (m)", ylabel="y (m)")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    return _save(fig, path)
+
+
+def standard_set(runs: dict, folder: Path, caption: str, with_observer: bool,
+                 ss_start: float) -> list[Path]:
+    """The figures of one simulate or compare folder."""
+    out = [
+        tracking(runs, "v", "v_ref", "v (m/s)", f"Velocity tracking (cf. paper Fig. 4){caption}", folder / "fig4_velocity.png"),
+        tracking(runs, "phi", "phi_ref", "phi (rad)", f"Heading tracking (cf. paper Fig. 5){caption}", folder / "fig5_heading.png"),
+        error(runs, "v", "v_ref", "v - v_d (m/s)", f"Velocity error (cf. paper Fig. 6){caption}", folder / "fig6_velocity_error.png", inset_from=ss_start),
+        error(runs, "phi", "phi_ref", "phi - phi_d (rad)", f"Heading error (cf. paper Fig. 7/10){caption}", folder / "fig7_heading_error.png", inset_from=ss_start),
+        inputs(runs, f"Wheel inputs{caption}", folder / "inputs.png"),
+        path_xy(runs, f"Path in the plane{caption}", folder / "path.png"),
+    ]
+    if with_observer:
+        out.append(disturbance(runs, f"Real and observed disturbance (cf. paper Fig. 9){caption}", folder / "fig9_disturbance.png"))
+    return out
