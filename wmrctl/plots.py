@@ -55,9 +55,9 @@ def error(runs: dict, signal: str, ref: str, ylabel: str, title: str, path: Path
     ax.axhline(0.0, color="k", lw=0.6)
     ax.set(title=title, xlabel="time t (s)", ylabel=ylabel)
     ax.grid(alpha=0.3)
-    ax.legend()
+    ax.legend(loc="lower right" if inset_from is not None else "best", fontsize=8)
     if inset_from is not None:
-        ins = ax.inset_axes([0.45, 0.5, 0.5, 0.4])
+        ins = ax.inset_axes([0.45, 0.42, 0.52, 0.45])
         for (label, ts), ls in zip(runs.items(), _styles(len(runs))):
             m = ts["t"] >= inset_from
             ins.plot(ts["t"][m], (ts[signal] - ts[ref])[m], ls, lw=1.0)

@@ -1,4 +1,8 @@
-"""Terminal tables of metrics (rich).  Printing only: the numbers come from metrics."""
+"""Terminal tables of metrics (rich).  Printing only: the numbers come from metrics.
+
+Metrics are rows and runs are columns, so the table fits a terminal for any number
+of metrics; with several runs the best (smallest) value of each row is marked.
+"""
 from __future__ import annotations
 
 import math
@@ -6,16 +10,18 @@ import math
 from rich.table import Table
 
 SHOWN = (
-    ("settling_time_v", "t_s v (s)"),
-    ("ss_max_abs_error_v", "max|e_v| ss"),
-    ("ss_max_abs_error_phi", "max|e_phi| ss"),
-    ("ss_mean_abs_error_phi", "mean|e_phi| ss"),
-    ("rms_error_phi", "rms e_phi"),
-    ("iae_phi", "IAE phi"),
-    ("max_abs_u_r", "max|u_r|"),
-    ("max_abs_u_l", "max|u_l|"),
-    ("control_energy", "energy"),
-    ("rms_error_d", "rms e_d ss"),
+    ("settling_time_v", "settling time v (s)"),
+    ("ss_max_abs_error_v", "ss max |e_v| (m/s)"),
+    ("ss_mean_abs_error_v", "ss mean |e_v| (m/s)"),
+    ("ss_max_abs_error_phi", "ss max |e_phi| (rad)"),
+    ("ss_mean_abs_error_phi", "ss mean |e_phi| (rad)"),
+    ("rms_error_v", "rms e_v (m/s)"),
+    ("rms_error_phi", "rms e_phi (rad)"),
+    ("iae_phi", "IAE phi (rad*s)"),
+    ("max_abs_u_r", "max |u_r| (V)"),
+    ("max_abs_u_l", "max |u_l| (V)"),
+    ("control_energy", "energy int(u_r^2+u_l^2)"),
+    ("rms_error_d", "ss rms d - d_hat"),
 )
 
 
@@ -26,30 +32,27 @@ def _cell(x: float) -> str:
 
 
 def print_metrics(console, runs, mark_best: bool = False) -> None:
-    """One row per run; with ``mark_best`` the smallest value per column is marked."""
+    """Print the metrics of ``runs`` (objects with label, status, t_end, metrics)."""
     table = Table(title="metrics", header_style="bold")
-    table.add_column("run")
-    table.add_column("controller")
-    table.add_column("status")
-    for _, head in SHOWN:
-        table.add_column(head, justify="right")
-    best = {}
-    if mark_best and len(runs) > 1:
-        for key, _ in SHOWN:
-            vals = [r.metrics.get(key, math.nan) for r in runs if r.status == "ok"]
-            vals = [v for v in vals if not math.isnan(v)]
-            if vals:
-                best[key] = min(vals)
+    table.add_column("metric")
     for r in runs:
+        table.add_column(r.label, justify="right")
+    status = []
+    for r in runs:
+        status.append("ok" if r.status == "ok" else f"[red]{r.status} at {r.t_end:.3g} s[/]")
+    table.add_row("status", *status)
+    mark = mark_best and len(runs) > 1
+    for key, head in SHOWN:
+        vals = [r.metrics.get(key, math.nan) for r in runs]
+        ok = [v for v, r in zip(vals, runs) if r.status == "ok" and not math.isnan(v)]
+        best = min(ok) if (mark and len(ok) > 1) else None
         cells = []
-        for key, _ in SHOWN:
-            v = r.metrics.get(key, math.nan)
+        for v in vals:
             c = _cell(v)
-            if key in best and not math.isnan(v) and v == best[key]:
+            if best is not None and not math.isnan(v) and v == best:
                 c = f"[bold green]{c} *[/]"
             cells.append(c)
-        status = r.status if r.status == "ok" else f"[red]{r.status} at {r.t_end:.3g} s[/]"
-        table.add_row(r.label, r.scenario.controller.type, status, *cells)
+        table.add_row(head, *cells)
     console.print(table)
-    if best:
-        console.print("* best (smallest) value in its column")
+    if mark:
+        console.print("* best (smallest) value of the row; ss = steady-state window")

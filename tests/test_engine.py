@@ -1,0 +1,68 @@
+"""Engine: RK4 order, batch equals single, solve_ivp cross-check, divergence."""
+import numpy as np
+import pytest
+
+from helpers import scenario
+from wmrctl import assemble, engine
+from wmrctl.layout import OUT_COLUMNS
+
+
+def _final(sc):
+    b = assemble.batch([sc])
+    return engine.run_rk4(b).out[0]
+
+
+def test_rk4_is_fourth_order_on_the_closed_loop():
+    """NNDSC with observer, smooth case: the error of the final state falls ~16x per halving of dt."""
+    base = dict(controller={"type": "nndsc-obs"}, disturbances=[{"type": "sine", "amplitude": 0.5, "omega": 2.0}],
+                simulation={"duration": 2.0, "dt": 0.004}, output={"sample_interval": 0.008})
+    dts = [0.004, 0.002, 0.001]
+    ref = _final(scenario(**{**base, "simulation": {"duration": 2.0, "dt": 0.000125}}))
+    errs = []
+    for dt in dts:
+        out = _final(scenario(**{**base, "simulation": {"duration": 2.0, "dt": dt}}))
+        errs.append(np.max(np.abs(out[:, 1:6] - ref[:, 1:6])))
+    orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
+    assert np.all(orders > 3.6) and np.all(orders < 4.4), (errs, orders)
+
+
+def _mixed():
+    return [
+        scenario(name="a", controller={"type": "nndsc-obs"}, disturbances=[{"type": "friction"}]),
+        scenario(name="b", controller={"type": "nndsc"}, plant={"k_scale": 2.0, "c_scale": 2.0}),
+        scenario(name="c", controller={"type": "nndsc"}, references={"v": {"type": "ramp", "slope": 0.1}}),
+        scenario(name="d", controller={"type": "nndsc-obs"}, disturbances=[{"type": "step", "amplitude": 1.0},
+                                                                          {"type": "sine", "amplitude": 0.3}]),
+    ]
+
+
+def test_batched_and_single_runs_agree_exactly():
+    scs = _mixed()
+    together = engine.run_rk4(assemble.batch(scs))
+    for i, sc in enumerate(scs):
+        alone = engine.run_rk4(assemble.batch([sc]))
+        np.testing.assert_array_equal(together.out[i], alone.out[0])
+        assert together.status[i] == alone.status[0]
+
+
+def test_solve_ivp_cross_check_agrees_without_friction():
+    sc = scenario(controller={"type": "nndsc-obs"}, disturbances=[{"type": "sine", "amplitude": 0.5}],
+                  simulation={"duration": 3.0})
+    b = assemble.batch([sc])
+    a = engine.run_rk4(b).out[0]
+    c = engine.run_solve_ivp(b, method="DOP853", rtol=1e-10, atol=1e-12).out[0]
+    for col in ("v", "phi", "omega", "d_hat", "k_hat"):
+        k = OUT_COLUMNS.index(col)
+        np.testing.assert_allclose(a[:, k], c[:, k], atol=1e-7, err_msg=col)
+
+
+def test_divergence_is_recorded_and_others_go_on():
+    good = scenario(name="good", controller={"type": "nndsc"})
+    bad = scenario(name="bad", controller={"type": "nndsc"}, plant={"preset": "pioneer-3dx"},
+                   disturbances=[{"type": "friction"}])
+    res = engine.run_rk4(assemble.batch([good, bad]))
+    assert list(res.status) == [0, 1]
+    assert 0.5 < res.t_end[1] < 20.0
+    assert np.all(np.isfinite(res.out[0][:, :11]))
+    k = np.searchsorted(res.out[1][:, 0], res.t_end[1])
+    assert np.all(np.isnan(res.out[1][k + 1:, 1]))
