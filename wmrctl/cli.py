@@ -114,6 +114,59 @@ def simulate(
             raise typer.Exit(EXIT_FAILED)
 
 
+Controllers = Annotated[Optional[list[str]], typer.Argument(help="Controllers: dsc, dsc-obs, nndsc, nndsc-obs (default: those of the config).")]
+
+
+@app.command(epilog="Example: wmrctl compare dsc nndsc nndsc-obs --config configs/paper/5.3-friction.yaml")
+def compare(
+    controllers: Controllers = None,
+    config: Annotated[Optional[Path], typer.Option("--config", "-c", help="Compare or scenario file (default: the paper's nominal case).")] = None,
+    results_dir: ResultsDir = Path("results"),
+    set_: SetOpt = None,
+    no_plots: Annotated[bool, typer.Option("--no-plots", help="Skip the PNG figures.")] = False,
+):
+    """Run one scenario under several controllers (and plant variants), side by side."""
+    with guarded():
+        from .compare import compare_to_folder, load
+        from .report import print_metrics
+
+        cfg = load(config, set_)
+        with console.status(f"comparing {', '.join(controllers or cfg.controllers)}"):
+            folder, runs, tm = compare_to_folder(cfg, results_dir, controllers, config, sys.argv, not no_plots)
+        print_metrics(console, runs, mark_best=True)
+        console.print(str(folder), markup=False, soft_wrap=True)
+        if any(r.status != "ok" for r in runs):
+            raise typer.Exit(EXIT_FAILED)
+
+
+@app.command(epilog="Example: wmrctl reproduce --results-dir results")
+def reproduce(
+    configs: Annotated[Optional[Path], typer.Option("--configs", help="Folder with the paper's experiment files (default: configs/paper).")] = None,
+    results_dir: ResultsDir = Path("results"),
+    set_: SetOpt = None,
+    no_plots: Annotated[bool, typer.Option("--no-plots", help="Skip the PNG figures.")] = False,
+):
+    """Run the paper's Section 5 experiments and write report.md with its numbers beside ours."""
+    with guarded():
+        from rich.table import Table
+
+        from .reproduce import claims_table, default_config_dir, orderings, reproduce_to_folder
+
+        with console.status("running the paper's experiments 5.1, 5.2, 5.3"):
+            folder, done, tm = reproduce_to_folder(configs or default_config_dir(), results_dir, set_, sys.argv, not no_plots)
+        table = Table(title="paper vs wmrctl", header_style="bold")
+        for col in ("claim", "paper", "measured", "ratio"):
+            table.add_column(col, justify="left" if col == "claim" else "right")
+        for row in claims_table(done):
+            c = row["claim"]
+            style = "" if row["within3"] else "[yellow]"
+            table.add_row(f"{c.section} {c.what}", f"{c.paper:g}", f"{row['measured']:.4g}", f"{style}{row['ratio']:.3g}")
+        console.print(table)
+        for what, ok, ev in orderings(done):
+            console.print(f"{'[green]holds[/]' if ok else '[red]fails[/]'}  {what}: {ev}")
+        console.print(str(folder / "report.md"), markup=False, soft_wrap=True)
+
+
 @app.command(epilog="Example: wmrctl validate configs/paper/*.yaml configs/sweeps/*.yaml")
 def validate(
     configs: Annotated[list[Path], typer.Argument(help="Scenario, compare or sweep files.")],

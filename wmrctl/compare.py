@@ -81,7 +81,7 @@ def scenarios(cfg: CompareConfig, path: Path | None = None, controllers: Optiona
             data["controller"] = block
             data.setdefault("name", cfg.name)
             for key, value in v.set.items():
-                yamlio.set_dotted(data, f"{key}={yamlio.dump(value).strip()}" if not isinstance(value, str) else f"{key}={value}")
+                yamlio.set_path(data, key, value, origin=f"variants[{v.label}].set.{key}")
             label = c if not v.label else f"{c} {v.label}"
             doc = yamlio.Document(path=path, data=data, lines={})
             try:
@@ -117,33 +117,51 @@ def load(path: Optional[Path], overrides: list[str] | None = None) -> CompareCon
     return cfg
 
 
+def run_compare(cfg: CompareConfig, controllers: Optional[list[str]] = None, path: Path | None = None,
+                timings=None):
+    """Simulate and measure every run of a compare; return ``(scenarios, labels, runs)``."""
+    from .run import measure, run_scenarios
+
+    scs, labels = scenarios(cfg, path, controllers)
+    runs = run_scenarios(scs, labels, timings)
+    measure(runs, timings)
+    return scs, labels, runs
+
+
+def write_compare(folder: Path, cfg: CompareConfig, controllers, scs, labels, runs, plots: bool = True,
+                  timings=None) -> None:
+    """Write config, time series, metrics and figures of a compare into ``folder``."""
+    from .run import METRICS_HEADER, metrics_rows, resolved
+
+    t0 = time.perf_counter()
+    resolved_cfg = cfg.model_dump(mode="json")
+    resolved_cfg["controllers"] = list(controllers or cfg.controllers)
+    resolved_cfg["resolved_scenarios"] = {lab: resolved(s) for lab, s in zip(labels, scs)}
+    (folder / "config.yaml").write_text(yamlio.dump(resolved_cfg), encoding="utf-8")
+    for r in runs:
+        results.write_columns(folder / f"timeseries-{_slug(r.label)}.csv", r.ts)
+    results.write_csv(folder / "metrics.csv", METRICS_HEADER, metrics_rows(runs))
+    if timings is not None:
+        timings.write_s += time.perf_counter() - t0
+    if plots:
+        t0 = time.perf_counter()
+        write_figures(cfg, runs, folder)
+        if timings is not None:
+            timings.plot_s += time.perf_counter() - t0
+
+
 def compare_to_folder(cfg: CompareConfig, results_dir: Path, controllers: Optional[list[str]] = None,
-                      path: Path | None = None, command: list[str] | None = None, plots: bool = True,
-                      progress=None):
+                      path: Path | None = None, command: list[str] | None = None, plots: bool = True):
     """Run a compare and write its complete folder; return ``(folder, runs, timings)``."""
-    from .run import METRICS_HEADER, Timings, measure, metrics_rows, resolved, run_scenarios
+    from .run import Timings
 
     started = datetime.now()
     t_start = time.perf_counter()
     tm = Timings()
-    scs, labels = scenarios(cfg, path, controllers)
     results.check_writable(Path(results_dir))
-    runs = run_scenarios(scs, labels, tm)
-    measure(runs, tm)
+    scs, labels, runs = run_compare(cfg, controllers, path, tm)
     with results.staging(Path(results_dir), cfg.name, started) as (tmp, holder):
-        t0 = time.perf_counter()
-        resolved_cfg = cfg.model_dump(mode="json")
-        resolved_cfg["controllers"] = controllers or cfg.controllers
-        resolved_cfg["resolved_scenarios"] = {lab: resolved(s) for lab, s in zip(labels, scs)}
-        (tmp / "config.yaml").write_text(yamlio.dump(resolved_cfg), encoding="utf-8")
-        for r in runs:
-            results.write_columns(tmp / f"timeseries-{_slug(r.label)}.csv", r.ts)
-        results.write_csv(tmp / "metrics.csv", METRICS_HEADER, metrics_rows(runs))
-        tm.write_s += time.perf_counter() - t0
-        if plots:
-            t0 = time.perf_counter()
-            write_figures(cfg, runs, tmp)
-            tm.plot_s += time.perf_counter() - t0
+        write_compare(tmp, cfg, controllers, scs, labels, runs, plots, tm)
         tm.total_s = time.perf_counter() - t_start
         results.write_json(tmp / "manifest.json", results.manifest(command or sys.argv, started, tm.as_dict()))
     return holder["path"], runs, tm

@@ -75,3 +75,17 @@ def compute(ts: dict[str, np.ndarray], settling_band_v: float, steady_state_star
         e_d = ts["d"][ss] - ts["d_hat"][ss]
         out["rms_error_d"] = float(np.sqrt(np.mean(e_d**2)))
     return out
+
+
+def correlation(a: np.ndarray, b: np.ndarray) -> float:
+    """Pearson correlation of two sampled signals (NaN if either is constant)."""
+    a = np.asarray(a, float) - np.mean(a)
+    b = np.asarray(b, float) - np.mean(b)
+    den = math.sqrt(float(np.sum(a * a) * np.sum(b * b)))
+    return float(np.sum(a * b) / den) if den > 0 else math.nan
+
+
+def relative_rms_error(ref: np.ndarray, est: np.ndarray) -> float:
+    """rms(ref - est) / rms(ref)."""
+    den = math.sqrt(float(np.mean(np.asarray(ref) ** 2)))
+    return math.sqrt(float(np.mean((np.asarray(ref) - np.asarray(est)) ** 2))) / den if den > 0 else math.nan

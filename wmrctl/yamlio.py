@@ -243,6 +243,12 @@ def set_dotted(data: dict, assignment: str) -> None:
         raise ConfigError(None, [f"--set {assignment!r}: value is not valid YAML"]) from None
     if isinstance(value, float) and not math.isfinite(value):
         raise ConfigError(None, [f"--set {assignment!r}: {value} is not a finite number"])
+    set_path(data, key, value, origin=f"--set {key}")
+
+
+def set_path(data: dict, key: str, value: Any, origin: str | None = None) -> None:
+    """Set ``data[a][b]... = value`` for a dotted ``key`` (list items by index)."""
+    origin = origin or key
     parts = key.split(".")
     cur = data
     for i, part in enumerate(parts[:-1]):
@@ -251,20 +257,20 @@ def set_dotted(data: dict, assignment: str) -> None:
                 cur = cur[int(part)]
                 continue
             except (ValueError, IndexError):
-                raise ConfigError(None, [f"--set {key}: {'.'.join(parts[:i + 1])} is not an index of the list"]) from None
+                raise ConfigError(None, [f"{origin}: {'.'.join(parts[:i + 1])} is not an index of the list"]) from None
         nxt = cur.get(part)
         if nxt is None:
             nxt = {}
             cur[part] = nxt
         elif not isinstance(nxt, (dict, list)):
-            raise ConfigError(None, [f"--set {key}: {'.'.join(parts[:i + 1])} is a value, not a section"])
+            raise ConfigError(None, [f"{origin}: {'.'.join(parts[:i + 1])} is a value, not a section"])
         cur = nxt
     last = parts[-1]
     if isinstance(cur, list):
         try:
             cur[int(last)] = value
         except (ValueError, IndexError):
-            raise ConfigError(None, [f"--set {key}: {last} is not an index of the list"]) from None
+            raise ConfigError(None, [f"{origin}: {last} is not an index of the list"]) from None
     else:
         cur[last] = value
 
