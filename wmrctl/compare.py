@@ -15,7 +15,7 @@ from typing import Any, Optional
 from pydantic import Field, model_validator
 
 from . import results, yamlio
-from .config import CONTROLLER_MODELS, CONTROLLER_TYPES, NAME_RE, Scenario, Strict
+from .config import CONTROLLER_TYPES, NAME_RE, Expect, Scenario, Strict
 
 
 class Variant(Strict):
@@ -23,15 +23,6 @@ class Variant(Strict):
 
     label: str = Field(description="Label of the variant in tables and legends.")
     set: dict[str, Any] = Field(default_factory=dict, description="dotted.key: value overrides, e.g. plant.k_scale: 2.")
-
-
-class Expect(Strict):
-    """Expected metric values of one run (see ``wmrctl check``)."""
-
-    run: str = Field(description="Run label as in metrics.csv.")
-    metrics: dict[str, float] = Field(description="metric name: expected value.")
-    rtol: float = Field(1e-6, ge=0, description="Relative tolerance.")
-    atol: float = Field(1e-9, ge=0, description="Absolute tolerance.")
 
 
 class CompareConfig(Strict):
@@ -44,7 +35,7 @@ class CompareConfig(Strict):
     gains: dict[str, dict[str, Any]] = Field(default_factory=dict, description="Per-controller overrides of the controller block, keyed by controller type.")
     variants: list[Variant] = Field(default_factory=list, description="Variants run for every controller; none means the base scenario only.")
     figures: list[str] = Field(default_factory=lambda: ["standard"], description="Figure sets: standard, velocity_error_variants.")
-    expect: list[Expect] = Field(default_factory=list, description="Expected metrics for `wmrctl check`.")
+    expect: Optional[Expect] = Field(None, description="Expected metrics for `wmrctl check` (run labels as in metrics.csv).")
 
     @model_validator(mode="after")
     def _check(self):

@@ -66,9 +66,8 @@ class Plant(Strict):
         if not isinstance(data, dict):
             return data
         name = data.get("preset", DEFAULT_PRESET)
-        base = PRESETS.get(name) if isinstance(name, str) else None
-        if base is None:
-            return data
+        # an unknown preset is reported on its own; fill from the default meanwhile
+        base = PRESETS.get(name, PRESETS[DEFAULT_PRESET]) if isinstance(name, str) else PRESETS[DEFAULT_PRESET]
         out = dict(data)
         for key, value in base.items():
             if key == "k" and out.get("motor") is not None:
@@ -300,6 +299,15 @@ class Metrics(Strict):
     steady_state_start: NonNeg = Field(5.0, description="Start of the steady-state window (s); the window runs to the end.")
 
 
+class Expect(Strict):
+    """Expected metrics of a config for `wmrctl check`: per run label, metric: value."""
+
+    rtol: Annotated[float, Field(ge=0)] = Field(1e-6, description="Relative tolerance of every expected value.")
+    atol: Annotated[float, Field(ge=0)] = Field(1e-9, description="Absolute tolerance of every expected value.")
+    values: dict[str, dict[str, Optional[float]]] = Field(
+        default_factory=dict, description="run label -> {metric name: expected value}; null expects NaN (undefined).")
+
+
 class Scenario(Strict):
     """One closed-loop simulation."""
 
@@ -313,6 +321,7 @@ class Scenario(Strict):
     simulation: Simulation = Field(default_factory=Simulation, description="Integration settings.")
     output: Output = Field(default_factory=Output, description="Output settings.")
     metrics: Metrics = Field(default_factory=Metrics, description="Metric settings.")
+    expect: Optional[Expect] = Field(None, description="Expected metrics for `wmrctl check` (run label: the scenario name).")
 
     @model_validator(mode="after")
     def _checks(self):

@@ -204,6 +204,7 @@ def validation_lines(exc: ValidationError, doc: Document, model: type[BaseModel]
         elif err["type"] == "missing":
             msg = "required field is missing"
         elif err["type"] == "union_tag_invalid":
+            loc = loc + ("type",)
             ctx = err.get("ctx", {})
             msg = f"unknown type {ctx.get('tag')!r}; expected one of {ctx.get('expected_tags')}"
         elif err["type"] == "union_tag_not_found":

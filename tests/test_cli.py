@@ -1,0 +1,153 @@
+"""The command line, driven through typer's CliRunner into tmp_path."""
+import hashlib
+import json
+from pathlib import Path
+
+import pytest
+import yaml
+
+from wmrctl.cli import app
+
+ROOT = Path(__file__).resolve().parent.parent
+NOMINAL = sorted((ROOT / "configs" / "paper").glob("nominal-*.yaml"))
+
+
+def _folders(d: Path):
+    return sorted(p for p in d.iterdir() if p.is_dir()) if d.exists() else []
+
+
+def _short(tmp_path, src: Path, duration=6.0) -> Path:
+    data = yaml.safe_load(src.read_text())
+    data.setdefault("simulation", {})["duration"] = duration
+    out = tmp_path / src.name
+    out.write_text(yaml.safe_dump(data))
+    return out
+
+
+@pytest.mark.parametrize("cfg", NOMINAL, ids=lambda p: p.stem)
+def test_simulate_each_shipped_config_writes_a_complete_folder(runner, tmp_path, cfg):
+    res = runner.invoke(app, ["simulate", str(cfg), "--results-dir", str(tmp_path / "r")])
+    assert res.exit_code == 0, res.output
+    (folder,) = _folders(tmp_path / "r")
+    assert res.output.strip().splitlines()[-1] == str(folder)
+    names = {p.name for p in folder.iterdir()}
+    assert {"config.yaml", "manifest.json", "timeseries.csv", "metrics.csv",
+            "fig4_velocity.png", "fig5_heading.png", "fig6_velocity_error.png",
+            "fig7_heading_error.png", "inputs.png"} <= names
+    assert ("fig9_disturbance.png" in names) == cfg.stem.endswith("-obs")
+    header = (folder / "timeseries.csv").read_text().splitlines()[0].split(",")
+    for col in "t v v_ref phi phi_ref omega u1 u2 u_r u_l d d_hat k_hat x y".split():
+        assert col in header
+    m = (folder / "metrics.csv").read_text().splitlines()
+    for col in ("controller", "status", "settling_time_v", "ss_max_abs_error_phi", "rms_error_d", "control_energy"):
+        assert col in m[0].split(",")
+    man = json.loads((folder / "manifest.json").read_text())
+    assert {"wmrctl_version", "python", "packages", "command", "started", "timings"} <= set(man)
+    assert {"engine_s", "metrics_s", "write_s", "plot_s", "total_s", "n_scenarios", "n_steps"} <= set(man["timings"])
+
+
+def test_same_config_twice_gives_identical_csv_and_resolved_config_reruns(runner, tmp_path):
+    cfg = _short(tmp_path, ROOT / "configs" / "example.yaml")
+    out = tmp_path / "r"
+    for _ in range(2):
+        assert runner.invoke(app, ["simulate", str(cfg), "-o", str(out), "--no-plots"]).exit_code == 0
+    a, b = _folders(out)
+    assert a.name != b.name
+    for name in ("timeseries.csv", "metrics.csv"):
+        assert hashlib.sha256((a / name).read_bytes()).hexdigest() == hashlib.sha256((b / name).read_bytes()).hexdigest()
+    # the resolved config reproduces the run
+    res = runner.invoke(app, ["simulate", str(a / "config.yaml"), "-o", str(tmp_path / "again"), "--no-plots"])
+    assert res.exit_code == 0, res.output
+    (c,) = _folders(tmp_path / "again")
+    assert (c / "timeseries.csv").read_bytes() == (a / "timeseries.csv").read_bytes()
+
+
+def test_set_overrides_and_are_recorded(runner, tmp_path):
+    cfg = ROOT / "configs" / "paper" / "nominal-dsc.yaml"
+    res = runner.invoke(app, ["simulate", str(cfg), "-o", str(tmp_path), "--no-plots",
+                              "--set", "simulation.duration=2", "--set", "controller.k1=8",
+                              "--set", "metrics.steady_state_start=1"])
+    assert res.exit_code == 0, res.output
+    (folder,) = _folders(tmp_path)
+    resolved = yaml.safe_load((folder / "config.yaml").read_text())
+    assert resolved["simulation"]["duration"] == 2
+    assert resolved["controller"]["k1"] == 8
+    assert resolved["plant"]["M"] == 10.0
+
+
+@pytest.mark.parametrize("text,needle", [
+    ("controller:\n  type: nndsc\n  k1: -3\n", "controller.k1"),
+    ("controller:\n  type: nndsc\n  kk1: 3\n", "did you mean 'k1'"),
+    ("plant:\n  M: 0\n", "plant.M"),
+    ("simulation:\n  dt: 0.5\n  duration: 0.1\n", "longer than the duration"),
+    ("controller:\n  type: pid\n", "unknown type 'pid'"),
+    ("name: ../escape\n", "name"),
+    ("plant:\n  M: .nan\n", "not a finite number"),
+    ("plant: [1, 2\n", "invalid YAML"),
+    ("plant:\n\tM: 3\n", "tab"),
+    ("", "empty"),
+    ("a: !!python/object/apply:os.system ['echo hi']\n", "tag refused"),
+])
+def test_bad_config_exits_2_names_field_and_line_and_writes_nothing(runner, tmp_path, text, needle):
+    cfg = tmp_path / "bad.yaml"
+    cfg.write_text(text)
+    out = tmp_path / "r"
+    res = runner.invoke(app, ["simulate", str(cfg), "-o", str(out)])
+    assert res.exit_code == 2, res.output
+    assert needle in res.output
+    assert str(cfg) in res.output
+    assert not _folders(out)
+
+
+def test_error_names_the_line(runner, tmp_path):
+    cfg = tmp_path / "bad.yaml"
+    cfg.write_text("name: x\ncontroller:\n  type: nndsc\n  k3: zero\n")
+    res = runner.invoke(app, ["simulate", str(cfg), "-o", str(tmp_path / "r")])
+    assert res.exit_code == 2
+    assert f"{cfg}:4: controller.k3" in res.output
+
+
+def test_missing_file_and_directory(runner, tmp_path):
+    res = runner.invoke(app, ["simulate", str(tmp_path / "nope.yaml"), "-o", str(tmp_path / "r")])
+    assert res.exit_code == 2 and "no such file" in res.output
+    res = runner.invoke(app, ["simulate", str(tmp_path), "-o", str(tmp_path / "r")])
+    assert res.exit_code == 2 and "is a directory" in res.output
+    assert not (tmp_path / "r").exists()
+
+
+def test_diverged_run_exits_1_and_is_recorded(runner, tmp_path):
+    cfg = tmp_path / "div.yaml"
+    cfg.write_text("name: div\nplant: {preset: pioneer-3dx}\ndisturbances: [{type: friction}]\n"
+                   "controller: {type: nndsc}\nsimulation: {duration: 8}\n")
+    res = runner.invoke(app, ["simulate", str(cfg), "-o", str(tmp_path / "r"), "--no-plots"])
+    assert res.exit_code == 1, res.output
+    (folder,) = _folders(tmp_path / "r")
+    row = (folder / "metrics.csv").read_text().splitlines()[1].split(",")
+    assert row[2] == "diverged"
+
+
+def test_compare_default_is_the_papers_nominal_case(runner, tmp_path):
+    res = runner.invoke(app, ["compare", "dsc", "nndsc", "nndsc-obs", "-o", str(tmp_path),
+                              "--set", "simulation.duration=6"])
+    assert res.exit_code == 0, res.output
+    (folder,) = _folders(tmp_path)
+    rows = (folder / "metrics.csv").read_text().splitlines()
+    assert [r.split(",")[0] for r in rows[1:]] == ["dsc", "nndsc", "nndsc-obs"]
+    for lab in ("dsc", "nndsc", "nndsc-obs"):
+        assert (folder / f"timeseries-{lab}.csv").exists()
+    assert (folder / "path.png").exists()
+
+
+def test_validate_and_schema(runner, paper_configs):
+    files = [str(p) for p in sorted(paper_configs.rglob("*.yaml"))]
+    res = runner.invoke(app, ["validate", *files])
+    assert res.exit_code == 0, res.output
+    res = runner.invoke(app, ["schema", "scenario"])
+    assert res.exit_code == 0
+    schema = json.loads(res.output)
+    assert "controller" in schema["properties"]
+
+
+def test_version(runner):
+    res = runner.invoke(app, ["--version"])
+    assert res.exit_code == 0 and "wmrctl" in res.output

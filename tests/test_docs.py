@@ -1,0 +1,20 @@
+from pathlib import Path
+
+from wmrctl import docgen
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def test_readme_field_reference_matches_the_schema():
+    text = (ROOT / "README.md").read_text()
+    a, b = text.index(docgen.BEGIN), text.index(docgen.END) + len(docgen.END)
+    assert text[a:b] == docgen.markdown(), "run: python -m wmrctl.docgen --write README.md"
+
+
+def test_every_field_is_described():
+    from wmrctl import config as C
+
+    for model in (C.Scenario, C.Plant, C.Simulation, C.NNDSC, C.DSC, C.Observer, C.Rbf, C.Friction):
+        for name, f in model.model_fields.items():
+            if name != "type":
+                assert f.description, f"{model.__name__}.{name} has no description"
