@@ -167,6 +167,116 @@ def reproduce(
         console.print(str(folder / "report.md"), markup=False, soft_wrap=True)
 
 
+@app.command(epilog="Example: wmrctl sweep configs/sweeps/robustness-kc.yaml --jobs 2 --dry-run")
+def sweep(
+    config: Annotated[Path, typer.Argument(help="Sweep YAML file.")],
+    set_: Annotated[Optional[list[str]], typer.Option("--set", "-s", help="Replace or add an axis: key=values, e.g. plant.k_scale='linspace(0.5, 3, 6)'.")] = None,
+    base_set: Annotated[Optional[list[str]], typer.Option("--base-set", help="Override a field of the base scenario: dotted.key=value.")] = None,
+    jobs: Annotated[Optional[int], typer.Option("--jobs", "-j", min=1, help="Worker processes (default: all cores).")] = None,
+    executor: Annotated[str, typer.Option("--executor", help="local (processes) or dask.")] = "local",
+    scheduler: Annotated[Optional[str], typer.Option("--scheduler", help="Dask scheduler address (default: a local cluster on loopback).")] = None,
+    dry_run: Annotated[bool, typer.Option("--dry-run", help="Print the job table and count; run and write nothing.")] = False,
+    fail_fast: Annotated[bool, typer.Option("--fail-fast", help="Stop at the first diverged or failed job (nothing is written).")] = False,
+    save_timeseries: Annotated[bool, typer.Option("--save-timeseries", help="Also write each job's time series.")] = False,
+    results_dir: ResultsDir = Path("results"),
+    yes: Annotated[bool, typer.Option("--yes", "-y", help="Run even a very large sweep.")] = False,
+    no_plots: Annotated[bool, typer.Option("--no-plots", help="Skip the PNG figures.")] = False,
+):
+    """Run a grid, paired or random sweep over any scenario field, on every core or on Dask."""
+    import os
+
+    with guarded():
+        from .sweep import MAX_JOBS_WITHOUT_YES, count, load
+
+        if executor not in ("local", "dask"):
+            err.print(f"error: --executor must be local or dask, got {executor!r}")
+            raise typer.Exit(EXIT_CONFIG)
+        cfg = load(config, set_, base_set)
+        n = count(cfg)
+        if n > MAX_JOBS_WITHOUT_YES and not yes and not dry_run:
+            err.print(f"error: {config}: this sweep has {n:,} jobs (more than {MAX_JOBS_WITHOUT_YES:,}); "
+                      "check its axes, or pass --yes to run it")
+            raise typer.Exit(EXIT_CONFIG)
+        workers = jobs or (os.cpu_count() or 1)
+        if dry_run:
+            _dry_run(cfg, config, n)
+            return
+        _run_sweep(cfg, config, n, workers, executor, scheduler, fail_fast, save_timeseries, results_dir, not no_plots)
+
+
+def _dry_run(cfg, config, n):
+    from rich.table import Table
+
+    from .sweep import expand, keys
+
+    shown = expand(cfg, config, limit=min(n, 20))
+    table = Table(title=f"{cfg.name}: {n:,} jobs (dry run, nothing written)", header_style="bold")
+    table.add_column("job")
+    for k in keys(cfg):
+        table.add_column(k, justify="right")
+    for j in shown:
+        table.add_row(j.job_id, *[f"{j.values[k]:.6g}" if isinstance(j.values[k], float) else str(j.values[k]) for k in keys(cfg)])
+    console.print(table)
+    if n > len(shown):
+        console.print(f"... and {n - len(shown):,} more")
+    console.print(f"{n} jobs")
+
+
+def _run_sweep(cfg, config, n, workers, executor, scheduler, fail_fast, save_ts, results_dir, plots):
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+
+    from .executor import Aborted
+    from .sweep import expand
+    from .sweeprun import sweep_to_folder
+
+    with console.status(f"expanding {n:,} jobs"):
+        jobs_list = expand(cfg, config)
+    failed = [0]
+    columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
+               TextColumn("failed {task.fields[failed]}"), TimeElapsedColumn(), TextColumn("left"), TimeRemainingColumn())
+    with Progress(*columns, console=console, transient=False) as prog:
+        task = prog.add_task(f"{cfg.name} ({executor}, {workers} worker{'s' if workers > 1 else ''})", total=n, failed=0)
+
+        def on_done(out):
+            failed[0] += sum(1 for r in out["rows"] if r["status"] != "ok")
+            prog.update(task, advance=len(out["idx"]), failed=failed[0])
+
+        try:
+            folder, jobs_list, outcomes, tm = sweep_to_folder(
+                cfg, config, results_dir, workers, executor, scheduler, save_ts, fail_fast, plots,
+                sys.argv, progress=on_done, expanded=jobs_list)
+        except Aborted as exc:
+            prog.stop()
+            err.print(f"stopped by --fail-fast at {exc}; nothing was written")
+            raise typer.Exit(EXIT_FAILED)
+    _print_sweep(cfg, jobs_list, outcomes, tm)
+    console.print(str(folder), markup=False, soft_wrap=True)
+
+
+def _print_sweep(cfg, jobs_list, outcomes, tm):
+    import math
+
+    from rich.table import Table
+
+    metric = cfg.plot_metrics[0]
+    ranked = sorted((o.metrics.get(metric, math.nan), j.job_id, j) for j, o in zip(jobs_list, outcomes)
+                    if o.status == "ok" and not math.isnan(o.metrics.get(metric, math.nan)))
+    bad = [(j, o) for j, o in zip(jobs_list, outcomes) if o.status != "ok"]
+    table = Table(title=f"best and worst jobs by {metric}", header_style="bold")
+    for col in ("", "job", "controller", "values", metric):
+        table.add_column(col)
+    for tag, rows in (("best", ranked[:5]), ("worst", ranked[-5:][::-1] if len(ranked) > 5 else [])):
+        for v, jid, j in rows:
+            vals = ", ".join(f"{k}={j.values[k]:.4g}" if isinstance(j.values[k], float) else f"{k}={j.values[k]}" for k in j.values)
+            table.add_row(tag, jid, j.scenario.controller.type, vals, f"{v:.4g}")
+    console.print(table)
+    console.print(f"{len(outcomes)} jobs: {len(outcomes) - len(bad)} ok, {len(bad)} diverged or failed; "
+                  f"run {tm['run_s']:.2f} s (engine {tm['engine_s']:.2f} s summed over workers), "
+                  f"writing {tm['write_s'] + tm['plot_s']:.2f} s, total {tm['total_s']:.2f} s")
+    for j, o in bad[:5]:
+        console.print(f"  {j.job_id}: {o.status} ({o.reason})", markup=False)
+
+
 @app.command(epilog="Example: wmrctl validate configs/paper/*.yaml configs/sweeps/*.yaml")
 def validate(
     configs: Annotated[list[Path], typer.Argument(help="Scenario, compare or sweep files.")],

@@ -125,3 +125,73 @@ def standard_set(runs: dict, folder: Path, caption: str, with_observer: bool,
     if with_observer:
         out.append(disturbance(runs, f"Real and observed disturbance (cf. paper Fig. 9){caption}", folder / "fig9_disturbance.png"))
     return out
+
+
+def _numeric(vals) -> bool:
+    return all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in vals)
+
+
+def metric_vs_axis(table: list[dict], axis: str, metric: str, path: Path) -> Path:
+    """A sweep metric against one swept axis, one line per controller.
+
+    Where other axes vary too, the line is the median over them and the band spans
+    their min and max (display only; the values are the jobs' metrics).
+    """
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ctrls = list(dict.fromkeys(r["controller"] for r in table))
+    xs_all = list(dict.fromkeys(r["values"][axis] for r in table))
+    numeric = _numeric(xs_all)
+    for c, ls in zip(ctrls, _styles(len(ctrls))):
+        rows = [r for r in table if r["controller"] == c]
+        xs = sorted(dict.fromkeys(r["values"][axis] for r in rows), key=lambda v: (str(type(v)), v)) if numeric else \
+            list(dict.fromkeys(r["values"][axis] for r in rows))
+        med, lo, hi = [], [], []
+        for x in xs:
+            ys = np.array([r["metrics"].get(metric, np.nan) for r in rows if r["values"][axis] == x], float)
+            ys = ys[np.isfinite(ys)]
+            med.append(np.median(ys) if ys.size else np.nan)
+            lo.append(np.min(ys) if ys.size else np.nan)
+            hi.append(np.max(ys) if ys.size else np.nan)
+        pos = xs if numeric else list(range(len(xs)))
+        ax.plot(pos, med, ls, marker="o", ms=3, label=c)
+        if any(a != b for a, b in zip(lo, hi) if np.isfinite(a)):
+            ax.fill_between(pos, lo, hi, alpha=0.15)
+        if not numeric:
+            ax.set_xticks(pos, [str(x) for x in xs])
+    ax.set(title=f"{metric} against {axis}", xlabel=axis, ylabel=metric)
+    if numeric and all(v > 0 for v in xs_all) and max(xs_all) / min(xs_all) > 50:
+        ax.set_xscale("log")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    return _save(fig, path)
+
+
+def heatmap(table: list[dict], ax_x: str, ax_y: str, metric: str, controller: str, path: Path) -> Path:
+    """A metric over a two-axis grid, for one controller (diverged jobs left blank)."""
+    plt = _plt()
+    rows = [r for r in table if r["controller"] == controller]
+    xs = sorted(dict.fromkeys(r["values"][ax_x] for r in rows))
+    ys = sorted(dict.fromkeys(r["values"][ax_y] for r in rows))
+    Z = np.full((len(ys), len(xs)), np.nan)
+    for r in rows:
+        Z[ys.index(r["values"][ax_y]), xs.index(r["values"][ax_x])] = r["metrics"].get(metric, np.nan)
+    fig, ax = plt.subplots(figsize=(6.5, 5))
+    finite = Z[np.isfinite(Z)]
+    norm = None
+    if finite.size and finite.min() > 0 and finite.max() / finite.min() > 100:
+        from matplotlib.colors import LogNorm
+
+        norm = LogNorm(finite.min(), finite.max())
+    im = ax.pcolormesh(_edges(xs), _edges(ys), np.ma.masked_invalid(Z), shading="flat", norm=norm)
+    fig.colorbar(im, ax=ax, label=metric)
+    ax.set(title=f"{metric}, {controller}", xlabel=ax_x, ylabel=ax_y)
+    return _save(fig, path)
+
+
+def _edges(v):
+    v = np.asarray(v, float)
+    if v.size == 1:
+        return np.array([v[0] - 0.5, v[0] + 0.5])
+    mid = 0.5 * (v[1:] + v[:-1])
+    return np.concatenate([[v[0] - (mid[0] - v[0])], mid, [v[-1] + (v[-1] - mid[-1])]])
