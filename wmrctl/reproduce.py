@@ -125,6 +125,11 @@ def band_table(done) -> list[tuple[float, float, float]]:
     return rows
 
 
+def _md(text: str) -> str:
+    """Escape the pipes of a table cell."""
+    return text.replace("|", "\\|")
+
+
 def _num(x: float) -> str:
     return "not reached" if math.isnan(x) else f"{x:.4g}"
 
@@ -140,13 +145,13 @@ def write_report(folder: Path, done) -> Path:
     for row in claims_table(done):
         c = row["claim"]
         lines.append(f"| {c.section} | {c.what} | {c.paper:g} {c.unit} | {_num(row['measured'])} {c.unit} | "
-                     f"{_num(row['ratio'])} | {'yes' if row['within3'] else '**no**'} | {row['how']} (run `{c.run}`) |")
+                     f"{_num(row['ratio'])} | {'yes' if row['within3'] else '**no**'} | {_md(row['how'])} (run `{c.run}`) |")
     lines += ["", "## Orderings claimed by the paper", "", "| claim | holds | evidence |", "|---|---|---|"]
     for what, ok, ev in orderings(done):
-        lines.append(f"| {what} | {'yes' if ok else '**no**'} | {ev} |")
+        lines.append(f"| {what} | {'yes' if ok else '**no**'} | {_md(ev)} |")
     lines += ["", "## What 'response time' can mean", "",
               "The paper gives no band. Settling time of the velocity error for several bands "
-              "(last time |v - v_d| is outside the band):", "",
+              "(last time \\|v - v_d\\| is outside the band):", "",
               "| band (m/s) | NNDSC (s) | DSC (s) |", "|---|---|---|"]
     for band, a, b in band_table(done):
         lines.append(f"| {band:g} | {_num(a)} | {_num(b)} |")
