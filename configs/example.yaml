@@ -23,3 +23,21 @@ controller:
 simulation: {dt: 0.001, duration: 20}
 output: {sample_interval: 0.01}
 metrics: {settling_band_v: 0.02, steady_state_start: 5.0}
+# Expected metrics for `wmrctl check`; regenerate with `wmrctl check --update`.
+expect:
+  rtol: 1.0e-06
+  atol: 1.0e-09
+  values:
+    example-nndsc-obs-friction:
+      settling_time_v: 0.31
+      ss_max_abs_error_v: 0.007958086463831449
+      ss_mean_abs_error_v: 0.0037375795402145692
+      ss_max_abs_error_phi: 0.001190996125649324
+      ss_mean_abs_error_phi: 0.0005158697907720759
+      rms_error_v: 0.03198032549387008
+      rms_error_phi: 0.010295823903993525
+      iae_phi: 0.02496817077237947
+      max_abs_u_r: 5.978072275669929
+      max_abs_u_l: 11.564107188388133
+      control_energy: 6.753787535591944
+      rms_error_d: 0.24637597413281814

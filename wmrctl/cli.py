@@ -277,6 +277,73 @@ def _print_sweep(cfg, jobs_list, outcomes, tm):
         console.print(f"  {j.job_id}: {o.status} ({o.reason})", markup=False)
 
 
+@app.command(epilog="Example: wmrctl check configs/   |   wmrctl check configs/paper/nominal-dsc.yaml --update")
+def check(
+    paths: Annotated[Optional[list[Path]], typer.Argument(help="Config files or folders (default: configs/).")] = None,
+    update: Annotated[bool, typer.Option("--update", help="Rewrite the expect: blocks from a fresh run and show what changed.")] = False,
+    verbose: Annotated[bool, typer.Option("--verbose", "-v", help="Show every compared value, not only drift.")] = False,
+):
+    """Run every config that carries expectations; fail on any drift, naming config and metric."""
+    import math
+
+    from rich.table import Table
+
+    from .check import check_one, find_configs, has_expect, update_file
+
+    files = [f for f in find_configs(paths or [Path("configs")]) if has_expect(f)]
+    if not files:
+        err.print(f"error: no config with an expect: block under {', '.join(map(str, paths or ['configs/']))}")
+        raise typer.Exit(EXIT_CONFIG)
+    reports = []
+    with guarded():
+        for f in files:
+            with console.status(f"checking {f}"):
+                reports.append(check_one(f))
+    if update:
+        for rep in reports:
+            if rep.error:
+                err.print(f"[red]error[/] {rep.path}: {rep.error}")
+                continue
+            changes = update_file(rep.path, rep.measured)
+            console.print(f"updated {rep.path}: {len(changes)} value(s) changed", markup=False)
+            for ch in changes[:50]:
+                console.print(f"  {ch}", markup=False)
+        raise typer.Exit(EXIT_CONFIG if any(r.error for r in reports) else EXIT_OK)
+    table = Table(title="wmrctl check", header_style="bold")
+    for col in ("config", "run", "metric", "expected", "measured", "tolerance", "verdict"):
+        table.add_column(col, justify="right" if col in ("expected", "measured") else "left", overflow="fold")
+
+    def num(v):
+        return "NaN" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v:.10g}"
+
+    n_rows = n_bad = 0
+    for rep in reports:
+        for r in rep.rows:
+            n_rows += 1
+            bad = r.verdict != "pass"
+            n_bad += bad
+            if bad or verbose:
+                style = "[bold red]" if bad else "[green]"
+                table.add_row(str(rep.path), r.run, r.metric, num(r.expected), num(r.measured), r.tolerance, f"{style}{r.verdict}[/]")
+        passed = sum(r.verdict == "pass" for r in rep.rows)
+        if not verbose:
+            table.add_row(str(rep.path), "(all)", f"{len(rep.rows)} values", "", "", "",
+                          "[green]pass[/]" if passed == len(rep.rows) else f"[bold red]{len(rep.rows) - passed} DRIFT[/]")
+    console.print(table)
+    for rep in reports:
+        if rep.error:
+            err.print(f"[bold red]error[/] {rep.path}: {rep.error}")
+        for what, ok, detail in rep.determinism:
+            console.print(f"{'[green]ok[/]' if ok else '[bold red]FAIL[/]'}  {rep.path}: {what}: {detail}", soft_wrap=True)
+    bad_cfg = [r for r in reports if not r.ok]
+    console.print(f"{len(reports)} configs, {n_rows} values: {n_rows - n_bad} pass, {n_bad} drift; "
+                  f"{len(bad_cfg)} config(s) failing")
+    for rep in bad_cfg:
+        names = sorted({f"{r.run}.{r.metric}" for r in rep.rows if r.verdict != "pass"})
+        err.print(f"drift in {rep.path}: {', '.join(names[:10])}{' ...' if len(names) > 10 else ''}", markup=False)
+    raise typer.Exit(EXIT_FAILED if bad_cfg else EXIT_OK)
+
+
 @app.command(epilog="Example: wmrctl validate configs/paper/*.yaml configs/sweeps/*.yaml")
 def validate(
     configs: Annotated[list[Path], typer.Argument(help="Scenario, compare or sweep files.")],
