@@ -58,10 +58,10 @@ def guarded():
             err.print(f"  - {line}", markup=False)
         raise typer.Exit(EXIT_CONFIG)
     except KeyboardInterrupt:
-        err.print("interrupted: no results folder was written (temporary files removed)")
+        err.print("interrupted: nothing was kept (the unfinished results folder was removed)")
         raise typer.Exit(EXIT_INT)
     except Terminated:
-        err.print("terminated: no results folder was written (temporary files removed)")
+        err.print("terminated: nothing was kept (the unfinished results folder was removed)")
         raise typer.Exit(EXIT_TERM)
     except OSError as exc:
         err.print(f"[bold red]error:[/] cannot write results: {exc}", markup=True)
@@ -104,6 +104,7 @@ def simulate(
         from .report import print_metrics
 
         sc = load(config, Scenario, set_)
+        _advise([sc], config)
         with console.status(f"simulating {sc.name} ({sc.controller.type}, {sc.simulation.duration:g} s)"):
             folder, run, tm = simulate_to_folder(sc, results_dir, command=sys.argv,
                                                  plots=False if no_plots else None)
@@ -131,6 +132,9 @@ def compare(
         from .report import print_metrics
 
         cfg = load(config, set_)
+        from .compare import scenarios as expand_compare
+
+        _advise(expand_compare(cfg, config, controllers)[0], config or Path("(paper nominal case)"))
         with console.status(f"comparing {', '.join(controllers or cfg.controllers)}"):
             folder, runs, tm = compare_to_folder(cfg, results_dir, controllers, config, sys.argv, not no_plots)
         print_metrics(console, runs, mark_best=True)
@@ -222,6 +226,23 @@ def _dry_run(cfg, config, n):
     console.print(f"{n} jobs")
 
 
+def _advise(scenarios, path, ts_copies: int = 1) -> None:
+    """Print step-size warnings once each; raise a config error for huge output."""
+    from .advice import output_errors, step_warnings
+    from .yamlio import ConfigError
+
+    seen = set()
+    for sc in scenarios:
+        for w in step_warnings(sc):
+            key = w.split(" of '")[0] + w.split("':")[-1]
+            if key not in seen:
+                seen.add(key)
+                err.print(f"[yellow]warning:[/] {path}: {w}")
+    errors = output_errors(scenarios[0], ts_copies) if (scenarios and ts_copies) else []
+    if errors:
+        raise ConfigError(path, [f"{path}: {e}" for e in errors])
+
+
 def _run_sweep(cfg, config, n, workers, executor, scheduler, fail_fast, save_ts, results_dir, plots):
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
@@ -231,6 +252,7 @@ def _run_sweep(cfg, config, n, workers, executor, scheduler, fail_fast, save_ts,
 
     with console.status(f"expanding {n:,} jobs"):
         jobs_list = expand(cfg, config)
+    _advise([j.scenario for j in jobs_list], config, ts_copies=len(jobs_list) if save_ts else 0)
     failed = [0]
     columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
                TextColumn("failed {task.fields[failed]}"), TimeElapsedColumn(), TextColumn("left"), TimeRemainingColumn())

@@ -149,9 +149,9 @@ def compare_to_folder(cfg: CompareConfig, results_dir: Path, controllers: Option
     started = datetime.now()
     t_start = time.perf_counter()
     tm = Timings()
-    results.check_writable(Path(results_dir))
-    scs, labels, runs = run_compare(cfg, controllers, path, tm)
+    scs, labels = scenarios(cfg, path, controllers)  # config errors before any folder exists
     with results.staging(Path(results_dir), cfg.name, started) as (tmp, holder):
+        scs, labels, runs = run_compare(cfg, controllers, path, tm)
         write_compare(tmp, cfg, controllers, scs, labels, runs, plots, tm)
         tm.total_s = time.perf_counter() - t_start
         results.write_json(tmp / "manifest.json", results.manifest(command or sys.argv, started, tm.as_dict()))

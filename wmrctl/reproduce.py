@@ -178,9 +178,10 @@ def reproduce_to_folder(config_dir: Path, results_dir: Path, overrides: list[str
     started = datetime.now()
     t_start = time.perf_counter()
     tm = Timings()
-    results.check_writable(Path(results_dir))
-    done = run_all(config_dir, overrides, tm)
+    for name in EXPERIMENTS:  # config errors before any folder exists
+        load_compare(Path(config_dir) / f"{name}.yaml", overrides)
     with results.staging(Path(results_dir), "paper-reproduction", started) as (tmp, holder):
+        done = run_all(config_dir, overrides, tm)
         all_runs = []
         for name, (cfg, scs, labels, runs) in done.items():
             sub = tmp / name

@@ -105,10 +105,9 @@ def simulate_to_folder(scenario: Scenario, results_dir: Path, command: list[str]
     started = datetime.now()
     t_start = time.perf_counter()
     tm = Timings()
-    results.check_writable(Path(results_dir))
-    run = run_scenarios([scenario], timings=tm)[0]
-    measure([run], tm)
     with results.staging(Path(results_dir), scenario.name, started) as (tmp, holder):
+        run = run_scenarios([scenario], timings=tm)[0]
+        measure([run], tm)
         t0 = time.perf_counter()
         (tmp / "config.yaml").write_text(yamlio.dump(resolved(scenario)), encoding="utf-8")
         write_timeseries(tmp / "timeseries.csv", run)

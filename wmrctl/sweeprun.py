@@ -69,7 +69,6 @@ def sweep_to_folder(cfg: SweepConfig, path: Path | None, results_dir: Path, jobs
     t_start = time.perf_counter()
     job_list = expanded if expanded is not None else expand(cfg, path)
     t_expand = time.perf_counter() - t_start
-    results.check_writable(Path(results_dir))
     outcomes = [ex.Outcome() for _ in job_list]
     with results.staging(Path(results_dir), cfg.name, started) as (tmp, holder):
         ts_dir = None

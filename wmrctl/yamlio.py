@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import difflib
 import math
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -211,6 +212,10 @@ def validation_lines(exc: ValidationError, doc: Document, model: type[BaseModel]
             msg = f"'type' is missing; expected one of {err.get('ctx', {}).get('expected_tags')}"
         elif msg.startswith("Value error, "):
             msg = msg[len("Value error, "):]
+            named = re.match(r"^([a-z_]+(?:\.[a-z_0-9]+)+) ", msg)
+            if named:  # a cross-field check that names its field: point at that field
+                loc = loc + tuple(named[1].split("."))
+                msg = msg[len(named[1]):].lstrip()
         if "input" in err and err["type"] not in ("missing", "extra_forbidden") and not isinstance(err["input"], (dict, list)):
             msg += f" (got {err['input']!r})"
         lines.append(f"{_where(doc.path, doc.line_of(loc))}: {_dotted(loc)}: {msg}")

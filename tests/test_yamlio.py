@@ -1,0 +1,85 @@
+"""The loader: clear errors, safe parsing, and no unhandled exception for any input."""
+import math
+
+import pytest
+import yaml
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from wmrctl import yamlio
+from wmrctl.config import Scenario
+from wmrctl.sweep import SweepConfig
+from wmrctl.compare import CompareConfig
+
+
+def _load_text(text, model=Scenario):
+    return yamlio.validate(yamlio.parse(text), model)
+
+
+def test_lines_and_columns_of_invalid_yaml():
+    with pytest.raises(yamlio.ConfigError) as e:
+        yamlio.parse("a: 1\nb: [1, 2\nc: 3\n")
+    assert "invalid YAML" in e.value.lines[0] and ":3:" in e.value.lines[0]
+
+
+def test_nested_field_path_and_line():
+    text = "name: x\ndisturbances:\n  - type: friction\n  - type: step\n    amplitude: abc\n"
+    with pytest.raises(yamlio.ConfigError) as e:
+        _load_text(text)
+    assert e.value.lines == ["<input>:5: disturbances[1].amplitude: Input should be a valid number, unable to parse string as a number (got 'abc')"]
+
+
+def test_safe_loader_refuses_python_tags():
+    with pytest.raises(yamlio.ConfigError, match="tag refused"):
+        yamlio.parse("x: !!python/object/apply:os.system ['true']\n")
+
+
+def test_set_dotted_reads_values_as_yaml_not_code():
+    data = {}
+    yamlio.set_dotted(data, "controller.k1=__import__('os')")
+    assert data == {"controller": {"k1": "__import__('os')"}}
+    with pytest.raises(yamlio.ConfigError):
+        yamlio.set_dotted(data, "controller.k1=.inf")
+
+
+scalars = st.one_of(st.none(), st.booleans(), st.integers(), st.floats(allow_nan=True, allow_infinity=True),
+                    st.text(max_size=8))
+documents = st.recursive(scalars, lambda kids: st.one_of(
+    st.lists(kids, max_size=4), st.dictionaries(st.text(max_size=8), kids, max_size=4)), max_leaves=12)
+
+FIELDS = ["name", "plant.M", "plant.preset", "plant.k_scale", "controller.type", "controller.k1",
+          "controller.rbf.nodes", "controller.observer.c2", "simulation.dt", "simulation.duration",
+          "output.sample_interval", "references.phi.type", "references.v", "disturbances", "metrics.steady_state_start"]
+
+
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(doc=documents)
+def test_arbitrary_documents_never_crash_the_loader(doc):
+    text = yaml.safe_dump(doc)
+    for model in (Scenario, CompareConfig, SweepConfig):
+        try:
+            _load_text(text, model)
+        except yamlio.ConfigError as exc:
+            assert exc.lines and all(isinstance(x, str) and x for x in exc.lines)
+
+
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(field=st.sampled_from(FIELDS), value=documents)
+def test_arbitrary_field_values_never_crash_the_loader(field, value):
+    data = {}
+    yamlio.set_path(data, field, value)
+    try:
+        sc = _load_text(yaml.safe_dump(data))
+    except yamlio.ConfigError as exc:
+        assert exc.lines
+    else:
+        assert sc.simulation.dt > 0 and math.isfinite(sc.simulation.dt)
+
+
+@settings(max_examples=200, deadline=None)
+@given(text=st.text(max_size=200))
+def test_arbitrary_text_never_crashes_the_parser(text):
+    try:
+        yamlio.parse(text)
+    except yamlio.ConfigError as exc:
+        assert exc.lines
