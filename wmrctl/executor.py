@@ -128,11 +128,23 @@ def execute(tasks: list[dict], outcomes: list[Outcome], executor: str = "local",
 
 def _run_local(tasks: list[dict], take, jobs: int) -> None:
     import multiprocessing as mp
+    import signal
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 
+    # Start the workers and queue every chunk with SIGINT/SIGTERM held back: a signal
+    # that lands while a worker is being spawned would otherwise leave the pool half
+    # built.  The workers inherit the mask, so a Ctrl-C of the terminal reaches only
+    # this process, which stops them (SIGKILL) and cleans up.
+    held = {signal.SIGINT, signal.SIGTERM}
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, held)
     pool = ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context("spawn"))
+    pending: dict = {}
     try:
-        pending = {pool.submit(run_chunk, t): t for t in tasks}
+        try:
+            for t in tasks:
+                pending[pool.submit(run_chunk, t)] = t
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, old)
         while pending:
             done, _ = wait(pending, return_when=FIRST_COMPLETED)
             for fut in done:
@@ -145,9 +157,9 @@ def _run_local(tasks: list[dict], take, jobs: int) -> None:
     except BaseException:
         for fut in list(pending):
             fut.cancel()
+        for p in list((getattr(pool, "_processes", None) or {}).values()):
+            p.kill()
         pool.shutdown(wait=False, cancel_futures=True)
-        for p in list(getattr(pool, "_processes", {}).values()):
-            p.terminate()
         raise
     pool.shutdown(wait=True)
 
