@@ -2,6 +2,8 @@ import numpy as np
 import pytest
 
 from wmrctl import rbf
+from wmrctl.assemble import rbf_constants
+from wmrctl.config import Rbf
 
 
 @pytest.mark.parametrize("n", [1, 5, 11, 21])
@@ -10,7 +12,34 @@ def test_basis_is_gaussian_8(n):
     xi = np.empty(n)
     rbf.basis(z, -5.0, 5.0, 1.5, xi)
     mu = np.linspace(-5, 5, n) if n > 1 else np.array([0.0])
-    np.testing.assert_allclose(xi, np.exp(-(z - mu) ** 2 / 1.5**2), rtol=1e-14)
+    np.testing.assert_allclose(xi, np.exp(-(z - mu) ** 2 / 1.5**2), rtol=1e-13)
     np.testing.assert_allclose(rbf.centres(-5.0, 5.0, n), mu)
     theta = np.arange(n, dtype=float)
     assert rbf.output(theta, xi) == pytest.approx(theta @ xi)
+
+
+@pytest.mark.parametrize("n", [1, 2, 11, 51])
+@pytest.mark.parametrize("z", [-1e3, -12.0, -5.0, -0.75, 0.0, 0.25, 4.99, 5.0, 7.5, 1e3])
+def test_recurrence_matches_one_exp_per_node(n, z):
+    a, b = np.empty(n), np.empty(n)
+    rbf.basis(z, -5.0, 5.0, 1.5, a)
+    rbf.basis_direct(z, -5.0, 5.0, 1.5, b)
+    np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-300)
+
+
+@pytest.mark.parametrize("n", [1, 11, 21])
+@pytest.mark.parametrize("S", [-3.3, 0.0, 0.8, 6.0])
+def test_fused_network_output_and_weight_law(n, S):
+    """output_and_adapt returns theta^T xi(S) and writes eta (xi S - m theta), (26)/(33)."""
+    rng = np.random.default_rng(n)
+    off = 8
+    x = rng.normal(size=off + n)
+    dx = np.zeros_like(x)
+    mu0, h, inv, q = rbf_constants(Rbf(nodes=n))
+    out = rbf.output_and_adapt(S, x, off, n, mu0, h, inv, q, 1.8, 0.06, dx)
+    xi = np.empty(n)
+    rbf.basis_direct(S, -5.0, 5.0, 1.5, xi)
+    theta = x[off:]
+    assert out == pytest.approx(theta @ xi, rel=1e-12, abs=1e-15)
+    np.testing.assert_allclose(dx[off:], 1.8 * (xi * S - 0.06 * theta), rtol=1e-12, atol=1e-15)
+    assert np.all(dx[:off] == 0)

@@ -46,6 +46,7 @@ if "NUMBA_CACHE_DIR" not in os.environ:
 
 import numba  # noqa: E402
 
+
 njit = numba.njit
 prange = numba.prange
 get_num_threads = numba.get_num_threads

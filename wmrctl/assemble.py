@@ -38,6 +38,16 @@ def _dist(dist) -> list[float]:
     raise TypeError(type(dist))
 
 
+def rbf_constants(r) -> tuple[float, float, float, float]:
+    """First centre, spacing, 1/sigma^2 and the recurrence factor exp(-2 h^2/sigma^2)."""
+    import math
+
+    mu0 = r.centre_min if r.nodes > 1 else 0.5 * (r.centre_min + r.centre_max)
+    h = (r.centre_max - r.centre_min) / (r.nodes - 1) if r.nodes > 1 else 0.0
+    inv = 1.0 / (r.sigma * r.sigma)
+    return mu0, h, inv, math.exp(-2.0 * h * h * inv)
+
+
 def n_nodes(sc: Scenario) -> int:
     return sc.controller.rbf.nodes if isinstance(sc.controller, NNDSC) else 0
 
@@ -67,6 +77,7 @@ def params(sc: Scenario) -> np.ndarray:
         p[L.P_EPS] = ct.eps
         p[L.P_NODES] = ct.rbf.nodes
         p[L.P_MU_MIN], p[L.P_MU_MAX], p[L.P_SIGMA] = ct.rbf.centre_min, ct.rbf.centre_max, ct.rbf.sigma
+        p[L.P_RBF_MU0], p[L.P_RBF_H], p[L.P_RBF_INV], p[L.P_RBF_Q] = rbf_constants(ct.rbf)
         if ct.k_projection.enabled:
             p[L.P_KPROJ] = 1.0
         p[L.P_K_MIN], p[L.P_K_MAX] = ct.k_projection.k_min, ct.k_projection.k_max

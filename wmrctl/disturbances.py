@@ -17,7 +17,7 @@ from ._jit import njit
 from .layout import DIST_FRICTION, DIST_SINE, DIST_STEP, X_OMEGA, X_V
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def disturbance(t, x, table):
     """Sum of the rows of ``table`` (shape ``(n, 6)``) at time ``t`` and state ``x``."""
     d = 0.0

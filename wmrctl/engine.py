@@ -34,7 +34,7 @@ from .references import reference
 N_AUX = 8  # u1, u2, u_r, u_l, d, d_hat, y_d, y_r
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def closed_loop(t, x, p, table, work, u, dx, aux):
     """Right-hand side of the whole closed loop for one scenario, ``(t, x, ., params)``.
 
@@ -77,7 +77,7 @@ def closed_loop(t, x, p, table, work, u, dx, aux):
     aux[7] = yr
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _record(row, t, x, aux, has_khat):
     row[O_T] = t
     row[O_V] = x[X_V]
@@ -101,42 +101,56 @@ def _record(row, t, x, aux, has_khat):
 def rk4_one(x0, p, table, dt, n_steps, sample_every, out):
     """Integrate one scenario with classical RK4; fill ``out`` (samples x N_OUT).
 
-    Returns ``(status, t_end)``.
+    Allocates the work arrays and hands them to :func:`rk4_core`.  Returns
+    ``(status, t_end)``.
     """
     n = x0.shape[0]
     x = x0.copy()
     xt = np.empty(n)
-    k1 = np.empty(n)
-    k2 = np.empty(n)
-    k3 = np.empty(n)
-    k4 = np.empty(n)
+    K = np.empty((4, n))
     work = np.empty(max((n - N_FIXED) // 2, 1))
     u = np.empty(3)
     aux = np.empty(N_AUX)
+    return rk4_core(x, xt, K, work, u, aux, p, table, dt, n_steps, sample_every, out)
+
+
+@njit(cache=True, _nrt=False)
+def rk4_core(x, xt, K, work, u, aux, p, table, dt, n_steps, sample_every, out):
+    """Classical RK4 over the closed loop, in place, with no allocation (and so no
+    reference counting, ``_nrt=False``, which would otherwise cost a third of the time).
+
+    The four stages share one call site of :func:`closed_loop` (stage ``s`` evaluates
+    at ``t + c_s dt`` and ``x + a_s dt k_{s-1}``); the first stage of a step is the
+    state at a sample time, so its ``aux`` is what gets recorded.
+    """
+    n = x.shape[0]
     has_khat = p[P_CTRL] == CTRL_NNDSC
     limit = p[P_DIV_LIMIT]
-    h2 = 0.5 * dt
     h6 = dt / 6.0
     n_samples = out.shape[0]
     for i in range(n_steps + 1):
         t = i * dt
-        closed_loop(t, x, p, table, work, u, k1, aux)
-        if i % sample_every == 0:
-            _record(out[i // sample_every], t, x, aux, has_khat)
+        for s in range(4):
+            if s == 0:
+                for j in range(n):
+                    xt[j] = x[j]
+                ts = t
+            else:
+                a = dt if s == 3 else 0.5 * dt
+                for j in range(n):
+                    xt[j] = x[j] + a * K[s - 1, j]
+                ts = t + a
+            closed_loop(ts, xt, p, table, work, u, K[s], aux)
+            if s == 0:
+                if i % sample_every == 0:
+                    _record(out[i // sample_every], t, x, aux, has_khat)
+                if i == n_steps:
+                    break
         if i == n_steps:
             break
-        for j in range(n):
-            xt[j] = x[j] + h2 * k1[j]
-        closed_loop(t + h2, xt, p, table, work, u, k2, aux)
-        for j in range(n):
-            xt[j] = x[j] + h2 * k2[j]
-        closed_loop(t + h2, xt, p, table, work, u, k3, aux)
-        for j in range(n):
-            xt[j] = x[j] + dt * k3[j]
-        closed_loop(t + dt, xt, p, table, work, u, k4, aux)
         bad = False
         for j in range(n):
-            x[j] = x[j] + h6 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j])
+            x[j] = x[j] + h6 * (K[0, j] + 2.0 * K[1, j] + 2.0 * K[2, j] + K[3, j])
             if not (abs(x[j]) < limit):  # also catches NaN
                 bad = True
         if bad:

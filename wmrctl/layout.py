@@ -91,7 +91,12 @@ P_DIV_LIMIT = 33
 # references
 P_VREF = 34                      # REF_WIDTH slots
 P_PHIREF = P_VREF + REF_WIDTH    # REF_WIDTH slots
-N_PARAMS = P_PHIREF + REF_WIDTH
+# RBF constants derived from nodes, centre range and sigma (computed once per scenario)
+P_RBF_MU0 = P_PHIREF + REF_WIDTH  # first centre (the midpoint when l = 1)
+P_RBF_H = P_RBF_MU0 + 1           # centre spacing h
+P_RBF_INV = P_RBF_MU0 + 2         # 1 / sigma^2
+P_RBF_Q = P_RBF_MU0 + 3           # exp(-2 h^2 / sigma^2), the recurrence factor of rbf.basis_rec
+N_PARAMS = P_RBF_MU0 + 4
 
 # --- sampled output columns ----------------------------------------------------------
 OUT_COLUMNS = (

@@ -18,12 +18,12 @@ from .._jit import njit
 from .. import rbf
 from ..layout import (
     N_FIXED, P_B1, P_B2, P_EPS, P_ETA1, P_ETA2, P_ETA3, P_K1, P_K3, P_K_MAX, P_K_MIN,
-    P_KPROJ, P_M1, P_M2, P_M3, P_MU_MAX, P_MU_MIN, P_SIGMA, X_ALPHA_F, X_K_HAT, X_OMEGA, X_V,
+    P_KPROJ, P_M1, P_M2, P_M3, P_RBF_H, P_RBF_INV, P_RBF_MU0, P_RBF_Q, X_ALPHA_F, X_K_HAT, X_OMEGA, X_V,
 )
 from .common import filter_rate, virtual_control
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def k_hat_rate(S1, u1, k_hat, p):
     """(26)/(33) k_hat' = eta3 (S1 u1 - m3 k_hat), with the optional projection."""
     rate = p[P_ETA3] * (S1 * u1 - p[P_M3] * k_hat)
@@ -34,31 +34,31 @@ def k_hat_rate(S1, u1, k_hat, p):
     return rate
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def law(t, x, p, yd, yd_dot, yr, yr_dot, work, dx):
-    """Return ``(u1, u_ND)``; write the rates of alpha_f, k_hat, theta1_hat, theta2_hat."""
+    """Return ``(u1, u_ND)``; write the rates of alpha_f, k_hat, theta1_hat, theta2_hat.
+
+    theta1_hat is ``x[N_FIXED:N_FIXED + l]``, theta2_hat the next l entries, read by
+    index; ``work`` is unused (the basis is generated on the fly).
+    """
     n = (x.shape[0] - N_FIXED) // 2
-    theta1 = x[N_FIXED:N_FIXED + n]
-    theta2 = x[N_FIXED + n:N_FIXED + 2 * n]
-    xi = work[:n]
+    o1 = N_FIXED          # theta1_hat offset
+    o2 = N_FIXED + n      # theta2_hat offset
     k_hat = x[X_K_HAT]
     if p[P_KPROJ] == 1.0:
         k_hat = min(max(k_hat, p[P_K_MIN]), p[P_K_MAX])
     gain = k_hat / (k_hat * k_hat + p[P_EPS])
-    mu_min = p[P_MU_MIN]
-    mu_max = p[P_MU_MAX]
-    sigma = p[P_SIGMA]
+    mu0 = p[P_RBF_MU0]
+    h = p[P_RBF_H]
+    inv = p[P_RBF_INV]
+    q = p[P_RBF_Q]
 
-    # (23) velocity surface, (8) basis xi_1(S1)
+    # (23) velocity surface S1; (7), (8) theta1_hat^T xi_1(S1) and
+    # (26) weight law theta1_hat' = eta1 (xi_1 S1 - m1 theta1_hat)
     S1 = x[X_V] - yd
-    rbf.basis(S1, mu_min, mu_max, sigma, xi)
+    f1_hat = rbf.output_and_adapt(S1, x, o1, n, mu0, h, inv, q, p[P_ETA1], p[P_M1], dx)
     # (25) velocity control
-    u1 = gain / p[P_B1] * (-rbf.output(theta1, xi) - p[P_K1] * S1)
-    # (26) weight law theta1_hat
-    eta1 = p[P_ETA1]
-    m1 = p[P_M1]
-    for i in range(n):
-        dx[N_FIXED + i] = eta1 * (xi[i] * S1 - m1 * theta1[i])
+    u1 = gain / p[P_B1] * (-f1_hat - p[P_K1] * S1)
     # (26)/(33) k_hat law
     dx[X_K_HAT] = k_hat_rate(S1, u1, x[X_K_HAT], p)
 
@@ -66,15 +66,11 @@ def law(t, x, p, yd, yd_dot, yr, yr_dot, work, dx):
     alpha = virtual_control(x, p, yr, yr_dot)
     alpha_f_dot = filter_rate(x, p, alpha)
     dx[X_ALPHA_F] = alpha_f_dot
-    # (30) heading-rate surface, basis xi_2(S3)
+    # (30) heading-rate surface S3; (7), (8) theta2_hat^T xi_2(S3) and
+    # (33) weight law theta2_hat' = eta2 (xi_2 S3 - m2 theta2_hat)
     S3 = x[X_OMEGA] - x[X_ALPHA_F]
-    rbf.basis(S3, mu_min, mu_max, sigma, xi)
+    f2_hat = rbf.output_and_adapt(S3, x, o2, n, mu0, h, inv, q, p[P_ETA2], p[P_M2], dx)
     b2 = p[P_B2]
     # (32) heading control
-    u_nd = gain / (2.0 * b2) * (rbf.output(theta2, xi) + p[P_K3] * S3 + b2 * k_hat * u1 - alpha_f_dot)
-    # (33) weight law theta2_hat
-    eta2 = p[P_ETA2]
-    m2 = p[P_M2]
-    for i in range(n):
-        dx[N_FIXED + n + i] = eta2 * (xi[i] * S3 - m2 * theta2[i])
+    u_nd = gain / (2.0 * b2) * (f2_hat + p[P_K3] * S3 + b2 * k_hat * u1 - alpha_f_dot)
     return u1, u_nd
