@@ -47,7 +47,14 @@ if "NUMBA_CACHE_DIR" not in os.environ:
 import numba  # noqa: E402
 
 
-njit = numba.njit
+
+
+def njit(*args, **kwargs):
+    """numba.njit with NumPy's error model: a division by zero gives inf or NaN (which the
+    divergence check catches) instead of a Python exception, so no zero test is compiled
+    into every division of the laws."""
+    kwargs.setdefault("error_model", "numpy")
+    return numba.njit(*args, **kwargs)
 prange = numba.prange
 get_num_threads = numba.get_num_threads
 set_num_threads = numba.set_num_threads

@@ -250,8 +250,12 @@ def _run_sweep(cfg, config, n, workers, executor, scheduler, fail_fast, save_ts,
     from .sweep import expand
     from .sweeprun import sweep_to_folder
 
+    import time
+
+    t0 = time.perf_counter()
     with console.status(f"expanding {n:,} jobs"):
         jobs_list = expand(cfg, config)
+    t_expand = time.perf_counter() - t0
     _advise([j.scenario for j in jobs_list], config, ts_copies=len(jobs_list) if save_ts else 0)
     failed = [0]
     columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
@@ -266,7 +270,7 @@ def _run_sweep(cfg, config, n, workers, executor, scheduler, fail_fast, save_ts,
         try:
             folder, jobs_list, outcomes, tm = sweep_to_folder(
                 cfg, config, results_dir, workers, executor, scheduler, save_ts, fail_fast, plots,
-                sys.argv, progress=on_done, expanded=jobs_list)
+                sys.argv, progress=on_done, expanded=jobs_list, expand_s=t_expand)
         except Aborted as exc:
             prog.stop()
             err.print(f"stopped by --fail-fast at {exc}; nothing was written")

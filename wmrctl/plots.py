@@ -131,37 +131,44 @@ def _numeric(vals) -> bool:
     return all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in vals)
 
 
-def metric_vs_axis(table: list[dict], axis: str, metric: str, path: Path) -> Path:
-    """A sweep metric against one swept axis, one line per controller.
+def metric_vs_axis(table: list[dict], axis: str, metric: str, path: Path, max_levels: int = 60) -> Path:
+    """A sweep metric against one swept axis, one colour per controller.
 
-    Where other axes vary too, the line is the median over them and the band spans
-    their min and max (display only; the values are the jobs' metrics).
+    With few distinct values (a grid or zip axis) the line is the median over the other
+    axes and the band spans their min and max; with many (a random axis) every job is a
+    point.  Display only: the values are the jobs' metrics.
     """
     plt = _plt()
     fig, ax = plt.subplots(figsize=(7, 4))
-    ctrls = list(dict.fromkeys(r["controller"] for r in table))
-    xs_all = list(dict.fromkeys(r["values"][axis] for r in table))
-    numeric = _numeric(xs_all)
-    for c, ls in zip(ctrls, _styles(len(ctrls))):
-        rows = [r for r in table if r["controller"] == c]
-        xs = sorted(dict.fromkeys(r["values"][axis] for r in rows), key=lambda v: (str(type(v)), v)) if numeric else \
-            list(dict.fromkeys(r["values"][axis] for r in rows))
-        med, lo, hi = [], [], []
+    groups: dict = {}
+    for r in table:
+        groups.setdefault(r["controller"], {}).setdefault(r["values"][axis], []).append(r["metrics"].get(metric, np.nan))
+    levels = {x for g in groups.values() for x in g}
+    numeric = _numeric(levels)
+    for (c, g), ls in zip(groups.items(), _styles(len(groups))):
+        xs = sorted(g) if numeric else list(g)
+        if numeric and len(levels) > max_levels:
+            pts = [(x, y) for x in xs for y in g[x]]
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], ".", ms=2, alpha=0.5, label=c)
+            continue
+        stats = []
         for x in xs:
-            ys = np.array([r["metrics"].get(metric, np.nan) for r in rows if r["values"][axis] == x], float)
+            ys = np.asarray(g[x], float)
             ys = ys[np.isfinite(ys)]
-            med.append(np.median(ys) if ys.size else np.nan)
-            lo.append(np.min(ys) if ys.size else np.nan)
-            hi.append(np.max(ys) if ys.size else np.nan)
+            stats.append((np.median(ys), ys.min(), ys.max()) if ys.size else (np.nan,) * 3)
+        med, lo, hi = (np.array(v) for v in zip(*stats))
         pos = xs if numeric else list(range(len(xs)))
         ax.plot(pos, med, ls, marker="o", ms=3, label=c)
-        if any(a != b for a, b in zip(lo, hi) if np.isfinite(a)):
+        if np.any(lo != hi):
             ax.fill_between(pos, lo, hi, alpha=0.15)
         if not numeric:
             ax.set_xticks(pos, [str(x) for x in xs])
     ax.set(title=f"{metric} against {axis}", xlabel=axis, ylabel=metric)
-    if numeric and all(v > 0 for v in xs_all) and max(xs_all) / min(xs_all) > 50:
+    if numeric and levels and all(v > 0 for v in levels) and max(levels) / min(levels) > 50:
         ax.set_xscale("log")
+    finite = [y for g in groups.values() for ys in g.values() for y in ys if np.isfinite(y)]
+    if finite and min(finite) > 0 and max(finite) / min(finite) > 1e3:
+        ax.set_yscale("log")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     return _save(fig, path)
@@ -173,9 +180,11 @@ def heatmap(table: list[dict], ax_x: str, ax_y: str, metric: str, controller: st
     rows = [r for r in table if r["controller"] == controller]
     xs = sorted(dict.fromkeys(r["values"][ax_x] for r in rows))
     ys = sorted(dict.fromkeys(r["values"][ax_y] for r in rows))
+    ix = {v: i for i, v in enumerate(xs)}
+    iy = {v: i for i, v in enumerate(ys)}
     Z = np.full((len(ys), len(xs)), np.nan)
     for r in rows:
-        Z[ys.index(r["values"][ax_y]), xs.index(r["values"][ax_x])] = r["metrics"].get(metric, np.nan)
+        Z[iy[r["values"][ax_y]], ix[r["values"][ax_x]]] = r["metrics"].get(metric, np.nan)
     fig, ax = plt.subplots(figsize=(6.5, 5))
     finite = Z[np.isfinite(Z)]
     norm = None

@@ -63,12 +63,12 @@ def write_plots(cfg: SweepConfig, jobs, outcomes, folder: Path) -> int:
 def sweep_to_folder(cfg: SweepConfig, path: Path | None, results_dir: Path, jobs: int = 1,
                     executor: str = "local", scheduler: str | None = None, save_timeseries: bool = False,
                     fail_fast: bool = False, plots: bool = True, command: list[str] | None = None,
-                    progress=None, expanded=None):
+                    progress=None, expanded=None, expand_s: float = 0.0):
     """Run a sweep and write its folder; return ``(folder, jobs, outcomes, timings)``."""
     started = datetime.now()
     t_start = time.perf_counter()
     job_list = expanded if expanded is not None else expand(cfg, path)
-    t_expand = time.perf_counter() - t_start
+    t_expand = time.perf_counter() - t_start + expand_s
     outcomes = [ex.Outcome() for _ in job_list]
     with results.staging(Path(results_dir), cfg.name, started) as (tmp, holder):
         ts_dir = None
