@@ -5,7 +5,8 @@ paper's friction case under NNDSC with observer, 20 s): wmrctl with its fixed-st
 kernel (dt = 1e-3, 20,000 steps), python-control's ``input_output_response`` (its
 default, scipy RK45) and scipy's ``solve_ivp`` (RK45, default tolerances).  Times are
 medians over ``--runs`` runs in this one process, after one warm-up run; ratios are to
-python-control.  Agreement is checked on the heading phi(t) at the 0.01-s samples:
+python-control (given the compiled right-hand side, and, in a second process with
+NUMBA_DISABLE_JIT=1, the same laws run as plain Python).  Agreement is checked on the heading phi(t) at the 0.01-s samples:
 on a smooth case (no friction) RK4 must match solve_ivp DOP853 at rtol 1e-10 within
 1e-7 rad; with the sgn() friction the differences are reported (adaptive solvers at
 default tolerances are known to be off by about 1e-3 rad there).
@@ -66,11 +67,37 @@ def python_control(batch: engine.Batch):
     return run, T
 
 
+def interpreted_baseline(runs: int) -> float | None:
+    """python-control on the same laws run as plain Python (NUMBA_DISABLE_JIT=1, the
+    same source files): what a control engineer gets from a Python model.  Needs its own
+    process, since numba reads that switch at import."""
+    import json
+    import os
+    import subprocess
+    import sys
+
+    env = {**os.environ, "NUMBA_DISABLE_JIT": "1"}
+    out = subprocess.run([sys.executable, __file__, "--baseline-only", "--slow-runs", str(runs)],
+                         capture_output=True, text=True, env=env)
+    try:
+        return json.loads(out.stdout.strip().splitlines()[-1])["python_control_s"]
+    except (IndexError, ValueError, KeyError):
+        return None
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--runs", type=int, default=5, help="timed runs per method (median)")
     ap.add_argument("--slow-runs", type=int, default=3, help="timed runs for python-control and solve_ivp")
+    ap.add_argument("--baseline-only", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args()
+    if args.baseline_only:
+        import json
+
+        run_pc, _ = python_control(assemble.batch([scenario(friction=True)]))
+        t, _ = median_time(run_pc, args.slow_runs)
+        print(json.dumps({"python_control_s": t}))
+        return
 
     b = assemble.batch([scenario(friction=True)])
     steps = b.n_steps
@@ -79,7 +106,7 @@ def main() -> None:
     phi_rk4 = res.out[0, :, PHI]
 
     rows = [("wmrctl RK4 (numba), engine_s", t_eng, steps), ("wmrctl RK4 (numba), whole call", t_rk4, steps)]
-    t_ivp, ivp = median_time(lambda: engine.run_solve_ivp(b), args.slow_runs)
+    t_ivp, ivp = median_time(lambda: engine.run_solve_ivp(b, method="RK45", rtol=1e-3, atol=1e-6), args.slow_runs)
     rows.append(("scipy solve_ivp RK45 (default tol)", t_ivp, None))
     pc_note = ""
     try:
@@ -91,12 +118,16 @@ def main() -> None:
         t_pc, phi_pc = float("nan"), None
         pc_note = " (python-control not installed: pip install -e '.[bench]')"
 
+    t_interp = interpreted_baseline(args.slow_runs) if t_pc == t_pc else None
+    if t_interp is not None:
+        rows.append(("python-control, same laws as plain Python", t_interp, None))
     print(f"closed loop: NNDSC + observer, friction (51), 20 s, {steps} RK4 steps of 1e-3 s{pc_note}")
-    print(f"{'method':42s} {'wall (s)':>10s} {'steps/s':>12s} {'python-control / this':>22s}")
+    print(f"{'method':44s} {'wall (s)':>9s} {'steps/s':>10s} {'pc(compiled rhs)/this':>22s} {'pc(python rhs)/this':>20s}")
     for name, t, n in rows:
         sps = f"{n / t:,.0f}" if n else "adaptive"
-        ratio = f"{t_pc / t:,.1f}x" if t_pc == t_pc else "-"
-        print(f"{name:42s} {t:10.4f} {sps:>12s} {ratio:>22s}")
+        r1 = f"{t_pc / t:,.1f}x" if t_pc == t_pc else "-"
+        r2 = f"{t_interp / t:,.1f}x" if t_interp else "-"
+        print(f"{name:44s} {t:9.4f} {sps:>10s} {r1:>22s} {r2:>20s}")
 
     print("\nagreement on phi(t), friction case (sgn() makes adaptive solvers inexact):")
     print(f"  max |RK4 - solve_ivp RK45|      = {np.max(np.abs(phi_rk4 - ivp.out[0, :, PHI])):.3g} rad")

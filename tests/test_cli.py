@@ -151,3 +151,16 @@ def test_validate_and_schema(runner, paper_configs):
 def test_version(runner):
     res = runner.invoke(app, ["--version"])
     assert res.exit_code == 0 and "wmrctl" in res.output
+
+
+@pytest.mark.parametrize("argv", [["--help"], ["validate", "configs/paper/5.3-friction.yaml", "configs/sweeps/gain-tuning.yaml"], ["schema", "sweep"]])
+def test_light_commands_import_nothing_heavy(argv):
+    import subprocess
+    import sys
+
+    code = ("import sys; from wmrctl.cli import app\n"
+            f"try:\n    app({argv!r})\nexcept SystemExit:\n    pass\n"
+            "print('HEAVY:' + ','.join(m for m in ('numba', 'matplotlib', 'scipy') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)
+    line = [ln for ln in out.stdout.splitlines() if ln.startswith("HEAVY:")][-1]
+    assert line == "HEAVY:", line
