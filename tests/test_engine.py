@@ -1,6 +1,5 @@
 """Engine: RK4 order, batch equals single, solve_ivp cross-check, divergence."""
 import numpy as np
-import pytest
 
 from helpers import scenario
 from wmrctl import assemble, engine

@@ -1,9 +1,7 @@
 """Sweeps: expansion, equality with single runs, executors bit for bit, failures, dry run."""
 import csv
-import math
 from pathlib import Path
 
-import numpy as np
 import pytest
 import yaml
 

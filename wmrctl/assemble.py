@@ -11,7 +11,7 @@ from collections import defaultdict
 import numpy as np
 
 from . import layout as L
-from .config import DSC, NNDSC, ConstantRef, Friction, RampRef, Scenario, SineDist, SineRef, StepDist, StepRef
+from .config import NNDSC, ConstantRef, Friction, RampRef, Scenario, SineDist, SineRef, StepDist, StepRef
 from .model import coefficients
 
 

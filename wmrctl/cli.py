@@ -203,27 +203,11 @@ def sweep(
             raise typer.Exit(EXIT_CONFIG)
         workers = jobs or (os.cpu_count() or 1)
         if dry_run:
-            _dry_run(cfg, config, n)
+            from .report import print_dry_run
+
+            print_dry_run(console, cfg, config, n)
             return
         _run_sweep(cfg, config, n, workers, executor, scheduler, fail_fast, save_timeseries, results_dir, not no_plots)
-
-
-def _dry_run(cfg, config, n):
-    from rich.table import Table
-
-    from .sweep import expand, keys
-
-    shown = expand(cfg, config, limit=min(n, 20))
-    table = Table(title=f"{cfg.name}: {n:,} jobs (dry run, nothing written)", header_style="bold")
-    table.add_column("job")
-    for k in keys(cfg):
-        table.add_column(k, justify="right")
-    for j in shown:
-        table.add_row(j.job_id, *[f"{j.values[k]:.6g}" if isinstance(j.values[k], float) else str(j.values[k]) for k in keys(cfg)])
-    console.print(table)
-    if n > len(shown):
-        console.print(f"... and {n - len(shown):,} more")
-    console.print(f"{n} jobs")
 
 
 def _advise(scenarios, path, ts_copies: int = 1) -> None:
@@ -275,32 +259,10 @@ def _run_sweep(cfg, config, n, workers, executor, scheduler, fail_fast, save_ts,
             prog.stop()
             err.print(f"stopped by --fail-fast at {exc}; nothing was written")
             raise typer.Exit(EXIT_FAILED)
-    _print_sweep(cfg, jobs_list, outcomes, tm)
+    from .report import print_sweep
+
+    print_sweep(console, cfg, jobs_list, outcomes, tm)
     console.print(str(folder), markup=False, soft_wrap=True)
-
-
-def _print_sweep(cfg, jobs_list, outcomes, tm):
-    import math
-
-    from rich.table import Table
-
-    metric = cfg.plot_metrics[0]
-    ranked = sorted((o.metrics.get(metric, math.nan), j.job_id, j) for j, o in zip(jobs_list, outcomes)
-                    if o.status == "ok" and not math.isnan(o.metrics.get(metric, math.nan)))
-    bad = [(j, o) for j, o in zip(jobs_list, outcomes) if o.status != "ok"]
-    table = Table(title=f"best and worst jobs by {metric}", header_style="bold")
-    for col in ("", "job", "controller", "values", metric):
-        table.add_column(col)
-    for tag, rows in (("best", ranked[:5]), ("worst", ranked[-5:][::-1] if len(ranked) > 5 else [])):
-        for v, jid, j in rows:
-            vals = ", ".join(f"{k}={j.values[k]:.4g}" if isinstance(j.values[k], float) else f"{k}={j.values[k]}" for k in j.values)
-            table.add_row(tag, jid, j.scenario.controller.type, vals, f"{v:.4g}")
-    console.print(table)
-    console.print(f"{len(outcomes)} jobs: {len(outcomes) - len(bad)} ok, {len(bad)} diverged or failed; "
-                  f"run {tm['run_s']:.2f} s (engine {tm['engine_s']:.2f} s summed over workers), "
-                  f"writing {tm['write_s'] + tm['plot_s']:.2f} s, total {tm['total_s']:.2f} s")
-    for j, o in bad[:5]:
-        console.print(f"  {j.job_id}: {o.status} ({o.reason})", markup=False)
 
 
 @app.command(epilog="Example: wmrctl check configs/   |   wmrctl check configs/paper/nominal-dsc.yaml --update")
@@ -310,10 +272,6 @@ def check(
     verbose: Annotated[bool, typer.Option("--verbose", "-v", help="Show every compared value, not only drift.")] = False,
 ):
     """Run every config that carries expectations; fail on any drift, naming config and metric."""
-    import math
-
-    from rich.table import Table
-
     from .check import check_one, find_configs, has_expect, update_file
 
     files = [f for f in find_configs(paths or [Path("configs")]) if has_expect(f)]
@@ -335,38 +293,9 @@ def check(
             for ch in changes[:50]:
                 console.print(f"  {ch}", markup=False)
         raise typer.Exit(EXIT_CONFIG if any(r.error for r in reports) else EXIT_OK)
-    table = Table(title="wmrctl check", header_style="bold")
-    for col in ("config", "run", "metric", "expected", "measured", "tolerance", "verdict"):
-        table.add_column(col, justify="right" if col in ("expected", "measured") else "left", overflow="fold")
+    from .report import print_check
 
-    def num(v):
-        return "NaN" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v:.10g}"
-
-    n_rows = n_bad = 0
-    for rep in reports:
-        for r in rep.rows:
-            n_rows += 1
-            bad = r.verdict != "pass"
-            n_bad += bad
-            if bad or verbose:
-                style = "[bold red]" if bad else "[green]"
-                table.add_row(str(rep.path), r.run, r.metric, num(r.expected), num(r.measured), r.tolerance, f"{style}{r.verdict}[/]")
-        passed = sum(r.verdict == "pass" for r in rep.rows)
-        if not verbose:
-            table.add_row(str(rep.path), "(all)", f"{len(rep.rows)} values", "", "", "",
-                          "[green]pass[/]" if passed == len(rep.rows) else f"[bold red]{len(rep.rows) - passed} DRIFT[/]")
-    console.print(table)
-    for rep in reports:
-        if rep.error:
-            err.print(f"[bold red]error[/] {rep.path}: {rep.error}")
-        for what, ok, detail in rep.determinism:
-            console.print(f"{'[green]ok[/]' if ok else '[bold red]FAIL[/]'}  {rep.path}: {what}: {detail}", soft_wrap=True)
-    bad_cfg = [r for r in reports if not r.ok]
-    console.print(f"{len(reports)} configs, {n_rows} values: {n_rows - n_bad} pass, {n_bad} drift; "
-                  f"{len(bad_cfg)} config(s) failing")
-    for rep in bad_cfg:
-        names = sorted({f"{r.run}.{r.metric}" for r in rep.rows if r.verdict != "pass"})
-        err.print(f"drift in {rep.path}: {', '.join(names[:10])}{' ...' if len(names) > 10 else ''}", markup=False)
+    bad_cfg = print_check(console, err, reports, verbose)
     raise typer.Exit(EXIT_FAILED if bad_cfg else EXIT_OK)
 
 

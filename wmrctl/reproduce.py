@@ -15,7 +15,6 @@ from dataclasses import dataclass
 from datetime import datetime
 from pathlib import Path
 
-import numpy as np
 
 from . import metrics, results
 from .compare import load as load_compare, run_compare, write_compare
