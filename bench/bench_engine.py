@@ -51,7 +51,7 @@ def python_control(batch: engine.Batch):
     n = batch.x0.shape[1]
     work = np.empty(max((n - N_FIXED) // 2, 1))
     u = np.empty(3)
-    aux = np.empty(engine.N_AUX)
+    aux = np.full(engine.N_AUX, np.nan)
 
     def updfcn(t, x, u_in, params):
         dx = np.empty(n)

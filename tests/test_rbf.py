@@ -43,3 +43,19 @@ def test_fused_network_output_and_weight_law(n, S):
     assert out == pytest.approx(theta @ xi, rel=1e-12, abs=1e-15)
     np.testing.assert_allclose(dx[off:], 1.8 * (xi * S - 0.06 * theta), rtol=1e-12, atol=1e-15)
     assert np.all(dx[:off] == 0)
+
+
+@pytest.mark.parametrize("n", [1, 11, 21])
+@pytest.mark.parametrize("S1,S3", [(-3.3, 0.2), (0.0, 0.0), (6.0, -7.5), (45.0, 0.1), (-1e3, 2.0)])
+def test_both_networks_in_one_pass_equal_two_single_passes(n, S1, S3):
+    rng = np.random.default_rng(7 * n)
+    off1, off2 = 8, 8 + n
+    x = rng.normal(size=off1 + 2 * n)
+    mu0, h, inv, q = rbf_constants(Rbf(nodes=n))
+    dx_a, dx_b = np.zeros_like(x), np.zeros_like(x)
+    f1, f2 = rbf.two_networks(S1, S3, x, off1, off2, n, mu0, h, inv, q, 1.8, 0.06, 1.2, 0.05, dx_a)
+    g1 = rbf.output_and_adapt(S1, x, off1, n, mu0, h, inv, q, 1.8, 0.06, dx_b)
+    g2 = rbf.output_and_adapt(S3, x, off2, n, mu0, h, inv, q, 1.2, 0.05, dx_b)
+    assert f1 == pytest.approx(g1, rel=1e-12, abs=1e-300)
+    assert f2 == pytest.approx(g2, rel=1e-12, abs=1e-300)
+    np.testing.assert_allclose(dx_a, dx_b, rtol=1e-12, atol=1e-300)

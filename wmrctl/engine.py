@@ -31,7 +31,7 @@ from .model import plant_rhs
 from . import observer
 from .references import reference
 
-N_AUX = 8  # u1, u2, u_r, u_l, d, d_hat, y_d, y_r
+N_AUX = 13  # u1, u2, u_r, u_l, d, d_hat, y_d, y_r; then the reference cache [t, y_d, y_d', y_r, y_r']
 
 
 @njit(cache=True, _nrt=False)
@@ -39,12 +39,19 @@ def closed_loop(t, x, p, table, work, u, dx, aux):
     """Right-hand side of the whole closed loop for one scenario, ``(t, x, ., params)``.
 
     Writes the state derivative into ``dx`` and ``[u1, u2, u_r, u_l, d, d_hat, y_d, y_r]``
-    into ``aux``; ``work`` and ``u`` are scratch buffers.
+    into ``aux[:8]``; ``aux[8:13]`` caches the references of the last time asked for
+    (start it with ``aux[8] = nan``); ``work`` and ``u`` are scratch buffers.
     """
     for i in range(dx.shape[0]):
         dx[i] = 0.0
-    yd, yd_dot, _ = reference(t, p, P_VREF)
-    yr, yr_dot, _ = reference(t, p, P_PHIREF)
+    # references at t; RK4 asks twice for each time (t + dt/2 in stages 2 and 3, and
+    # t + dt as the next step's first stage), so the last time is remembered in aux
+    if aux[8] == t:
+        yd, yd_dot, yr, yr_dot = aux[9], aux[10], aux[11], aux[12]
+    else:
+        yd, yd_dot, _ = reference(t, p, P_VREF)
+        yr, yr_dot, _ = reference(t, p, P_PHIREF)
+        aux[8], aux[9], aux[10], aux[11], aux[12] = t, yd, yd_dot, yr, yr_dot
     if p[P_CTRL] == CTRL_NNDSC:
         u1, u_nd = nndsc.law(t, x, p, yd, yd_dot, yr, yr_dot, work, dx)
     else:
@@ -111,6 +118,7 @@ def rk4_one(x0, p, table, dt, n_steps, sample_every, out):
     work = np.empty(max((n - N_FIXED) // 2, 1))
     u = np.empty(3)
     aux = np.empty(N_AUX)
+    aux[8] = np.nan
     return rk4_core(x, xt, K, work, u, aux, p, table, dt, n_steps, sample_every, out)
 
 
@@ -256,7 +264,7 @@ def run_solve_ivp(batch: Batch, method: str = "RK45", rtol: float = 1e-6,
         table = batch.D[b]
         work = np.empty(max((n - N_FIXED) // 2, 1))
         u = np.empty(3)
-        aux = np.empty(N_AUX)
+        aux = np.full(N_AUX, np.nan)
         limit = p[P_DIV_LIMIT]
 
         def f(t, x):

@@ -136,6 +136,47 @@ def output_and_adapt(S, x, offset, n, mu0, h, inv, q, eta, m, dx):
     return out
 
 
+FORWARD_LIMIT = 700.0  # largest (z - mu_0)^2 / sigma^2 for which exp() does not underflow
+
+
+@njit(cache=True, _nrt=False)
+def two_networks(S1, S3, x, o1, o2, n, mu0, h, inv, q, eta1, m1, eta2, m2, dx):
+    r"""Both networks of NNDSC in one pass: returns (f1_hat, f2_hat) =
+    (:math:`\hat\theta_1^T\xi(S_1)`, :math:`\hat\theta_2^T\xi(S_3)`) of (7) and writes the
+    weight laws (26), (33) into ``dx`` -- the same values as two calls of
+    :func:`output_and_adapt`, computed together so that the two recurrences overlap.
+
+    The recurrence runs upward from the first centre,
+    :math:`\xi_{i+1} = \xi_i r_i,\ r_{i+1} = r_i q`, which is exact in exact arithmetic and
+    needs :math:`\xi_0` not to underflow; for inputs farther than that from the centres
+    (only in runs that are diverging) it falls back to :func:`output_and_adapt`.
+    """
+    e1 = S1 - mu0
+    e3 = S3 - mu0
+    if n == 1 or not (e1 * e1 * inv < FORWARD_LIMIT and e3 * e3 * inv < FORWARD_LIMIT):
+        f1 = output_and_adapt(S1, x, o1, n, mu0, h, inv, q, eta1, m1, dx)
+        f2 = output_and_adapt(S3, x, o2, n, mu0, h, inv, q, eta2, m2, dx)
+        return f1, f2
+    v1 = np.exp(-e1 * e1 * inv)
+    v3 = np.exp(-e3 * e3 * inv)
+    r1 = np.exp((2.0 * e1 * h - h * h) * inv)
+    r3 = np.exp((2.0 * e3 * h - h * h) * inv)
+    f1 = 0.0
+    f2 = 0.0
+    for i in range(n):
+        t1 = x[o1 + i]
+        t3 = x[o2 + i]
+        f1 += t1 * v1
+        f2 += t3 * v3
+        dx[o1 + i] = eta1 * (v1 * S1 - m1 * t1)
+        dx[o2 + i] = eta2 * (v3 * S3 - m2 * t3)
+        v1 *= r1
+        v3 *= r3
+        r1 *= q
+        r3 *= q
+    return f1, f2
+
+
 @njit(cache=True, _nrt=False)
 def output_at(x, offset, xi):
     """(7) theta^T xi with theta = x[offset:offset + len(xi)] (read by index, no view)."""

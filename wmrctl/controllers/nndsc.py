@@ -53,23 +53,21 @@ def law(t, x, p, yd, yd_dot, yr, yr_dot, work, dx):
     inv = p[P_RBF_INV]
     q = p[P_RBF_Q]
 
-    # (23) velocity surface S1; (7), (8) theta1_hat^T xi_1(S1) and
-    # (26) weight law theta1_hat' = eta1 (xi_1 S1 - m1 theta1_hat)
+    # (23) velocity surface S1 and (30) heading-rate surface S3
     S1 = x[X_V] - yd
-    f1_hat = rbf.output_and_adapt(S1, x, o1, n, mu0, h, inv, q, p[P_ETA1], p[P_M1], dx)
+    S3 = x[X_OMEGA] - x[X_ALPHA_F]
+    # (7), (8) theta1_hat^T xi_1(S1), theta2_hat^T xi_2(S3), with the weight laws
+    # (26) theta1_hat' = eta1 (xi_1 S1 - m1 theta1_hat), (33) theta2_hat' = eta2 (xi_2 S3 - m2 theta2_hat)
+    f1_hat, f2_hat = rbf.two_networks(S1, S3, x, o1, o2, n, mu0, h, inv, q,
+                                      p[P_ETA1], p[P_M1], p[P_ETA2], p[P_M2], dx)
     # (25) velocity control
     u1 = gain / p[P_B1] * (-f1_hat - p[P_K1] * S1)
     # (26)/(33) k_hat law
     dx[X_K_HAT] = k_hat_rate(S1, u1, x[X_K_HAT], p)
-
     # (28) virtual control and (29) filter
     alpha = virtual_control(x, p, yr, yr_dot)
     alpha_f_dot = filter_rate(x, p, alpha)
     dx[X_ALPHA_F] = alpha_f_dot
-    # (30) heading-rate surface S3; (7), (8) theta2_hat^T xi_2(S3) and
-    # (33) weight law theta2_hat' = eta2 (xi_2 S3 - m2 theta2_hat)
-    S3 = x[X_OMEGA] - x[X_ALPHA_F]
-    f2_hat = rbf.output_and_adapt(S3, x, o2, n, mu0, h, inv, q, p[P_ETA2], p[P_M2], dx)
     b2 = p[P_B2]
     # (32) heading control
     u_nd = gain / (2.0 * b2) * (f2_hat + p[P_K3] * S3 + b2 * k_hat * u1 - alpha_f_dot)
