@@ -42,8 +42,9 @@ def closed_loop(t, x, p, table, work, u, dx, aux):
     into ``aux[:8]``; ``aux[8:13]`` caches the references of the last time asked for
     (start it with ``aux[8] = nan``); ``work`` and ``u`` are scratch buffers.
     """
-    for i in range(dx.shape[0]):
-        dx[i] = 0.0
+    # every slot is written below except k_hat (DSC) and Z (no observer): zero those
+    dx[X_K_HAT] = 0.0
+    dx[X_Z] = 0.0
     # references at t; RK4 asks twice for each time (t + dt/2 in stages 2 and 3, and
     # t + dt as the next step's first stage), so the last time is remembered in aux
     if aux[8] == t:
@@ -140,15 +141,12 @@ def rk4_core(x, xt, K, work, u, aux, p, table, dt, n_steps, sample_every, out):
         t = i * dt
         for s in range(4):
             if s == 0:
-                for j in range(n):
-                    xt[j] = x[j]
-                ts = t
+                closed_loop(t, x, p, table, work, u, K[0], aux)
             else:
                 a = dt if s == 3 else 0.5 * dt
                 for j in range(n):
                     xt[j] = x[j] + a * K[s - 1, j]
-                ts = t + a
-            closed_loop(ts, xt, p, table, work, u, K[s], aux)
+                closed_loop(t + a, xt, p, table, work, u, K[s], aux)
             if s == 0:
                 if i % sample_every == 0:
                     _record(out[i // sample_every], t, x, aux, has_khat)
