@@ -137,21 +137,24 @@ def rk4_core(x, xt, K, work, u, aux, p, table, dt, n_steps, sample_every, out):
     limit = p[P_DIV_LIMIT]
     h6 = dt / 6.0
     n_samples = out.shape[0]
+    next_sample = 0  # step index of the next sample (no modulo in the loop)
+    row = 0
     for i in range(n_steps + 1):
         t = i * dt
         for s in range(4):
             if s == 0:
                 closed_loop(t, x, p, table, work, u, K[0], aux)
+                if i == next_sample:
+                    _record(out[row], t, x, aux, has_khat)
+                    row += 1
+                    next_sample += sample_every
+                if i == n_steps:
+                    break
             else:
                 a = dt if s == 3 else 0.5 * dt
                 for j in range(n):
                     xt[j] = x[j] + a * K[s - 1, j]
                 closed_loop(t + a, xt, p, table, work, u, K[s], aux)
-            if s == 0:
-                if i % sample_every == 0:
-                    _record(out[i // sample_every], t, x, aux, has_khat)
-                if i == n_steps:
-                    break
         if i == n_steps:
             break
         bad = False
