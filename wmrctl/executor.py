@@ -17,6 +17,11 @@ from typing import Callable
 from . import assemble, metrics
 
 
+# Scenarios per chunk at most: small enough that the last chunks do not leave a worker
+# idle for long and that a chunk's trajectories (64 x samples x 16 floats) stay small.
+MAX_CHUNK = 64
+
+
 @dataclass
 class Outcome:
     """What a sweep keeps of one job."""
@@ -32,7 +37,7 @@ def make_tasks(scenarios: list, job_ids: list[str], workers: int, save_dir: Path
     """Chunks of scenarios with a common group key, as picklable arrays."""
     tasks = []
     for _, idx in assemble.group(scenarios).items():
-        size = chunk_size or max(1, min(250, math.ceil(len(idx) / max(1, workers * 4))))
+        size = chunk_size or max(1, min(MAX_CHUNK, math.ceil(len(idx) / max(1, workers * 4))))
         for s in range(0, len(idx), size):
             part = idx[s:s + size]
             scs = [scenarios[i] for i in part]
