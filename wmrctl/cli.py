@@ -228,39 +228,42 @@ def _advise(scenarios, path, ts_copies: int = 1) -> None:
 
 
 def _run_sweep(cfg, config, n, workers, executor, scheduler, fail_fast, save_ts, results_dir, plots):
+    import time
+    from contextlib import nullcontext
+
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
-    from .executor import Aborted
+    from . import executor as ex
+    from .report import print_sweep
     from .sweep import expand
     from .sweeprun import sweep_to_folder
 
-    import time
+    # local workers start (and load the kernels) while the jobs are expanded
+    pool_cm = ex.local_pool(workers) if (executor == "local" and workers > 1) else nullcontext()
+    with pool_cm as pool:
+        t0 = time.perf_counter()
+        with console.status(f"expanding {n:,} jobs"):
+            jobs_list = expand(cfg, config)
+        t_expand = time.perf_counter() - t0
+        _advise([j.scenario for j in jobs_list], config, ts_copies=len(jobs_list) if save_ts else 0)
+        failed = [0]
+        columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
+                   TextColumn("failed {task.fields[failed]}"), TimeElapsedColumn(), TextColumn("left"), TimeRemainingColumn())
+        with Progress(*columns, console=console, transient=False) as prog:
+            task = prog.add_task(f"{cfg.name} ({executor}, {workers} worker{'s' if workers > 1 else ''})", total=n, failed=0)
 
-    t0 = time.perf_counter()
-    with console.status(f"expanding {n:,} jobs"):
-        jobs_list = expand(cfg, config)
-    t_expand = time.perf_counter() - t0
-    _advise([j.scenario for j in jobs_list], config, ts_copies=len(jobs_list) if save_ts else 0)
-    failed = [0]
-    columns = (TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
-               TextColumn("failed {task.fields[failed]}"), TimeElapsedColumn(), TextColumn("left"), TimeRemainingColumn())
-    with Progress(*columns, console=console, transient=False) as prog:
-        task = prog.add_task(f"{cfg.name} ({executor}, {workers} worker{'s' if workers > 1 else ''})", total=n, failed=0)
+            def on_done(out):
+                failed[0] += sum(1 for r in out["rows"] if r["status"] != "ok")
+                prog.update(task, advance=len(out["idx"]), failed=failed[0])
 
-        def on_done(out):
-            failed[0] += sum(1 for r in out["rows"] if r["status"] != "ok")
-            prog.update(task, advance=len(out["idx"]), failed=failed[0])
-
-        try:
-            folder, jobs_list, outcomes, tm = sweep_to_folder(
-                cfg, config, results_dir, workers, executor, scheduler, save_ts, fail_fast, plots,
-                sys.argv, progress=on_done, expanded=jobs_list, expand_s=t_expand)
-        except Aborted as exc:
-            prog.stop()
-            err.print(f"stopped by --fail-fast at {exc}; nothing was written")
-            raise typer.Exit(EXIT_FAILED)
-    from .report import print_sweep
-
+            try:
+                folder, jobs_list, outcomes, tm = sweep_to_folder(
+                    cfg, config, results_dir, workers, executor, scheduler, save_ts, fail_fast, plots,
+                    sys.argv, progress=on_done, expanded=jobs_list, expand_s=t_expand, pool=pool)
+            except ex.Aborted as exc:
+                prog.stop()
+                err.print(f"stopped by --fail-fast at {exc}; nothing was written")
+                raise typer.Exit(EXIT_FAILED)
     print_sweep(console, cfg, jobs_list, outcomes, tm)
     console.print(str(folder), markup=False, soft_wrap=True)
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable
@@ -97,9 +98,64 @@ def _failed(task, exc) -> dict:
                 engine_s=0.0, chunk_s=0.0, metrics_s=0.0, write_s=0.0)
 
 
+def warm_up() -> bool:
+    """Runs in a new worker: load the compiled kernels (from the disk cache) with a
+    two-step run, so that the first real chunk does not pay for it."""
+    from . import assemble as A, engine
+    from .config import Scenario
+
+    sc = Scenario.model_validate({"controller": {"type": "nndsc-obs"}, "disturbances": [{"type": "friction"}],
+                                  "simulation": {"dt": 0.001, "duration": 0.002},
+                                  "output": {"sample_interval": 0.001}, "metrics": {"steady_state_start": 0.0}})
+    from ._jit import set_num_threads
+
+    set_num_threads(1)
+    engine.run_rk4(A.batch([sc]))
+    return True
+
+
+def _new_pool(jobs: int):
+    import multiprocessing as mp
+    import signal
+    from concurrent.futures import ProcessPoolExecutor
+
+    # Workers are started with SIGINT/SIGTERM held back: a signal that lands while a
+    # worker is being spawned would otherwise leave the pool half built.  The workers
+    # inherit the mask, so a Ctrl-C of the terminal reaches only this process, which
+    # stops them (SIGKILL) and cleans up.
+    held = {signal.SIGINT, signal.SIGTERM}
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, held)
+    try:
+        pool = ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context("spawn"))
+        for _ in range(jobs):
+            pool.submit(warm_up)
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+    return pool
+
+
+def _kill(pool) -> None:
+    for p in list((getattr(pool, "_processes", None) or {}).values()):
+        p.kill()
+    pool.shutdown(wait=False, cancel_futures=True)
+
+
+@contextmanager
+def local_pool(jobs: int):
+    """Worker processes started (and warmed up) now, while the caller prepares the jobs;
+    pass the pool to :func:`execute`.  On any exception the workers are killed."""
+    pool = _new_pool(jobs)
+    try:
+        yield pool
+    except BaseException:
+        _kill(pool)
+        raise
+    pool.shutdown(wait=True)
+
+
 def execute(tasks: list[dict], outcomes: list[Outcome], executor: str = "local", jobs: int = 1,
             scheduler: str | None = None, on_done: Callable[[dict], None] | None = None,
-            fail_fast: bool = False, job_ids: list[str] | None = None) -> dict:
+            fail_fast: bool = False, job_ids: list[str] | None = None, pool=None) -> dict:
     """Run every task, fill ``outcomes``; return summed worker timings."""
     tm = dict(engine_s=0.0, metrics_s=0.0, write_s=0.0, workers=jobs, executor=executor)
 
@@ -127,24 +183,21 @@ def execute(tasks: list[dict], outcomes: list[Outcome], executor: str = "local",
                 out = _failed(task, exc)
             take(out)
     else:
-        _run_local(tasks, take, jobs)
+        _run_local(tasks, take, jobs, pool)
     return tm
 
 
-def _run_local(tasks: list[dict], take, jobs: int) -> None:
-    import multiprocessing as mp
+def _run_local(tasks: list[dict], take, jobs: int, pool=None) -> None:
     import signal
-    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+    from concurrent.futures import FIRST_COMPLETED, wait
 
-    # Start the workers and queue every chunk with SIGINT/SIGTERM held back: a signal
-    # that lands while a worker is being spawned would otherwise leave the pool half
-    # built.  The workers inherit the mask, so a Ctrl-C of the terminal reaches only
-    # this process, which stops them (SIGKILL) and cleans up.
-    held = {signal.SIGINT, signal.SIGTERM}
-    old = signal.pthread_sigmask(signal.SIG_BLOCK, held)
-    pool = ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context("spawn"))
+    own = pool is None
+    if own:
+        pool = _new_pool(jobs)
     pending: dict = {}
     try:
+        held = {signal.SIGINT, signal.SIGTERM}
+        old = signal.pthread_sigmask(signal.SIG_BLOCK, held)
         try:
             for t in tasks:
                 pending[pool.submit(run_chunk, t)] = t
@@ -162,11 +215,10 @@ def _run_local(tasks: list[dict], take, jobs: int) -> None:
     except BaseException:
         for fut in list(pending):
             fut.cancel()
-        for p in list((getattr(pool, "_processes", None) or {}).values()):
-            p.kill()
-        pool.shutdown(wait=False, cancel_futures=True)
+        _kill(pool)
         raise
-    pool.shutdown(wait=True)
+    if own:
+        pool.shutdown(wait=True)
 
 
 def _run_dask(tasks: list[dict], take, jobs: int, scheduler: str | None) -> None:

@@ -63,7 +63,7 @@ def write_plots(cfg: SweepConfig, jobs, outcomes, folder: Path) -> int:
 def sweep_to_folder(cfg: SweepConfig, path: Path | None, results_dir: Path, jobs: int = 1,
                     executor: str = "local", scheduler: str | None = None, save_timeseries: bool = False,
                     fail_fast: bool = False, plots: bool = True, command: list[str] | None = None,
-                    progress=None, expanded=None, expand_s: float = 0.0):
+                    progress=None, expanded=None, expand_s: float = 0.0, pool=None):
     """Run a sweep and write its folder; return ``(folder, jobs, outcomes, timings)``."""
     started = datetime.now()
     t_start = time.perf_counter()
@@ -80,7 +80,7 @@ def sweep_to_folder(cfg: SweepConfig, path: Path | None, results_dir: Path, jobs
         t_pack = time.perf_counter() - t0
         t0 = time.perf_counter()
         wt = ex.execute(tasks, outcomes, executor=executor, jobs=jobs, scheduler=scheduler,
-                        on_done=progress, fail_fast=fail_fast, job_ids=[j.job_id for j in job_list])
+                        on_done=progress, fail_fast=fail_fast, job_ids=[j.job_id for j in job_list], pool=pool)
         t_run = time.perf_counter() - t0
         t0 = time.perf_counter()
         (tmp / "config.yaml").write_text(yamlio.dump(resolved(cfg, path, len(job_list))), encoding="utf-8")
