@@ -58,6 +58,7 @@ def test_signal_leaves_no_folder(tmp_path, command, sig, code):
     stdout, stderr = proc.communicate(timeout=120)
     assert proc.returncode == code, (stdout, stderr)
     assert "nothing was kept" in stderr
+    assert "Traceback" not in stderr and "Warning" not in stderr, stderr
     assert _entries(out) == [], _entries(out)
 
 

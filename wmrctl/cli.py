@@ -7,6 +7,7 @@ Nothing heavy is imported here: numba, scipy and matplotlib load inside the comm
 """
 from __future__ import annotations
 
+import os
 import signal
 import sys
 from contextlib import contextmanager
@@ -338,5 +339,15 @@ def schema(
     typer.echo(json.dumps(MODELS[kind]().model_json_schema(), indent=2))
 
 
-def main():  # console-script entry point
-    app()
+def main():  # console-script entry point and `python -m wmrctl`
+    try:
+        app()
+    except SystemExit as exc:
+        if exc.code in (EXIT_INT, EXIT_TERM):
+            # Interrupted: the results folder is already cleaned up and the workers are
+            # killed.  Leave now, without the interpreter's exit handlers, which would
+            # wait on the stopped worker pool (and could be interrupted in turn).
+            sys.stdout.flush()
+            sys.stderr.flush()
+            os._exit(exc.code)
+        raise

@@ -123,6 +123,15 @@ def _new_pool(jobs: int):
     # worker is being spawned would otherwise leave the pool half built.  The workers
     # inherit the mask, so a Ctrl-C of the terminal reaches only this process, which
     # stops them (SIGKILL) and cleans up.
+    # After an interrupt the parent leaves at once (cli.main); the semaphores of the pool's
+    # queues are then removed by multiprocessing's resource tracker, which would warn
+    # about each.  That clean-up is expected: keep the tracker quiet about it.
+    import os
+
+    quiet = "ignore:resource_tracker:UserWarning"
+    current = os.environ.get("PYTHONWARNINGS", "")
+    if quiet not in current:
+        os.environ["PYTHONWARNINGS"] = f"{current},{quiet}" if current else quiet
     held = {signal.SIGINT, signal.SIGTERM}
     old = signal.pthread_sigmask(signal.SIG_BLOCK, held)
     try:
