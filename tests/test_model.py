@@ -51,6 +51,7 @@ def test_compiled_plant_matches_physical_model():
     p = np.zeros(L.N_PARAMS)
     p[L.P_A1C_TRUE], p[L.P_B1K_TRUE] = co.a1 * pl["c"], co.b1 * pl["k"]
     p[L.P_A2C_TRUE], p[L.P_B2K_TRUE] = co.a2 * pl["c"], co.b2 * pl["k"]
+    p[L.P_PATH] = 1.0
     x = np.array([0.7, 0.3, -0.4, 1.0, 2.0, 0, 0, 0])
     u = np.array([0.9, -0.2, 0.15])
     dx = np.zeros(8)
@@ -61,3 +62,9 @@ def test_compiled_plant_matches_physical_model():
     assert dx[L.X_OMEGA] == pytest.approx(w_dot)
     assert dx[L.X_POSX] == pytest.approx(0.7 * np.cos(0.3))
     assert dx[L.X_POSY] == pytest.approx(0.7 * np.sin(0.3))
+    # without the path (sweeps that write no time series) the dynamics are unchanged
+    p[L.P_PATH] = 0.0
+    dx2 = np.zeros(8)
+    plant_rhs(0.0, x, u, p, dx2)
+    assert dx2[L.X_POSX] == dx2[L.X_POSY] == 0.0
+    np.testing.assert_array_equal(dx2[:3], dx[:3])

@@ -89,6 +89,7 @@ def params(sc: Scenario) -> np.ndarray:
         p[L.P_C1], p[L.P_C2] = obs.c1, obs.c2
         p[L.P_UD_KHAT] = 1.0 if (obs.compensation_k == "k_hat" and isinstance(ct, NNDSC)) else 0.0
     p[L.P_DIV_LIMIT] = sc.simulation.divergence_limit
+    p[L.P_PATH] = 1.0
     p[L.P_VREF:L.P_VREF + L.REF_WIDTH] = _ref(sc.references.v)
     p[L.P_PHIREF:L.P_PHIREF + L.REF_WIDTH] = _ref(sc.references.phi)
     return p

@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Callable
 
 from . import assemble, metrics
+from .layout import P_PATH
 
 
 # Scenarios per chunk at most: small enough that the last chunks do not leave a worker
@@ -43,6 +44,8 @@ def make_tasks(scenarios: list, job_ids: list[str], workers: int, save_dir: Path
             part = idx[s:s + size]
             scs = [scenarios[i] for i in part]
             b = assemble.batch(scs)
+            if save_dir is None:
+                b.P[:, P_PATH] = 0.0  # the path feeds nothing back and will not be written
             tasks.append(dict(
                 idx=part, job_ids=[job_ids[i] for i in part], x0=b.x0, P=b.P, D=b.D, dt=b.dt,
                 n_steps=b.n_steps, sample_every=b.sample_every,

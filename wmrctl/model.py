@@ -13,7 +13,7 @@ import numpy as np
 
 from ._jit import njit
 from .layout import (
-    P_A1C_TRUE, P_A2C_TRUE, P_B1K_TRUE, P_B2K_TRUE, X_OMEGA, X_PHI, X_POSX, X_POSY, X_V,
+    P_A1C_TRUE, P_A2C_TRUE, P_B1K_TRUE, P_B2K_TRUE, P_PATH, X_OMEGA, X_PHI, X_POSX, X_POSY, X_V,
 )
 
 
@@ -86,6 +86,11 @@ def plant_rhs(t, x, u, p, dx):
     # (3) heading channel, d the lumped disturbance
     dx[X_PHI] = w
     dx[X_OMEGA] = p[P_A2C_TRUE] * w + p[P_B2K_TRUE] * (u_r - u_l) + d
-    # path in the plane (not in the paper): x' = v cos(phi), y' = v sin(phi)
-    dx[X_POSX] = v * np.cos(phi)
-    dx[X_POSY] = v * np.sin(phi)
+    # path in the plane (not in the paper): x' = v cos(phi), y' = v sin(phi); it feeds
+    # nothing back, so runs that will not show it (sweeps without time series) skip it
+    if p[P_PATH] == 1.0:
+        dx[X_POSX] = v * np.cos(phi)
+        dx[X_POSY] = v * np.sin(phi)
+    else:
+        dx[X_POSX] = 0.0
+        dx[X_POSY] = 0.0
