@@ -23,7 +23,7 @@ import numpy as np
 
 from wmrctl import assemble, engine
 from wmrctl.config import Scenario
-from wmrctl.layout import N_FIXED, OUT_COLUMNS
+from wmrctl.layout import OUT_COLUMNS
 
 PHI = OUT_COLUMNS.index("phi")
 SMOOTH_TOL = 1e-7
@@ -49,13 +49,12 @@ def python_control(batch: engine.Batch):
 
     p, table = batch.P[0], batch.D[0]
     n = batch.x0.shape[1]
-    work = np.empty(max((n - N_FIXED) // 2, 1))
     u = np.empty(3)
     aux = np.full(engine.N_AUX, np.nan)
 
     def updfcn(t, x, u_in, params):
         dx = np.empty(n)
-        engine.closed_loop(t, x, p, table, work, u, dx, aux)
+        engine.closed_loop(t, x, p, table, u, dx, aux)
         return dx
 
     sys = ct.nlsys(updfcn, None, states=n, inputs=0, outputs=n, name="wmr")

@@ -21,9 +21,15 @@ def test_basis_is_gaussian_8(n):
 @pytest.mark.parametrize("n", [1, 2, 11, 51])
 @pytest.mark.parametrize("z", [-1e3, -12.0, -5.0, -0.75, 0.0, 0.25, 4.99, 5.0, 7.5, 1e3])
 def test_recurrence_matches_one_exp_per_node(n, z):
-    a, b = np.empty(n), np.empty(n)
-    rbf.basis(z, -5.0, 5.0, 1.5, a)
-    rbf.basis_direct(z, -5.0, 5.0, 1.5, b)
+    """The engine's recurrence gives (8): with theta_hat = e_i, theta_hat^T xi = xi_i."""
+    mu0, h, inv, q = rbf_constants(Rbf(nodes=n))
+    a = np.empty(n)
+    for i in range(n):
+        x = np.zeros(n)
+        x[i] = 1.0
+        a[i] = rbf.output_and_adapt(z, x, 0, n, mu0, h, inv, q, 1.0, 0.0, np.zeros(n))
+    b = np.empty(n)
+    rbf.basis(z, -5.0, 5.0, 1.5, b)
     np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-300)
 
 
@@ -38,7 +44,7 @@ def test_fused_network_output_and_weight_law(n, S):
     mu0, h, inv, q = rbf_constants(Rbf(nodes=n))
     out = rbf.output_and_adapt(S, x, off, n, mu0, h, inv, q, 1.8, 0.06, dx)
     xi = np.empty(n)
-    rbf.basis_direct(S, -5.0, 5.0, 1.5, xi)
+    rbf.basis(S, -5.0, 5.0, 1.5, xi)
     theta = x[off:]
     assert out == pytest.approx(theta @ xi, rel=1e-12, abs=1e-15)
     np.testing.assert_allclose(dx[off:], 1.8 * (xi * S - 0.06 * theta), rtol=1e-12, atol=1e-15)

@@ -116,10 +116,7 @@ def initial(sc: Scenario, p: np.ndarray) -> np.ndarray:
         th1, th2 = ct.theta1_hat0, ct.theta2_hat0
     obs = getattr(ct, "observer", None)
     d_hat0 = obs.d_hat0 if obs is not None else 0.0
-    x = initial_state(np.array([s0.v, s0.phi, s0.omega, s0.x, s0.y]), p, n, k_hat0, th1, th2, d_hat0)
-    if obs is None:
-        x[L.X_Z] = 0.0
-    return x
+    return initial_state(np.array([s0.v, s0.phi, s0.omega, s0.x, s0.y]), p, n, k_hat0, th1, th2, d_hat0)
 
 
 def group_key(sc: Scenario) -> tuple:

@@ -110,7 +110,8 @@ def simulate(
             folder, run, tm = simulate_to_folder(sc, results_dir, command=sys.argv,
                                                  plots=False if no_plots else None)
         print_metrics(console, [run])
-        console.print(f"engine {tm.engine_s * 1e3:.1f} ms, total {tm.total_s:.2f} s")
+        first = f" (+ {tm.compile_s:.1f} s loading or compiling the kernels)" if tm.compile_s > 0.5 else ""
+        console.print(f"engine {tm.engine_s * 1e3:.1f} ms{first}, total {tm.total_s:.2f} s")
         console.print(str(folder), markup=False, soft_wrap=True)
         if run.status != "ok":
             raise typer.Exit(EXIT_FAILED)

@@ -75,9 +75,10 @@ def markdown() -> str:
         (C.Metrics, "metrics"), (C.Expect, "expect"), (CompareConfig, "compare file"), (Variant, "compare variants[]"),
     ]
     try:
-        from .sweep import Axis, SweepConfig
+        from .sweep import Axes, Dist, RandomAxes, SweepConfig
 
-        sections += [(SweepConfig, "sweep file"), (Axis, "sweep axes[]")]
+        sections += [(SweepConfig, "sweep file"), (Axes, "sweep axes"),
+                     (RandomAxes, "sweep axes.random"), (Dist, "sweep axes.random.params.*")]
     except ImportError:
         pass
     lines = [BEGIN, ""]

@@ -35,12 +35,12 @@ N_AUX = 13  # u1, u2, u_r, u_l, d, d_hat, y_d, y_r; then the reference cache [t,
 
 
 @njit(cache=True, _nrt=False)
-def closed_loop(t, x, p, table, work, u, dx, aux):
+def closed_loop(t, x, p, table, u, dx, aux):
     """Right-hand side of the whole closed loop for one scenario, ``(t, x, ., params)``.
 
     Writes the state derivative into ``dx`` and ``[u1, u2, u_r, u_l, d, d_hat, y_d, y_r]``
     into ``aux[:8]``; ``aux[8:13]`` caches the references of the last time asked for
-    (start it with ``aux[8] = nan``); ``work`` and ``u`` are scratch buffers.
+    (start it with ``aux[8] = nan``); ``u`` is a scratch buffer.
     """
     # every slot is written below except k_hat (DSC) and Z (no observer): zero those
     dx[X_K_HAT] = 0.0
@@ -54,9 +54,9 @@ def closed_loop(t, x, p, table, work, u, dx, aux):
         yr, yr_dot, _ = reference(t, p, P_PHIREF)
         aux[8], aux[9], aux[10], aux[11], aux[12] = t, yd, yd_dot, yr, yr_dot
     if p[P_CTRL] == CTRL_NNDSC:
-        u1, u_nd = nndsc.law(t, x, p, yd, yd_dot, yr, yr_dot, work, dx)
+        u1, u_nd = nndsc.law(t, x, p, yd, yd_dot, yr, yr_dot, dx)
     else:
-        u1, u_nd = dsc.law(t, x, p, yd, yd_dot, yr, yr_dot, work, dx)
+        u1, u_nd = dsc.law(t, x, p, yd, yd_dot, yr, yr_dot, dx)
     u2 = u_nd
     dh = np.nan
     if p[P_OBS] == 1.0:
@@ -116,15 +116,14 @@ def rk4_one(x0, p, table, dt, n_steps, sample_every, out):
     x = x0.copy()
     xt = np.empty(n)
     K = np.empty((4, n))
-    work = np.empty(max((n - N_FIXED) // 2, 1))
     u = np.empty(3)
     aux = np.empty(N_AUX)
     aux[8] = np.nan
-    return rk4_core(x, xt, K, work, u, aux, p, table, dt, n_steps, sample_every, out)
+    return rk4_core(x, xt, K, u, aux, p, table, dt, n_steps, sample_every, out)
 
 
 @njit(cache=True, _nrt=False)
-def rk4_core(x, xt, K, work, u, aux, p, table, dt, n_steps, sample_every, out):
+def rk4_core(x, xt, K, u, aux, p, table, dt, n_steps, sample_every, out):
     """Classical RK4 over the closed loop, in place, with no allocation (and so no
     reference counting, ``_nrt=False``, which would otherwise cost a third of the time).
 
@@ -143,7 +142,7 @@ def rk4_core(x, xt, K, work, u, aux, p, table, dt, n_steps, sample_every, out):
         t = i * dt
         for s in range(4):
             if s == 0:
-                closed_loop(t, x, p, table, work, u, K[0], aux)
+                closed_loop(t, x, p, table, u, K[0], aux)
                 if i == next_sample:
                     _record(out[row], t, x, aux, has_khat)
                     row += 1
@@ -154,7 +153,7 @@ def rk4_core(x, xt, K, work, u, aux, p, table, dt, n_steps, sample_every, out):
                 a = dt if s == 3 else 0.5 * dt
                 for j in range(n):
                     xt[j] = x[j] + a * K[s - 1, j]
-                closed_loop(t + a, xt, p, table, work, u, K[s], aux)
+                closed_loop(t + a, xt, p, table, u, K[s], aux)
         if i == n_steps:
             break
         bad = False
@@ -232,14 +231,22 @@ class Result:
 def run_rk4(batch: Batch) -> Result:
     """Advance every scenario of ``batch`` with the compiled RK4 kernel."""
     B = batch.x0.shape[0]
+    x0, P, D = (np.ascontiguousarray(a) for a in (batch.x0, batch.P, batch.D))
+    compile_s = 0.0
+    if not rk4_batch.signatures:
+        # first call in this process: compile, or load from the disk cache, on a zero-step
+        # run, so that engine_s is the integration alone
+        t0 = time.perf_counter()
+        rk4_batch(x0[:1], P[:1], D[:1], float(batch.dt), 0, 1, np.empty((1, 1, N_OUT)),
+                  np.zeros(1, dtype=np.int64), np.zeros(1))
+        compile_s = time.perf_counter() - t0
     out = np.empty((B, batch.n_samples, N_OUT))
     status = np.zeros(B, dtype=np.int64)
     t_end = np.zeros(B)
     t0 = time.perf_counter()
-    rk4_batch(np.ascontiguousarray(batch.x0), np.ascontiguousarray(batch.P),
-              np.ascontiguousarray(batch.D), float(batch.dt), int(batch.n_steps),
-              int(batch.sample_every), out, status, t_end)
-    return Result(out=out, status=status, t_end=t_end, engine_s=time.perf_counter() - t0)
+    rk4_batch(x0, P, D, float(batch.dt), int(batch.n_steps), int(batch.sample_every), out, status, t_end)
+    return Result(out=out, status=status, t_end=t_end, engine_s=time.perf_counter() - t0,
+                  info={"compile_s": compile_s})
 
 
 def run_solve_ivp(batch: Batch, method: str = "RK45", rtol: float = 1e-6,
@@ -263,14 +270,13 @@ def run_solve_ivp(batch: Batch, method: str = "RK45", rtol: float = 1e-6,
     for b in range(B):
         p = batch.P[b]
         table = batch.D[b]
-        work = np.empty(max((n - N_FIXED) // 2, 1))
         u = np.empty(3)
         aux = np.full(N_AUX, np.nan)
         limit = p[P_DIV_LIMIT]
 
         def f(t, x):
             dx = np.empty(n)
-            closed_loop(t, x, p, table, work, u, dx, aux)
+            closed_loop(t, x, p, table, u, dx, aux)
             return dx
 
         def blow_up(t, x):
@@ -282,7 +288,7 @@ def run_solve_ivp(batch: Batch, method: str = "RK45", rtol: float = 1e-6,
         has_khat = p[P_CTRL] == CTRL_NNDSC
         dx = np.empty(n)
         for s in range(sol.t.shape[0]):
-            closed_loop(sol.t[s], sol.y[:, s], p, table, work, u, dx, aux)
+            closed_loop(sol.t[s], sol.y[:, s], p, table, u, dx, aux)
             _record(out[b, s], sol.t[s], sol.y[:, s], aux, has_khat)
         out[b, :, O_T] = t_eval
         ok = sol.status == 0 and sol.t.shape[0] == S and np.all(np.isfinite(sol.y))

@@ -95,7 +95,7 @@ P_PHIREF = P_VREF + REF_WIDTH    # REF_WIDTH slots
 P_RBF_MU0 = P_PHIREF + REF_WIDTH  # first centre (the midpoint when l = 1)
 P_RBF_H = P_RBF_MU0 + 1           # centre spacing h
 P_RBF_INV = P_RBF_MU0 + 2         # 1 / sigma^2
-P_RBF_Q = P_RBF_MU0 + 3           # exp(-2 h^2 / sigma^2), the recurrence factor of rbf.basis_rec
+P_RBF_Q = P_RBF_MU0 + 3           # exp(-2 h^2 / sigma^2), the recurrence factor of rbf.output_and_adapt
 P_PATH = P_RBF_MU0 + 4            # 1.0: integrate the path x, y (0.0 when nothing will show it)
 N_PARAMS = P_RBF_MU0 + 5
 

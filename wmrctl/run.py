@@ -34,6 +34,7 @@ class Run:
 @dataclass
 class Timings:
     engine_s: float = 0.0
+    compile_s: float = 0.0
     metrics_s: float = 0.0
     write_s: float = 0.0
     plot_s: float = 0.0
@@ -66,6 +67,7 @@ def run_scenarios(scenarios: list[Scenario], labels: list[str] | None = None,
                 res = engine.run_solve_ivp(b, method=sim.method, rtol=sim.rtol, atol=sim.atol)
             if timings is not None:
                 timings.engine_s += res.engine_s
+                timings.compile_s += res.info.get("compile_s", 0.0)
                 timings.n_scenarios += len(members)
                 timings.n_steps += len(members) * b.n_steps
             for j, i in enumerate(members):

@@ -123,9 +123,6 @@ class Axes(Strict):
         return self
 
 
-Axis = Axes  # name used in the generated field reference
-
-
 class SweepConfig(Strict):
     """A base scenario and the axes swept over it."""
 

@@ -16,7 +16,7 @@ from .common import filter_rate, virtual_control
 
 
 @njit(cache=True, _nrt=False)
-def law(t, x, p, yd, yd_dot, yr, yr_dot, work, dx):
+def law(t, x, p, yd, yd_dot, yr, yr_dot, dx):
     """Return ``(u1, u_ND)`` and write alpha_f' into ``dx``."""
     k = p[P_K]
     c = p[P_C]

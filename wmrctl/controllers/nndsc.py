@@ -35,11 +35,11 @@ def k_hat_rate(S1, u1, k_hat, p):
 
 
 @njit(cache=True, _nrt=False)
-def law(t, x, p, yd, yd_dot, yr, yr_dot, work, dx):
+def law(t, x, p, yd, yd_dot, yr, yr_dot, dx):
     """Return ``(u1, u_ND)``; write the rates of alpha_f, k_hat, theta1_hat, theta2_hat.
 
     theta1_hat is ``x[N_FIXED:N_FIXED + l]``, theta2_hat the next l entries, read by
-    index; ``work`` is unused (the basis is generated on the fly).
+    index; the basis is generated on the fly, never stored.
     """
     n = (x.shape[0] - N_FIXED) // 2
     o1 = N_FIXED          # theta1_hat offset
