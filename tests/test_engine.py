@@ -65,3 +65,15 @@ def test_divergence_is_recorded_and_others_go_on():
     assert np.all(np.isfinite(res.out[0][:, :11]))
     k = np.searchsorted(res.out[1][:, 0], res.t_end[1])
     assert np.all(np.isnan(res.out[1][k + 1:, 1]))
+
+
+def test_kernel_cache_is_keyed_by_source_even_if_numba_was_imported_first():
+    import subprocess
+    import sys
+
+    code = ("import os; os.environ.pop('NUMBA_CACHE_DIR', None)\n"
+            "import numba\nfrom wmrctl import _jit\n"
+            "print(numba.config.CACHE_DIR); print(_jit.source_hash())")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    cache, digest = out.stdout.split()
+    assert cache.endswith(f"numba-{digest}")

@@ -36,15 +36,21 @@ def cache_dir() -> Path:
     return root / f"numba-{source_hash()}"
 
 
+_OURS = None
 if "NUMBA_CACHE_DIR" not in os.environ:
     try:
-        d = cache_dir()
-        d.mkdir(parents=True, exist_ok=True)
-        os.environ["NUMBA_CACHE_DIR"] = str(d)
-    except OSError:  # read-only home: numba falls back to no cache
-        pass
+        _OURS = cache_dir()
+        _OURS.mkdir(parents=True, exist_ok=True)
+        os.environ["NUMBA_CACHE_DIR"] = str(_OURS)
+    except OSError:  # read-only home: numba falls back to its default place
+        _OURS = None
 
 import numba  # noqa: E402
+
+if _OURS is not None:
+    # numba reads NUMBA_CACHE_DIR once, at its own import; if something imported it
+    # before wmrctl, set the location directly (it is read when each cache is created)
+    numba.config.CACHE_DIR = str(_OURS)
 
 
 

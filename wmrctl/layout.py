@@ -23,11 +23,6 @@ X_Z = 7          # observer auxiliary variable Z, (13)/(19)
 N_FIXED = 8      # theta1_hat starts here, theta2_hat follows after l entries
 
 
-def state_size(n_nodes: int) -> int:
-    """Length of the closed-loop state for ``n_nodes`` RBF nodes per network."""
-    return N_FIXED + 2 * n_nodes
-
-
 # --- controller codes -----------------------------------------------------------------
 CTRL_DSC = 0
 CTRL_NNDSC = 1
