@@ -5,8 +5,10 @@ paper's friction case under NNDSC with observer, 20 s): wmrctl with its fixed-st
 kernel (dt = 1e-3, 20,000 steps), python-control's ``input_output_response`` (its
 default, scipy RK45) and scipy's ``solve_ivp`` (RK45, default tolerances).  Times are
 medians over ``--runs`` runs in this one process, after one warm-up run; ratios are to
-python-control (given the compiled right-hand side, and, in a second process with
-NUMBA_DISABLE_JIT=1, the same laws run as plain Python).  Agreement is checked on the heading phi(t) at the 0.01-s samples:
+python-control, run twice: given the compiled right-hand side, and given the same laws
+as plain Python (the same source files imported a second time in this process with
+``njit`` as the identity, see :func:`interpreted_engine`).  Agreement is checked on the
+heading phi(t) at the 0.01-s samples:
 on a smooth case (no friction) RK4 must match solve_ivp DOP853 at rtol 1e-10 within
 1e-7 rad; with the sgn() friction the differences are reported (adaptive solvers at
 default tolerances are known to be off by about 1e-3 rad there).
@@ -44,7 +46,9 @@ def median_time(fn, runs: int) -> tuple[float, object]:
     return statistics.median(ts), out
 
 
-def python_control(batch: engine.Batch):
+def python_control(batch: engine.Batch, eng=engine):
+    """python-control's ``input_output_response`` on the closed loop ``eng.closed_loop``
+    (the compiled one by default; ``interpreted_engine()`` for plain Python)."""
     import control as ct
 
     p, table = batch.P[0], batch.D[0]
@@ -54,7 +58,7 @@ def python_control(batch: engine.Batch):
 
     def updfcn(t, x, u_in, params):
         dx = np.empty(n)
-        engine.closed_loop(t, x, p, table, u, dx, aux)
+        eng.closed_loop(t, x, p, table, u, dx, aux)
         return dx
 
     sys = ct.nlsys(updfcn, None, states=n, inputs=0, outputs=n, name="wmr")
@@ -66,37 +70,41 @@ def python_control(batch: engine.Batch):
     return run, T
 
 
-def interpreted_baseline(runs: int) -> float | None:
-    """python-control on the same laws run as plain Python (NUMBA_DISABLE_JIT=1, the
-    same source files): what a control engineer gets from a Python model.  Needs its own
-    process, since numba reads that switch at import."""
-    import json
-    import os
-    import subprocess
+def interpreted_engine():
+    """The same source files imported a second time, in this process, with ``njit`` as
+    the identity: every law runs as plain Python (what a control engineer gets from a
+    Python model of this loop).  Returns that copy's ``engine`` module."""
+    import importlib
+    import importlib.util
     import sys
+    import types
+    from pathlib import Path
 
-    env = {**os.environ, "NUMBA_DISABLE_JIT": "1"}
-    out = subprocess.run([sys.executable, __file__, "--baseline-only", "--slow-runs", str(runs)],
-                         capture_output=True, text=True, env=env)
-    try:
-        return json.loads(out.stdout.strip().splitlines()[-1])["python_control_s"]
-    except (IndexError, ValueError, KeyError):
-        return None
+    import wmrctl
+
+    name = "wmrctl_interpreted"
+    if name + ".engine" in sys.modules:
+        return sys.modules[name + ".engine"]
+    src = Path(wmrctl.__file__).resolve().parent
+    spec = importlib.util.spec_from_file_location(name, src / "__init__.py",
+                                                  submodule_search_locations=[str(src)])
+    pkg = importlib.util.module_from_spec(spec)
+    sys.modules[name] = pkg
+    spec.loader.exec_module(pkg)
+    jit = types.ModuleType(name + "._jit")
+    jit.njit = lambda *a, **k: a[0] if a and callable(a[0]) else (lambda f: f)
+    jit.prange = range
+    sys.modules[name + "._jit"] = jit
+    eng = importlib.import_module(name + ".engine")
+    assert not hasattr(eng.closed_loop, "signatures"), "the interpreted copy is compiled"
+    return eng
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--runs", type=int, default=5, help="timed runs per method (median)")
     ap.add_argument("--slow-runs", type=int, default=3, help="timed runs for python-control and solve_ivp")
-    ap.add_argument("--baseline-only", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args()
-    if args.baseline_only:
-        import json
-
-        run_pc, _ = python_control(assemble.batch([scenario(friction=True)]))
-        t, _ = median_time(run_pc, args.slow_runs)
-        print(json.dumps({"python_control_s": t}))
-        return
 
     b = assemble.batch([scenario(friction=True)])
     steps = b.n_steps
@@ -117,9 +125,12 @@ def main() -> None:
         t_pc, phi_pc = float("nan"), None
         pc_note = " (python-control not installed: pip install -e '.[bench]')"
 
-    t_interp = interpreted_baseline(args.slow_runs) if t_pc == t_pc else None
-    if t_interp is not None:
+    t_interp = None
+    if t_pc == t_pc:
+        run_pi, _ = python_control(b, interpreted_engine())
+        t_interp, pi = median_time(run_pi, args.slow_runs)
         rows.append(("python-control, same laws as plain Python", t_interp, None))
+        phi_pi = pi.states[1]
     print(f"closed loop: NNDSC + observer, friction (51), 20 s, {steps} RK4 steps of 1e-3 s{pc_note}")
     print(f"{'method':44s} {'wall (s)':>9s} {'steps/s':>10s} {'pc(compiled rhs)/this':>22s} {'pc(python rhs)/this':>20s}")
     for name, t, n in rows:
@@ -132,6 +143,7 @@ def main() -> None:
     print(f"  max |RK4 - solve_ivp RK45|      = {np.max(np.abs(phi_rk4 - ivp.out[0, :, PHI])):.3g} rad")
     if phi_pc is not None:
         print(f"  max |RK4 - python-control|      = {np.max(np.abs(phi_rk4 - phi_pc)):.3g} rad")
+        print(f"  max |python-control: compiled - plain Python laws| = {np.max(np.abs(phi_pc - phi_pi)):.3g} rad")
 
     s = assemble.batch([scenario(friction=False)])
     a = engine.run_rk4(s).out[0, :, PHI]

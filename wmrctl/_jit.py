@@ -52,8 +52,17 @@ if _OURS is not None:
     # before wmrctl, set the location directly (it is read when each cache is created)
     numba.config.CACHE_DIR = str(_OURS)
 
+import llvmlite.binding as _llvm  # noqa: E402
 
-
+# numba compiles every function on its own and leaves LLVM to inline calls between them,
+# at LLVM's default threshold (225): the closed loop, the NNDSC law and the two networks
+# stayed real calls, each passing its arrays as exploded structs, about 10 % of a run.
+# A high threshold inlines the whole right-hand side into the RK4 kernel (14.0 ms instead
+# of 15.6 ms for the 20-s benchmark case, about 1 s more on the first compile).  It is an
+# LLVM option of the process, so it also applies to other numba code compiled after
+# wmrctl is imported; it changes what is inlined, never an arithmetic result.
+INLINE_THRESHOLD = 10_000
+_llvm.set_option("wmrctl", f"-inline-threshold={INLINE_THRESHOLD}")
 
 def njit(*args, **kwargs):
     """numba.njit with NumPy's error model: a division by zero gives inf or NaN (which the
