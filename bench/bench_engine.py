@@ -7,7 +7,7 @@ default, scipy RK45) and scipy's ``solve_ivp`` (RK45, default tolerances).  Time
 medians over ``--runs`` runs in this one process, after one warm-up run; ratios are to
 python-control, run twice: given the compiled right-hand side, and given the same laws
 as plain Python (the same source files imported a second time in this process with
-``njit`` as the identity, see :func:`interpreted_engine`).  Agreement is checked on the
+``njit`` as the identity, see ``wmrctl._jit.plain_python_engine``).  Agreement is checked on the
 heading phi(t) at the 0.01-s samples:
 on a smooth case (no friction) RK4 must match solve_ivp DOP853 at rtol 1e-10 within
 1e-7 rad; with the sgn() friction the differences are reported (adaptive solvers at
@@ -24,6 +24,7 @@ import time
 import numpy as np
 
 from wmrctl import assemble, engine
+from wmrctl._jit import plain_python_engine
 from wmrctl.config import Scenario
 from wmrctl.layout import OUT_COLUMNS
 
@@ -48,7 +49,7 @@ def median_time(fn, runs: int) -> tuple[float, object]:
 
 def python_control(batch: engine.Batch, eng=engine):
     """python-control's ``input_output_response`` on the closed loop ``eng.closed_loop``
-    (the compiled one by default; ``interpreted_engine()`` for plain Python)."""
+    (the compiled one by default; ``plain_python_engine()`` for plain Python)."""
     import control as ct
 
     p, table = batch.P[0], batch.D[0]
@@ -68,36 +69,6 @@ def python_control(batch: engine.Batch, eng=engine):
         return ct.input_output_response(sys, T, 0, X0=batch.x0[0])
 
     return run, T
-
-
-def interpreted_engine():
-    """The same source files imported a second time, in this process, with ``njit`` as
-    the identity: every law runs as plain Python (what a control engineer gets from a
-    Python model of this loop).  Returns that copy's ``engine`` module."""
-    import importlib
-    import importlib.util
-    import sys
-    import types
-    from pathlib import Path
-
-    import wmrctl
-
-    name = "wmrctl_interpreted"
-    if name + ".engine" in sys.modules:
-        return sys.modules[name + ".engine"]
-    src = Path(wmrctl.__file__).resolve().parent
-    spec = importlib.util.spec_from_file_location(name, src / "__init__.py",
-                                                  submodule_search_locations=[str(src)])
-    pkg = importlib.util.module_from_spec(spec)
-    sys.modules[name] = pkg
-    spec.loader.exec_module(pkg)
-    jit = types.ModuleType(name + "._jit")
-    jit.njit = lambda *a, **k: a[0] if a and callable(a[0]) else (lambda f: f)
-    jit.prange = range
-    sys.modules[name + "._jit"] = jit
-    eng = importlib.import_module(name + ".engine")
-    assert not hasattr(eng.closed_loop, "signatures"), "the interpreted copy is compiled"
-    return eng
 
 
 def main() -> None:
@@ -127,7 +98,7 @@ def main() -> None:
 
     t_interp = None
     if t_pc == t_pc:
-        run_pi, _ = python_control(b, interpreted_engine())
+        run_pi, _ = python_control(b, plain_python_engine())
         t_interp, pi = median_time(run_pi, args.slow_runs)
         rows.append(("python-control, same laws as plain Python", t_interp, None))
         phi_pi = pi.states[1]

@@ -77,3 +77,20 @@ def test_kernel_cache_is_keyed_by_source_even_if_numba_was_imported_first():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     cache, digest = out.stdout.split()
     assert cache.endswith(f"numba-{digest}")
+
+
+def test_compiled_kernel_equals_the_same_laws_run_as_plain_python():
+    """The compiled RK4 over the closed loop and the same source run by the interpreter
+    (njit as the identity) give the same trajectory: compilation, the inlining of the
+    right-hand side into the kernel, and the reference cache change no number."""
+    from wmrctl._jit import plain_python_engine
+
+    py = plain_python_engine()
+    assert not hasattr(py.closed_loop, "signatures")  # really the interpreted copy
+    for sc in _mixed():
+        sc = sc.model_copy(update={"simulation": sc.simulation.model_copy(update={"duration": 0.3})})
+        b = assemble.batch([sc])
+        compiled = engine.run_rk4(b).out[0]
+        out = np.empty_like(compiled)
+        py.rk4_one(b.x0[0].copy(), b.P[0], b.D[0], b.dt, b.n_steps, b.sample_every, out)
+        np.testing.assert_array_equal(out, compiled, err_msg=sc.name)

@@ -70,8 +70,34 @@ def njit(*args, **kwargs):
     into every division of the laws."""
     kwargs.setdefault("error_model", "numpy")
     return numba.njit(*args, **kwargs)
+
+
+def plain_python_engine():
+    """The engine's source files imported a second time, as the package
+    ``wmrctl_interpreted``, with ``njit`` the identity: every law runs as plain Python.
+    For debugging a law step by step and for the benchmark's interpreted baseline; the
+    compiled kernels must give the same numbers (tested).  Returns that copy's ``engine``."""
+    import importlib
+    import importlib.util
+    import sys
+    import types
+
+    name = "wmrctl_interpreted"
+    if name + ".engine" not in sys.modules:
+        spec = importlib.util.spec_from_file_location(name, _PKG / "__init__.py",
+                                                      submodule_search_locations=[str(_PKG)])
+        pkg = importlib.util.module_from_spec(spec)
+        sys.modules[name] = pkg
+        spec.loader.exec_module(pkg)
+        jit = types.ModuleType(name + "._jit")
+        jit.njit = lambda *a, **k: a[0] if a and callable(a[0]) else (lambda f: f)
+        jit.prange = range
+        sys.modules[name + "._jit"] = jit
+    return importlib.import_module(name + ".engine")
+
+
 prange = numba.prange
 get_num_threads = numba.get_num_threads
 set_num_threads = numba.set_num_threads
 
-__all__ = ["njit", "prange", "get_num_threads", "set_num_threads", "cache_dir", "source_hash"]
+__all__ = ["njit", "prange", "get_num_threads", "set_num_threads", "cache_dir", "source_hash", "plain_python_engine"]
