@@ -64,6 +64,7 @@ import llvmlite.binding as _llvm  # noqa: E402
 INLINE_THRESHOLD = 10_000
 _llvm.set_option("wmrctl", f"-inline-threshold={INLINE_THRESHOLD}")
 
+
 def njit(*args, **kwargs):
     """numba.njit with NumPy's error model: a division by zero gives inf or NaN (which the
     divergence check catches) instead of a Python exception, so no zero test is compiled
@@ -100,4 +101,5 @@ prange = numba.prange
 get_num_threads = numba.get_num_threads
 set_num_threads = numba.set_num_threads
 
-__all__ = ["njit", "prange", "get_num_threads", "set_num_threads", "cache_dir", "source_hash", "plain_python_engine"]
+__all__ = ["njit", "prange", "get_num_threads", "set_num_threads", "cache_dir", "source_hash",
+           "plain_python_engine"]
