@@ -163,8 +163,8 @@ def install(phase, sig):
     elif phase == "summary":
         before(F, "write_csv", sig)
     elif phase == "plot":
-        import wmrctl.outputs.figures as P
-        before(P, "draw", sig)  # the figures of the run are being drawn
+        import wmrctl.outputs.figures.pool as P
+        before(P.Drawer, "submit", sig)  # the figures of the run are being handed to the drawers
     elif phase == "rename":
         before(F, "rename_noreplace", sig)
     elif phase == "published":

@@ -17,3 +17,18 @@ def die_with_parent(parent: int) -> None:
         pass
     if os.getppid() != parent:
         os._exit(1)
+
+
+def reopen_closed_fds() -> None:
+    """Put ``/dev/null`` on a closed fd 0, 1 or 2.
+
+    Otherwise the next file the process opens (a results file, a numba cache file) would
+    get that number, and anything written to "stdout" would land in it."""
+    for fd in (0, 1, 2):
+        try:
+            os.fstat(fd)
+        except OSError:
+            nfd = os.open(os.devnull, os.O_RDWR)
+            if nfd != fd:
+                os.dup2(nfd, fd)
+                os.close(nfd)

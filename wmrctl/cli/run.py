@@ -34,10 +34,10 @@ def simulate(
     format_: FormatOpt = None,
 ):
     """Run one scenario and write a timestamped results folder."""
-    from ..outputs.figures.pool import Drawer
+    from ..outputs.figures.pool import drawer as new_drawer
 
     # the drawing workers start now and import matplotlib while the engine loads
-    with guarded(), Drawer(0 if no_plots else 2, format_) as drawer:
+    with guarded(), new_drawer(0 if no_plots else 2, format_) as drawer:
         set_ = positional_overrides(overrides) + list(set_ or [])
         from ..experiments.simulate import simulate_to_folder
         from ..outputs.tables import print_metrics
@@ -97,11 +97,11 @@ def compare(
     format_: FormatOpt = None,
 ):
     """Run one scenario under several controllers (and plant variants), side by side."""
-    from ..outputs.figures.pool import Drawer
+    from ..outputs.figures.pool import drawer as new_drawer
 
     words = list(controllers or [])
     controllers = [w for w in words if "=" not in w] or None
-    with guarded(), Drawer(0 if no_plots else 2, format_) as drawer:
+    with guarded(), new_drawer(0 if no_plots else 2, format_) as drawer:
         set_ = positional_overrides([w for w in words if "=" in w]) + list(set_ or [])
         from ..experiments.compare import compare_to_folder, load
         from ..outputs.tables import print_metrics
@@ -137,9 +137,9 @@ def reproduce(
 
     Exits 1 (the folder and report still written) when any run is not ok: a number
     measured on a run that diverged, collapsed or lost tracking reproduces nothing."""
-    from ..outputs.figures.pool import Drawer
+    from ..outputs.figures.pool import drawer as new_drawer
 
-    with guarded(), Drawer(0 if no_plots else 2, format_) as drawer:
+    with guarded(), new_drawer(0 if no_plots else 2, format_) as drawer:
         from rich.table import Table
 
         from ..experiments.reproduce import claims_table, default_config_dir, orderings, reproduce_to_folder

@@ -9,27 +9,14 @@ from __future__ import annotations
 import os
 import sys
 
+from .._process import reopen_closed_fds
+
 # matplotlib's own backend names (matplotlib.rcsetup); anything else is looked up there
 _MPL_BACKENDS = {
     "agg", "cairo", "pdf", "pgf", "ps", "svg", "template", "gtk3agg", "gtk3cairo", "gtk4agg",
     "gtk4cairo", "macosx", "nbagg", "notebook", "qtagg", "qtcairo", "qt5agg", "qt5cairo", "tkagg",
     "tkcairo", "webagg", "wx", "wxagg", "wxcairo", "inline", "ipympl", "widget",
 }
-
-
-def reopen_closed_fds() -> None:
-    """Put ``/dev/null`` on a closed fd 0, 1 or 2.
-
-    Otherwise the next file the process opens (a results file, a numba cache file) would
-    get that number, and anything written to "stdout" would land in it."""
-    for fd in (0, 1, 2):
-        try:
-            os.fstat(fd)
-        except OSError:
-            nfd = os.open(os.devnull, os.O_RDWR)
-            if nfd != fd:
-                os.dup2(nfd, fd)
-                os.close(nfd)
 
 
 class SafeStream:

@@ -65,16 +65,23 @@ def simulate_to_folder(scenario: Scenario, results_dir: Path, command: list[str]
     with results.staging(Path(results_dir), run_name(scenario.name, overrides), started) as (tmp, holder):
         run = run_scenarios([scenario], timings=tm)[0]
         measure([run], tm)
+        ticket = None
+        if scenario.output.plots if plots is None else plots:
+            t0 = time.perf_counter()
+            from ..outputs import figures as P
+
+            # the workers draw while this process writes the other files
+            d = drawer or P.Drawer(0, formats)
+            ticket = d.submit(P.standard([run], tmp, scenario.name, P.overrides_text(command or sys.argv)), formats)
+            tm.plot_s += time.perf_counter() - t0
         t0 = time.perf_counter()
         (tmp / "config.yaml").write_text(yamlio.dump(resolved(scenario)), encoding="utf-8")
         write_timeseries(tmp / "timeseries.csv", run)
         results.write_csv(tmp / "metrics.csv", METRICS_HEADER, metrics_rows([run]))
         tm.write_s += time.perf_counter() - t0
-        if scenario.output.plots if plots is None else plots:
+        if ticket is not None:
             t0 = time.perf_counter()
-            from ..outputs import figures as P
-
-            P.draw(P.standard([run], tmp, scenario.name, P.overrides_text(command or sys.argv)), formats, drawer)
+            d.result(ticket)
             tm.plot_s += time.perf_counter() - t0
         tm.total_s = time.perf_counter() - t_start
         results.write_json(tmp / "manifest.json", results.manifest(command or sys.argv, started, tm.as_dict(),

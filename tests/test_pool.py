@@ -1,0 +1,166 @@
+"""The figure-drawing workers (wmrctl.outputs.figures.pool): the same files as drawing in
+this process, in the jobs' order; a worker's error reaches the caller with its type; a
+dead worker is an error, not a hang; no worker outlives the drawer; the prestarted drawer
+is started only for commands that draw and is claimed by them."""
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from wmrctl.engine.runner import run_scenarios
+from wmrctl.experiments.simulate import measure
+from wmrctl.outputs import figures as F
+from wmrctl.outputs.figures import pool
+from wmrctl.scenario.loader import load
+from wmrctl.scenario.schema import Scenario
+
+ROOT = Path(__file__).resolve().parent.parent
+linux = pytest.mark.skipif(not sys.platform.startswith("linux"), reason="fork and /proc")
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    cfg = tmp_path_factory.mktemp("cfg") / "s.yaml"
+    cfg.write_text((ROOT / "configs" / "example.yaml").read_text().split("\nexpect:")[0]
+                   .replace("duration: 20", "duration: 6"))
+    r = run_scenarios([load(cfg, Scenario, None)])[0]
+    measure([r])
+    return r
+
+
+def _jobs(run, folder):
+    folder.mkdir()
+    return F.standard([run], folder, "pool-test")
+
+
+def _children(pid):
+    try:
+        return [int(p) for p in Path(f"/proc/{pid}/task/{pid}/children").read_text().split()]
+    except OSError:
+        return []
+
+
+@linux
+def test_workers_write_the_same_bytes_in_the_jobs_order(run, tmp_path):
+    here = _jobs(run, tmp_path / "here")
+    there = _jobs(run, tmp_path / "there")
+    assert len(here) >= 6            # enough jobs that both workers draw several
+    inline = pool.Drawer(0).draw(here)
+    with pool.Drawer(2) as d:
+        assert len(d._conns) == 2
+        paths = d.draw(there)
+    # each job's own file, in order: the round-robin split is undone
+    assert [[p.name for p in ps] for ps in paths] == [[p.name for p in ps] for ps in inline]
+    assert [p[0].name for p in paths] == [f"{j.stem.name}.png" for j in there]
+    for a, b in zip(inline, paths):   # same machine, same versions: same bytes
+        assert a[0].read_bytes() == b[0].read_bytes(), a[0].name
+
+
+@linux
+def test_a_workers_error_reaches_the_caller_and_the_worker_goes_on(run, tmp_path):
+    jobs = _jobs(run, tmp_path / "f")
+    broken = type(jobs[0])("tracking", tmp_path / "f" / "broken", {"runs": [], "no_such_argument": 1})
+    with pool.Drawer(2) as d:
+        with pytest.raises(TypeError, match="no_such_argument"):
+            d.draw([jobs[0], broken, jobs[1]])
+        assert [p[0].exists() for p in d.draw(jobs[:2])] == [True, True]   # the workers still serve
+
+
+@linux
+def test_a_dead_worker_is_an_error_not_a_hang(run, tmp_path):
+    jobs = _jobs(run, tmp_path / "f")
+    d = pool.Drawer(2)
+    deadline = time.monotonic() + 30
+    while len(_children(d._leader.pid)) < 1 and time.monotonic() < deadline:   # the sibling is forked after warming
+        time.sleep(0.05)
+    os.kill(d._leader.pid, signal.SIGKILL)    # the sibling dies with it
+    t0 = time.monotonic()
+    with pytest.raises(RuntimeError, match="worker died"):
+        d.draw(jobs)
+    assert time.monotonic() - t0 < 10
+    d.close()
+
+
+@linux
+def test_no_worker_outlives_the_drawer():
+    d = pool.Drawer(3)
+    leader = d._leader.pid
+    deadline = time.monotonic() + 30
+    while len(_children(leader)) < 2 and time.monotonic() < deadline:
+        time.sleep(0.05)
+    kids = _children(leader)
+    assert len(kids) == 2
+    d.close()
+    for pid in [leader, *kids]:
+        with pytest.raises(ProcessLookupError):
+            os.kill(pid, 0)
+
+
+@pytest.mark.parametrize("argv,started", [
+    (["simulate", "x.yaml"], True),
+    (["compare", "dsc", "nndsc", "-o", "out"], True),
+    (["reproduce"], True),
+    (["simulate", "x.yaml", "--no-plots"], False),
+    (["simulate", "--help"], False),
+    (["runs"], False),
+    (["check", "configs/"], False),
+    ([], False),
+])
+def test_prestart_only_for_commands_that_draw(monkeypatch, argv, started):
+    made = []
+    monkeypatch.setattr(pool, "Drawer", lambda workers=1, formats=None: made.append(workers) or ("drawer", workers))
+    monkeypatch.setattr(pool, "_PRESTARTED", None)
+    pool.prestart(argv)
+    assert (pool._PRESTARTED is not None) is started
+    assert made == ([2] if started else [])
+
+
+@linux
+def test_the_command_claims_the_prestarted_drawer_and_no_plots_kills_it(monkeypatch):
+    monkeypatch.setattr(pool, "_PRESTARTED", None)
+    pool.prestart(["simulate", "x.yaml"])
+    first = pool._PRESTARTED
+    assert pool.drawer(2, ("svg",)) is first and first.formats == ("svg",) and pool._PRESTARTED is None
+    first.close()
+    pool.prestart(["compare"])
+    second = pool._PRESTARTED
+    inline = pool.drawer(0)
+    assert inline is not second and inline._leader is None
+    assert second._leader is None, "a prestarted drawer that is not wanted must be stopped"
+
+
+@linux
+def test_console_script_with_closed_stdout_still_writes_its_figures(tmp_path):
+    """The workers are forked before the command line repairs the standard streams: with
+    fd 1 closed, a pipe must not take its number (prints would land in a worker's pipe)."""
+    cfg = tmp_path / "s.yaml"
+    cfg.write_text((ROOT / "configs" / "example.yaml").read_text().split("\nexpect:")[0]
+                   .replace("duration: 20", "duration: 6"))
+    out = tmp_path / "r"
+    p = subprocess.run(f'"{sys.executable}" -m wmrctl simulate "{cfg}" -o "{out}" >&-', shell=True,
+                       capture_output=False, stderr=subprocess.PIPE, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    (folder,) = out.iterdir()
+    assert (folder / "fig4_velocity.png").stat().st_size > 10_000 and (folder / "metrics.csv").exists()
+
+
+@linux
+def test_entry_repairs_a_closed_stdout_before_the_workers_pipes_are_opened():
+    code = ("import os, sys\n"
+            "sys.argv = ['wmrctl', 'simulate', 'x.yaml']\n"
+            "import wmrctl.cli as cli\n"
+            "from wmrctl.outputs.figures import pool\n"
+            "def fake():\n"
+            "    sys.stderr.write(os.readlink('/proc/self/fd/1') + '\\n')\n"
+            "    pool.drawer(0)\n"          # stop the prestarted workers
+            "cli.main = fake\n"
+            "from wmrctl import _entry\n"
+            "_entry.main()\n")
+    p = subprocess.run(f'"{sys.executable}" -c "$CODE" >&-', shell=True, env={**os.environ, "CODE": code},
+                       stderr=subprocess.PIPE, text=True, timeout=60)
+    assert p.returncode == 0, p.stderr
+    assert p.stderr.strip() == os.devnull     # not a socket of the drawing workers
