@@ -5,6 +5,13 @@ kernel cache.  Targets (issue 14): ratio <= 1.3, reproduce <= 3 s on 2 cores.
     python bench/bench_plots.py [--repeat 5]
 
 Prints min and median of each; on a shared machine compare the ratios of one run.
+
+It then measures, in this process, what drawing costs: the CPU time to draw and save the
+simulate figure set (every figure of ``configs/example.yaml``), and matplotlib's own floor
+on this machine, the cost of a figure and of one axes (a line of 2001 points, labels and
+a grid, saved as a 150-dpi PNG; fitted from figures of 1 and 4 axes).  The floor times
+the set's figure and axes counts, shared by the two drawing workers, gives the smallest
+ratio any drawing of that set can reach here.
 """
 from __future__ import annotations
 
@@ -63,6 +70,65 @@ def main() -> None:
           "   (target <= 1.3)")
     print(f"reproduce (figures+html) min {min(repro):6.2f} s  median {md(repro):6.2f} s  (n={len(repro)}, target <= 3 s)")
     print(f"reproduce --no-plots     min {min(repro_np):6.2f} s  median {md(repro_np):6.2f} s")
+    floor(cfg, min(base), min(plots))
+
+
+def _cpu(fn, repeat=3) -> float:
+    best = float("inf")
+    for _ in range(repeat):
+        t0 = time.process_time()
+        fn()
+        best = min(best, time.process_time() - t0)
+    return best
+
+
+def floor(cfg: str, base: float, plots: float) -> None:
+    """The drawing cost of the simulate figure set against matplotlib's per-figure and
+    per-axes floor (both measured here, warm, in CPU seconds)."""
+    import io
+
+    import matplotlib
+    matplotlib.use("Agg")
+    import numpy as np
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    from wmrctl.engine.runner import run_scenarios
+    from wmrctl.experiments.simulate import measure
+    from wmrctl.outputs import figures as F
+    from wmrctl.scenario.loader import load
+    from wmrctl.scenario.schema import Scenario
+
+    run = run_scenarios([load(Path(cfg), Scenario, None)])[0]
+    measure([run])
+    with tempfile.TemporaryDirectory() as out:
+        jobs = F.standard([run], Path(out), run.scenario.name)
+        n_axes = sum(len(F.figure_of(j).axes) for j in jobs)
+        set_cpu = _cpu(lambda: [F.draw_one(j) for j in jobs])
+
+    t = np.linspace(0, 20, 2001)
+
+    def one(k):
+        fig = Figure(figsize=(10, 4), dpi=F.DPI)
+        gs = fig.add_gridspec(1, k)
+        for i in range(k):
+            ax = fig.add_subplot(gs[0, i])
+            ax.grid(alpha=0.3)
+            ax.plot(t, np.sin(t))
+            ax.set(xlabel="time t (s)", ylabel="v (m/s)")
+        FigureCanvasAgg(fig)
+        fig.savefig(io.BytesIO(), format="png", dpi=F.DPI, pil_kwargs={"compress_level": 1})
+
+    one(1)
+    c1, c4 = _cpu(lambda: [one(1) for _ in range(5)]) / 5, _cpu(lambda: [one(4) for _ in range(5)]) / 5
+    per_axes = (c4 - c1) / 3
+    per_fig = c1 - per_axes
+    fl = len(jobs) * per_fig + n_axes * per_axes
+    print(f"figure set of simulate   {len(jobs)} figures, {n_axes} axes: {set_cpu:.2f} s CPU to draw and save (warm)")
+    print(f"matplotlib floor here    {per_fig * 1e3:.0f} ms per figure + {per_axes * 1e3:.0f} ms per axes "
+          f"-> {fl:.2f} s CPU for that set")
+    print(f"smallest ratio possible  (no-plots + floor / 2 workers) / no-plots = {(base + fl / 2) / base:.2f}"
+          f"   (measured {plots / base:.2f})")
 
 
 if __name__ == "__main__":
