@@ -55,6 +55,25 @@ def test_error_growing_like_a_ramp_loses_tracking_when_it_crosses_the_bound(sign
     assert f"|e_{signal}|" in v.reason
 
 
+@pytest.mark.parametrize("v_d, e, fraction, lost", [
+    (0.15, -0.15, 0.5, True),    # a slow robot standing still: |e_v| = v_d > 0.5 v_d = 0.075 m/s
+    (0.15, -0.07, 0.5, False),   # under half its speed
+    (0.15, -0.15, 0.0, False),   # fraction 0: the absolute 0.5 m/s alone (the old rule)
+    (1.0, -0.45, 0.5, False),    # the paper's v_d = 1 m/s: min(0.5, 0.5) = 0.5 m/s, as before
+    (1.0, -0.55, 0.5, True),
+    (2.0, -0.55, 0.5, True),     # fast: the absolute 0.5 m/s is the smaller bound
+    (0.0, 0.3, 0.5, False),      # v_d = 0 (turning on the spot): the absolute bound alone
+])
+def test_velocity_bound_is_the_smaller_of_absolute_and_a_fraction_of_the_reference(v_d, e, fraction, lost):
+    ts = trajectory(e_v=lambda t: np.where(t >= 10.0, e, 0.0))
+    ts["v_ref"] = np.full_like(ts["t"], v_d)
+    ts["v"] = ts["v_ref"] + np.where(ts["t"] >= 10.0, e, 0.0)
+    v = oc.classify(ts, **LIMITS, tracking_bound_v_fraction=fraction)
+    assert (v.outcome == "lost_tracking") is lost, v.reason
+    if lost:
+        assert v.t == pytest.approx(10.0) and f"> {min(0.5, fraction * v_d) or 0.5:.4g} m/s" in v.reason
+
+
 def test_the_bounds_apply_only_after_the_settling_window():
     # a 2 m/s transient error before t = 5 s is allowed; 0.6 m/s at t = 5 s is not
     e = lambda t: np.where(t < 4.99, 2.0, 0.0) + np.where(np.abs(t - 6.0) < 1e-9, 0.6, 0.0)  # noqa: E731

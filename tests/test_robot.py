@@ -11,6 +11,7 @@ from wmrctl.engine import rk4 as engine
 from wmrctl.physics import sensors
 from wmrctl.physics.jit import get_num_threads, set_num_threads
 from wmrctl.physics.slots import OUT_COLUMNS
+from wmrctl.scenario.plant import HARDWARE
 
 C = {c: i for i, c in enumerate(OUT_COLUMNS)}
 
@@ -293,3 +294,59 @@ def test_slow_controller_rate_is_warned(rate, warned):
     assert bool(w) == warned
     if warned:
         assert "controller.rate_hz = 10 Hz" in w[0] and "below 10 Hz" in w[0]
+
+
+# --- a design for the Burger (docs/robots.md) ----------------------------------------
+
+
+@pytest.fixture(scope="module")
+def burger_design():
+    from pathlib import Path
+
+    from wmrctl.experiments.compare import load
+
+    path = Path(__file__).resolve().parent.parent / "configs" / "robot" / "turtlebot3-burger-nndsc-designed.yaml"
+    return path, load(path, [])
+
+
+def _judged(scs, labels):
+    from wmrctl.engine.runner import run_scenarios
+    from wmrctl.experiments.simulate import measure
+
+    runs = run_scenarios(scs, labels)
+    measure(runs)
+    return runs
+
+
+def test_burger_designed_nndsc_ends_ok_after_600_s_with_k_hat_inside_its_bounds(burger_design):
+    """The shipped design, on the real loop (100 Hz, 11.1 V, encoders, noise): both NN
+    controllers end ok after 600 s, and the k_hat state stays in [k_min, k_max]."""
+    from wmrctl.experiments.compare import scenarios
+
+    path, cfg = burger_design
+    scs, labels = scenarios(cfg, path)
+    pick = [i for i, lab in enumerate(labels) if lab.endswith("nominal")]
+    assert len(pick) == 2
+    runs = _judged([scs[i] for i in pick], [labels[i] for i in pick])
+    for r in runs:
+        proj = r.scenario.controller.k_projection
+        assert r.scenario.simulation.duration == 600 and r.scenario.controller.rate_hz == "preset"
+        assert HARDWARE["turtlebot3-burger"]["rate_hz"] == 100.0
+        assert r.outcome == "ok", (r.label, r.outcome)
+        k_hat = r.ts["k_hat"]
+        assert proj.k_min <= k_hat.min() and k_hat.max() <= proj.k_max
+        assert np.abs(r.ts["u_r"]).max() <= 11.1 and np.abs(r.ts["u_l"]).max() <= 11.1
+
+
+def test_burger_with_the_papers_gains_loses_tracking_on_the_same_loop(burger_design):
+    """The contrast that makes the design necessary: the paper's gains (49) with the
+    default safeguard, same robot, loop and reference."""
+    from wmrctl.experiments.compare import scenarios
+
+    path, cfg = burger_design
+    cfg = cfg.model_copy(update={"gains": {"nndsc": {"rate_hz": "preset"}}, "controllers": ["nndsc"]})
+    scs, labels = scenarios(cfg, path)
+    (i,) = [i for i, lab in enumerate(labels) if lab.endswith("nominal")]
+    sc = scs[i].model_copy(update={"simulation": scs[i].simulation.model_copy(update={"duration": 60.0})})
+    (run,) = _judged([sc], [labels[i]])
+    assert run.outcome == "lost_tracking", run.outcome

@@ -84,6 +84,12 @@ class Metrics(Strict):
         0.5, description="Outcome lost_tracking when |v - v_d| exceeds this at a sample with t >= steady_state_start "
                          "(m/s). Default 0.5, half the paper's v_d = 1 m/s: above DSC's largest steady offset in the "
                          "shipped configs (0.42 m/s at k x0.5, c x3), below a robot whose k_hat reached 0 (>= 0.81).")
+    tracking_bound_v_fraction: Annotated[float, Field(ge=0, le=10)] = Field(
+        0.5, description="Outcome lost_tracking also when |v - v_d| exceeds this fraction of the largest |v_d| of the "
+                         "steady-state window (when that is above 0); the smaller of the two velocity bounds applies. "
+                         "Default 0.5: the same 0.5 m/s at the paper's v_d = 1 m/s, and half the speed of a slower "
+                         "robot (0.075 m/s at v_d = 0.15 m/s), which a robot standing still would otherwise pass. "
+                         "0: the absolute bound alone.")
     tracking_bound_phi: Pos = Field(
         0.5, description="Outcome lost_tracking when |phi - phi_d| exceeds this at a sample with t >= steady_state_start "
                          "(rad). Default 0.5: 7x the paper's largest error (0.0695, DSC under friction), 5x the largest "
