@@ -154,3 +154,15 @@ def test_changed_settings_and_has_field():
     assert changed_settings(NNDSCObs.model_validate({"observer": {"c2": 30}})) == [("observer.c2", 30.0, 20.0)]
     assert has_field("nndsc-obs", ["observer", "c2"]) and not has_field("nndsc", ["observer", "c2"])
     assert not has_field("dsc", ["type"]) and not has_field("dsc", ["k1", "x"])
+
+
+@pytest.mark.parametrize("word, hint", [
+    ("configs/example.yaml", "is a file: pass it with --config/-c configs/example.yaml"),
+    ("nnsdc", "did you mean 'nndsc'?"),
+    ("NNDSC-OBS", "did you mean 'nndsc-obs'?"),
+])
+def test_a_word_that_is_not_a_controller_says_what_it_looks_like(runner, tmp_path, word, hint):
+    r = runner.invoke(app, ["compare", word, "-o", str(tmp_path / "r"), "--no-plots"])
+    assert r.exit_code == 2
+    assert f"controller {word!r} is unknown" in r.output and hint in r.output
+    assert not (tmp_path / "r").exists()

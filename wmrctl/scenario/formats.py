@@ -80,7 +80,19 @@ def load_compare(path: Optional[Path], overrides: list[str] | None = None, contr
     if controllers:
         bad = [c for c in controllers if c not in compare.CONTROLLER_TYPES]
         if bad:
-            raise yamlio.ConfigError(path, [f"controller {c!r} is unknown; choose from {', '.join(compare.CONTROLLER_TYPES)}" for c in bad])
+            raise yamlio.ConfigError(path, [_unknown_controller(c) for c in bad])
         cfg = cfg.model_copy(update={"controllers": list(dict.fromkeys(controllers))})
     cfg, _ = compare.apply_overrides(cfg, overrides, strict=strict)
     return cfg
+
+
+def _unknown_controller(word: str) -> str:
+    """The message for a controller word that is not one; a file named where a controller
+    goes (``wmrctl compare my.yaml``) is told to come with ``--config``."""
+    msg = f"controller {word!r} is unknown; choose from {', '.join(compare.CONTROLLER_TYPES)}"
+    if word.lower().endswith((".yaml", ".yml")) or Path(word).is_file():
+        return msg + f" ({word!r} is a file: pass it with --config/-c {word})"
+    import difflib
+
+    guess = difflib.get_close_matches(word.lower(), compare.CONTROLLER_TYPES, n=1, cutoff=0.6)
+    return msg + (f"; did you mean {guess[0]!r}?" if guess else "")
