@@ -6,13 +6,11 @@ v_d = 0.15 m/s), under the printed law (26)/(33)
 (``k_projection: {enabled: false}``) and under the project's safeguard (``enabled:
 true``, default bounds [0.1, 100]).  Prints one markdown table row per run.
 
-Outcome of a run, judged from its trajectory (t >= 5 s, after the transient):
-
-- ``diverged``: the engine stopped it (state non-finite or beyond divergence_limit);
-- ``adaptation_collapsed``: k_hat fell below sqrt(eps) = 0.1, where the gain
-  k_hat/(k_hat^2 + eps) turns and falls with k_hat toward 0 (NOTES.md);
-- ``lost_tracking``: |phi - phi_d| > 0.5 rad at some time;
-- ``ok`` otherwise.
+The outcome of a run is wmrctl's own (``wmrctl.outputs.outcomes``, docs/results.md):
+``diverged``, ``adaptation_collapsed`` (k_hat <= 0.01 of the nominal k at some sample),
+``lost_tracking`` (over t >= 5 s, |phi - phi_d| or |v - v_d| beyond its bound), ``ok``.
+The columns add the smallest k_hat and the largest heading error over t >= 5 s and over
+the last 100 s.
 
     python bench/kproj_evidence.py [--duration 600]
 """
@@ -23,12 +21,11 @@ import math
 
 import numpy as np
 
-from wmrctl.engine import pack, rk4
-from wmrctl.physics.slots import OUT_COLUMNS
+from wmrctl.engine.runner import run_scenarios
+from wmrctl.experiments.simulate import measure
 from wmrctl.scenario.plant import PRESET_NAMES
 from wmrctl.scenario.schema import Scenario
 
-COL = {c: i for i, c in enumerate(OUT_COLUMNS)}
 CASES = {
     "nominal": {},
     "friction": {"disturbances": [{"type": "friction", "Fc": 1.5, "B": 0.8}]},
@@ -36,26 +33,20 @@ CASES = {
     # within every preset's reach (the Burger's top speed is 0.22 m/s)
     "nominal, v_d 0.15": {"references": {"v": {"type": "constant", "value": 0.15}}},
 }
-LOST_RAD = 0.5
 AFTER_S = 5.0
 
 
-def outcome(status: int, out: np.ndarray, sqrt_eps: float) -> tuple[str, float, float, float]:
-    t = out[:, COL["t"]]
-    late = t >= AFTER_S
-    e_phi = np.abs(out[:, COL["phi"]] - out[:, COL["phi_ref"]])
-    k_hat = out[:, COL["k_hat"]]
-    kmin = float(np.nanmin(k_hat[late])) if np.any(np.isfinite(k_hat[late])) else math.nan
-    emax = float(np.nanmax(e_phi[late])) if np.any(np.isfinite(e_phi[late])) else math.nan
-    last = t >= t[-1] - 100.0
-    elate = float(np.nanmax(e_phi[last])) if np.any(np.isfinite(e_phi[last])) else math.nan
-    if status != 0:
-        return "diverged", kmin, emax, elate
-    if kmin < sqrt_eps:
-        return "adaptation_collapsed", kmin, emax, elate
-    if emax > LOST_RAD:
-        return "lost_tracking", kmin, emax, elate
-    return "ok", kmin, emax, elate
+def extremes(run) -> tuple[float, float, float]:
+    """min k_hat and max |e_phi| over t >= 5 s, and max |e_phi| over the last 100 s."""
+    t = run.ts["t"]
+    e_phi = np.abs(run.ts["phi"] - run.ts["phi_ref"])
+    late, last = t >= AFTER_S, t >= t[-1] - 100.0
+
+    def pick(x, sel, f):
+        x = x[sel]
+        return float(f(x[np.isfinite(x)])) if np.isfinite(x).any() else math.nan
+
+    return pick(run.ts["k_hat"], late, np.min), pick(e_phi, late, np.max), pick(e_phi, last, np.max)
 
 
 def main() -> None:
@@ -79,9 +70,10 @@ def main() -> None:
     print("| preset | case | controller | k̂ law | outcome | t_end (s) | min k̂ (t ≥ 5 s) | max \\|e_φ\\| (t ≥ 5 s) | max \\|e_φ\\| (last 100 s) |")
     print("|---|---|---|---|---|---|---|---|---|")
     for sc, (preset, case, ctl, law) in zip(scenarios, rows):
-        res = rk4.run_rk4(pack.batch([sc]))
-        name, kmin, emax, elate = outcome(int(res.status[0]), res.out[0], math.sqrt(sc.controller.eps))
-        print(f"| {preset} | {case} | {ctl} | {law} | {name} | {res.t_end[0]:.2f} | {kmin:.4g} | {emax:.3g} | {elate:.3g} |",
+        (run,) = run_scenarios([sc])
+        measure([run])
+        kmin, emax, elate = extremes(run) if run.outcome != "diverged" else (math.nan,) * 3
+        print(f"| {preset} | {case} | {ctl} | {law} | {run.outcome} | {run.t_end:.2f} | {kmin:.4g} | {emax:.3g} | {elate:.3g} |",
               flush=True)
 
 
