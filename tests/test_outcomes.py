@@ -74,24 +74,6 @@ def test_velocity_bound_is_the_smaller_of_absolute_and_a_fraction_of_the_referen
         assert v.t == pytest.approx(10.0) and f"> {min(0.5, fraction * v_d) or 0.5:.4g} m/s" in v.reason
 
 
-@pytest.mark.parametrize("amplitude, phi, fraction, lost", [
-    (0.1, "still", 0.5, True),    # a robot that does not turn on phi_d = 0.1 sin t: |e| up to 0.1 > 0.05
-    (0.1, "still", 0.0, False),   # fraction 0: the absolute 0.5 rad alone (the old rule)
-    (0.1, 0.04, 0.5, False),      # a 0.04-rad offset stays inside half the swing
-    (1.0, 0.45, 0.5, False),      # the paper's sin t: min(0.5, 0.5) = 0.5 rad, as before
-    (1.0, 0.55, 0.5, True),
-    (0.0, 0.3, 0.5, False),       # constant phi_d (a straight line): the absolute bound alone
-])
-def test_heading_bound_is_the_smaller_of_absolute_and_a_fraction_of_the_reference_swing(amplitude, phi, fraction, lost):
-    ts = trajectory()
-    ts["phi_ref"] = amplitude * np.sin(ts["t"])
-    ts["phi"] = np.zeros_like(ts["t"]) if phi == "still" else ts["phi_ref"] + np.where(ts["t"] >= 10.0, phi, 0.0)
-    v = oc.classify(ts, **LIMITS, tracking_bound_phi_fraction=fraction)
-    assert (v.outcome == "lost_tracking") is lost, v.reason
-    if lost:
-        assert "|e_phi|" in v.reason
-
-
 def test_the_bounds_apply_only_after_the_settling_window():
     # a 2 m/s transient error before t = 5 s is allowed; 0.6 m/s at t = 5 s is not
     e = lambda t: np.where(t < 4.99, 2.0, 0.0) + np.where(np.abs(t - 6.0) < 1e-9, 0.6, 0.0)  # noqa: E731

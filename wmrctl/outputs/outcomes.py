@@ -16,13 +16,11 @@ which the condition holds; for ``diverged``, the engine's step time):
     k_hat <= 0 is always a collapse (f >= 0).
 ``lost_tracking``
     .. math:: |v - v_d| > \min(b_v,\; q \max |v_d|) \quad\text{or}\quad
-              |\varphi - \varphi_d| > \min(b_\varphi,\; p A_\varphi)
+              |\varphi - \varphi_d| > \texttt{metrics.tracking\_bound\_phi}
 
     at any sample with ``t >= metrics.steady_state_start`` (after the settling window);
     b_v = ``metrics.tracking_bound_v`` (m/s), q = ``metrics.tracking_bound_v_fraction``
-    and max |v_d| over that window (b_v alone when q max |v_d| = 0); likewise
-    b_phi = ``metrics.tracking_bound_phi``, p = ``metrics.tracking_bound_phi_fraction`` and
-    A_phi = (max phi_d - min phi_d) / 2 over the window.
+    and max |v_d| over that window (b_v alone when q max |v_d| = 0).
 ``ok``
     none of the above.
 
@@ -82,7 +80,6 @@ def limits(scenario) -> dict:
     m = scenario.metrics
     return dict(steady_state_start=m.steady_state_start, tracking_bound_v=m.tracking_bound_v,
                 tracking_bound_v_fraction=m.tracking_bound_v_fraction,
-                tracking_bound_phi_fraction=m.tracking_bound_phi_fraction,
                 tracking_bound_phi=m.tracking_bound_phi, k_hat_collapse_fraction=m.k_hat_collapse_fraction,
                 k_nominal=scenario.plant.k_nominal, adaptive=scenario.controller.type.startswith("nndsc"),
                 divergence_limit=scenario.simulation.divergence_limit)
@@ -91,7 +88,7 @@ def limits(scenario) -> dict:
 def classify(ts: dict[str, np.ndarray], *, steady_state_start: float, tracking_bound_v: float,
              tracking_bound_phi: float, k_hat_collapse_fraction: float, k_nominal: float, adaptive: bool,
              divergence_limit: float = math.inf, stopped_at: float | None = None,
-             tracking_bound_v_fraction: float = 0.0, tracking_bound_phi_fraction: float = 0.0) -> Verdict:
+             tracking_bound_v_fraction: float = 0.0) -> Verdict:
     r"""The outcome of one finished trajectory (see the module docstring for the rules).
 
     Parameters
@@ -101,9 +98,6 @@ def classify(ts: dict[str, np.ndarray], *, steady_state_start: float, tracking_b
     tracking_bound_v, tracking_bound_phi : bounds of |v - v_d| (m/s) and |phi - phi_d| (rad)
     tracking_bound_v_fraction : q; the velocity bound is min(tracking_bound_v, q * max |v_d|)
         over the window when q * max |v_d| > 0 (so that a slow robot standing still is not ok)
-    tracking_bound_phi_fraction : p; the heading bound is min(tracking_bound_phi, p * A) with
-        A = (max phi_d - min phi_d) / 2 over the window, when p * A > 0 (a robot that does not
-        turn is not ok on a small heading reference)
     k_hat_collapse_fraction : f, the collapse threshold is f * k_nominal
     k_nominal : nominal drive gain k, the value k_hat estimates (N*m/V)
     adaptive : the controller has a k_hat (NNDSC, NNDSC-obs)
@@ -144,18 +138,13 @@ def classify(ts: dict[str, np.ndarray], *, steady_state_start: float, tracking_b
     relative = tracking_bound_v_fraction * (float(np.nanmax(v_ref)) if v_ref.size and np.isfinite(v_ref).any() else 0.0)
     bound_v = min(tracking_bound_v, relative) if relative > 0 else tracking_bound_v
     out_v = window & (e_v > bound_v)
-    phi_ref = np.asarray(ts["phi_ref"], float)[window]
-    phi_ref = phi_ref[np.isfinite(phi_ref)]
-    swing = 0.5 * (float(phi_ref.max()) - float(phi_ref.min())) if phi_ref.size else 0.0
-    relative = tracking_bound_phi_fraction * swing
-    bound_phi = min(tracking_bound_phi, relative) if relative > 0 else tracking_bound_phi
-    out_phi = window & (e_phi > bound_phi)
+    out_phi = window & (e_phi > tracking_bound_phi)
     t_lost = first_time(t, out_v | out_phi)
     events[LOST_TRACKING] = t_lost
     if not math.isnan(t_lost):
         i = int(np.searchsorted(t, t_lost))
         what = (f"|e_v| = {e_v[i]:.4g} > {bound_v:.4g} m/s" if out_v[i]
-                else f"|e_phi| = {e_phi[i]:.4g} > {bound_phi:.4g} rad")
+                else f"|e_phi| = {e_phi[i]:.4g} > {tracking_bound_phi:g} rad")
         texts[LOST_TRACKING] = f"{what} at t = {t_lost:.6g} s"
 
     held = [name for name in PRECEDENCE if not math.isnan(events[name])]

@@ -94,12 +94,6 @@ class Metrics(Strict):
         0.5, description="Outcome lost_tracking when |phi - phi_d| exceeds this at a sample with t >= steady_state_start "
                          "(rad). Default 0.5: 7x the paper's largest error (0.0695, DSC under friction), 5x the largest "
                          "of the shipped configs (0.10), below a robot whose k_hat reached 0 (> 1 rad).")
-    tracking_bound_phi_fraction: Annotated[float, Field(ge=0, le=10)] = Field(
-        0.5, description="Outcome lost_tracking also when |phi - phi_d| exceeds this fraction of the amplitude of phi_d "
-                         "over the steady-state window, (max phi_d - min phi_d) / 2 (when that is above 0); the "
-                         "smaller of the two heading bounds applies. Default 0.5: the same 0.5 rad for the paper's "
-                         "phi_d = sin t, and half the swing of a smaller one (0.05 rad for 0.1 sin t), which a robot "
-                         "that does not turn would otherwise pass. 0: the absolute bound alone.")
     k_hat_collapse_fraction: Annotated[float, Field(ge=0, lt=1)] = Field(
         0.01, description="Outcome adaptation_collapsed (NNDSC, NNDSC-obs) when k_hat <= this fraction of the nominal k "
                           "at a sample; 0 flags only k_hat <= 0. Default 0.01, 50x below the paper's smallest true k "
