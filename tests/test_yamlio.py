@@ -109,3 +109,11 @@ def test_shared_aliases_within_the_limit_are_read():
     """An anchor used many times is fine while the expanded document stays within the limit."""
     doc = yamlio.parse("a: &a [1, 2, 3]\nb: [*a, *a, *a, *a]\n")
     assert doc.data["b"] == [[1, 2, 3]] * 4
+
+
+@pytest.mark.parametrize("dt", ["5.0e-324", "1.0e-310", "1.0e-12"])
+def test_a_step_count_beyond_any_float_or_the_cap_is_a_config_error(dt):
+    """20 s / 5e-324 is inf steps (it crashed the step-count check with OverflowError)."""
+    with pytest.raises(yamlio.ConfigError) as e:
+        _load_text(f"name: x\nsimulation: {{dt: {dt}}}\n")
+    assert any("steps is more than 5e7" in line for line in e.value.lines)

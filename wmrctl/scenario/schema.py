@@ -48,6 +48,8 @@ class Simulation(Strict):
         if self.dt > self.duration:
             raise ValueError(f"dt ({self.dt}) is longer than the duration ({self.duration})")
         n = self.duration / self.dt
+        if not n <= 50_000_000:   # also inf (a subnormal dt) and NaN
+            raise ValueError(f"{n:.3g} steps is more than 5e7; use a larger dt or a shorter duration")
         if abs(n - round(n)) > 1e-6 * max(1.0, n):
             raise ValueError(f"duration ({self.duration}) must be a whole number of steps dt ({self.dt})")
         if round(n) > 50_000_000:
