@@ -3,7 +3,7 @@
 name: example-nndsc-obs-friction
 description: NNDSC with observer, friction on the heading rate, paper gains (49), c1 = c2 = 20
 plant:
-  preset: lab-10kg        # M, r, Iw, Iv, L, k, c (the paper gives none; see README)
+  preset: lab-10kg        # M, r, Iw, Iv, L, k, c (the paper gives none; see docs/robots.md)
   k_scale: 1.0            # true k = k_scale * nominal k
   c_scale: 1.0            # true c = c_scale * nominal c
 initial_state: {v: 0.2, phi: 0.2, omega: 0.2}

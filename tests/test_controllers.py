@@ -58,7 +58,7 @@ def test_printed_k_hat_law_decays_like_exp_minus_eta3_m3_t():
 
 
 def test_printed_nndsc_diverges_on_pioneer_and_projection_keeps_it():
-    """NOTES.md: the printed law collapses k_hat on a Pioneer-like robot; the safeguard holds."""
+    """The reading notes: the printed law collapses k_hat on a Pioneer-like robot; the safeguard holds."""
     base = dict(plant={"preset": "pioneer-3dx"}, disturbances=[{"type": "friction"}],
                 simulation={"duration": 10.0})
     printed = simulate(scenario(controller={"type": "nndsc", "k_projection": {"enabled": False}}, **base))

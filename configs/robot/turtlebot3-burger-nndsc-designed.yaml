@@ -9,7 +9,7 @@ name: burger-nndsc-designed
 description: NNDSC (designed gains) on turtlebot3-burger, 600 s, real loop and ideal loop
 controllers: [nndsc, nndsc-obs]
 gains:
-  nndsc: &designed {rate_hz: preset, k1: 6.8, k2: 78.5, k3: 308, eta1: 109, m1: 0.00174, eps: 0.00053,
+  nndsc: &designed {rate_hz: preset, k1: 12.2, k2: 49, k3: 180, eta1: 17, m1: 0.00285, eps: 0.00017,
                     k_projection: {enabled: true, k_min: 0.01}}
   nndsc-obs: *designed
 scenario:
@@ -21,7 +21,7 @@ scenario:
   sensors:
     encoders: {ticks_per_rev: preset}
     noise: {v: 0.005, phi: 0.002, omega: 0.01, seed: 11}
-  simulation: {dt: 0.0005, duration: 600}
+  simulation: {dt: 0.00025, duration: 600}   # dt < 0.29 ms for |a2 c| = 1704 1/s of k, c x2
 variants:
   - label: nominal
     set: {}

@@ -29,9 +29,9 @@ scenarios:
   - label: seed 3, friction
     set: {sensors.noise.seed: 3, disturbances: [{type: friction, Fc: 0.05, B: 0.02}]}
 params:
-  controller.k1: {low: 1, high: 500, scale: log}
-  controller.k2: {low: 1, high: 500, scale: log}
-  controller.k3: {low: 1, high: 500, scale: log}
+  controller.k1: {low: 1, high: 200, scale: log}   # k T <= 2 at 100 Hz: the forward-Euler update
+  controller.k2: {low: 1, high: 200, scale: log}   # of the sampled controller stays stable
+  controller.k3: {low: 1, high: 200, scale: log}
   controller.eta1: {low: 0.2, high: 200, scale: log}
   controller.m1: {low: 0.0006, high: 0.6, scale: log}
   controller.eps: {low: 1.0e-5, high: 1.0e-2, scale: log}

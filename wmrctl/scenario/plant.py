@@ -11,10 +11,11 @@ from .base import Pos, Strict
 # --- plant ------------------------------------------------------------------------
 
 PRESETS: dict[str, dict[str, float]] = {
-    # Used by the independent simulation in shared/paper/NOTES.md; the printed NNDSC
+    # Used by the independent simulation of the project's reading notes of the paper (not
+    # shipped); the printed NNDSC
     # works with it and lands close to the paper's numbers.  Not from the paper.
     "lab-10kg": {"M": 10.0, "r": 0.05, "Iw": 0.005, "Iv": 2.5, "L": 0.25, "k": 2.0, "c": 0.01},
-    # A Pioneer-3DX-like 9 kg robot (NOTES.md): the printed NNDSC diverges on it
+    # A Pioneer-3DX-like 9 kg robot (docs/robots.md): the printed NNDSC diverges on it
     # (k_hat collapse) unless the k_hat projection is switched on.
     "pioneer-3dx": {"M": 9.0, "r": 0.0975, "Iw": 0.005, "Iv": 0.264, "L": 0.1655, "k": 1.56, "c": 1.4},
     # ROBOTIS TurtleBot3 Burger with two Dynamixel XL430-W250 (docs/robots.md: every value
