@@ -197,6 +197,10 @@ def _table(xs, ys, ctrls=("dsc", "nndsc")):
 def test_log_spacing_detection():
     assert log_spaced(np.geomspace(0.1, 10, 7)) and not log_spaced(np.linspace(0.5, 3, 6))
     assert not log_spaced([1.0, 2.0]) and log_spaced([0.01, 1.0])
+    # a 1-2-5 grid (the robot sweep's controller rates) is drawn in log: its steps are far
+    # more even in log (0.69, 0.69, 0.92, 0.69) than in value (50, 100, 300, 500)
+    assert log_spaced([50, 100, 200, 500, 1000])
+    assert not log_spaced([1, 2, 3, 4, 6]) and not log_spaced([5, 10, 15])
 
 
 def test_heatmap_log_axes_grid_ticks_shared_scale_and_hatched_nan():
@@ -285,3 +289,30 @@ def test_random_axis_is_a_scatter_with_not_ok_jobs_on_the_edge():
     assert "median:dsc" not in gids and "jobs:dsc" in gids
     assert len(gids["jobs:dsc"].get_xdata()) == 2       # 4 jobs: 1 diverged, 1 without a value
     assert len(gids["not-ok:dsc"].get_xdata()) == 1
+
+
+def test_a_sweep_with_a_zip_axis_gets_one_heatmap_per_zipped_value(tmp_path):
+    """The robot sweep zips the preset with v_d over a rate x seed grid: drawn on one
+    heatmap, the two robots' cells landed on each other (only the last was visible)."""
+    from wmrctl.experiments.sweep import plot_jobs
+    from wmrctl.scenario.sweep import expand
+    from wmrctl.scenario.sweep import load as load_sweep
+
+    path = ROOT / "configs" / "robot" / "sweep-rates-seeds.yaml"
+    cfg = load_sweep(path, [])
+    jobs = expand(cfg, path, check=False)
+    js = [jobs.job(i) for i in range(len(jobs))]
+
+    class Out:                        # what the drawing reads of each job's outcome
+        def __init__(self, i):
+            self.metrics = {m: float(i) for m in cfg.plot_metrics}
+            self.outcome = "ok"
+
+    heat = [f for f in plot_jobs(cfg, js, [Out(i) for i in range(len(js))], tmp_path) if f.kind == "heatmap"]
+    assert len(heat) == 2 * len(cfg.plot_metrics)
+    for f in heat:
+        presets = {r["values"]["plant.preset"] for r in f.kwargs["table"]}
+        assert len(presets) == 1 and presets.pop() in f.stem.name
+        cells = [(r["controller"], r["values"]["controller.rate_hz"], r["values"]["sensors.noise.seed"])
+                 for r in f.kwargs["table"]]
+        assert len(cells) == len(set(cells))      # one job per cell: nothing drawn over

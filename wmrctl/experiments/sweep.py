@@ -19,6 +19,7 @@ from ..engine import executor as ex
 from ..outputs import folders as results
 from ..outputs import metrics
 from ..outputs import outcomes as oc
+from ..outputs.reopen import slug
 from ..outputs.catalog import run_name
 from ..scenario import loader as yamlio
 from ..scenario.limits import EXPAND_WINDOW
@@ -79,10 +80,21 @@ def plot_jobs(cfg: SweepConfig, jobs, outcomes, folder: Path) -> list:
                                    random=cfg.axes.random is not None and axis in cfg.axes.random.params)))
     grid = [k for k in cfg.axes.grid if k != "controller.type"]
     if len(grid) == 2:
-        for metric in cfg.plot_metrics:
-            out.append(FigJob("heatmap", folder / f"heatmap-{metric}",
-                              dict(table=table, ax_x=grid[0], ax_y=grid[1], metric=metric,
-                                   title=cfg.name)))
+        # the other axes (zip, random) vary too: one heatmap per combination of their
+        # values, or cells of different robots would land on each other
+        others = [k for k in axes if k not in grid]
+        groups: dict = {}
+        for r in table:
+            groups.setdefault(tuple(r["values"].get(k) for k in others), []).append(r)
+        if len(groups) > 12:      # a random axis: a heatmap per draw says nothing
+            groups = {}
+        for key, rows in groups.items():
+            what = ", ".join(f"{k} = {v}" for k, v in zip(others, key))
+            for metric in cfg.plot_metrics:
+                suffix = "" if not others else "-" + "-".join(slug(str(v)) for v in key)
+                out.append(FigJob("heatmap", folder / f"heatmap-{metric}{suffix}",
+                                  dict(table=rows, ax_x=grid[0], ax_y=grid[1], metric=metric,
+                                       title=cfg.name + (f" ({what})" if what else ""))))
     if cfg.axes.random is not None:
         for metric in cfg.plot_metrics:
             out.append(FigJob("distribution", folder / f"ecdf-{metric}",

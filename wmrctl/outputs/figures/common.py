@@ -144,8 +144,22 @@ def titles(fig, title: str, subtitle: str = "") -> None:
         fig.text(0.01, 0.935, subtitle, ha="left", va="top", fontsize=8, color="0.3")
 
 
+def _text_width_in(text: str, size: float = 8.0) -> float:
+    """Rough printed width (inches) of a label: mathtext commands and markup removed,
+    0.55 em per character."""
+    import re
+
+    plain = re.sub(r"\\[a-zA-Z]+|[${}^_\\]", "", text)
+    return 0.55 * size / 72.0 * len(plain)
+
+
 def legend_above(fig, axes, y: float = 0.885, ncol: int | None = None) -> None:
-    """One legend for the whole figure, in its own strip above the axes (hides no data)."""
+    """One legend for the whole figure, in its own strip above the axes (hides no data).
+
+    When its entries do not fit on one line of that strip (many runs, long labels), the
+    legend goes to the right of the axes instead, in one column (two if it would be
+    taller than the axes), and the axes are narrowed to make room: it never overlaps the
+    notes, the panel titles or the data."""
     handles, labels, seen = [], [], set()
     for ax in np.ravel(axes):
         for h, lab in zip(*ax.get_legend_handles_labels()):
@@ -153,9 +167,24 @@ def legend_above(fig, axes, y: float = 0.885, ncol: int | None = None) -> None:
                 seen.add(lab)
                 handles.append(h)
                 labels.append(lab)
-    if handles:
-        fig.legend(handles, labels, loc="center", bbox_to_anchor=(0.5, y), ncol=ncol or min(len(labels), 5),
-                   fontsize=8, frameon=False)
+    if not handles:
+        return
+    w_in, h_in = fig.get_figwidth(), fig.get_figheight()
+    entry = max(_text_width_in(lab) for lab in labels) + 0.55     # handle, gap, text
+    n = ncol or min(len(labels), 5)
+    if len(labels) <= n and n * entry <= 0.96 * w_in:
+        fig.legend(handles, labels, loc="center", bbox_to_anchor=(0.5, y), ncol=n, fontsize=8, frameon=False)
+        return
+    gs = np.ravel(axes)[0].get_subplotspec().get_gridspec()
+    cols = 1 if len(labels) * 0.17 <= (gs.top - gs.bottom) * h_in else 2
+    room = (cols * entry + 0.2) / w_in
+    gs.update(right=min(gs.right, 1.0 - room))
+    for ax in fig.axes:              # update() moves only the axes it knows of; move every one of this grid
+        spec = ax.get_subplotspec()
+        if spec is not None and spec.get_gridspec() is gs:
+            ax.set_position(spec.get_position(fig))
+    fig.legend(handles, labels, loc="center left", bbox_to_anchor=(1.0 - room + 0.1 / w_in, 0.5 * (gs.top + gs.bottom)),
+               ncol=cols, fontsize=8, frameon=False)
 
 
 def robust_ylim(ax, arrays, ok_flags, pad: float = 0.08, include=()) -> None:

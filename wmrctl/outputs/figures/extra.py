@@ -28,11 +28,16 @@ def k_hat(runs: list[Series], title: str, subtitle: str = "", k_nominal: float |
     if norms:
         ax2 = axes[1, 0]
         ys = []
+        norm_styles = (("theta1_norm", "-", r"$\|\hat\theta_1\|$"), ("theta2_norm", ":", r"$\|\hat\theta_2\|$"))
         for i, s in enumerate(runs):
-            for col, ls, sym in (("theta1_norm", "-", r"$\|\hat\theta_1\|$"), ("theta2_norm", ":", r"$\|\hat\theta_2\|$")):
-                ax2.plot(s.ts["t"], s.ts[col], ls, color=colour(s, i), lw=1.1, label=sym + (f" ({s.label})" if len(runs) > 1 else ""),
+            for col, ls, sym in norm_styles:
+                # one colour per run (as above); with several runs the style says which norm
+                ax2.plot(s.ts["t"], s.ts[col], ls, color=colour(s, i), lw=1.1, label=sym if len(runs) == 1 else "_",
                          gid=f"{col}:{s.label}")
                 ys.append(s.ts[col])
+        if len(runs) > 1:
+            for _, ls, sym in norm_styles:
+                ax2.plot([], [], ls, color="0.3", lw=1.1, label=f"{sym} (style)")
         _finish(ax2, runs * 2, ys, None, "weight norm (-)")
     same = [f"{a.label} and {b.label} coincide" for i, a in enumerate(runs) for b in runs[i + 1:]
             if np.array_equal(a.ts["k_hat"], b.ts["k_hat"], equal_nan=True)]

@@ -31,8 +31,9 @@ def _numeric(vals) -> bool:
 
 
 def log_spaced(levels) -> bool:
-    """True for positive values spaced evenly in log (a geomspace grid) or spanning more
-    than a factor 50 (a log-uniform draw)."""
+    """True for positive values spaced evenly in log (a geomspace grid), spanning more
+    than a factor 50 (a log-uniform draw), or spanning a factor 4 or more with steps that
+    are more even in log than in value (a 1-2-5 grid such as 50, 100, 200, 500, 1000)."""
     v = np.sort(np.asarray([x for x in levels], float))
     if v.size < 2 or v.min() <= 0:
         return False
@@ -41,7 +42,12 @@ def log_spaced(levels) -> bool:
     if v.size < 3:
         return False
     dl, d = np.diff(np.log(v)), np.diff(v)
-    return bool(np.allclose(dl, dl[0], rtol=1e-6) and not np.allclose(d, d[0], rtol=1e-6))
+    if np.allclose(d, d[0], rtol=1e-6):
+        return False
+    if np.allclose(dl, dl[0], rtol=1e-6):
+        return True
+    spread = lambda x: float(np.std(x) / np.mean(x))  # noqa: E731 - relative spread of the steps
+    return bool(v.max() / v.min() >= 4 and spread(dl) < 0.5 * spread(d))
 
 
 def _grid_ticks(ax, levels, which="x"):
