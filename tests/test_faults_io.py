@@ -333,12 +333,17 @@ def test_simulate_into_a_read_only_file_system(tmp_path, runner, small_fs):
     assert listing(small_fs) == []
 
 
-@pytest.mark.parametrize("kind", ["file", "dangling-symlink"])
+@pytest.mark.parametrize("kind", ["file", "dangling-symlink", "symlink-loop"])
 def test_results_dir_that_is_not_a_directory(tmp_path, runner, kind):
     out = tmp_path / "out"
     if kind == "file":
         out.write_text("x")
         expected = f"error: cannot write results directory {out}: it exists and is not a directory"
+    elif kind == "symlink-loop":  # ELOOP: not a link to something missing
+        out.symlink_to(tmp_path / "back")
+        (tmp_path / "back").symlink_to(out)
+        expected = (f"error: cannot write results directory {out}: it is a symbolic link loop ({out} -> {tmp_path / 'back'} -> "
+                    f"{out}); replace the link by a folder or by a link to one")
     else:
         out.symlink_to(tmp_path / "gone")
         expected = (f"error: cannot write results directory {out}: it is a symbolic link to {tmp_path / 'gone'}, "
@@ -346,7 +351,7 @@ def test_results_dir_that_is_not_a_directory(tmp_path, runner, kind):
     res = runner.invoke(app, ["simulate", str(short_cfg(tmp_path)), "-o", str(out), "--no-plots"])
     assert res.exit_code == 3, res.output
     assert first_line(res.output) == expected
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["out", "s.yaml"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(["out", "s.yaml"] + (["back"] if kind == "symlink-loop" else []))
 
 
 def test_results_dir_as_a_symlink_to_a_directory_works(tmp_path, runner):

@@ -8,6 +8,7 @@ from hypothesis import strategies as st
 
 from wmrctl.experiments.compare import CompareConfig
 from wmrctl.scenario import loader as yamlio
+from wmrctl.scenario.controllers import CONTROLLER_MODELS
 from wmrctl.scenario.schema import Scenario
 from wmrctl.scenario.sweep import SweepConfig
 
@@ -109,3 +110,152 @@ def test_shared_aliases_within_the_limit_are_read():
     """An anchor used many times is fine while the expanded document stays within the limit."""
     doc = yamlio.parse("a: &a [1, 2, 3]\nb: [*a, *a, *a, *a]\n")
     assert doc.data["b"] == [[1, 2, 3]] * 4
+
+
+# --- precise messages -----------------------------------------------------------------
+
+
+def _errors(text, model=Scenario):
+    with pytest.raises(yamlio.ConfigError) as e:
+        _load_text(text, model)
+    return e.value.lines
+
+
+@pytest.mark.parametrize("ctype", list(CONTROLLER_MODELS))
+def test_a_field_of_another_controller_type_is_named_as_such(ctype):
+    """Every field that some controller type has and ``ctype`` has not: the message names
+    the type and exactly the types that have the field (read from the schema), and never
+    suggests the key itself."""
+    own = set(CONTROLLER_MODELS[ctype].model_fields)
+    foreign = sorted({f for m in CONTROLLER_MODELS.values() for f in m.model_fields} - own)
+    assert bool(foreign) == (ctype != "nndsc-obs")  # dsc lacks rbf, nndsc the observer; nndsc-obs has every field
+    for name in foreign:
+        owners = [t for t, m in CONTROLLER_MODELS.items() if name in m.model_fields]
+        lines = _errors(f"controller:\n  type: {ctype}\n  {name}: 1\n")
+        verb = "has" if len(owners) == 1 else "have"
+        assert lines == [f"<input>:3: controller.{name}: not a field of the {ctype} controller; {', '.join(owners)} {verb} it "
+                         "(choose one of them as type, or remove the key)"], (ctype, name)
+
+
+def _sections(model, prefix=(), tags=()):
+    """(path, model, tags) of every section of the schema reached through model fields
+    (not list items); ``tags`` are the ``type`` values the path needs on the way."""
+    from wmrctl.scenario.messages import _choices, _tag
+
+    yield prefix, model, tags
+    for name, f in model.model_fields.items():
+        for sub in _choices(f.annotation):
+            tag = _tag(sub)
+            yield from _sections(sub, prefix + (name,), tags + (((prefix + (name, "type")), tag),) if tag else tags)
+
+
+def test_unknown_keys_are_never_suggested_as_themselves():
+    """Any field name of the whole schema put in a section that does not have it: the
+    suggestion (if any) is a field of that section, and never the key itself."""
+    every = sorted({n for _, m, _ in _sections(Scenario) for n in m.model_fields})
+    checked = 0
+    for loc, model, tags in _sections(Scenario):
+        for name in every:
+            if not loc or name in model.model_fields:
+                continue  # the top level holds sections
+            data: dict = {}
+            for path, tag in tags:
+                yamlio.set_path(data, ".".join(path), tag)
+            yamlio.set_path(data, ".".join(loc + (name,)), 1)
+            lines = _errors(yaml.safe_dump(data))
+            mine = [ln for ln in lines if f" {'.'.join(loc)}.{name}:" in ln]
+            assert mine, (loc, name, lines)
+            for ln in mine:
+                checked += 1
+                assert f"did you mean '{name}'" not in ln, ln
+                guess = ln.partition("did you mean '")[2].partition("'")[0]
+                assert not guess or guess in model.model_fields, ln
+    assert checked > 500
+
+
+@pytest.mark.parametrize("text,expected", [
+    ("plant: {tau: 3}\n", "<input>:1: plant.tau: unknown key"),  # a controller field, not one of plant: no suggestion
+    ("plant: {k1: 3}\n", "<input>:1: plant.k1: unknown key; did you mean 'k'?"),  # the plant's own k
+    ("controller: {type: dsc, kk1: 3}\n", "<input>:1: controller.kk1: unknown key; did you mean 'k1'?"),
+    ("simulation: {dtt: 0.1}\n", "<input>:1: simulation.dtt: unknown key; did you mean 'dt'?"),
+])
+def test_unknown_key_suggestions_come_from_its_section(text, expected):
+    assert _errors(text) == [expected]
+
+
+@pytest.mark.parametrize("data,key,message", [
+    ({}, "disturbances.0.Fc", "k: disturbances does not exist, so it has no entry 0; give the whole list (e.g. disturbances=[...])"),
+    ({"disturbances": None}, "disturbances.0.Fc", "k: disturbances is null, so it has no entry 0"),
+    ({"disturbances": []}, "disturbances.0.Fc", "k: disturbances has 0 entries; index 0 was asked for"),
+    ({"disturbances": [{}]}, "disturbances.1.B", "k: disturbances has 1 entry (index 0); index 1 was asked for"),
+    ({"disturbances": [{}, {}, {}]}, "disturbances.3", "k: disturbances has 3 entries (indices 0 to 2); index 3 was asked for"),
+    ({"disturbances": [{}]}, "disturbances.-2.B", "k: disturbances has 1 entry (index 0); index -2 was asked for"),
+    ({"disturbances": [{}]}, "disturbances.Fc", "k: disturbances is a list: give an index, not 'Fc'; disturbances has 1 entry (index 0)"),
+    ({"a": {"b": [[1]]}}, "a.b.0.4", "k: a.b.0 has 1 entry (index 0); index 4 was asked for"),
+    ({"plant": {"M": 3}}, "plant.M.x", "k: plant.M is a value, not a section"),
+])
+def test_set_path_says_how_many_entries_a_list_has(data, key, message):
+    with pytest.raises(yamlio.ConfigError) as e:
+        yamlio.set_path(data, key, 1, origin="k")
+    assert message in e.value.lines[0], e.value.lines
+
+
+def test_set_path_sets_list_items_and_makes_missing_sections():
+    data = {"disturbances": [{"type": "friction"}, {"type": "step"}]}
+    yamlio.set_path(data, "disturbances.1.amplitude", 2.0)
+    yamlio.set_path(data, "disturbances.-1.start", 1.0)  # Python's counting from the end, as before
+    yamlio.set_path(data, "plant.motor.km", 0.5)
+    assert data == {"disturbances": [{"type": "friction"}, {"type": "step", "amplitude": 2.0, "start": 1.0}],
+                    "plant": {"motor": {"km": 0.5}}}
+
+
+def test_values_through_aliases_are_at_the_line_of_their_use():
+    text = ("x-a: &a {k1: 4, rbf: {nodes: 3}}\n"   # 1
+            "x-l: &l [1, 2]\n"                      # 2
+            "c1: *a\n"                              # 3
+            "c2:\n"                                 # 4
+            "  <<: *a\n"                            # 5
+            "  k1: 7\n"                             # 6
+            "items:\n"                              # 7
+            "  - *l\n"                              # 8
+            "  - 3\n")                              # 9
+    doc = yamlio.parse(text)
+    assert doc.lines[("c1",)] == 3 and doc.lines[("c1", "k1")] == 3 and doc.lines[("c1", "rbf", "nodes")] == 3
+    assert doc.notes[("c1",)] == "through the alias *a, anchor &a at line 1"
+    assert doc.lines[("c2", "k1")] == 6 and ("c2", "k1") not in doc.notes  # the explicit key wins over the merged one
+    assert doc.lines[("c2", "rbf")] == 5 and doc.notes[("c2", "rbf")] == "through the alias *a, anchor &a at line 1"
+    assert doc.lines[("items", 0)] == 8 and doc.lines[("items", 0, 1)] == 8 and doc.lines[("items", 1)] == 9
+    assert doc.lines[("x-a", "k1")] == 1 and not any(k[0] == "x-a" for k in doc.notes)
+
+
+def test_keys_that_are_not_text_have_their_lines():
+    doc = yamlio.parse("name: a\n1: x\ntrue: y\n1.5: z\nnull: w\nc: {2: v}\n")
+    assert {k: v for k, v in doc.lines.items()} == {("name",): 1, (1,): 2, (True,): 3, (1.5,): 4, (None,): 5, ("c",): 6, ("c", 2): 6}
+    assert set(doc.data) == {"name", 1, True, 1.5, None, "c"}
+
+
+@pytest.mark.parametrize("kind", ["loop", "self", "dangling", "missing", "in-path"])
+def test_a_symbolic_link_loop_is_not_a_missing_file(tmp_path, kind):
+    from wmrctl.scenario import guards
+
+    p = tmp_path / "a.yaml"
+    if kind == "loop":
+        p.symlink_to(tmp_path / "b.yaml")
+        (tmp_path / "b.yaml").symlink_to(p)
+        expected = f"a symbolic link loop ({p} -> {tmp_path / 'b.yaml'} -> {p})"
+    elif kind == "self":
+        p.symlink_to("a.yaml")
+        expected = f"a symbolic link loop ({p} -> a.yaml)"
+    elif kind == "dangling":
+        p.symlink_to(tmp_path / "gone.yaml")
+        expected = "no such file (a dangling symbolic link)"
+    elif kind == "missing":
+        expected = "no such file"
+    else:
+        (tmp_path / "d").symlink_to("d")
+        p = tmp_path / "d" / "a.yaml"
+        expected = "a symbolic link loop in its path"
+    assert guards.missing(p) == expected
+    with pytest.raises(yamlio.ConfigError) as e:
+        yamlio.read(p)
+    assert e.value.lines == [f"{p}: {expected}"]

@@ -43,6 +43,7 @@ import numpy as np
 
 from .._version import __version__
 from .atomic import WriteError, atomic_write_text, fsync_dir, rename_noreplace, sync_tree
+from ..scenario import guards
 
 TMP_PREFIX = ".tmp-"
 LOCK_NAME = ".lock"  # inside every temporary folder; flock-ed by its run while it lives
@@ -150,7 +151,10 @@ _RD = "results directory"
 def check_writable(results_dir: Path) -> Path:
     """Create ``results_dir`` if needed and make sure a folder can be made in it."""
     results_dir = Path(results_dir)
-    if results_dir.is_symlink() and not results_dir.exists():
+    why = guards.missing(results_dir) if results_dir.is_symlink() else None
+    if why is not None and why.startswith("a symbolic link loop"):
+        raise WriteError(results_dir, f"it is {why}; replace the link by a folder or by a link to one", errno.ELOOP, _RD)
+    if why is not None:
         raise WriteError(results_dir, f"it is a symbolic link to {os.readlink(results_dir)}, which does not "
                                       "exist (create the target or remove the link)", errno.ENOENT, _RD)
     if results_dir.exists() and not results_dir.is_dir():

@@ -13,6 +13,7 @@ read or built.  Every limit is in :mod:`limits`.
 """
 from __future__ import annotations
 
+import errno
 import os
 import re
 import stat
@@ -26,7 +27,21 @@ from . import limits
 class Loader(yaml.SafeLoader):
     """PyYAML's safe loader, reading numbers as YAML 1.2 does: PyYAML (YAML 1.1) takes
     ``1e-3``, ``2e5`` or ``1.5e8`` (no dot or no exponent sign) for strings, which strict
-    models would then refuse as quoted numbers.  Only plain (unquoted) scalars are resolved."""
+    models would then refuse as quoted numbers.  Only plain (unquoted) scalars are resolved.
+
+    While composing, every use of an alias is recorded in ``alias_uses`` (when it is a
+    dict): ``(id(parent node), id(key node) or index) -> (alias name, mark of the use)``,
+    since the node graph itself shares the anchored node and keeps only the anchor's mark."""
+
+    alias_uses: dict | None = None
+
+    def compose_node(self, parent, index):
+        if self.alias_uses is not None and parent is not None and index is not None and self.check_event(yaml.AliasEvent):
+            event = self.peek_event()
+            node = super().compose_node(parent, index)
+            self.alias_uses[(id(parent), index if isinstance(index, int) else id(index))] = (event.anchor, event.start_mark)
+            return node
+        return super().compose_node(parent, index)
 
 
 Loader.yaml_implicit_resolvers = {
@@ -49,11 +64,17 @@ Loader.add_implicit_resolver(
     list("-+0123456789."))
 
 
-def compose(text: str):
+def compose(text: str, aliases: dict | None = None):
     """The node graph of ``text`` (``None`` if empty), once depth, size after alias
-    expansion, recursive aliases and duplicate keys have been checked."""
+    expansion, recursive aliases and duplicate keys have been checked; the uses of aliases
+    go into ``aliases`` if given (see :class:`Loader`)."""
     check_depth(text)
-    node = yaml.compose(text, Loader=Loader)
+    loader = Loader(text)
+    loader.alias_uses = aliases
+    try:
+        node = loader.get_single_node()
+    finally:
+        loader.dispose()
     if node is not None:
         check_nodes(node)
     return node
@@ -96,6 +117,40 @@ def read_regular(p: Path) -> bytes:
     if len(raw) > limits.MAX_YAML_BYTES:
         raise Refused(f"larger than {limits.MAX_YAML_BYTES:,} bytes (the limit of a config)")
     return raw
+
+
+def missing(p: Path) -> str | None:
+    """Why ``p`` names no file, or ``None`` if it does: ``"no such file"``, ``"no such
+    file (a dangling symbolic link)"``, ``"a symbolic link loop (a -> b -> a)"`` (ELOOP:
+    the links never reach a file, which ``Path.exists`` reports as missing), or another
+    reason the system gives."""
+    try:
+        os.stat(p)
+        return None
+    except OSError as exc:
+        if exc.errno == errno.ELOOP:
+            return "a symbolic link loop" + (f" ({_chain(p)})" if p.is_symlink() else " in its path")
+        if exc.errno == errno.ENOENT:
+            return "no such file" + (" (a dangling symbolic link)" if p.is_symlink() else "")
+        if exc.errno == errno.ENOTDIR:
+            return "no such file (a part of its path is not a directory)"
+        return f"cannot be read ({exc.strerror})"
+
+
+def _chain(p: Path, limit: int = 8) -> str:
+    """``a -> b -> a``: the links from ``p`` until one repeats (at most ``limit`` shown)."""
+    seen, names, cur = set(), [str(p)], p
+    while cur.is_symlink() and len(names) <= limit:
+        key = os.path.realpath(cur.parent) + os.sep + cur.name
+        if key in seen:
+            break
+        seen.add(key)
+        target = Path(os.readlink(cur))
+        names.append(str(target))
+        cur = target if target.is_absolute() else cur.parent / target
+    else:
+        names.append("...")
+    return " -> ".join(names)
 
 
 def check_depth(text: str) -> None:

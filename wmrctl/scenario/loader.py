@@ -9,9 +9,7 @@ as numbers, as YAML 1.2 does (:class:`guards.Loader`).
 """
 from __future__ import annotations
 
-import difflib
 import math
-import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -19,7 +17,7 @@ from typing import Any
 import yaml
 from pydantic import BaseModel, ValidationError
 
-from . import guards, limits
+from . import guards, limits, messages, nodes
 
 
 class ConfigError(Exception):
@@ -33,38 +31,45 @@ class ConfigError(Exception):
 
 @dataclass
 class Document:
+    """Parsed data, and where their fields were written.  ``lines`` and ``notes`` (how a
+    value was reached, e.g. through an alias) are keyed by field paths of the *file*;
+    ``remap`` maps a data path prefix to the file's path of it, for data built from several
+    places (a compare's run: its controller block from ``gains.<type>``; a sweep's job)."""
+
     path: Path | None
     data: Any
     lines: dict[tuple, int] = field(default_factory=dict)  # field path -> 1-based line
+    notes: dict[tuple, str] = field(default_factory=dict)
+    remap: dict[tuple, tuple] = field(default_factory=dict)
+
+    def source(self, loc: tuple) -> tuple[tuple, int]:
+        """``(file path of the longest remapped prefix of loc, its length)``; ``((), 0)``
+        without a remap."""
+        loc = tuple(loc)
+        for n in range(len(loc), -1, -1):
+            if loc[:n] in self.remap:
+                return self.remap[loc[:n]], n
+        return (), 0
+
+    def _up(self, table: dict, loc: tuple):
+        prefix, n = self.source(loc)
+        loc = prefix + tuple(loc)[n:]
+        while loc:
+            if loc in table:
+                return table[loc]
+            loc = loc[:-1]
+        return table.get(())
 
     def line_of(self, loc: tuple) -> int | None:
-        loc = tuple(loc)
-        while loc:
-            if loc in self.lines:
-                return self.lines[loc]
-            loc = loc[:-1]
-        return self.lines.get((), None)
+        return self._up(self.lines, loc)
+
+    def note_of(self, loc: tuple) -> str | None:
+        return self._up(self.notes, loc)
 
 
-def _where(path: Path | None, line: int | None, col: int | None = None) -> str:
-    s = str(path) if path is not None else "<input>"
-    if line is not None:
-        s += f":{line}"
-        if col is not None:
-            s += f":{col}"
-    return s
-
-
-def _walk(node, prefix: tuple, out: dict[tuple, int]) -> None:
-    if isinstance(node, yaml.MappingNode):
-        for k, v in node.value:
-            key = k.value if isinstance(k, yaml.ScalarNode) else str(k)
-            out[prefix + (key,)] = k.start_mark.line + 1
-            _walk(v, prefix + (key,), out)
-    elif isinstance(node, yaml.SequenceNode):
-        for i, v in enumerate(node.value):
-            out[prefix + (i,)] = v.start_mark.line + 1
-            _walk(v, prefix + (i,), out)
+_where = messages.where
+_dotted = messages.dotted
+validation_lines = messages.validation_lines
 
 
 def parse(text: str, path: Path | None = None) -> Document:
@@ -79,8 +84,9 @@ def parse(text: str, path: Path | None = None) -> Document:
         stripped = line.lstrip(" ")
         if stripped.startswith("\t"):
             raise ConfigError(path, [f"{_where(path, n, len(line) - len(stripped) + 1)}: tab used for indentation; YAML needs spaces"])
+    aliases: dict = {}
     try:
-        node = guards.compose(text)
+        node = guards.compose(text, aliases)
         data = yaml.load(text, Loader=guards.Loader)  # noqa: S506 - a SafeLoader
     except guards.Refused as exc:
         raise ConfigError(path, [f"{_where(path, exc.line)}: {exc}"]) from None
@@ -104,13 +110,12 @@ def parse(text: str, path: Path | None = None) -> Document:
         raise ConfigError(path, [f"{_where(path, None)}: the file is empty; expected a mapping of settings"])
     if not isinstance(data, dict):
         raise ConfigError(path, [f"{_where(path, 1)}: expected a mapping of settings at the top level, found {type(data).__name__}"])
-    lines: dict[tuple, int] = {}
-    if node is not None:
-        _walk(node, (), lines)
+    lines, notes = nodes.lines_of(node, aliases) if node is not None else ({}, {})
+    doc = Document(path=path, data=data, lines=lines, notes=notes)
     bad = _non_finite(data, ())
     if bad:
-        raise ConfigError(path, [f"{_where(path, lines.get(loc))}: {_dotted(loc)}: {v} is not a finite number" for loc, v in bad])
-    return Document(path=path, data=data, lines=lines)
+        raise ConfigError(path, [messages.line(doc, loc, f"{v} is not a finite number") for loc, v in bad])
+    return doc
 
 
 def _non_finite(data, prefix):
@@ -131,6 +136,32 @@ def read(path: Path | str) -> Document:
     return parse(read_text(path), Path(path))
 
 
+KIND_KEYS = {"sweep": "axes or base", "compare": "controllers, variants, gains or scenario", "tune": "kind: tune",
+              "falsify": "kind: falsify"}
+
+
+def read_base(ref: str, path: Path | None, owner: Document | None = None, field: tuple = ("base",), of: str = "a sweep file") -> Document:
+    """The scenario file that ``field`` of the file at ``path`` names (relative to that
+    file).  A base that is itself a sweep, compare or search file is an error at the line
+    of ``field``: a base must be a scenario."""
+    from .detect import detect
+
+    p = Path(ref)
+    if not p.is_absolute():
+        p = (path.parent if path is not None else Path.cwd()) / p
+    at = f"{_where(path, owner.line_of(field) if owner is not None else None)}: {_dotted(field)}"
+    try:
+        text = read_text(p)
+    except ConfigError as exc:  # missing, a link loop, not a regular file, ...: say who refers to it
+        raise ConfigError(p, [f"{at}: {ln}" for ln in exc.lines]) from None
+    doc = parse(text, p)
+    kind = detect(doc.data)
+    if kind != "scenario":
+        raise ConfigError(path, [f"{at}: {ref} is a {kind} file (it has {KIND_KEYS[kind]}); the base of {of} "
+                                 "must be a scenario file"])
+    return doc
+
+
 def read_text(path: Path | str) -> str:
     """The text of one config file, for every reader of a user's file.
 
@@ -138,8 +169,9 @@ def read_text(path: Path | str) -> str:
     most :data:`limits.MAX_YAML_BYTES`: the file is opened without blocking, its kind
     checked on the open descriptor, and the read bounded even if the file grows."""
     p = Path(path)
-    if not p.exists():
-        raise ConfigError(p, [f"{p}: no such file" + (" (a dangling symbolic link)" if p.is_symlink() else "")])
+    why = guards.missing(p)
+    if why is not None:
+        raise ConfigError(p, [f"{p}: {why}"])
     if p.is_dir():
         raise ConfigError(p, [f"{p}: is a directory, expected a YAML file"])
     try:
@@ -157,125 +189,17 @@ def read_text(path: Path | str) -> str:
     return text
 
 
-def _dotted(loc) -> str:
-    out = ""
-    for part in loc:
-        if isinstance(part, int):
-            out += f"[{part}]"
-        else:
-            out += ("." if out else "") + str(part)
-    return out or "(top level)"
-
-
-def _data_loc(data, loc) -> tuple:
-    """Drop the entries of a pydantic error location that are not in the data
-    (discriminator tags such as ``controller.nndsc.k1`` -> ``controller.k1``)."""
-    cur = data
-    out = []
-    for part in loc:
-        if isinstance(cur, dict) and part in cur:
-            out.append(part)
-            cur = cur[part]
-        elif isinstance(cur, list) and isinstance(part, int) and 0 <= part < len(cur):
-            out.append(part)
-            cur = cur[part]
-        elif isinstance(cur, dict) or isinstance(cur, list):
-            if isinstance(part, str) and part.startswith(("function-", "tagged-union")):
-                continue
-            if isinstance(cur, dict) and isinstance(part, str) and part not in cur and _is_tag(part):
-                continue
-            out.append(part)
-            cur = None
-        else:
-            out.append(part)
-            cur = None
-    return tuple(out)
-
-
-def _tags_for(loc: tuple) -> str:
-    """The types a tagged section takes, when pydantic does not say (a missing tag)."""
-    from .schema import CONTROLLER_TYPES
-
-    names = [p for p in loc if isinstance(p, str)]
-    if names and names[-1] == "controller":
-        return ", ".join(f"'{t}'" for t in CONTROLLER_TYPES)
-    if "disturbances" in names:
-        return "'friction', 'step', 'sine'"
-    return "'constant', 'step', 'ramp', 'sine'"
-
-
-def _is_tag(part: str) -> bool:
-    from .schema import CONTROLLER_TYPES
-
-    return part in CONTROLLER_TYPES or part in {"constant", "step", "ramp", "sine", "friction"}
-
-
-def _all_fields(model: type[BaseModel], seen=None) -> set[str]:
-    seen = set() if seen is None else seen
-    if model in seen:
-        return set()
-    seen.add(model)
-    names = set(model.model_fields)
-    for f in model.model_fields.values():
-        for sub in _models_in(f.annotation):
-            names |= _all_fields(sub, seen)
-    return names
-
-
-def _models_in(tp) -> list[type[BaseModel]]:
-    import typing
-
-    if isinstance(tp, type) and issubclass(tp, BaseModel):
-        return [tp]
-    out = []
-    for a in typing.get_args(tp):
-        out += _models_in(a)
-    return out
-
-
-def validation_lines(exc: ValidationError, doc: Document, model: type[BaseModel]) -> list[str]:
-    """One line per error: ``file:line: field.path: message``."""
-    lines = []
-    known = _all_fields(model)
-    for err in exc.errors(include_url=False):
-        loc = _data_loc(doc.data, err["loc"])
-        msg = err["msg"]
-        if err["type"] == "extra_forbidden":
-            key = str(loc[-1]) if loc else ""
-            guess = difflib.get_close_matches(key, sorted(known), n=1, cutoff=0.6)
-            msg = "unknown key" + (f"; did you mean '{guess[0]}'?" if guess else "")
-        elif err["type"] == "missing":
-            msg = "required field is missing"
-        elif err["type"] == "union_tag_invalid":
-            loc = loc + ("type",)
-            ctx = err.get("ctx", {})
-            msg = f"unknown type {ctx.get('tag')!r}; expected one of {ctx.get('expected_tags')}"
-        elif err["type"] == "union_tag_not_found":
-            tags = err.get("ctx", {}).get("expected_tags") or _tags_for(loc)
-            msg = f"'type' is missing; expected one of {tags}"
-        elif err["type"] in ("float_type", "int_type", "bool_type") and isinstance(err.get("input"), str) \
-                and guards.is_number(err["input"]):
-            msg = f"a number given as a quoted string; write it without quotes (got {err['input']!r})"
-            lines.append(f"{_where(doc.path, doc.line_of(loc))}: {_dotted(loc)}: {msg}")
-            continue
-        elif msg.startswith("Value error, "):
-            msg = msg[len("Value error, "):]
-            named = re.match(r"^([a-z_]+(?:\.[a-z_0-9]+)+) ", msg)
-            if named:  # a cross-field check that names its field: point at that field
-                loc = loc + tuple(named[1].split("."))
-                msg = msg[len(named[1]):].lstrip()
-        if "input" in err and err["type"] not in ("missing", "extra_forbidden") and not isinstance(err["input"], (dict, list)):
-            msg += f" (got {err['input']!r})"
-        lines.append(f"{_where(doc.path, doc.line_of(loc))}: {_dotted(loc)}: {msg}")
-    return lines
-
-
 def validate(doc: Document, model: type[BaseModel]):
-    """Validate a parsed document against ``model``; raise :class:`ConfigError`."""
+    """Validate a parsed document against ``model``; raise :class:`ConfigError`.  A model
+    with a private ``_source`` (compare, sweep) keeps the document, so that the scenarios
+    it expands into later name the lines of the file."""
     try:
-        return model.model_validate(doc.data)
+        obj = model.model_validate(doc.data)
     except ValidationError as exc:
         raise ConfigError(doc.path, validation_lines(exc, doc, model)) from None
+    if "_source" in getattr(model, "__private_attributes__", {}):
+        obj._source = doc  # where its parts were written, for errors found when it is expanded
+    return obj
 
 
 def dump(data: Any) -> str:
@@ -311,32 +235,42 @@ def set_dotted(data: dict, assignment: str) -> None:
 
 
 def set_path(data: dict, key: str, value: Any, origin: str | None = None) -> None:
-    """Set ``data[a][b]... = value`` for a dotted ``key`` (list items by index)."""
+    """Set ``data[a][b]... = value`` for a dotted ``key`` (list items by index).  A missing
+    section is made; a list is never made or grown: an index into a list that is not there,
+    or past its end, is an error saying how many entries the list has."""
     origin = origin or key
     parts = key.split(".")
-    cur = data
-    for i, part in enumerate(parts[:-1]):
+    cur: Any = data
+    for i, part in enumerate(parts):
+        here, last = ".".join(parts[:i]), i == len(parts) - 1
         if isinstance(cur, list):
-            try:
-                cur = cur[int(part)]
-                continue
-            except (ValueError, IndexError):
-                raise ConfigError(None, [f"{origin}: {'.'.join(parts[:i + 1])} is not an index of the list"]) from None
-        nxt = cur.get(part)
-        if nxt is None:
-            nxt = {}
-            cur[part] = nxt
-        elif not isinstance(nxt, (dict, list)):
+            part = _index(cur, part, here, origin)
+        elif not last:
+            nxt = cur.get(part)
+            if nxt is None and parts[i + 1].isdigit():
+                what = "is null" if part in cur else "does not exist"
+                raise ConfigError(None, [f"{origin}: {'.'.join(parts[:i + 1])} {what}, so it has no entry {parts[i + 1]}; "
+                                         f"give the whole list (e.g. {'.'.join(parts[:i + 1])}=[...])"])
+            if nxt is None:
+                cur[part] = {}
+        if last:
+            cur[part] = value
+            return
+        if not isinstance(cur[part], (dict, list)):
             raise ConfigError(None, [f"{origin}: {'.'.join(parts[:i + 1])} is a value, not a section"])
-        cur = nxt
-    last = parts[-1]
-    if isinstance(cur, list):
-        try:
-            cur[int(last)] = value
-        except (ValueError, IndexError):
-            raise ConfigError(None, [f"{origin}: {last} is not an index of the list"]) from None
-    else:
-        cur[last] = value
+        cur = cur[part]
+
+
+def _index(items: list, part: str, here: str, origin: str) -> int:
+    n = len(items)
+    has = f"{here} has {n} entr{'y' if n == 1 else 'ies'}" + (f" (indices 0 to {n - 1})" if n > 1 else " (index 0)" if n else "")
+    try:
+        i = int(part)
+    except ValueError:
+        raise ConfigError(None, [f"{origin}: {here} is a list: give an index, not {part!r}; {has}"]) from None
+    if not -n <= i < n:
+        raise ConfigError(None, [f"{origin}: {has}; index {i} was asked for"])
+    return i
 
 
 def load(path: Path | str, model: type[BaseModel], overrides: list[str] | None = None):
