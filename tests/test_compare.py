@@ -96,7 +96,7 @@ def test_override_forms_reach_exactly_the_controllers_that_have_the_field(sets, 
     (["dsc.kk1=3"], ["dsc"], "did you mean dsc.k1?"),
     (["controller.type=dsc"], ["nndsc"], "not by controller.type"),
     (["controller=3"], ["nndsc"], "give a field"),
-    (["controller.k1=-1"], ["dsc", "nndsc"], "[dsc] <input>: controller.k1: Input should be greater than 0"),
+    (["controller.k1=-1"], ["dsc", "nndsc"], "[dsc] <input>: --set controller.k1: Input should be greater than 0"),
 ])
 def test_override_nobody_can_take_is_a_config_error_and_writes_nothing(runner, tmp_path, sets, ctrls, needle):
     args = ["compare", *ctrls, "-o", str(tmp_path / "r"), *SHORT]
@@ -114,7 +114,7 @@ def test_typeless_controller_block_of_the_base_applies_to_all_that_have_the_fiel
     got = _gains(load(path))
     assert got["dsc"].k1 == 6 and got["nndsc-obs"].k1 == 6 and got["nndsc-obs"].observer.c2 == 25
     path.write_text("name: c\ncontrollers: [dsc]\nscenario:\n  controller: {m1: 0.1}\n")
-    with pytest.raises(ConfigError, match="scenario.controller: none of the compared controllers .dsc. has the field m1"):
+    with pytest.raises(ConfigError, match=r"c.yaml:4: scenario.controller.m1: none of the compared controllers .dsc. has the field m1"):
         scenarios(load(path), path)
 
 

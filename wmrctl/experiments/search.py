@@ -22,6 +22,7 @@ from ..engine.evaluate import Evaluator
 from ..outputs.objectives import PENALTY
 from ..scenario import loader
 from ..scenario.schema import Scenario
+from ..scenario.bases import member_document
 from ..scenario.search import Bound, resolve_base
 from ..scenario.sweep import apply
 
@@ -68,9 +69,9 @@ class Member:
 def members(cfg, path: Path | None) -> list[Member]:
     """The scenario set: the base with each member's overrides (the base alone if none);
     each is validated here, so a bad set is a config error before anything runs."""
-    base, base_path = resolve_base(cfg.base, path)
+    base, base_path = resolve_base(cfg.base, path, cfg._source)
     out = []
-    for m in cfg.scenarios or [None]:
+    for i, m in enumerate(cfg.scenarios or [None]):
         label = m.label if m is not None else "base"
         data = apply(base, dict(m.set)) if m is not None else dict(base)
         data["name"] = re.sub(r"[^A-Za-z0-9._-]+", "_", f"{cfg.name}-{label}")[:80]
@@ -80,7 +81,7 @@ def members(cfg, path: Path | None) -> list[Member]:
             from pydantic import ValidationError
 
             if isinstance(exc, ValidationError):
-                doc = loader.Document(base_path, data, {})
+                doc = member_document(cfg, path, data, i if m is not None else None)
                 raise loader.ConfigError(path, [f"scenarios[{label}]: {ln}" for ln in loader.validation_lines(exc, doc, Scenario)]) from None
             raise
         out.append(Member(label, data))

@@ -23,7 +23,7 @@ import difflib
 from pathlib import Path
 from typing import Any, Optional
 
-from pydantic import BaseModel, Field, ValidationError, model_validator
+from pydantic import BaseModel, Field, PrivateAttr, ValidationError, model_validator
 
 from . import loader as yamlio
 from .schema import CONTROLLER_MODELS, CONTROLLER_TYPES, NAME_RE, Expect, Scenario, Strict
@@ -50,6 +50,8 @@ class CompareConfig(Strict):
     variants: list[Variant] = Field(default_factory=list, description="Variants run for every controller; none means the base scenario only.")
     figures: list[str] = Field(default_factory=lambda: ["standard"], description="Figure sets: standard, velocity_error_variants.")
     expect: Optional[Expect] = Field(None, description="Expected metrics for `wmrctl check` (run labels as in metrics.csv).")
+    _source: Any = PrivateAttr(None)  # the loader's Document: the lines of the file, for the runs' errors
+    _overrides: dict = PrivateAttr(default_factory=dict)  # ("scenario" | "gains", type, ...field) -> "--set KEY"
 
     @model_validator(mode="after")
     def _check(self):
@@ -158,6 +160,7 @@ def apply_overrides(cfg: CompareConfig, overrides: list[str] | None, strict: boo
     gains = copy.deepcopy(cfg.gains)
     ctrls = list(cfg.controllers)
     applied: dict[str, list[str]] = {}
+    set_by: dict[tuple, str] = {}
     for a in overrides or []:
         holder: dict = {}
         yamlio.set_dotted(holder, a)  # parses key=value, with its errors
@@ -190,11 +193,19 @@ def apply_overrides(cfg: CompareConfig, overrides: list[str] | None, strict: boo
                     raise yamlio.ConfigError(None, [f"{origin}: {head} is not among the compared controllers ({', '.join(ctrls)})"])
             for c in targets:
                 yamlio.set_path(gains.setdefault(c, {}), field, copy.deepcopy(value), origin=origin)
+                set_by[("gains", c) + _loc(field)] = origin
             applied[a] = targets
         else:
             yamlio.set_path(scenario, key, value, origin=origin)
+            set_by[("scenario",) + _loc(key)] = origin
             applied[a] = ["scenario"]
-    return cfg.model_copy(update={"scenario": scenario, "gains": gains}), applied
+    out = cfg.model_copy(update={"scenario": scenario, "gains": gains})
+    out._overrides = {**cfg._overrides, **set_by}
+    return out, applied
+
+
+def _loc(key: str) -> tuple:
+    return tuple(int(x) if x.isdigit() else x for x in key.split("."))
 
 
 def controller_block(cfg: CompareConfig, c: str, path: Path | None = None) -> dict:
@@ -209,7 +220,9 @@ def controller_block(cfg: CompareConfig, c: str, path: Path | None = None) -> di
             if has_field(c, [k]):
                 block[k] = copy.deepcopy(v)
             elif not any(has_field(x, [k]) for x in cfg.controllers):
-                raise yamlio.ConfigError(path, [_no_such_field("scenario.controller", k, list(cfg.controllers))])
+                at = _file_document(cfg, path, {"controller": base}, {(): ("scenario",)})
+                where = f"{yamlio.messages.where(path, at.line_of(('controller', k)))}: {yamlio.messages.shown(at, ('controller', k))}"
+                raise yamlio.ConfigError(path, [_no_such_field(where, k, list(cfg.controllers))])
     _merge(block, cfg.gains.get(c, {}))
     block["type"] = c
     return block
@@ -225,16 +238,17 @@ def scenarios(cfg: CompareConfig, path: Path | None = None, controllers: Optiona
         cfg = cfg.model_copy(update={"controllers": list(controllers)})
     variants = cfg.variants or [Variant(label="", set={})]
     out, labels = [], []
-    for v in variants:
+    for vi, v in enumerate(variants):
         for c in ctrls:
             data = copy.deepcopy(cfg.scenario)
             data.pop("expect", None)  # a scenario file used as base: its expectations are not the compare's
             data["controller"] = controller_block(cfg, c, path)
             data.setdefault("name", cfg.name)
             for key, value in v.set.items():
-                yamlio.set_path(data, key, value, origin=f"variants[{v.label}].set.{key}")
+                at = cfg._source.line_of(("variants", vi, "set", key)) if cfg._source is not None and cfg.variants else None
+                yamlio.set_path(data, key, value, origin=f"{yamlio.messages.where(path, at)}: variants[{vi}].set.{key}")
             label = c if not v.label else f"{c} {v.label}"
-            doc = yamlio.Document(path=path, data=data, lines={})
+            doc = _run_document(cfg, path, data, c, vi if cfg.variants else None)
             try:
                 out.append(Scenario.model_validate(data))
             except ValidationError as exc:
@@ -242,6 +256,50 @@ def scenarios(cfg: CompareConfig, path: Path | None = None, controllers: Optiona
                 raise yamlio.ConfigError(path, lines) from None
             labels.append(label)
     return out, labels
+
+
+def _paths(block, prefix: tuple) -> list[tuple]:
+    out = []
+    for k, v in block.items() if isinstance(block, dict) else ():
+        out.append(prefix + (k,))
+        out += _paths(v, prefix + (k,))
+    return out
+
+
+def _run_document(cfg: CompareConfig, path: Path | None, data: dict, c: str, variant: int | None) -> yamlio.Document:
+    """The document of one run for its errors: each part of the run's data mapped to where
+    the compare file wrote it (the base under ``scenario``, the controller block under
+    ``gains.<type>`` field by field, a variant's ``set`` keys), later entries winning."""
+    src = cfg._source if cfg._source is not None else yamlio.Document(path, {})
+    remap: dict[tuple, tuple] = {(): ("scenario",), ("controller",): ("scenario", "controller")}
+    if c in cfg.controllers and "controllers" in (src.data or {}):
+        remap[("controller", "type")] = ("controllers", cfg.controllers.index(c))
+    for p in _paths(cfg.gains.get(c, {}), ()):
+        prefix, n = src.source(("gains", c) + p)
+        if prefix + (("gains", c) + p)[n:] in src.lines:  # written in the file (not a --set folded into gains)
+            remap[("controller",) + p] = ("gains", c) + p
+    for where, origin in cfg._overrides.items():  # from the command line: shown as given there
+        if where[0] == "scenario":
+            remap[where[1:]] = (origin,)
+        elif where[1] == c:
+            remap[("controller",) + where[2:]] = (origin,)
+    if variant is not None:
+        for key in cfg.variants[variant].set:
+            remap[_loc(key)] = ("variants", variant, "set", key)
+    return _file_document(cfg, path, data, remap)
+
+
+def _file_document(cfg: CompareConfig, path: Path | None, data: dict, remap: dict[tuple, tuple]) -> yamlio.Document:
+    """A document of ``data`` whose paths ``remap`` maps to paths of the compare, and on
+    to the file's (a scenario file used as a compare has no `scenario:` of its own)."""
+    src = cfg._source if cfg._source is not None else yamlio.Document(path, {})
+    file_remap = {}
+    for k, t in remap.items():
+        if cfg._source is None and not t[0].startswith("--set"):
+            continue  # no file: the run's own paths
+        prefix, n = src.source(t)
+        file_remap[k] = prefix + t[n:]
+    return yamlio.Document(path, data, src.lines, src.notes, file_remap)
 
 
 def resolved(cfg: CompareConfig, path: Path | None = None) -> dict:

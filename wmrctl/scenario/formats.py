@@ -75,8 +75,9 @@ def load_compare(path: Optional[Path], overrides: list[str] | None = None, contr
             data = {"name": doc.data.get("name", "compare"), "scenario": doc.data}
         else:
             data = doc.data
-        cfg = yamlio.validate(yamlio.Document(path, data, doc.lines if data is doc.data else
-                                              {("scenario",) + k: v for k, v in doc.lines.items()}), compare.CompareConfig)
+        # a scenario file as the base: its paths are the compare's scenario.*
+        cfg = yamlio.validate(doc if data is doc.data else yamlio.Document(path, data, doc.lines, doc.notes, {("scenario",): ()}),
+                              compare.CompareConfig)
     if controllers:
         bad = [c for c in controllers if c not in compare.CONTROLLER_TYPES]
         if bad:

@@ -13,9 +13,10 @@ which is negative exactly when some bound is violated.
 from __future__ import annotations
 
 from pathlib import Path
+from types import SimpleNamespace
 from typing import Any, Literal, Optional, Union
 
-from pydantic import Field, model_validator
+from pydantic import Field, PrivateAttr, model_validator
 
 from .base import NAME_RE, Strict
 from .metric_names import METRIC_COLUMNS
@@ -127,6 +128,7 @@ class _SearchFile(Strict):
     scenarios: list[Member] = Field(default_factory=list, description="The scenario set (none: the base alone).")
     params: dict[str, Bound] = Field(description="Searched fields: dotted.field -> interval.")
     search: Search = Field(default_factory=Search, description="Optimiser budget and seed.")
+    _source: Any = PrivateAttr(None)  # the loader's Document: the line of `base:` for its errors
 
     @model_validator(mode="after")
     def _check(self):
@@ -177,18 +179,12 @@ def model_for(data: dict):
     return SEARCH_MODELS[kind]
 
 
-def resolve_base(base: Union[str, dict], path: Path | None) -> tuple[dict, Path | None]:
-    """The base scenario as data, reading it (relative to the search file) if it is a path."""
-    import copy
+def resolve_base(base: Union[str, dict], path: Path | None, owner=None) -> tuple[dict, Path | None]:
+    """The base scenario as data, reading it (relative to the search file) if it is a path
+    (a scenario file: see :func:`loader.read_base`; ``owner`` is the search file's document)."""
+    from .bases import base_document
 
-    from . import loader
-
-    if isinstance(base, str):
-        p = Path(base)
-        if not p.is_absolute():
-            p = (path.parent if path is not None else Path.cwd()) / p
-        doc = loader.read(p)
-        data = copy.deepcopy(doc.data)
-        data.pop("expect", None)
-        return data, p
-    return copy.deepcopy(base), path
+    holder = SimpleNamespace(base=base, _source=owner)
+    doc = base_document(holder, path, of=f"a {owner.data.get('kind', 'search') if owner is not None else 'search'} file")
+    doc.data.pop("expect", None)
+    return doc.data, doc.path

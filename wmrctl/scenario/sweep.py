@@ -18,15 +18,16 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any, Literal, Optional, Union
 
-from pydantic import Field, ValidationError, field_validator, model_validator
+from pydantic import Field, PrivateAttr, ValidationError, field_validator, model_validator
 
 from . import limits
 from . import loader as yamlio
 from .axes import Lazy, Rows, axis_length, parse_values
+from .bases import base_data, base_document, in_file, job_context
 from .schema import NAME_RE, Expect, Scenario, Strict
 
 MAX_JOBS_WITHOUT_YES = limits.MAX_JOBS_WITHOUT_YES
-__all__ = ["parse_values", "axis_length", "Rows"]  # re-exported: the value forms live in axes.py
+__all__ = ["parse_values", "axis_length", "Rows", "base_data", "base_document"]  # re-exported: value forms in axes.py, bases in bases.py
 
 
 ValueSpec = Union[list[Any], str]
@@ -100,6 +101,7 @@ class SweepConfig(Strict):
     plot_metrics: list[str] = Field(default_factory=lambda: ["ss_max_abs_error_phi", "ss_max_abs_error_v", "settling_time_v"],
                                     description="Metrics drawn against each axis (and as heatmaps for two-axis grids).")
     expect: Optional[Expect] = Field(None, description="Expected metrics for `wmrctl check` (run labels: job ids such as job-00003).")
+    _source: Any = PrivateAttr(None)  # the loader's Document: the lines of the file, for the jobs' errors
 
     @model_validator(mode="after")
     def _check(self):
@@ -118,20 +120,32 @@ class Job:
     and validated when first asked for, so that listing jobs (ids, values, controller)
     costs neither a copy of the base nor a validation."""
 
-    __slots__ = ("job_id", "values", "_data", "_scenario", "_path", "_base")
+    __slots__ = ("job_id", "values", "_data", "_scenario", "_path", "_base", "_doc")
 
     def __init__(self, job_id: str, values: dict[str, Any], scenario: Scenario | None = None,
-                 data: dict | None = None, path: Path | None = None, base: tuple[dict, str] | None = None):
+                 data: dict | None = None, path: Path | None = None, base: tuple[dict, str] | None = None,
+                 doc: Optional[tuple] = None):
         self.job_id, self.values, self._scenario, self._data, self._path = job_id, values, scenario, data, path
         self._base = base  # (base data, sweep name): the data are made from them when needed
+        self._doc = doc  # (the sweep's document, axis origins, axis paths): where an error of the job points
 
     @property
     def data(self) -> dict:
         if self._data is None:
             base, name = self._base
-            self._data = apply(base, self.values)
+            self._data = apply(base, self.values, self._doc[1] if self._doc else None)
             self._data["name"] = f"{name}-{self.job_id}"
         return self._data
+
+    def _document(self) -> yamlio.Document:
+        """The job's data for its errors: each swept field mapped to its axis in the sweep
+        file, every other field to the base (inline: where it was written; a base file: the
+        line of `base:`)."""
+        if self._doc is None:
+            return yamlio.Document(self._path, self.data, {})
+        src, locs = self._doc[0], self._doc[2]
+        remap = {(): ("base",)} | {tuple(int(x) if x.isdigit() else x for x in k.split(".")): locs[k] for k in self.values if k in locs}
+        return in_file(src, self.data, remap)
 
     @property
     def scenario(self) -> Scenario:
@@ -139,8 +153,7 @@ class Job:
             try:
                 self._scenario = Scenario.model_validate(self.data)
             except ValidationError as exc:
-                doc = yamlio.Document(self._path, self.data, {})
-                lines = [f"{self.job_id} {self.values}: {ln}" for ln in yamlio.validation_lines(exc, doc, Scenario)]
+                lines = [f"{self.job_id} {self.values}: {ln}" for ln in yamlio.validation_lines(exc, self._document(), Scenario)]
                 raise yamlio.ConfigError(self._path, lines) from None
         return self._scenario
 
@@ -183,18 +196,9 @@ def value_rows(cfg: SweepConfig) -> list[dict[str, Any]]:
     return list(Rows(cfg))
 
 
-def base_data(cfg: SweepConfig, path: Path | None) -> tuple[dict, Path | None]:
-    """The base scenario as plain data (reading it if ``base`` is a path)."""
-    if isinstance(cfg.base, str):
-        p = Path(cfg.base)
-        if not p.is_absolute():
-            p = (path.parent if path is not None else Path.cwd()) / p
-        doc = yamlio.read(p)
-        return copy.deepcopy(doc.data), p
-    return copy.deepcopy(cfg.base), path
-
-
-def apply(base: dict, values: dict[str, Any]) -> dict:
+def apply(base: dict, values: dict[str, Any], origins: dict[str, str] | None = None) -> dict:
+    """The base with ``values`` set (dotted keys); ``origins`` name where each key was
+    given, for its errors (default ``axis KEY``)."""
     data = copy.deepcopy(base)
     new_type = values.get("controller.type")
     if new_type is not None:
@@ -207,7 +211,7 @@ def apply(base: dict, values: dict[str, Any]) -> dict:
                 data["controller"]["k_projection"] = copy.deepcopy(ctrl["k_projection"])
     for key, value in values.items():
         if key != "controller.type":
-            yamlio.set_path(data, key, value, origin=f"axis {key}")
+            yamlio.set_path(data, key, value, origin=(origins or {}).get(key, f"axis {key}"))
         else:
             data.setdefault("controller", {})["type"] = value
     return data
@@ -220,6 +224,7 @@ class Jobs(Lazy):
 
     def __init__(self, cfg: SweepConfig, path: Path | None, base: dict, limit: int | None = None):
         self.cfg, self.path, self.base = cfg, path, base
+        self.context = job_context(cfg, path)
         self.rows = Rows(cfg)
         self.total = len(self.rows)
         self.n = self.total if limit is None else min(limit, self.total)
@@ -227,7 +232,7 @@ class Jobs(Lazy):
         self._kept: list[Job] | None = None
 
     def job(self, i: int) -> Job:
-        return Job(f"job-{i:0{self.width}d}", self.rows[i], path=self.path, base=(self.base, self.cfg.name))
+        return Job(f"job-{i:0{self.width}d}", self.rows[i], path=self.path, base=(self.base, self.cfg.name), doc=self.context)
 
     def item(self, i: int) -> Job:
         return self._kept[i] if self._kept is not None else self.job(i)
@@ -254,14 +259,14 @@ class Jobs(Lazy):
 def expand(cfg: SweepConfig, path: Path | None = None, limit: int | None = None, check: bool = True) -> Jobs:
     """The jobs of a sweep, lazily; with ``check`` every job is validated now (a job whose
     values make an invalid scenario is a config error), without keeping large sweeps."""
-    base, base_path = base_data(cfg, path)
-    base.pop("expect", None)
+    doc = base_document(cfg, path)
+    doc.data.pop("expect", None)
     try:
-        Scenario.model_validate(base)
+        Scenario.model_validate(doc.data)
     except ValidationError as exc:
-        doc = yamlio.Document(base_path, base, {})
-        raise yamlio.ConfigError(base_path, ["base: " + ln for ln in yamlio.validation_lines(exc, doc, Scenario)]) from None
-    jobs = Jobs(cfg, path, base, limit)
+        lines = yamlio.validation_lines(exc, doc, Scenario)
+        raise yamlio.ConfigError(doc.path, lines if doc.path == path else ["base: " + ln for ln in lines]) from None
+    jobs = Jobs(cfg, path, doc.data, limit)
     return jobs.validate() if check else jobs
 
 
@@ -273,8 +278,7 @@ def load(path: Path, axis_overrides: list[str] | None = None, base_overrides: li
     if is_scenario_file(doc.data):
         name = doc.data.get("name") if isinstance(doc.data.get("name"), str) else Path(path).stem
         base = {k: v for k, v in doc.data.items() if k != "expect"}
-        lines = {("base",) + k: v for k, v in doc.lines.items()}
-        doc = yamlio.Document(doc.path, {"name": name, "base": base, "axes": {}}, lines)
+        doc = yamlio.Document(doc.path, {"name": name, "base": base, "axes": {}}, doc.lines, doc.notes, {("base",): ()})
         if not axis_overrides:
             raise yamlio.ConfigError(path, [f"{path}: a scenario file swept directly needs at least one --axis key=values"])
     data = doc.data
@@ -293,6 +297,7 @@ def load(path: Path, axis_overrides: list[str] | None = None, base_overrides: li
         axes = data.setdefault("axes", {})
         where = "zip" if key.strip() in (axes.get("zip") or {}) else "grid"
         axes.setdefault(where, {})[key.strip()] = spec
+        doc.lines.pop(("axes", where, key.strip()), None)  # no longer the file's axis
     cfg = yamlio.validate(doc, SweepConfig)
     if base_overrides:
         base, _ = base_data(cfg, path)
