@@ -185,7 +185,13 @@ CASES = {
     "msg-dsc-has-no-k-projection": ({"c.yaml": "controller: {type: dsc, k_projection: {enabled: false}}\n"}, ["simulate", "{d}/c.yaml"], 2, CFG,
                                     "c.yaml:1: controller.k_projection: not a field of the dsc controller; nndsc, nndsc-obs have it", 0),
     "msg-set-field-of-another-type": ({"c.yaml": "controller: {type: dsc}\n"}, ["simulate", "{d}/c.yaml", "--set", "controller.rbf.nodes=3"],
-                                      2, CFG, "controller.rbf: not a field of the dsc controller; nndsc, nndsc-obs have it", 0),
+                                      2, CFG, "{d}/c.yaml: --set controller.rbf.nodes: not a field of the dsc controller; nndsc, nndsc-obs have it", 0),
+    "msg-axis-makes-a-section-of-another-type": ({"s.yaml": "name: s\nbase: {controller: {type: dsc}}\naxes:\n  grid:\n    controller.rbf.nodes: [3, 5]\n"},
+                                                 ["sweep", "{d}/s.yaml"], 2, CFG,
+                                                 "{d}/s.yaml:5: axes.grid.controller.rbf.nodes: not a field of the dsc controller; nndsc, nndsc-obs have it", 0),
+    "msg-variant-makes-a-section-of-another-type": ({"c.yaml": "controllers: [dsc]\nvariants:\n  - {label: v, set: {controller.rbf.nodes: 3}}\n"},
+                                                    ["compare", "--config", "{d}/c.yaml", "-o", "{d}/../results"], 2, CFG,
+                                                    "[dsc v] {d}/c.yaml:3: variants[0].set.controller.rbf.nodes: not a field of the dsc controller", 0),
     "msg-compare-gains-field-of-another-type": ({"c.yaml": "controllers: [dsc, nndsc]\ngains:\n  dsc:\n    rbf: {nodes: 5}\n"},
                                                 ["compare", "--config", "{d}/c.yaml", "-o", "{d}/../results"], 2, CFG,
                                                 "[dsc] {d}/c.yaml:4: gains.dsc.rbf: not a field of the dsc controller; nndsc, nndsc-obs have it", 0),
@@ -252,6 +258,13 @@ CASES = {
                                     2, "invalid {d}/c.yaml", "c.yaml:7: controller.k1: Input should be a valid number (through the alias *g, anchor &g at line 1)", 0),
     "msg-merge-key": ({"c.yaml": "x-defs:\n  c: &c\n    type: dsc\n    k1: abc\nname: a\ncontroller:\n  <<: *c\n  k2: 3\n"}, ["simulate", "{d}/c.yaml"], 2, CFG,
                       "c.yaml:7: controller.k1: Input should be a valid number (got 'abc') (through the alias *c, anchor &c at line 2; this value is at line 4)", 0),
+    "msg-alias-in-compare-gains": ({"c.yaml": "controllers: [dsc, nndsc]\ngains:\n  nndsc: &g {k1: 3, tau: -1}\n  dsc: *g\n"},
+                                   ["compare", "--config", "{d}/c.yaml", "-o", "{d}/../results"], 2, CFG,
+                                   "[dsc] {d}/c.yaml:4: gains.dsc.tau: Input should be greater than or equal to 0.000001 (got -1) "
+                                   "(through the alias *g, anchor &g at line 3)", 0),
+    "msg-alias-in-sweep-axes": ({"s.yaml": "name: s\nbase: {controller: {type: dsc}}\naxes:\n  grid:\n    controller.k1: &v [1, -2]\n"
+                                           "    controller.k2: *v\n"}, ["sweep", "{d}/s.yaml"], 2, CFG,
+                                "{d}/s.yaml:6: axes.grid.controller.k2: Input should be greater than 0 (got -2) (through the alias *v, anchor &v at line 5)", 0),
     "msg-undefined-alias": ({"c.yaml": "name: a\ncontroller:\n  type: dsc\n  k1: *x\n"}, ["simulate", "{d}/c.yaml"], 2, CFG,
                             "c.yaml:4:7: invalid YAML: found undefined alias 'x'", 0),
     # keys that are not text: at their line, shown as keys (not as list indices)

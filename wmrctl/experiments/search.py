@@ -81,7 +81,7 @@ def members(cfg, path: Path | None) -> list[Member]:
             from pydantic import ValidationError
 
             if isinstance(exc, ValidationError):
-                doc = member_document(cfg, path, data, i if m is not None else None)
+                doc = member_document(cfg, path, base, data, i if m is not None else None)
                 raise loader.ConfigError(path, [f"scenarios[{label}]: {ln}" for ln in loader.validation_lines(exc, doc, Scenario)]) from None
             raise
         out.append(Member(label, data))

@@ -62,11 +62,11 @@ def job_context(cfg, path: Path | None) -> tuple[yamlio.Document, dict[str, str]
     return src, origins, locs
 
 
-def member_document(cfg, path: Path | None, data: dict, index: int | None) -> yamlio.Document:
-    """A search member's data for its errors: its ``set`` keys at their lines in the search
+def member_document(cfg, path: Path | None, base: dict, data: dict, index: int | None) -> yamlio.Document:
+    """A search member's data (``base`` with its ``set``) for its errors: its keys at their lines in the search
     file (``scenarios[i].set.KEY``), the rest where the base was written (inline: its own
     line; a base file: the line of `base:`)."""
     remap = {(): ("base",)}
     for key in cfg.scenarios[index].set if index is not None else ():
-        remap[tuple(int(x) if x.isdigit() else x for x in key.split("."))] = ("scenarios", index, "set", key)
+        yamlio.map_key(remap, base, key, ("scenarios", index, "set", key))
     return in_file(_source(cfg, path), data, remap)

@@ -51,7 +51,7 @@ class CompareConfig(Strict):
     figures: list[str] = Field(default_factory=lambda: ["standard"], description="Figure sets: standard, velocity_error_variants.")
     expect: Optional[Expect] = Field(None, description="Expected metrics for `wmrctl check` (run labels as in metrics.csv).")
     _source: Any = PrivateAttr(None)  # the loader's Document: the lines of the file, for the runs' errors
-    _overrides: dict = PrivateAttr(default_factory=dict)  # ("scenario" | "gains", type, ...field) -> "--set KEY"
+    _overrides: dict = PrivateAttr(default_factory=dict)  # ("scenario",) | ("gains", type) -> {data path: ("--set KEY",)}
 
     @model_validator(mode="after")
     def _check(self):
@@ -192,20 +192,17 @@ def apply_overrides(cfg: CompareConfig, overrides: list[str] | None, strict: boo
                 if not targets and strict:
                     raise yamlio.ConfigError(None, [f"{origin}: {head} is not among the compared controllers ({', '.join(ctrls)})"])
             for c in targets:
-                yamlio.set_path(gains.setdefault(c, {}), field, copy.deepcopy(value), origin=origin)
-                set_by[("gains", c) + _loc(field)] = origin
+                block = gains.setdefault(c, {})
+                yamlio.map_key(set_by.setdefault(("gains", c), {}), block, field, (origin,))
+                yamlio.set_path(block, field, copy.deepcopy(value), origin=origin)
             applied[a] = targets
         else:
+            yamlio.map_key(set_by.setdefault(("scenario",), {}), scenario, key, (origin,))
             yamlio.set_path(scenario, key, value, origin=origin)
-            set_by[("scenario",) + _loc(key)] = origin
             applied[a] = ["scenario"]
     out = cfg.model_copy(update={"scenario": scenario, "gains": gains})
-    out._overrides = {**cfg._overrides, **set_by}
+    out._overrides = {k: {**cfg._overrides.get(k, {}), **v} for k, v in {**cfg._overrides, **set_by}.items()}
     return out, applied
-
-
-def _loc(key: str) -> tuple:
-    return tuple(int(x) if x.isdigit() else x for x in key.split("."))
 
 
 def controller_block(cfg: CompareConfig, c: str, path: Path | None = None) -> dict:
@@ -244,11 +241,12 @@ def scenarios(cfg: CompareConfig, path: Path | None = None, controllers: Optiona
             data.pop("expect", None)  # a scenario file used as base: its expectations are not the compare's
             data["controller"] = controller_block(cfg, c, path)
             data.setdefault("name", cfg.name)
+            before = copy.deepcopy(data) if v.set else data
             for key, value in v.set.items():
                 at = cfg._source.line_of(("variants", vi, "set", key)) if cfg._source is not None and cfg.variants else None
                 yamlio.set_path(data, key, value, origin=f"{yamlio.messages.where(path, at)}: variants[{vi}].set.{key}")
             label = c if not v.label else f"{c} {v.label}"
-            doc = _run_document(cfg, path, data, c, vi if cfg.variants else None)
+            doc = _run_document(cfg, path, before, data, c, vi if cfg.variants else None)
             try:
                 out.append(Scenario.model_validate(data))
             except ValidationError as exc:
@@ -266,10 +264,10 @@ def _paths(block, prefix: tuple) -> list[tuple]:
     return out
 
 
-def _run_document(cfg: CompareConfig, path: Path | None, data: dict, c: str, variant: int | None) -> yamlio.Document:
+def _run_document(cfg: CompareConfig, path: Path | None, before: dict, data: dict, c: str, variant: int | None) -> yamlio.Document:
     """The document of one run for its errors: each part of the run's data mapped to where
     the compare file wrote it (the base under ``scenario``, the controller block under
-    ``gains.<type>`` field by field, a variant's ``set`` keys), later entries winning."""
+    ``gains.<type>`` field by field, a variant's ``set`` keys, set on ``before``), later entries winning."""
     src = cfg._source if cfg._source is not None else yamlio.Document(path, {})
     remap: dict[tuple, tuple] = {(): ("scenario",), ("controller",): ("scenario", "controller")}
     if c in cfg.controllers and "controllers" in (src.data or {}):
@@ -278,14 +276,12 @@ def _run_document(cfg: CompareConfig, path: Path | None, data: dict, c: str, var
         prefix, n = src.source(("gains", c) + p)
         if prefix + (("gains", c) + p)[n:] in src.lines:  # written in the file (not a --set folded into gains)
             remap[("controller",) + p] = ("gains", c) + p
-    for where, origin in cfg._overrides.items():  # from the command line: shown as given there
-        if where[0] == "scenario":
-            remap[where[1:]] = (origin,)
-        elif where[1] == c:
-            remap[("controller",) + where[2:]] = (origin,)
-    if variant is not None:
-        for key in cfg.variants[variant].set:
-            remap[_loc(key)] = ("variants", variant, "set", key)
+    for loc, origin in cfg._overrides.get(("scenario",), {}).items():  # from the command line: shown as given there
+        remap[loc] = origin
+    for loc, origin in cfg._overrides.get(("gains", c), {}).items():
+        remap[("controller",) + loc] = origin
+    for key in cfg.variants[variant].set if variant is not None else ():
+        yamlio.map_key(remap, before, key, ("variants", variant, "set", key))
     return _file_document(cfg, path, data, remap)
 
 

@@ -273,9 +273,31 @@ def _index(items: list, part: str, here: str, origin: str) -> int:
     return i
 
 
+def key_loc(key: str) -> tuple:
+    """The data path of a dotted key (``disturbances.0.Fc`` -> ``('disturbances', 0, 'Fc')``)."""
+    return tuple(int(x) if x.isdigit() else x for x in key.split("."))
+
+
+def map_key(remap: dict, base: Any, key: str, target: tuple) -> None:
+    """Map the data path of dotted ``key`` to ``target`` in ``remap`` (see :class:`Document`),
+    and so every section on its way that ``base`` does not have: setting the key makes
+    them, so an error there (``controller.rbf`` under dsc) is the key's."""
+    loc, cur = key_loc(key), base
+    for n, part in enumerate(loc, start=1):
+        present = (isinstance(cur, dict) and part in cur) or (
+            isinstance(cur, list) and isinstance(part, int) and -len(cur) <= part < len(cur))
+        if not present or n == len(loc):
+            remap[loc[:n]] = target
+        cur = cur[part] if present else None
+
+
 def load(path: Path | str, model: type[BaseModel], overrides: list[str] | None = None):
-    """Read, override and validate one file: the single entry point for configs."""
+    """Read, override and validate one file: the single entry point for configs.  An
+    error of an overridden field is named as ``--set KEY``."""
     doc = read(path)
     for assignment in overrides or []:
+        key = assignment.partition("=")[0].strip()
+        if key and "=" in assignment:
+            map_key(doc.remap, doc.data, key, (f"--set {key}",))
         set_dotted(doc.data, assignment)
     return validate(doc, model)

@@ -144,7 +144,10 @@ class Job:
         if self._doc is None:
             return yamlio.Document(self._path, self.data, {})
         src, locs = self._doc[0], self._doc[2]
-        remap = {(): ("base",)} | {tuple(int(x) if x.isdigit() else x for x in k.split(".")): locs[k] for k in self.values if k in locs}
+        remap: dict[tuple, tuple] = {(): ("base",)}
+        for k in self.values:
+            if k in locs:
+                yamlio.map_key(remap, self._base[0], k, locs[k])
         return in_file(src, self.data, remap)
 
     @property
