@@ -161,3 +161,16 @@ def test_update_adds_new_metrics_and_removes_gone_ones(tmp_path):
     assert sorted(c.split(": ")[1] for c in changes) == ["dsc.iae_phi", "dsc.new_metric", "nndsc.iae_phi", "nndsc.new_metric"]
     new = _expect(cfg)["values"]
     assert "iae_phi" not in new["dsc"] and new["nndsc"]["new_metric"] == 1.25
+
+
+def test_a_config_that_cannot_be_read_is_never_shown_as_pass(runner, tmp_path):
+    """A symbolic link loop among the configs: its row in the table says ERROR (it said
+    "pass" with 0 values), the error names the loop, and the exit code is 1."""
+    (tmp_path / "a.yaml").symlink_to(tmp_path / "b.yaml")
+    (tmp_path / "b.yaml").symlink_to(tmp_path / "a.yaml")
+    res = runner.invoke(app, ["check", str(tmp_path)], env={"COLUMNS": "250"})
+    assert res.exit_code == 1, res.output
+    rows = [ln for ln in res.output.splitlines() if "(all)" in ln]
+    assert len(rows) == 2 and all("ERROR" in ln and "pass" not in ln for ln in rows), res.output
+    assert f"{tmp_path / 'a.yaml'}: a symbolic link loop" in res.output
+    assert "0 pass, 0 drift; 2 config(s) failing" in res.output

@@ -166,8 +166,9 @@ def print_check(console, err, reports, verbose: bool) -> list:
                 style = "[bold red]" if bad else "[green]"
                 table.add_row(str(rep.path), r.run, r.metric, num(r.expected), num(r.measured), r.tolerance, f"{style}{r.verdict}[/]")
         passed = sum(r.verdict == "pass" for r in rep.rows)
-        if not verbose:
+        if not verbose or rep.error:  # a config that could not be read or run never shows as pass
             table.add_row(str(rep.path), "(all)", f"{len(rep.rows)} values", "", "", "",
+                          "[bold red]ERROR[/]" if rep.error else
                           "[green]pass[/]" if passed == len(rep.rows) else f"[bold red]{len(rep.rows) - passed} DRIFT[/]")
     console.print(table)
     for rep in reports:
