@@ -216,6 +216,25 @@ CASES = {
                                   "inner.yaml": "name: i\nbase: c.yaml\naxes: {grid: {controller.k2: [1]}}\n", "c.yaml": "name: x\n"},
                                  ["tune", "{d}/t.yaml", "-o", "{d}/../results"], 2, CFG,
                                  "t.yaml:3: base: inner.yaml is a sweep file (it has axes or base); the base of a tune file must be a scenario file", 0),
+    # a file of another kind given to a command: said so, with the command that runs it
+    "msg-simulate-a-sweep-file": ({"s.yaml": "name: s\nbase: {controller: {type: dsc}}\naxes: {grid: {controller.k1: [1, 2]}}\n"},
+                                  ["simulate", "{d}/s.yaml"], 2, CFG, "s.yaml:2: base: this is a sweep file (it has axes or base), "
+                                  "not a scenario file; run it with wmrctl sweep {d}/s.yaml", 0),
+    "msg-sweep-a-compare-file": ({"c.yaml": "name: c\ncontrollers: [dsc]\n"}, ["sweep", "{d}/c.yaml"], 2, CFG,
+                                 "c.yaml:2: controllers: this is a compare file (it has controllers, variants, gains or scenario), "
+                                 "not a sweep or scenario file; run it with wmrctl compare --config {d}/c.yaml", 0),
+    "msg-compare-a-sweep-file": ({"s.yaml": "name: s\naxes: {grid: {controller.k1: [1, 2]}}\n"},
+                                 ["compare", "--config", "{d}/s.yaml", "-o", "{d}/../results"], 2, CFG,
+                                 "s.yaml:2: axes: this is a sweep file (it has axes or base), not a compare or scenario file", 0),
+    "msg-falsify-a-tune-file": ({"t.yaml": "kind: tune\nname: t\nbase: {}\nparams:\n  controller.k1: {low: 1, high: 5}\n"
+                                           "objective: {terms: {ss_max_abs_error_phi: 1}}\n"}, ["falsify", "{d}/t.yaml", "-o", "{d}/../results"],
+                                2, CFG, "t.yaml:1: kind: this is a tune file (it has kind: tune), not a falsify file; run it with wmrctl tune", 0),
+    "msg-tune-file-without-its-kind": ({"t.yaml": "name: t\nbase: {}\nscenarios: [{label: a, set: {plant.k_scale: -2}}]\nparams:\n"
+                                                  "  controller.k1: {low: 1, high: 5}\nobjective: {terms: {ss_max_abs_error_phi: 1}}\n"},
+                                       ["tune", "{d}/t.yaml", "-o", "{d}/../results"], 2, CFG,
+                                       "t.yaml:3: scenarios[0].set.plant.k_scale: Input should be greater than or equal to 0.001", 0),
+    "msg-compare-a-file-as-a-controller": ({"c.yaml": "name: c\n"}, ["compare", "{d}/c.yaml", "-o", "{d}/../results"], 2, CFG,
+                                           "is unknown; choose from dsc, dsc-obs, nndsc, nndsc-obs (a file is given with --config {d}/c.yaml)", 0),
     # an index into a list that is not there, or past its end: how many entries, which index
     "msg-set-index-of-missing-list": ({"c.yaml": "name: x\n"}, ["simulate", "{d}/c.yaml", "--set", "disturbances.0.Fc=2"], 2, CFG,
                                       "--set disturbances.0.Fc: disturbances does not exist, so it has no entry 0", 0),
@@ -255,7 +274,8 @@ CASES = {
     "msg-alias-in-a-list": ({"c.yaml": "name: a\ndisturbances:\n  - &f {type: friction, Fc: -1}\n  - *f\n"}, ["simulate", "{d}/c.yaml"], 2, CFG,
                             "c.yaml:4: disturbances[1].Fc: Input should be greater than or equal to 0 (got -1) (through the alias *f, anchor &f at line 3)", 0),
     "msg-alias-of-the-wrong-type": ({"c.yaml": "x-g: &g\n  - 1\n  - 2\nname: a\ncontroller:\n  type: dsc\n  k1: *g\n"}, ["validate", "{d}/c.yaml"],
-                                    2, "invalid {d}/c.yaml", "c.yaml:7: controller.k1: Input should be a valid number (through the alias *g, anchor &g at line 1)", 0),
+                                    2, "invalid {d}/c.yaml",
+                                    "c.yaml:7: controller.k1: Input should be a valid number (through the alias *g, anchor &g at line 1)", 0),
     "msg-merge-key": ({"c.yaml": "x-defs:\n  c: &c\n    type: dsc\n    k1: abc\nname: a\ncontroller:\n  <<: *c\n  k2: 3\n"}, ["simulate", "{d}/c.yaml"], 2, CFG,
                       "c.yaml:7: controller.k1: Input should be a valid number (got 'abc') (through the alias *c, anchor &c at line 2; this value is at line 4)", 0),
     "msg-alias-in-compare-gains": ({"c.yaml": "controllers: [dsc, nndsc]\ngains:\n  nndsc: &g {k1: 3, tau: -1}\n  dsc: *g\n"},

@@ -229,9 +229,11 @@ def test_values_through_aliases_are_at_the_line_of_their_use():
 
 
 def test_keys_that_are_not_text_have_their_lines():
-    doc = yamlio.parse("name: a\n1: x\ntrue: y\n1.5: z\nnull: w\nc: {2: v}\n")
-    assert {k: v for k, v in doc.lines.items()} == {("name",): 1, (1,): 2, (True,): 3, (1.5,): 4, (None,): 5, ("c",): 6, ("c", 2): 6}
-    assert set(doc.data) == {"name", 1, True, 1.5, None, "c"}
+    doc = yamlio.parse("name: a\n1: x\n1.5: z\nnull: w\nc: {2: v}\n")
+    assert doc.lines == {("name",): 1, (1,): 2, (1.5,): 3, (None,): 4, ("c",): 5, ("c", 2): 5}
+    assert set(doc.data) == {"name", 1, 1.5, None, "c"}
+    doc = yamlio.parse("name: a\ntrue: y\n")  # True == 1 as a key of Python: a document of its own
+    assert doc.lines == {("name",): 1, (True,): 2} and list(doc.data)[1] is True
 
 
 @pytest.mark.parametrize("kind", ["loop", "self", "dangling", "missing", "in-path"])

@@ -14,3 +14,14 @@ def detect(data: dict) -> str:
     if any(k in data for k in ("controllers", "variants", "gains", "scenario")):
         return "compare"
     return "scenario"
+
+
+# the top-level keys that make a document of each kind (see :func:`detect`)
+KEYS = {"sweep": ("axes", "base"), "compare": ("controllers", "variants", "gains", "scenario"), "tune": ("kind",), "falsify": ("kind",)}
+COMMANDS = {"scenario": "wmrctl simulate", "compare": "wmrctl compare --config", "sweep": "wmrctl sweep", "tune": "wmrctl tune",
+            "falsify": "wmrctl falsify"}
+
+
+def evidence(data: dict, kind: str):
+    """The first top-level key of ``data`` that makes it a ``kind`` document."""
+    return next((k for k in data if k in KEYS.get(kind, ())), None) if isinstance(data, dict) else None

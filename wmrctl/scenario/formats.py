@@ -71,6 +71,7 @@ def load_compare(path: Optional[Path], overrides: list[str] | None = None, contr
         cfg = compare.CompareConfig(name="compare")
     else:
         doc = yamlio.read(path)
+        yamlio.expect_kind(doc, ("compare", "scenario"))
         if detect(doc.data) == "scenario":
             data = {"name": doc.data.get("name", "compare"), "scenario": doc.data}
         else:
@@ -81,7 +82,8 @@ def load_compare(path: Optional[Path], overrides: list[str] | None = None, contr
     if controllers:
         bad = [c for c in controllers if c not in compare.CONTROLLER_TYPES]
         if bad:
-            raise yamlio.ConfigError(path, [f"controller {c!r} is unknown; choose from {', '.join(compare.CONTROLLER_TYPES)}" for c in bad])
+            raise yamlio.ConfigError(path, [f"controller {c!r} is unknown; choose from {', '.join(compare.CONTROLLER_TYPES)}"
+                                            + (f" (a file is given with --config {c})" if c.endswith((".yaml", ".yml")) else "") for c in bad])
         cfg = cfg.model_copy(update={"controllers": list(dict.fromkeys(controllers))})
     cfg, _ = compare.apply_overrides(cfg, overrides, strict=strict)
     return cfg

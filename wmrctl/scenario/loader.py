@@ -137,7 +137,23 @@ def read(path: Path | str) -> Document:
 
 
 KIND_KEYS = {"sweep": "axes or base", "compare": "controllers, variants, gains or scenario", "tune": "kind: tune",
-              "falsify": "kind: falsify"}
+             "falsify": "kind: falsify"}
+_KIND_OF = {"Scenario": "scenario", "CompareConfig": "compare", "SweepConfig": "sweep", "TuneConfig": "tune", "FalsifyConfig": "falsify"}
+
+
+def expect_kind(doc: Document, kinds: tuple[str, ...]) -> None:
+    """A file given to a command of another kind (``wmrctl simulate sweep.yaml``) is an
+    error at the key that makes it that kind, naming the command that runs it."""
+    from .detect import COMMANDS, detect, evidence
+
+    kind = detect(doc.data)
+    if kinds in (("tune",), ("falsify",)) and doc.data.get("kind") is None and "params" in doc.data:
+        return  # a search file may leave out its kind (the command says which)
+    if kind not in kinds:
+        key = evidence(doc.data, kind)
+        raise ConfigError(doc.path, [f"{_where(doc.path, doc.line_of((key,)) if key else None)}: {key}: this is a {kind} file "
+                                     f"(it has {KIND_KEYS[kind]}), not a {' or '.join(kinds)} file; run it with "
+                                     f"{COMMANDS[kind]} {doc.path}"])
 
 
 def read_base(ref: str, path: Path | None, owner: Document | None = None, field: tuple = ("base",), of: str = "a sweep file") -> Document:
@@ -295,6 +311,8 @@ def load(path: Path | str, model: type[BaseModel], overrides: list[str] | None =
     """Read, override and validate one file: the single entry point for configs.  An
     error of an overridden field is named as ``--set KEY``."""
     doc = read(path)
+    if model.__name__ in _KIND_OF:
+        expect_kind(doc, (_KIND_OF[model.__name__],))
     for assignment in overrides or []:
         key = assignment.partition("=")[0].strip()
         if key and "=" in assignment:

@@ -278,6 +278,7 @@ def load(path: Path, axis_overrides: list[str] | None = None, base_overrides: li
     ``--set key=value`` sets a field of the base scenario.  A plain scenario file is swept
     directly, as Hydra's multirun does: it becomes the base, the axes come from ``--axis``."""
     doc = yamlio.read(path)
+    yamlio.expect_kind(doc, ("sweep", "scenario"))
     if is_scenario_file(doc.data):
         name = doc.data.get("name") if isinstance(doc.data.get("name"), str) else Path(path).stem
         base = {k: v for k, v in doc.data.items() if k != "expect"}
