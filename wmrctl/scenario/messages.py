@@ -200,9 +200,10 @@ def validation_lines(exc: ValidationError, doc, model: type[BaseModel]) -> list[
     for err in exc.errors(include_url=False):
         loc = _data_loc(doc.data, err["loc"])
         msg = err["msg"]
+        is_key = err["type"] == "invalid_key" or (err["type"] == "string_type" and err["loc"][-1:] == ("[key]",))
         if err["type"] == "extra_forbidden":
             msg = unknown_key(model, doc.data, loc)
-        elif err["type"] == "invalid_key" or (err["type"] == "string_type" and err["loc"][-1:] == ("[key]",)):
+        elif is_key:  # a key that is not text (1:, true:, null:)
             loc = loc[:-1] + (err["input"],) if err["type"] == "invalid_key" else loc
             msg = _bad_key(err["input"])
         elif err["type"] == "missing":
@@ -225,10 +226,8 @@ def validation_lines(exc: ValidationError, doc, model: type[BaseModel]) -> list[
             if named:  # a cross-field check that names its field: point at that field
                 loc = loc + tuple(named[1].split("."))
                 msg = msg[len(named[1]):].lstrip()
-        if "input" in err and err["type"] not in ("missing", "extra_forbidden", "invalid_key", "string_type") \
+        if "input" in err and not is_key and err["type"] not in ("missing", "extra_forbidden") \
                 and not isinstance(err["input"], (dict, list)):
-            msg += f" (got {err['input']!r})"
-        elif err["type"] == "string_type" and err["loc"][-1:] != ("[key]",) and not isinstance(err["input"], (dict, list)):
             msg += f" (got {err['input']!r})"
         lines.append(line(doc, loc, msg))
     return lines
@@ -241,5 +240,7 @@ def shown(doc, loc: tuple) -> str:
 
 
 def line(doc, loc: tuple, msg: str) -> str:
+    """``file:line: field.path: msg`` for data path ``loc`` of ``doc`` (with how the value
+    was reached, e.g. through an alias)."""
     note = doc.note_of(loc)
     return f"{where(doc.path, doc.line_of(loc))}: {shown(doc, loc)}: {msg}" + (f" ({note})" if note else "")
