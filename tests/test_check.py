@@ -2,6 +2,8 @@
 import shutil
 from pathlib import Path
 
+import pytest
+
 import yaml
 
 from wmrctl.cli import app
@@ -174,3 +176,13 @@ def test_a_config_that_cannot_be_read_is_never_shown_as_pass(runner, tmp_path):
     assert len(rows) == 2 and all("ERROR" in ln and "pass" not in ln for ln in rows), res.output
     assert f"{tmp_path / 'a.yaml'}: a symbolic link loop" in res.output
     assert "0 pass, 0 drift; 2 config(s) failing" in res.output
+
+
+@pytest.mark.parametrize("args", [["nowhere/"], ["configs/example.yaml", "missing.yaml"]])
+def test_a_path_that_is_not_there_is_a_usage_error_and_nothing_runs(runner, tmp_path, args, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    res = runner.invoke(app, ["check", *args])
+    assert res.exit_code == 2, res.output
+    missing = [a for a in args if not (ROOT / a).exists()]
+    assert all(f"error: {Path(a)}: no such file or folder" in res.output for a in missing)
+    assert "checking" not in res.output and "values:" not in res.output

@@ -21,6 +21,12 @@ def check(
     import time
     from ..experiments.check import check_one, find_configs, has_expect, update_file
 
+    missing = [p for p in (paths or [Path("configs")]) if not p.exists()]
+    if missing:     # a path that is not there is bad input, like a missing scenario file
+        for p in missing:
+            err.print(f"error: {p}: no such file or folder" + (" (a dangling symbolic link)" if p.is_symlink() else ""),
+                      markup=False)
+        raise typer.Exit(EXIT_CONFIG)
     files = [f for f in find_configs(paths or [Path("configs")]) if has_expect(f)]
     if not files:
         err.print(f"error: no config with an expect: block under {', '.join(map(str, paths or ['configs/']))}")
