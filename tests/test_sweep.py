@@ -285,3 +285,20 @@ def test_set_means_a_field_and_a_list_points_to_axis(runner, tmp_path):
 def test_a_scenario_file_without_axis_is_a_clear_error(runner):
     res = runner.invoke(app, ["sweep", str(ROOT / "configs" / "example.yaml"), "--dry-run"])
     assert res.exit_code == 2 and "needs at least one --axis" in res.output
+
+
+@pytest.mark.parametrize("value, says", [
+    ("[5,10", "expected a list"),
+    ("linspace(1,2)", "expected a list"),
+    ("range(1,2,0)", "range step must not be 0"),
+    ("[]", "the list of values is empty"),
+    ("[-5,10]", "Input should be greater than 0"),
+])
+def test_a_bad_axis_option_is_named_as_the_option_not_as_a_line_of_the_file(runner, tmp_path, value, says):
+    out = tmp_path / "r"
+    r = runner.invoke(app, ["sweep", str(ROOT / "configs" / "sweeps" / "gain-tuning.yaml"), "--axis",
+                            f"controller.k1={value}", "-o", str(out), "--dry-run"])
+    assert r.exit_code == 2, r.output
+    (line,) = [ln for ln in r.output.splitlines() if says in ln]
+    assert "--axis controller.k1:" in line
+    assert "gain-tuning.yaml:12" not in line and "axes.grid" not in line and not out.exists()

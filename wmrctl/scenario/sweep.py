@@ -298,10 +298,15 @@ def load(path: Path, axis_overrides: list[str] | None = None, base_overrides: li
             spec = raw
         except (yamlio.guards.Refused, ValueError, OverflowError, TypeError) as exc:
             raise yamlio.ConfigError(None, [f"--axis {a!r}: {exc}"]) from None
+        try:      # the values' form is checked here, where the option is still known
+            axis_length(spec, key.strip())
+        except ValueError as exc:
+            raise yamlio.ConfigError(None, [f"--axis {key.strip()}: {str(exc).removeprefix(key.strip() + ': ')}"]) from None
         axes = data.setdefault("axes", {})
         where = "zip" if key.strip() in (axes.get("zip") or {}) else "grid"
         axes.setdefault(where, {})[key.strip()] = spec
         doc.lines.pop(("axes", where, key.strip()), None)  # no longer the file's axis
+        doc.remap[("axes", where, key.strip())] = (f"--axis {key.strip()}",)  # its errors are the option's
     cfg = yamlio.validate(doc, SweepConfig)
     if base_overrides:
         base, _ = base_data(cfg, path)
