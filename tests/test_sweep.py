@@ -302,3 +302,15 @@ def test_a_bad_axis_option_is_named_as_the_option_not_as_a_line_of_the_file(runn
     (line,) = [ln for ln in r.output.splitlines() if says in ln]
     assert "--axis controller.k1:" in line
     assert "gain-tuning.yaml:12" not in line and "axes.grid" not in line and not out.exists()
+
+
+def test_the_not_ok_list_says_how_many_it_left_out(runner, tmp_path):
+    """Seven jobs that cannot track (k1 tiny, a 5-s window): five are listed, and the
+    line after them counts the two that are not, instead of the list just stopping."""
+    s = tmp_path / "s.yaml"
+    s.write_text("name: many-bad\nbase:\n  name: b\n  controller: {type: dsc}\n  simulation: {duration: 6}\n"
+                 "axes:\n  grid:\n    controller.k1: [0.001, 0.0012, 0.0014, 0.0016, 0.0018, 0.002, 0.0022]\n")
+    r = runner.invoke(app, ["sweep", str(s), "-o", str(tmp_path / "r"), "--no-plots", "--jobs", "1"])
+    assert r.exit_code == 0, r.output
+    listed = [ln for ln in r.output.splitlines() if ln.strip().startswith("job-")]
+    assert len(listed) == 5 and "... and 2 more not ok" in r.output

@@ -72,13 +72,22 @@ def _print_settings(runs) -> None:
         label, sc = r if isinstance(r, tuple) else (r.label, r.scenario)
         diff = changed_settings(sc.controller)
         if diff:
-            cells = ", ".join(f"{k} = {v:g} (paper {d:g})" if isinstance(v, (int, float)) and isinstance(d, (int, float))
-                              and not isinstance(v, bool) else f"{k} = {v} (default {d})" for k, v, d in diff)
-            lines.append(f"  [yellow]{label}[/]: {cells}")
+            lines.append(f"  [yellow]{label}[/]: {', '.join(_setting(k, v, d) for k, v, d in diff)}")
     if lines:
-        console.print("controller settings that differ from the paper's gains (49), (50):")
+        console.print("controller settings that differ from the defaults (the paper's gains (49), (50), "
+                      "and the project's k_hat safeguard):")
         for ln in lines:
             console.print(ln, soft_wrap=True)
+
+
+def _setting(key: str, value, default) -> str:
+    """One changed setting, saying whose default it left."""
+    if key == "k_projection.enabled":
+        return ("k_projection.enabled = false (the paper's printed law (26)/(33); wmrctl's default is the safeguard)"
+                if value is False else "k_projection.enabled = true (the project's safeguard)")
+    if isinstance(value, (int, float)) and isinstance(default, (int, float)) and not isinstance(value, bool):
+        return f"{key} = {value:g} (paper {default:g})"
+    return f"{key} = {value} (default {default})"
 
 
 Controllers = Annotated[Optional[list[str]], typer.Argument(

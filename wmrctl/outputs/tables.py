@@ -141,6 +141,9 @@ def print_sweep(console, cfg, jobs_list, outcomes, tm, counts=None) -> None:
                   f"writing {tm['write_s'] + tm['plot_s']:.2f} s, total {tm['total_s']:.2f} s")
     for j, o in bad[:5]:
         console.print(f"  {j.job_id}: {o.outcome} ({o.reason})", markup=False, soft_wrap=True)
+    if len(bad) > 5:
+        console.print(f"  ... and {len(bad) - 5} more not ok: every job's outcome and reason are in summary.csv",
+                      markup=False, soft_wrap=True)
 
 
 def print_check(console, err, reports, verbose: bool) -> list:
