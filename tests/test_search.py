@@ -86,6 +86,10 @@ def test_falsify_finds_the_printed_law_divergence_and_its_worst_case_reruns(tmp_
                        {"ss_max_abs_error_phi": float(row["ss_max_abs_error_phi"] or "nan")}, req(
                            {"metric": "ss_max_abs_error_phi", "le": 0.5}))
     assert rerun == m["robustness"], again.output
+    # the verdict names the worst case's outcome and time as the rerun measured them
+    if row["outcome"] != "ok":
+        verdict = (folder / "verdict.txt").read_text()
+        assert f"the run is {row['outcome']} at t = {float(row['outcome_t']):.4g} s" in verdict and "rerun" not in verdict
 
 
 def test_falsify_under_the_safeguard_reports_none_found(tmp_path):
@@ -169,3 +173,19 @@ def test_shipped_search_files_validate():
     for p in sorted((ROOT / "configs" / "search").glob("*.yaml")):
         res = runner.invoke(app, ["validate", str(p)])
         assert res.exit_code == 0, res.output
+
+
+@pytest.mark.parametrize("reference, drawn", [(0.8, True), (4e9, False), (float("inf"), False)])
+def test_convergence_draws_a_base_score_but_never_a_penalty(reference, drawn):
+    """Base gains that miss the constraints score PENALTY * (1 + violation) = 4e9: drawn on
+    a log axis they squashed the real convergence (0.29 to 0.5) into a flat line."""
+    from wmrctl.outputs.search_figures import convergence_figure
+
+    gens = [dict(generation=i + 1, best=0.5 / (i + 1), best_so_far=0.5 / (i + 1), median=0.6 / (i + 1)) for i in range(5)]
+    fig = convergence_figure(gens, "objective", "t", reference=reference, log=True)
+    ax = fig.axes[0]
+    lines = [ln for ln in ax.get_lines() if ln.get_linestyle() == "--"]
+    assert bool(lines) is drawn
+    assert ax.get_ylim()[1] < (reference if drawn else 1.0) * 10
+    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert any("infeasible" in t for t in labels) is (not drawn)

@@ -92,7 +92,11 @@ def tune(
             console.print(fit_conclusion(trows), markup=False)
         console.print("best: " + ", ".join(f"{k} = {v:.6g}" if isinstance(v, float) else f"{k} = {v}" for k, v in res.best.items()),
                       markup=False)
-        console.print(f"objective {res.best_score:.5g} (base values {res.reference_score:.5g}); "
+        from ..outputs.objectives import PENALTY
+
+        base = (f"base values {res.reference_score:.5g}" if res.reference_score < PENALTY
+                else "the base values miss the constraints: infeasible")
+        console.print(f"objective {res.best_score:.5g} ({base}); "
                       f"{res.evaluations:,} runs in {res.wall_s:.1f} s ({res.evaluations / res.wall_s:.0f}/s)"
                       + ("" if res.feasible else "; [red]no candidate met the constraints[/]"))
         console.print(str(folder), markup=False, soft_wrap=True)

@@ -121,7 +121,6 @@ def falsify_to_folder(cfg: FalsifyConfig, path: Path | None, results_dir: Path, 
         resolved["base"], _ = resolve_base(cfg.base, path)
         (tmp / "config.yaml").write_text(loader.dump(resolved), encoding="utf-8")
         results.write_csv(tmp / "history.csv", history_header(res.trace, EXTRA), history_rows(res.trace, EXTRA))
-        (tmp / "verdict.txt").write_text(verdict(res) + "\n", encoding="utf-8")
         t_plot = 0.0
         data = counterexample(cfg, path, res)
         (tmp / "worst-case.yaml").write_text(
@@ -130,6 +129,10 @@ def falsify_to_folder(cfg: FalsifyConfig, path: Path | None, results_dir: Path, 
         sc = Scenario.model_validate(data)
         run = run_scenarios([sc])[0]
         measure([run])
+        if res.violated and cfg.requirement.outcome_ok and run.outcome != "ok":
+            # the rerun of the worst case names its outcome (the search only knew "not ok")
+            res.detail = f"the run is {run.outcome} at t = {run.outcome_t:.4g} s ({run.reason})"
+        (tmp / "verdict.txt").write_text(verdict(res) + "\n", encoding="utf-8")
         sub = tmp / "worst-case"
         sub.mkdir()
         results.write_columns(sub / "timeseries.csv", run.ts)

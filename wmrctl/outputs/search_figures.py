@@ -9,7 +9,16 @@ from pathlib import Path
 def convergence(generations: list[dict], ylabel: str, title: str, path: Path, reference: float | None = None,
                 log: bool = False, threshold: float | None = None) -> Path:
     """Best and median score per generation, the best so far, and an optional reference
-    line (the base gains' objective, or a falsification's threshold 0)."""
+    line (the base gains' objective, or a falsification's threshold 0), written to ``path``."""
+    fig = convergence_figure(generations, ylabel, title, reference, log, threshold)
+    fig.savefig(path, dpi=150, metadata={"Software": None})
+    return path
+
+
+def convergence_figure(generations: list[dict], ylabel: str, title: str, reference: float | None = None,
+                       log: bool = False, threshold: float | None = None):
+    """The :class:`~matplotlib.figure.Figure` of :func:`convergence`; a penalised
+    (infeasible) reference is named in the legend, not drawn at its penalty value."""
     from matplotlib.figure import Figure
 
     from .objectives import PENALTY
@@ -26,8 +35,10 @@ def convergence(generations: list[dict], ylabel: str, title: str, path: Path, re
     if any(math.isfinite(m) for m in med):
         ax.plot(g, med, "-", lw=1.0, color="C1", label="median of the generation")
     ax.step(g, [r["best_so_far"] for r in generations], where="post", color="k", lw=1.4, label="best so far")
-    if reference is not None:
+    if reference is not None and math.isfinite(reference) and reference < PENALTY:
         ax.axhline(reference, color="C2", ls="--", lw=1.0, label=f"base gains ({reference:.4g})")
+    elif reference is not None:     # a penalty, not a score: drawn, it would flatten the curve
+        ax.plot([], [], " ", label="base gains: infeasible\n(not drawn)")
     if threshold is not None:
         ax.axhline(threshold, color="C3", ls=":", lw=1.0, label="requirement boundary")
     vals = [r["best"] for r in generations] + [r["best_so_far"] for r in generations]
@@ -37,5 +48,4 @@ def convergence(generations: list[dict], ylabel: str, title: str, path: Path, re
     ax.set(title=title, xlabel="generation", ylabel=ylabel)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
-    fig.savefig(path, dpi=150, metadata={"Software": None})
-    return path
+    return fig
