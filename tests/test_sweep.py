@@ -314,3 +314,17 @@ def test_the_not_ok_list_says_how_many_it_left_out(runner, tmp_path):
     assert r.exit_code == 0, r.output
     listed = [ln for ln in r.output.splitlines() if ln.strip().startswith("job-")]
     assert len(listed) == 5 and "... and 2 more not ok" in r.output
+
+
+def test_dry_run_estimate_calibrates_every_controller_type_of_the_sweep():
+    """The calibration ran only job 0 (DSC), so a sweep that is mostly NNDSC-obs (about
+    four times the cost per step) was estimated 2.3x too fast; the sample now spans the
+    whole sweep and each controller type is timed."""
+    from wmrctl.experiments.sweep import estimate_wall
+    from wmrctl.scenario.sweep import count, load as load_sweep
+
+    path = ROOT / "configs" / "sweeps" / "robustness-kc.yaml"
+    cfg = load_sweep(path, [])
+    est = estimate_wall(cfg, path, count(cfg), 2, steps=2000)
+    assert all(f"({c})" in est["job"] for c in ("dsc", "nndsc", "nndsc-obs"))
+    assert est["seconds"] > 0 and est["workers"] == 2

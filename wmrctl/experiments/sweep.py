@@ -185,20 +185,35 @@ def sweep_to_folder(cfg: SweepConfig, path: Path | None, results_dir: Path, jobs
 
 
 def estimate_wall(cfg: SweepConfig, path: Path | None, n: int, workers: int, steps: int = 20_000) -> dict:
-    """The engine time of a sweep, estimated from the measured speed of the engine: its
-    first job is run for ``steps`` RK4 steps (after the kernels are loaded), and the time
-    per step times the sweep's steps, over ``workers``."""
+    """The engine time of a sweep, estimated from the measured speed of the engine: 64 jobs
+    spread evenly over the sweep are sampled; for each controller type among them, its
+    first sampled job is run for ``steps`` RK4 steps (after the kernels are loaded); each
+    sampled job's steps are priced at its type's time per step (an NNDSC-obs step costs
+    about four DSC steps), and the mean over the sample is scaled to the sweep, over
+    ``workers``."""
+    import numpy as np
+
     from ..engine import pack, rk4
 
-    jobs = expand(cfg, path, limit=min(n, 64))
-    first = jobs[0].scenario
-    b = pack.batch([first])
-    b.P[:, pack.L.P_PATH] = 0.0  # as sweeps run
-    calib = min(steps, first.simulation.n_steps)
-    b.n_steps = calib
-    b.sample_every = max(1, calib)
-    rk4.run_rk4(b)  # load or compile the kernels first
-    per_step = min(rk4.run_rk4(b).engine_s for _ in range(5)) / calib
-    mean_steps = sum(j.scenario.simulation.n_steps for j in jobs) / len(jobs)
-    return {"seconds": per_step * mean_steps * n / max(1, workers), "workers": workers, "steps": calib,
-            "us_per_step": per_step * 1e6, "job": jobs[0].job_id}
+    jobs = expand(cfg, path, check=False)
+    picks = sorted({int(i) for i in np.linspace(0, n - 1, min(n, 64))})
+    sample = [jobs.job(i) for i in picks]
+    per_type: dict[str, float] = {}
+    calibrated = []
+    for j in sample:
+        sc = j.scenario
+        kind = sc.controller.type
+        if kind in per_type:
+            continue
+        b = pack.batch([sc])
+        b.P[:, pack.L.P_PATH] = 0.0  # as sweeps run
+        calib = min(steps, sc.simulation.n_steps)
+        b.n_steps = calib
+        b.sample_every = max(1, calib)
+        rk4.run_rk4(b)  # load or compile the kernels first
+        per_type[kind] = min(rk4.run_rk4(b).engine_s for _ in range(5)) / calib
+        calibrated.append(f"{j.job_id} ({kind})")
+    cost = [per_type[j.scenario.controller.type] * j.scenario.simulation.n_steps for j in sample]
+    mean_steps = sum(j.scenario.simulation.n_steps for j in sample) / len(sample)
+    return {"seconds": sum(cost) / len(cost) * n / max(1, workers), "workers": workers, "steps": min(steps, int(mean_steps)),
+            "us_per_step": sum(cost) / len(cost) / mean_steps * 1e6, "job": ", ".join(calibrated)}

@@ -86,8 +86,8 @@ def print_dry_run(console, cfg, config, n, estimate: dict | None = None) -> None
     console.print(f"{n} jobs")
     if estimate:
         console.print(f"estimated engine time: about {estimate['seconds']:.3g} s on {estimate['workers']} worker(s) "
-                      f"({estimate['us_per_step']:.3g} us per RK4 step in a calibration run of {estimate['steps']:,} steps "
-                      f"of {estimate['job']}; start-up, writing and plots come on top)", markup=False)
+                      f"({estimate['us_per_step']:.3g} us per RK4 step on average, from calibration runs of "
+                      f"{estimate['job']}; start-up, writing and plots come on top)", markup=False)
     elif n > 100_000:
         console.print("no time estimate for a sweep of this size", markup=False)
 
