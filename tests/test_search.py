@@ -189,3 +189,19 @@ def test_convergence_draws_a_base_score_but_never_a_penalty(reference, drawn):
     assert ax.get_ylim()[1] < (reference if drawn else 1.0) * 10
     labels = [t.get_text() for t in ax.get_legend().get_texts()]
     assert any("infeasible" in t for t in labels) is (not drawn)
+
+
+@pytest.mark.parametrize("body, says", [
+    ("scenarios: [{label: a, set: {plant.k_scale: -2}}]\nparams:\n  controller.k1: {low: 1, high: 5}\n",
+     "scenarios[a]: "),
+    ("params:\n  controller.k9: {low: 1, high: 5}\n", "params.controller.k9: not a field of the scenario"),
+    ("params:\n  controller.k1: {low: -1, high: 5}\n", "controller.k1"),
+])
+def test_validate_checks_a_search_files_members_and_fields_as_tune_does(tmp_path, body, says):
+    """validate said ok for a tune file that tune itself refuses before starting."""
+    f = tmp_path / "t.yaml"
+    f.write_text("kind: tune\nname: t\nbase: {name: b}\n" + body + "objective: {terms: {ss_max_abs_error_phi: 1}}\n")
+    r = runner.invoke(app, ["validate", str(f)])
+    assert r.exit_code == 2 and says in r.output, r.output
+    t = runner.invoke(app, ["tune", str(f), "-o", str(tmp_path / "r")])
+    assert t.exit_code == 2 and not (tmp_path / "r").exists()

@@ -21,6 +21,8 @@ def validate(
     for path in configs:
         try:
             kind = validate_any(read(path))
+            if kind in ("tune", "falsify"):  # its scenario set and searched fields, as the command checks them
+                _check_search(kind, path)
             console.print(f"[green]ok[/] {path} ({kind})")
         except ConfigError as exc:
             bad += 1
@@ -28,6 +30,17 @@ def validate(
             for line in exc.lines:
                 err.print(f"  - {line}", markup=False)
     raise typer.Exit(EXIT_CONFIG if bad else EXIT_OK)
+
+
+def _check_search(kind: str, path: Path) -> None:
+    """What ``tune``/``falsify`` check before they start: every member of the scenario set
+    validates, every searched field exists and takes both ends of its range."""
+    from ..experiments import falsify as F
+    from ..experiments import tune as T
+    from ..experiments.search import members
+
+    cfg = (T if kind == "tune" else F).load(path, [])
+    members(cfg, path)
 
 
 @app.command(epilog="Example: wmrctl schema scenario > scenario.schema.json")
