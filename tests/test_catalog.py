@@ -183,3 +183,10 @@ def test_compare_metrics_carry_the_varied_fields_as_columns(tmp_path):
     rows = list(csv.DictReader(open(folder / "metrics.csv")))
     assert [(r["run"], r["plant.k_scale"], r["plant.c_scale"]) for r in rows] == [
         ("nndsc k,c x2", "2", "2"), ("nndsc k,c x3", "3", "3"), ("nndsc k,c x0.5", "0.5", "0.5")]
+
+
+def test_folder_names_of_list_overrides_keep_the_values_readable():
+    from wmrctl.outputs.catalog import run_name
+
+    assert run_name("gain-tuning", ["controller.k1=[5, 20]", "controller.k3=[5,20]"]) == "gain-tuning-k1=5,20-k3=5,20"
+    assert run_name("x", ["a.b=q r"]) == "x-b=q_r"     # words stay apart

@@ -209,7 +209,11 @@ def run_name(name: str, overrides: list[str] | tuple[str, ...] = ()) -> str:
     for o in overrides:
         key, _, value = o.partition("=")
         leaf = key.strip().split(".")[-1]
-        parts.append(re.sub(r"[^A-Za-z0-9._=+-]+", "_", f"{leaf}={value.strip()}").strip("_"))
+        # a list value keeps its commas and loses its brackets and spaces: k1=[5, 20] -> k1=5,20
+        v = re.sub(r"\s*,\s*", ",", value.strip())
+        if v.startswith("[") and v.endswith("]"):
+            v = v[1:-1]
+        parts.append(re.sub(r"[^A-Za-z0-9._=+,-]+", "_", f"{leaf}={v}").strip("_"))
     full = "-".join([name] + parts)
     if len(full) <= MAX_NAME:
         return full
