@@ -38,6 +38,21 @@ def test_projected_k_hat_state_never_leaves_its_interval(rate):
     assert np.min(k_hat) == 0.1  # the bound is active: the test would see an overshoot
 
 
+@pytest.mark.parametrize("ctl", ["nndsc", "nndsc-obs"])
+def test_projected_k_hat_stays_in_its_interval_under_solve_ivp_too(ctl):
+    """The solve_ivp cross-check had (P1) but not (P2): its adaptive steps left the
+    recorded k_hat at 0.099989 < k_min = 0.1 on the same run."""
+    from wmrctl.engine.runner import run_scenarios
+
+    sc = scenario(plant={"preset": "pioneer-3dx"}, disturbances=[{"type": "friction"}],
+                  controller={"type": ctl, "k_projection": {"enabled": True, "k_min": 0.1}},
+                  simulation={"duration": 20.0, "integrator": "solve_ivp"}, output={"sample_interval": 0.001})
+    (run,) = run_scenarios([sc])
+    k_hat = run.ts["k_hat"]
+    assert np.nanmin(k_hat) >= 0.1 and np.nanmax(k_hat) <= 100.0
+    assert np.nanmin(k_hat) == 0.1     # the bound is reached: an overshoot would show
+
+
 def test_upper_bound_holds_too():
     sc = scenario(controller={"type": "nndsc", "k_hat0": 3.0, "k_projection": {"enabled": True, "k_min": 0.1, "k_max": 2.5}},
                   simulation={"duration": 2.0}, output={"sample_interval": 0.001})

@@ -5,7 +5,8 @@ import time
 
 import numpy as np
 
-from ..physics.slots import CTRL_NNDSC, N_OUT, O_T, P_CTRL, P_DIV_LIMIT, P_STEP_RATE, STATUS_DIVERGED, STATUS_OK
+from ..physics.slots import (CTRL_NNDSC, N_OUT, O_T, P_CTRL, P_DIV_LIMIT, P_K_MAX, P_K_MIN, P_KPROJ, P_STEP_RATE,
+                             STATUS_DIVERGED, STATUS_OK, X_K_HAT)
 from .rk4 import N_AUX, Batch, Result, _record, closed_loop
 
 
@@ -49,6 +50,10 @@ def run_solve_ivp(batch: Batch, method: str = "RK45", rtol: float = 1e-6,
                         rtol=rtol, atol=atol, max_step=max_step, events=blow_up)
         has_khat = p[P_CTRL] == CTRL_NNDSC
         dx = np.empty(n)
+        if has_khat and p[P_KPROJ] > 0.5:
+            # (P2) as the RK4 engine clamps its state after every step: the projected law
+            # (P1) keeps the exact k_hat inside [k_min, k_max]; an adaptive step may overshoot
+            np.clip(sol.y[X_K_HAT], p[P_K_MIN], p[P_K_MAX], out=sol.y[X_K_HAT])
         for s in range(sol.t.shape[0]):
             closed_loop(sol.t[s], sol.y[:, s], p, table, u, dx, aux)
             _record(out[b, s], sol.t[s], sol.y[:, s], aux, has_khat)
