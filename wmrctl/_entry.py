@@ -1,17 +1,61 @@
-"""The ``wmrctl`` console script: start the figure-drawing workers (when the command
-draws) before importing the command line, then run it."""
+"""The ``wmrctl`` console script: take over SIGINT and SIGTERM, start the figure-drawing
+workers (when the command draws) before importing the command line, then run it.
+
+Until a command's :func:`~wmrctl.cli.app.guarded` block takes over (and again after it),
+SIGINT and SIGTERM end the process with 130 / 143 and one line, never a traceback: the
+command line's own import (numpy, typer, rich) takes a few tenths of a second, and
+click would turn a Ctrl-C during its parsing into "Aborted!" and exit code 1.
+"""
 from __future__ import annotations
 
+import os
+import signal
 import sys
 
 
+def _raise(signum, frame):  # pragma: no cover - exercised in subprocess tests
+    from ._process import SIGNALS, Interrupted, Terminated
+
+    SIGNALS.append(signum)
+    raise Terminated() if signum == signal.SIGTERM else Interrupted()
+
+
+def _leave(code: int, what: str) -> None:
+    """Say what was kept (a results folder published before the signal) and leave now;
+    the drawing workers die with this process."""
+    try:
+        app = sys.modules.get("wmrctl.cli.app")
+        if app is not None:
+            app._stopped(what, 0)
+        else:
+            sys.stderr.write(f"{what}: nothing was kept\n")
+        sys.stdout.flush()
+        sys.stderr.flush()
+    except BaseException:  # noqa: BLE001, S110 - a closed stderr, a second signal: leave anyway
+        pass
+    os._exit(code)
+
+
 def main() -> None:
-    from ._process import reopen_closed_fds
+    from ._process import SIGNALS, Interrupted, Terminated
 
-    reopen_closed_fds()          # before any pipe is opened: a closed fd 1 must not become one
-    from .outputs.figures.pool import prestart
+    for s in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(s, _raise)
+    try:
+        from ._process import reopen_closed_fds
 
-    prestart(sys.argv[1:])
-    from .cli import main as cli_main
+        reopen_closed_fds()          # before any pipe is opened: a closed fd 1 must not become one
+        from .outputs.figures.pool import prestart
 
-    cli_main()
+        prestart(sys.argv[1:])
+        from .cli import main as cli_main
+
+        cli_main()
+    except (KeyboardInterrupt, Interrupted):
+        _leave(130, "interrupted")
+    except Terminated:
+        _leave(143, "terminated")
+    except BaseException:
+        if SIGNALS:                  # the signal's exception was replaced by another one
+            _leave(143, "terminated") if SIGNALS[-1] == signal.SIGTERM else _leave(130, "interrupted")
+        raise

@@ -32,3 +32,18 @@ def reopen_closed_fds() -> None:
             if nfd != fd:
                 os.dup2(nfd, fd)
                 os.close(nfd)
+
+
+# Every SIGINT / SIGTERM the handlers have seen, in order: a library that catches the
+# handler's exception and raises another one (numpy's import turns it into an ImportError)
+# must not turn an interrupted run into a crash report.
+SIGNALS: list[int] = []
+
+
+class Terminated(BaseException):
+    """Raised from the SIGTERM handler so that clean-up runs as for Ctrl-C."""
+
+
+class Interrupted(BaseException):
+    """Raised from the console script's SIGINT handler outside a command's guarded block
+    (not a KeyboardInterrupt, which click would report as "Aborted!" with exit code 1)."""

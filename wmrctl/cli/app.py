@@ -25,6 +25,7 @@ from typing import Annotated, Optional
 import typer
 from rich.console import Console
 
+from .._process import SIGNALS, Interrupted, Terminated  # raised (and recorded) by the signal handlers
 from .._version import __version__
 
 EXIT_OK, EXIT_FAILED, EXIT_CONFIG, EXIT_WRITE, EXIT_INT, EXIT_TERM = 0, 1, 2, 3, 130, 143
@@ -52,11 +53,10 @@ console = Console(highlight=False)
 err = Console(stderr=True, highlight=False, soft_wrap=True)
 
 
-class Terminated(BaseException):
-    """Raised from the SIGTERM handler so that clean-up runs as for Ctrl-C."""
 
 
 def _on_signal(signum, frame):  # pragma: no cover - exercised in subprocess tests
+    SIGNALS.append(signum)
     raise Terminated() if signum == signal.SIGTERM else KeyboardInterrupt()
 
 
@@ -118,6 +118,7 @@ def guarded():
     from ..scenario.loader import ConfigError
 
     mark = _published_count()
+    seen = len(SIGNALS)
     old = {}
     for s in (signal.SIGINT, signal.SIGTERM):
         try:
@@ -133,13 +134,23 @@ def guarded():
         for line in exc.lines:
             err.print(f"  - {line}", markup=False)
         raise typer.Exit(EXIT_CONFIG)
-    except KeyboardInterrupt:
+    except (KeyboardInterrupt, Interrupted):
         _stopped("interrupted", mark)
         raise typer.Exit(EXIT_INT)
     except Terminated:
         _stopped("terminated", mark)
         raise typer.Exit(EXIT_TERM)
-    except OSError as exc:
+    except Exception as exc:
+        if len(SIGNALS) > seen:      # the signal's exception was caught and replaced (an import, a library)
+            terminated = SIGNALS[-1] == signal.SIGTERM
+            _stopped("terminated" if terminated else "interrupted", mark)
+            raise typer.Exit(EXIT_TERM if terminated else EXIT_INT)
+        if not isinstance(exc, OSError):
+            if getattr(exc, "usage_error", False) is not True:
+                raise
+            err.print("[bold red]error:[/] ", end="")
+            err.print(str(exc), markup=False)
+            raise typer.Exit(EXIT_CONFIG)
         if exc.__class__.__name__ == "WriteError":  # already "cannot write <file>: <reason>"
             msg = str(exc)
         elif exc.filename:
@@ -149,12 +160,6 @@ def guarded():
         err.print("[bold red]error:[/] ", end="")
         err.print(msg, markup=False)
         raise typer.Exit(EXIT_WRITE)
-    except Exception as exc:
-        if getattr(exc, "usage_error", False) is not True:
-            raise
-        err.print("[bold red]error:[/] ", end="")
-        err.print(str(exc), markup=False)
-        raise typer.Exit(EXIT_CONFIG)
     finally:
         sys.unraisablehook = old_hook
         for s, h in old.items():

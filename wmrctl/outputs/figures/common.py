@@ -230,7 +230,9 @@ def mark_outcome(ax, s: Series, y: np.ndarray | None = None, note: bool = True) 
 
 
 def save(fig, stem: Path, formats=("png",)) -> list[Path]:
-    """Write ``stem.<fmt>`` for each format (no creation date, so the bytes repeat)."""
+    """Write ``stem.<fmt>`` for each format (no creation date, and SVG ids hashed with a
+    fixed salt instead of a random one, so the bytes repeat)."""
+    import matplotlib
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
     FigureCanvasAgg(fig)
@@ -239,7 +241,8 @@ def save(fig, stem: Path, formats=("png",)) -> list[Path]:
         p = Path(stem).parent / f"{Path(stem).name}.{fmt}"   # stems may hold dots (plant.k_scale)
         meta = {"Software": None} if fmt == "png" else ({"Date": None} if fmt == "svg" else {"CreationDate": None})
         extra = {"pil_kwargs": {"compress_level": 1}} if fmt == "png" else {}   # zlib level 1: 4x faster, ~1.5x bigger
-        fig.savefig(p, format=fmt, dpi=DPI, metadata=meta, **extra)
+        with matplotlib.rc_context({"svg.hashsalt": "wmrctl"}):
+            fig.savefig(p, format=fmt, dpi=DPI, metadata=meta, **extra)
         out.append(p)
     return out
 

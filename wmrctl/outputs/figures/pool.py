@@ -8,129 +8,70 @@ inherit that warm state instead of paying for it again on a busy core.  The call
 process never imports matplotlib.  ``draw`` sends :class:`~.common.FigJob` objects
 (plain data) over one pipe per worker and returns the written paths in order.
 
-A worker that dies makes ``draw`` raise (its pipe reaches end of file: each pipe end is
-held by one process only); every worker dies with its parent, however the parent ends.
+A worker that dies makes ``submit`` or ``result`` raise :class:`WorkerDied`, naming the
+worker and how it ended (its pipe reaches end of file: each pipe end is held by one
+process only); every worker dies with its parent, however the parent ends.  Where no
+worker can be started (no ``fork``, no free file descriptor, a process limit), the
+figures are drawn in the calling process; where the leader cannot fork a sibling, it
+serves that sibling's pipe itself.
 """
 from __future__ import annotations
 
+import errno
 import multiprocessing as mp
 import os
+import signal
+import time
 
-# kind -> (module, function) of the drawing functions
-DRAW = {
-    "tracking": ("paper", "tracking"), "error": ("paper", "error"), "disturbance": ("paper", "disturbance"),
-    "k_hat": ("extra", "k_hat"), "inputs": ("extra", "inputs"), "path": ("extra", "path"),
-    "metric_vs_axis": ("sweep", "metric_vs_axis"), "heatmap": ("sweep", "heatmap"),
-    "distribution": ("sweep", "distribution"),
-}
+from .worker import DRAW, draw_one, figure_of  # noqa: F401 - the drawing functions, re-exported
+from .worker import _leader as _lead
 
+class WorkerDied(OSError):
+    """A figure-drawing worker ended before it answered: the figures were not written."""
 
-def figure_of(job):
-    """The :class:`matplotlib.figure.Figure` of one job (drawn, not saved)."""
-    import importlib
+    def __init__(self, pid, how: str):
+        super().__init__(errno.EPIPE, f"a figure-drawing worker (pid {pid}) {how}; the figures were not drawn")
+        self.pid = pid
 
-    mod, fn = DRAW[job.kind]
-    return getattr(importlib.import_module(f"{__package__}.{mod}"), fn)(**job.kwargs)
-
-
-def draw_one(job, formats=("png",)):
-    """Draw one job and write it in every format; return the paths."""
-    from .common import save
-
-    fig = figure_of(job)
-    return save(fig, job.stem, formats)
+    def __str__(self) -> str:
+        return self.strerror
 
 
-def _init(parent: int) -> None:
-    """A drawing worker leaves Ctrl-C to its parent, which shuts it down, and dies with
-    its parent however the parent ends (no orphan holds the terminal's pipes)."""
-    import signal
-
-    from ..._process import die_with_parent
-
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
-    die_with_parent(parent)
-
-
-def _warm() -> None:
-    """Import matplotlib and the drawing modules, load the fonts, and parse the axis
-    labels of the units table once (the mathtext parser caches what it has parsed).
-    The worker draws with Agg whatever ``MPLBACKEND`` says (an unknown name would make
-    the import itself fail)."""
-    os.environ["MPLBACKEND"] = "Agg"
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    from . import extra, paper, sweep  # noqa: F401
-    from .common import DPI, SYMBOL, label
-
-    fig = Figure(dpi=DPI)
-    ax = fig.add_subplot()
-    ax.plot([0, 1])
-    ax.set_xlabel(label("t"))
-    for name in SYMBOL:                # axis labels (10 pt), drawn by most figures
-        fig.text(0, 0, label(name))
-    FigureCanvasAgg(fig).draw()
+def _how(code) -> str:
+    """``multiprocessing`` exit code (negative: the signal) as words."""
+    if code is None:
+        return "ended (how is not known)"
+    if code < 0:
+        try:
+            return f"was killed by {signal.Signals(-code).name}"
+        except ValueError:
+            return f"was killed by signal {-code}"
+    return f"exited with code {code}"
 
 
-def _serve(conn) -> None:
-    """Draw what arrives on ``conn`` until ``None`` or end of file; answer each batch with
-    ``(True, paths)`` or ``(False, exception)``."""
+def _zombie_status(pid: int, wait_s: float = 1.0):
+    """The exit code (as :func:`_how` takes it) of a dead sibling: it is not our child,
+    but it stays a zombie of the leader, whose ``/proc/<pid>/stat`` keeps its wait
+    status (Linux); None when that cannot be read."""
+    deadline = time.monotonic() + wait_s
     while True:
         try:
-            msg = conn.recv()
-        except (EOFError, OSError):
-            return
-        if msg is None:
-            return
-        jobs, formats = msg
-        try:
-            reply = (True, [draw_one(j, formats) for j in jobs])
-        except BaseException as exc:  # noqa: BLE001 - the caller re-raises it
-            reply = (False, exc)
-        try:
-            conn.send(reply)
-        except Exception:  # noqa: BLE001 - an exception that does not pickle
-            import traceback
-
-            conn.send((False, RuntimeError("".join(traceback.format_exception(reply[1])))))
+            fields = open(f"/proc/{pid}/stat", encoding="ascii").read().rsplit(")", 1)[1].split()
+        except (OSError, IndexError):
+            return None
+        if fields[0] == "Z" and len(fields) >= 50:
+            status = int(fields[-1])
+            return -(status & 0x7F) if status & 0x7F else (status >> 8) & 0xFF
+        if time.monotonic() > deadline:
+            return None
+        time.sleep(0.01)
 
 
-def _leader(conns, others, parent: int) -> None:
-    """Warm, fork one sibling per further pipe, then serve the first pipe."""
-    _init(parent)
-    for c in others:                   # the caller's ends: only the caller holds them
-        c.close()
-    _warm()
-    kids = []
-    for i, c in enumerate(conns[1:], 1):
-        pid = os.fork()
-        if pid == 0:                   # sibling: keep only its own pipe end
-            code = 0
-            try:
-                for j, cc in enumerate(conns):
-                    if j != i:
-                        cc.close()
-                _init(os.getppid())
-                _serve(c)
-            except BaseException:  # noqa: BLE001
-                code = 1
-            finally:
-                os._exit(code)
-        kids.append(pid)
-        c.close()
+def _children(pid: int) -> list[int]:
     try:
-        _serve(conns[0])
-    finally:
-        for pid in kids:
-            try:
-                os.waitpid(pid, 0)
-            except ChildProcessError:
-                pass
+        return [int(k) for k in open(f"/proc/{pid}/task/{pid}/children", encoding="ascii").read().split()]
+    except OSError:
+        return []
 
 
 class Drawer:
@@ -140,20 +81,58 @@ class Drawer:
         self.formats = tuple(formats or ("png",))
         self.workers = max(0, int(workers))
         self._conns = []
+        self._pids = []
         self._leader = None
         if self.workers:
-            methods = mp.get_all_start_methods()
-            ctx = mp.get_context("fork" if "fork" in methods else methods[0])
-            pairs = [ctx.Pipe() for _ in range(self.workers)]
+            try:
+                self._start()
+            except OSError:                # no pipe or no process to be had: draw here
+                self.workers, self._leader, self._conns, self._pids = 0, None, [], []
+
+    def _start(self) -> None:
+        methods = mp.get_all_start_methods()
+        ctx = mp.get_context("fork" if "fork" in methods else methods[0])
+        pairs = []
+        try:
+            for _ in range(self.workers if ctx.get_start_method() == "fork" else 1):  # no fork: no siblings
+                pairs.append(ctx.Pipe())
             mine, theirs = [a for a, _ in pairs], [b for _, b in pairs]
-            if ctx.get_start_method() != "fork":   # no fork: one worker, no siblings
-                mine, theirs = mine[:1], theirs[:1]
-                self.workers = 1
-            self._leader = ctx.Process(target=_leader, args=(theirs, mine, os.getpid()), daemon=True)
-            self._leader.start()
-            for c in theirs:
+            leader = ctx.Process(target=_lead, args=(theirs, mine, os.getpid()), daemon=True)
+            leader.start()
+        except BaseException:
+            for c in (c for pair in pairs for c in pair):
                 c.close()
-            self._conns = mine
+            raise
+        for c in theirs:
+            c.close()
+        self.workers, self._leader, self._conns, self._pids = len(mine), leader, mine, [None] * len(mine)
+
+    def _recv(self, i):
+        """The next reply of worker ``i`` (its id, sent first, is kept on the way)."""
+        while True:
+            msg = self._conns[i].recv()
+            if isinstance(msg, tuple) and msg[0] == "pid":
+                self._pids[i] = msg[1]
+                continue
+            return msg
+
+    def _died(self, i) -> WorkerDied:
+        """The error for worker ``i``, whose pipe broke: the leader's death (which takes
+        every sibling with it) if the leader is dead, else that worker's own end."""
+        conn = self._conns[i]
+        try:
+            while self._pids[i] is None and conn.poll(0):
+                self._recv(i)
+        except (EOFError, OSError):
+            pass
+        self._leader.join(0.2 if i else 1.0)
+        code, pid = self._leader.exitcode, self._pids[i]
+        if code is not None or i == 0 or pid == self._leader.pid:
+            return WorkerDied(self._leader.pid, _how(code))
+        if pid is None:                # died before it said its id: a dead child of the leader
+            dead = [k for k in _children(self._leader.pid) if _zombie_status(k, 0) is not None]
+            pid = dead[0] if len(dead) == 1 else "unknown"
+        return WorkerDied(pid, _how(_zombie_status(pid) if isinstance(pid, int) else None))
 
     def draw(self, jobs, formats=None) -> list[list]:
         """Write every job's files; return one list of paths per job, in order."""
@@ -171,7 +150,10 @@ class Drawer:
         batches = [jobs[i::n] for i in range(n)]    # one message per worker; heavy figures spread round-robin
         busy = [i for i, b in enumerate(batches) if b]
         for i in busy:
-            self._conns[i].send((batches[i], formats))
+            try:
+                self._conns[i].send((batches[i], formats))
+            except OSError:
+                raise self._died(i) from None
         return ("sent", (len(jobs), n, busy))
 
     def result(self, ticket) -> list[list]:
@@ -184,9 +166,9 @@ class Drawer:
         error = None
         for i in busy:
             try:
-                ok, paths = self._conns[i].recv()
+                ok, paths = self._recv(i)
             except (EOFError, OSError):
-                ok, paths = False, RuntimeError(f"a figure-drawing worker died (exit code {self._exitcode()})")
+                ok, paths = False, self._died(i)
             if not ok:
                 error = error or paths
                 continue
@@ -195,12 +177,6 @@ class Drawer:
         if error is not None:
             raise error
         return out
-
-    def _exitcode(self):
-        if self._leader is not None:
-            self._leader.join(0.5)
-            return self._leader.exitcode
-        return None
 
     def close(self) -> None:
         """Ask every worker to stop and wait for the leader (which waits for its
@@ -217,7 +193,7 @@ class Drawer:
         if self._leader.is_alive():
             self._leader.kill()          # its siblings die with it
             self._leader.join()
-        self._leader, self._conns = None, []
+        self._leader, self._conns, self._pids = None, [], []
 
     def kill(self) -> None:
         """Stop at once, whatever the workers are doing (their siblings die with the leader)."""
@@ -252,10 +228,7 @@ def prestart(argv: list[str], workers: int = 2) -> None:
         return
     if any(a in ("--no-plots", "-h", "--help", "--version") for a in argv):
         return
-    try:
-        _PRESTARTED = Drawer(workers)
-    except OSError:          # no fork, no pipes: the command starts its own drawer
-        _PRESTARTED = None
+    _PRESTARTED = Drawer(workers)    # no fork, no pipes: a drawer that draws in the command's process
 
 
 def drawer(workers: int, formats=None) -> Drawer:

@@ -1,0 +1,147 @@
+r"""What runs in the figure-drawing processes of :class:`~.pool.Drawer` (and, for
+``draw_one``, in the calling process when there are none): the leader warms matplotlib,
+forks its siblings and serves its pipe; each sibling serves its own.
+"""
+from __future__ import annotations
+
+import os
+
+# kind -> (module, function) of the drawing functions
+DRAW = {
+    "tracking": ("paper", "tracking"), "error": ("paper", "error"), "disturbance": ("paper", "disturbance"),
+    "k_hat": ("extra", "k_hat"), "inputs": ("extra", "inputs"), "path": ("extra", "path"),
+    "metric_vs_axis": ("sweep", "metric_vs_axis"), "heatmap": ("sweep", "heatmap"),
+    "distribution": ("sweep", "distribution"),
+}
+
+
+def figure_of(job):
+    """The :class:`matplotlib.figure.Figure` of one job (drawn, not saved)."""
+    import importlib
+
+    mod, fn = DRAW[job.kind]
+    return getattr(importlib.import_module(f"{__package__}.{mod}"), fn)(**job.kwargs)
+
+
+def draw_one(job, formats=("png",)):
+    """Draw one job and write it in every format; return the paths."""
+    from .common import save
+
+    fig = figure_of(job)
+    return save(fig, job.stem, formats)
+
+
+def _init(parent: int) -> None:
+    """A drawing worker leaves Ctrl-C to its parent, which shuts it down, and dies with
+    its parent however the parent ends (no orphan holds the terminal's pipes)."""
+    import signal
+
+    from ..._process import die_with_parent
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    die_with_parent(parent)
+
+
+def _warm() -> None:
+    """Import matplotlib and the drawing modules, load the fonts, and parse the axis
+    labels of the units table once (the mathtext parser caches what it has parsed).
+    The worker draws with Agg whatever ``MPLBACKEND`` says (an unknown name would make
+    the import itself fail)."""
+    os.environ["MPLBACKEND"] = "Agg"
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    from . import extra, paper, sweep  # noqa: F401
+    from .common import DPI, SYMBOL, label
+
+    fig = Figure(dpi=DPI)
+    ax = fig.add_subplot()
+    ax.plot([0, 1])
+    ax.set_xlabel(label("t"))
+    for name in SYMBOL:                # axis labels (10 pt), drawn by most figures
+        fig.text(0, 0, label(name))
+    FigureCanvasAgg(fig).draw()
+
+
+def _serve(conns) -> None:
+    """Say this process's id on each of ``conns``, then draw what arrives on them until
+    ``None`` or end of file; answer each batch with ``(True, paths)`` or ``(False, exception)``."""
+    from multiprocessing.connection import wait
+
+    live = []
+    for c in conns:
+        try:
+            c.send(("pid", os.getpid()))
+            live.append(c)
+        except OSError:
+            pass
+    while live:
+        for conn in wait(live):
+            try:
+                msg = conn.recv()
+            except (EOFError, OSError):
+                msg = None
+            if msg is None:
+                live.remove(conn)
+            else:
+                _answer(conn, *msg)
+
+
+def _answer(conn, jobs, formats) -> None:
+    try:
+        reply = (True, [draw_one(j, formats) for j in jobs])
+    except BaseException as exc:  # noqa: BLE001 - the caller re-raises it
+        reply = (False, exc)
+    try:
+        conn.send(reply)
+    except OSError:                    # the caller has gone
+        pass
+    except Exception:  # noqa: BLE001 - an exception that does not pickle
+        import traceback
+
+        conn.send((False, RuntimeError("".join(traceback.format_exception(reply[1])))))
+
+
+def _leader(conns, others, parent: int) -> None:
+    """Warm, fork one sibling per further pipe, then serve the first pipe (and the pipes
+    of siblings that could not be forked)."""
+    _init(parent)
+    for c in others:                   # the caller's ends: only the caller holds them
+        c.close()
+    try:
+        _warm()
+    except Exception:  # noqa: BLE001 - only a head start: the drawing reports the real error
+        pass
+    kids, mine = [], [conns[0]]
+    for i, c in enumerate(conns[1:], 1):
+        try:
+            pid = os.fork()
+        except OSError:                # a process limit: this process serves the pipe too
+            mine.append(c)
+            continue
+        if pid == 0:                   # sibling: keep only its own pipe end
+            code = 0
+            try:
+                for j, cc in enumerate(conns):
+                    if j != i:
+                        cc.close()
+                _init(os.getppid())
+                _serve([c])
+            except BaseException:  # noqa: BLE001
+                code = 1
+            finally:
+                os._exit(code)
+        kids.append(pid)
+        c.close()
+    try:
+        _serve(mine)
+    finally:
+        for pid in kids:
+            try:
+                os.waitpid(pid, 0)
+            except ChildProcessError:
+                pass
