@@ -79,7 +79,7 @@ def test_a_dead_worker_is_an_error_not_a_hang(run, tmp_path):
         time.sleep(0.05)
     os.kill(d._leader.pid, signal.SIGKILL)    # the sibling dies with it
     t0 = time.monotonic()
-    with pytest.raises(RuntimeError, match="worker died"):
+    with pytest.raises(pool.WorkerDied, match=rf"\(pid {d._leader.pid}\) was killed by SIGKILL"):
         d.draw(jobs)
     assert time.monotonic() - t0 < 10
     d.close()

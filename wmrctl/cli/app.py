@@ -15,6 +15,7 @@ Nothing heavy is imported here: numba, scipy and matplotlib load inside the comm
 """
 from __future__ import annotations
 
+import errno
 import os
 import signal
 import sys
@@ -86,6 +87,15 @@ def _unraisable(hook):
     return on_unraisable
 
 
+def _fd_limit() -> str:
+    try:
+        import resource
+
+        return f"the limit, ulimit -n, is {resource.getrlimit(resource.RLIMIT_NOFILE)[0]}"
+    except (ImportError, OSError, ValueError):
+        return "a limit of this process"
+
+
 def _published_count() -> int:
     mod = sys.modules.get("wmrctl.outputs.folders")
     return len(mod.PUBLISHED) if mod is not None else 0
@@ -153,6 +163,8 @@ def guarded():
             raise typer.Exit(EXIT_CONFIG)
         if exc.__class__.__name__ == "WriteError":  # already "cannot write <file>: <reason>"
             msg = str(exc)
+        elif exc.errno == errno.EMFILE:  # opening anything (a font, a kernel) fails alike: say which limit
+            msg = f"cannot write results: too many open files ({_fd_limit()}){f' when opening {exc.filename}' if exc.filename else ''}"
         elif exc.filename:
             msg = f"cannot write {exc.filename}: {exc.strerror or exc}"
         else:

@@ -1,0 +1,265 @@
+"""The figure-drawing workers under a hostile user and environment, through the console
+script's own entry (``wmrctl._entry.main``, which prestarts the workers): a worker that
+dies is exit 3 and one line naming it; no fork or no pipe draws in this process; a signal
+before a command's guarded block is 130 / 143 and one line; no process is left behind and
+nothing half-written is kept.  The cases are rows 60-71 of docs/reliability.md."""
+from __future__ import annotations
+
+import errno
+import os
+import re
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from wmrctl.outputs import figures as F
+from wmrctl.outputs.figures import pool
+
+ROOT = Path(__file__).resolve().parent.parent
+linux = pytest.mark.skipif(not sys.platform.startswith("linux"), reason="fork, /proc and PR_SET_PDEATHSIG")
+
+# Runs the console script's entry with one fault installed first.  The patches are made
+# in the main process before the workers are forked, so the workers inherit them.
+DRIVER = r"""
+import os, signal, sys, time
+
+MAIN = os.getpid()
+
+
+def children(pid):
+    try:
+        return [int(k) for k in open(f"/proc/{pid}/task/{pid}/children").read().split()]
+    except OSError:
+        return []
+
+
+def kill_self_before(obj, name, sig):
+    orig = getattr(obj, name)
+
+    def wrapped(*a, **k):
+        os.kill(os.getpid(), sig)
+        return orig(*a, **k)
+    setattr(obj, name, wrapped)
+
+
+def install(fault):
+    import wmrctl.outputs.figures.pool as P
+    import wmrctl.outputs.figures.worker as W
+    if fault in ("sibling-dies-drawing", "leader-dies-drawing"):
+        orig = W.draw_one
+        def draw_one(job, formats=("png",)):
+            sibling = os.getppid() != MAIN
+            if sibling == (fault == "sibling-dies-drawing"):
+                os.kill(os.getpid(), signal.SIGKILL)
+            return orig(job, formats)
+        W.draw_one = draw_one
+    elif fault in ("sibling-killed-before-submit", "leader-killed-before-submit"):
+        orig = P.Drawer.submit
+        def submit(self, jobs, formats=None):
+            leader = self._leader.pid
+            deadline = time.monotonic() + 60
+            while not children(leader) and time.monotonic() < deadline:   # the sibling is forked after warming
+                time.sleep(0.01)
+            victim = children(leader)[0] if fault.startswith("sibling") else leader
+            os.kill(victim, signal.SIGKILL)
+            time.sleep(0.3)
+            return orig(self, jobs, formats)
+        P.Drawer.submit = submit
+    elif fault in ("fork-fails", "sibling-fork-fails"):
+        real = os.fork
+        def fork():
+            if fault == "fork-fails" or os.getpid() != MAIN:
+                raise OSError(11, os.strerror(11))
+            return real()
+        os.fork = fork
+    elif fault in ("term-after-prestart", "int-after-prestart"):
+        kill_self_before(P, "prestart", signal.SIGTERM if fault.startswith("term") else signal.SIGINT)
+    elif fault in ("int-while-parsing", "term-while-parsing"):
+        try:
+            from typer._click import core   # typer's own copy of click
+        except ImportError:
+            from click import core
+        kill_self_before(core.Command, "parse_args", signal.SIGINT if fault.startswith("int") else signal.SIGTERM)
+    elif fault in ("term-in-numpy-import", "int-in-numpy-import"):
+        sig = signal.SIGTERM if fault.startswith("term") else signal.SIGINT
+
+        class Finder:   # the signal lands inside numpy's C-level import of datetime
+            def find_spec(self, name, path=None, target=None):
+                if name == "datetime":
+                    sys.meta_path.remove(self)
+                    os.kill(os.getpid(), sig)
+                return None
+        sys.modules.pop("datetime", None)
+        sys.meta_path.insert(0, Finder())
+
+
+if __name__ == "__main__":
+    fault = sys.argv.pop(1)
+    install(fault)
+    sys.argv[0] = "wmrctl"
+    from wmrctl._entry import main
+    main()
+"""
+
+
+def _config(tmp_path: Path) -> Path:
+    cfg = tmp_path / "s.yaml"
+    cfg.write_text((ROOT / "configs" / "example.yaml").read_text().split("\nexpect:")[0]
+                   .replace("duration: 20", "duration: 6"))
+    return cfg
+
+
+def _session(sid: int) -> list[int]:
+    """Processes (not zombies) of the session ``sid``: what the run left behind."""
+    left = []
+    for d in os.listdir("/proc"):
+        if d.isdigit():
+            try:
+                fields = Path(f"/proc/{d}/stat").read_text().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            if int(fields[3]) == sid and fields[0] != "Z":
+                left.append(int(d))
+    return left
+
+
+def drive(tmp_path: Path, fault: str, args: list[str], limit_fds: int | None = None):
+    """Run the entry with ``fault`` in its own session; return (code, stderr, results
+    listing, processes of its session still alive 1.5 s after it ended)."""
+    drv = tmp_path / "driver.py"
+    drv.write_text(DRIVER)
+    out = tmp_path / "r"
+
+    def limits():
+        if limit_fds is not None:
+            import resource
+
+            resource.setrlimit(resource.RLIMIT_NOFILE, (limit_fds, limit_fds))
+
+    p = subprocess.Popen([sys.executable, str(drv), fault, *args, "-o", str(out)], cwd=tmp_path,
+                         env={**os.environ, "PYTHONPATH": str(ROOT), "COLUMNS": "200"}, stdout=subprocess.DEVNULL,
+                         stderr=subprocess.PIPE, text=True, start_new_session=True, preexec_fn=limits)
+    try:
+        _, err = p.communicate(timeout=120)
+    finally:
+        if p.poll() is None:
+            os.killpg(p.pid, signal.SIGKILL)
+    deadline = time.monotonic() + 1.5
+    while _session(p.pid) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    left = _session(p.pid)
+    for pid in left:
+        os.kill(pid, signal.SIGKILL)
+    listing = sorted(str(f.relative_to(out)) for f in out.rglob("*")) if out.exists() else []
+    return p.returncode, err, listing, left
+
+
+@linux
+@pytest.mark.parametrize("fault,who", [
+    ("sibling-dies-drawing", "sibling"),
+    ("leader-dies-drawing", "leader"),
+    ("sibling-killed-before-submit", "sibling"),
+    ("leader-killed-before-submit", "leader"),
+])
+def test_a_dead_worker_is_exit_3_and_one_line(tmp_path, fault, who):
+    code, err, listing, left = drive(tmp_path, fault, ["simulate", str(_config(tmp_path))])
+    assert code == 3, err
+    assert re.fullmatch(r"error: cannot write results: a figure-drawing worker \(pid \d+\) was killed by SIGKILL; "
+                        r"the figures were not drawn", err.strip()), err
+    assert listing == [] and left == []        # the staging folder removed, no worker left
+
+
+@linux
+@pytest.mark.parametrize("fault", ["fork-fails", "sibling-fork-fails"])
+@pytest.mark.parametrize("command", [["simulate", "CFG"], ["compare", "dsc", "nndsc", "-c", "CFG"]])
+def test_no_fork_draws_every_figure_anyway(tmp_path, fault, command):
+    cfg = str(_config(tmp_path))
+    code, err, listing, left = drive(tmp_path, fault, [a.replace("CFG", cfg) for a in command])
+    assert code == 0 and err == "", err
+    (folder,) = {p.split("/")[0] for p in listing}
+    assert not folder.startswith(".tmp") and left == []
+    pngs = [p for p in listing if p.endswith(".png")]
+    assert len(pngs) >= 7, listing
+
+
+@linux
+@pytest.mark.parametrize("fault,code,line", [
+    ("term-after-prestart", 143, "terminated: nothing was kept"),
+    ("int-after-prestart", 130, "interrupted: nothing was kept"),
+    ("int-while-parsing", 130, "interrupted: nothing was kept"),    # click said "Aborted!", exit 1
+    ("term-while-parsing", 143, "terminated: nothing was kept"),
+    ("term-in-numpy-import", 143, "terminated: nothing was kept"),  # numpy turned it into an ImportError
+    ("int-in-numpy-import", 130, "interrupted: nothing was kept"),
+])
+def test_a_signal_before_the_guarded_block_is_its_exit_code_and_one_line(tmp_path, fault, code, line):
+    got, err, listing, left = drive(tmp_path, fault, ["simulate", str(_config(tmp_path))])
+    assert got == code, err
+    assert err.strip().startswith(line) and len(err.strip().splitlines()) == 1, err   # no traceback
+    assert listing == [] and left == []
+
+
+@linux
+def test_too_many_open_files_names_the_limit(tmp_path):
+    """The workers hold a few more descriptors than drawing here: with 16 the fonts cannot
+    be opened.  The error names the limit (it said "cannot write <font>")."""
+    code, err, listing, left = drive(tmp_path, "none", ["simulate", str(_config(tmp_path))], limit_fds=16)
+    assert code == 3, err
+    assert re.fullmatch(r"error: cannot write results: too many open files \(the limit, ulimit -n, is 16\)"
+                        r"( when opening \S+)?", err.strip()), err
+    assert not [p for p in listing if not p.startswith(".tmp")] and left == []
+
+
+# ------------------------------------------------------------------ the Drawer itself
+def _jobs(tmp_path, n=4):
+    from wmrctl.engine.runner import run_scenarios
+    from wmrctl.experiments.simulate import measure
+    from wmrctl.scenario.loader import load
+    from wmrctl.scenario.schema import Scenario
+
+    r = run_scenarios([load(_config(tmp_path), Scenario, None)])[0]
+    measure([r])
+    (tmp_path / "f").mkdir()
+    return F.standard([r], tmp_path / "f", "faults")[:n]
+
+
+@linux
+@pytest.mark.parametrize("what", ["pipe", "process"])
+def test_no_pipe_or_no_process_draws_here(monkeypatch, tmp_path, what):
+    import multiprocessing.process as MP
+    import socket
+
+    def refuse(*a, **k):
+        raise OSError(errno.EMFILE if what == "pipe" else errno.EAGAIN, "refused")
+
+    monkeypatch.setattr(socket, "socketpair", refuse) if what == "pipe" else monkeypatch.setattr(MP.BaseProcess, "start", refuse)
+    d = pool.Drawer(2)
+    assert d.workers == 0 and d._leader is None
+    paths = d.draw(_jobs(tmp_path, 2))
+    assert all(p[0].stat().st_size > 10_000 for p in paths)
+
+
+@linux
+def test_a_sibling_killed_is_named_by_its_own_pid(tmp_path):
+    jobs = _jobs(tmp_path)
+    d = pool.Drawer(2)
+    deadline = time.monotonic() + 30
+    while not pool._children(d._leader.pid) and time.monotonic() < deadline:
+        time.sleep(0.02)
+    (sibling,) = pool._children(d._leader.pid)
+    os.kill(sibling, signal.SIGTERM)
+    with pytest.raises(pool.WorkerDied, match=rf"\(pid {sibling}\) was killed by SIGTERM"):
+        d.draw(jobs)
+    d.kill()
+
+
+def test_svg_bytes_repeat(tmp_path):
+    """matplotlib salts the ids of an SVG's clip paths and markers with a random uuid
+    unless ``svg.hashsalt`` is set: two drawings of one figure differed in ~20 ids."""
+    (job,) = _jobs(tmp_path, 1)
+    a = F.draw_one(job, ("svg",))[0].read_bytes()
+    b = F.draw_one(job, ("svg",))[0].read_bytes()
+    assert b"clip-path" in a and a == b
