@@ -48,7 +48,10 @@ def kill_self_before(obj, name, sig):
 
 def install(fault):
     import wmrctl.outputs.figures.pool as P
-    import wmrctl.outputs.figures.worker as W
+    try:
+        import wmrctl.outputs.figures.worker as W
+    except ImportError:                 # before the worker side had its own module
+        W = P
     if fault in ("sibling-dies-drawing", "leader-dies-drawing"):
         orig = W.draw_one
         def draw_one(job, formats=("png",)):
@@ -263,3 +266,19 @@ def test_svg_bytes_repeat(tmp_path):
     a = F.draw_one(job, ("svg",))[0].read_bytes()
     b = F.draw_one(job, ("svg",))[0].read_bytes()
     assert b"clip-path" in a and a == b
+
+
+def test_a_full_disk_names_the_figure(monkeypatch, tmp_path):
+    """matplotlib's writers raise ENOSPC without a file name; the error, sent back from a
+    worker, said only "cannot write results: [Errno 28] No space left on device"."""
+    from matplotlib.figure import Figure
+
+    (job,) = _jobs(tmp_path, 1)
+
+    def full(self, *a, **k):
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    monkeypatch.setattr(Figure, "savefig", full)
+    with pytest.raises(OSError) as exc:
+        F.draw_one(job, ("svg",))
+    assert exc.value.filename == f"{job.stem}.svg" and exc.value.errno == errno.ENOSPC

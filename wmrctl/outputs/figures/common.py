@@ -241,8 +241,13 @@ def save(fig, stem: Path, formats=("png",)) -> list[Path]:
         p = Path(stem).parent / f"{Path(stem).name}.{fmt}"   # stems may hold dots (plant.k_scale)
         meta = {"Software": None} if fmt == "png" else ({"Date": None} if fmt == "svg" else {"CreationDate": None})
         extra = {"pil_kwargs": {"compress_level": 1}} if fmt == "png" else {}   # zlib level 1: 4x faster, ~1.5x bigger
-        with matplotlib.rc_context({"svg.hashsalt": "wmrctl"}):
-            fig.savefig(p, format=fmt, dpi=DPI, metadata=meta, **extra)
+        try:
+            with matplotlib.rc_context({"svg.hashsalt": "wmrctl"}):
+                fig.savefig(p, format=fmt, dpi=DPI, metadata=meta, **extra)
+        except OSError as exc:         # a full disk: the writer's error names no file
+            if not exc.filename:
+                exc.filename = str(p)
+            raise
         out.append(p)
     return out
 
