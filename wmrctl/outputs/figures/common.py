@@ -232,6 +232,8 @@ def mark_outcome(ax, s: Series, y: np.ndarray | None = None, note: bool = True) 
 def save(fig, stem: Path, formats=("png",)) -> list[Path]:
     """Write ``stem.<fmt>`` for each format (no creation date, and SVG ids hashed with a
     fixed salt instead of a random one, so the bytes repeat)."""
+    from contextlib import nullcontext
+
     import matplotlib
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
@@ -242,7 +244,7 @@ def save(fig, stem: Path, formats=("png",)) -> list[Path]:
         meta = {"Software": None} if fmt == "png" else ({"Date": None} if fmt == "svg" else {"CreationDate": None})
         extra = {"pil_kwargs": {"compress_level": 1}} if fmt == "png" else {}   # zlib level 1: 4x faster, ~1.5x bigger
         try:
-            with matplotlib.rc_context({"svg.hashsalt": "wmrctl"}):
+            with matplotlib.rc_context({"svg.hashsalt": "wmrctl"}) if fmt == "svg" else nullcontext():
                 fig.savefig(p, format=fmt, dpi=DPI, metadata=meta, **extra)
         except OSError as exc:         # a full disk: the writer's error names no file
             if not exc.filename:
