@@ -3,8 +3,10 @@ workers (when the command draws) before importing the command line, then run it.
 
 Until a command's :func:`~wmrctl.cli.app.guarded` block takes over (and again after it),
 SIGINT and SIGTERM end the process with 130 / 143 and one line, never a traceback: the
-command line's own import (numpy, typer, rich) takes a few tenths of a second, and
-click would turn a Ctrl-C during its parsing into "Aborted!" and exit code 1.
+command line's own import (numpy, typer, rich) takes a few tenths of a second, in which
+SIGTERM killed the process without a word (status -15) and SIGINT printed a
+KeyboardInterrupt traceback.  The handler's exception is not a KeyboardInterrupt, which
+click would catch during its parsing.
 """
 from __future__ import annotations
 

@@ -46,4 +46,4 @@ class Terminated(BaseException):
 
 class Interrupted(BaseException):
     """Raised from the console script's SIGINT handler outside a command's guarded block
-    (not a KeyboardInterrupt, which click would report as "Aborted!" with exit code 1)."""
+    (not a KeyboardInterrupt, which click catches while it parses the command line)."""
