@@ -83,8 +83,9 @@ class Metrics(Strict):
                                  "|v - v_d| stays within it to the end of the run (the sample after the last one outside it).")
     steady_state_start: NonNeg = Field(5.0, description="Start of the steady-state window (s); the window runs to the end.")
     tracking_bound_v: Pos = Field(
-        0.5, description="Outcome lost_tracking when |v - v_d| exceeds this at a sample with t >= steady_state_start "
-                         "(m/s). Default 0.5, half the paper's v_d = 1 m/s: above DSC's largest steady offset in the "
+        0.5, description="Outcome lost_tracking when |v - v_d| exceeds this (or tracking_bound_v_fraction of max |v_d|, "
+                         "whichever is smaller) at a sample with t >= steady_state_start (m/s). Default 0.5, half the "
+                         "paper's v_d = 1 m/s: above DSC's largest steady offset in the "
                          "shipped configs (0.42 m/s at k x0.5, c x3), below a robot whose k_hat reached 0 (>= 0.81).")
     tracking_bound_v_fraction: Annotated[float, Field(ge=0, le=10)] = Field(
         0.5, description="Outcome lost_tracking also when |v - v_d| exceeds this fraction of the largest |v_d| of the "
