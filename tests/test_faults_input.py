@@ -130,6 +130,15 @@ CASES = {
                                 2, CFG, "plant: motor gives k = i*km/Ra = 1e+13, outside 1e-6 to 1e6", 0),
     "projection-bounds-crossed": ({"c.yaml": "controller: {type: nndsc, k_projection: {k_min: 5, k_max: 1}}\n"},
                                   ["simulate", "{d}/c.yaml"], 2, CFG, "k_max (1.0) must be above k_min (5.0)", 0),
+    # one bound given, the other from the plant's nominal k (k/20, 50 k): the default is named
+    "projection-bound-past-default": ({"c.yaml": "controller:\n  type: nndsc\n  k_projection: {k_min: 200}\n"},
+                                      ["simulate", "{d}/c.yaml"], 2, CFG,
+                                      "c.yaml:3: controller.k_projection.k_max: defaults to 100 (50 x the nominal k 2), "
+                                      "not above k_min (200); give k_max too", 0),
+    "projection-bound-below-burger-default": ({"c.yaml": "plant: {preset: turtlebot3-burger}\ncontroller: {type: nndsc, "
+                                               "k_projection: {k_max: 0.005}}\n"}, ["simulate", "{d}/c.yaml"], 2, CFG,
+                                              "controller.k_projection.k_min: defaults to 0.0063065 (the nominal k 0.12613 "
+                                              "/ 20), not below k_max (0.005)", 0),
     "huge-initial-state-diverges": ({"c.yaml": "initial_state: {v: 1.0e+300}\n" + SHORT}, ["simulate", "{d}/c.yaml"], 1,
                                     "metrics", "diverged", ["diverged"]),
     # the printed law (no projection, which would clamp k_hat(0) to k_max): the overflow class itself

@@ -311,6 +311,51 @@ def test_slow_controller_rate_is_warned(rate, warned):
         assert "controller.rate_hz = 10 Hz" in w[0] and "below 10 Hz" in w[0]
 
 
+@pytest.mark.parametrize("preset, k", [("lab-10kg", 2.0), ("pioneer-3dx", 1.56), ("turtlebot3-burger", 0.12613)])
+def test_default_k_hat_bounds_follow_the_nominal_k(preset, k):
+    """The safeguard's default bounds are [k/20, 50 k] of the preset's nominal k (the
+    controller's only knowledge of the drive gain, so k_scale does not move them); on
+    lab-10kg they are the former absolute [0.1, 100] to the bit, so its runs do not
+    change.  Given bounds win, and the engine packs the resolved values."""
+    sc = scenario(plant={"preset": preset, "k_scale": 2.0}, controller={"type": "nndsc"})
+    assert sc.plant.k_nominal == k
+    assert sc.k_bounds == (k / 20, 50 * k)
+    if preset == "lab-10kg":
+        assert sc.k_bounds == (0.1, 100.0)
+    p = assemble.params(sc)
+    assert (p[assemble.L.P_K_MIN], p[assemble.L.P_K_MAX]) == sc.k_bounds
+    given = scenario(plant={"preset": preset}, controller={"type": "nndsc", "k_projection": {"k_min": 0.001, "k_max": 7.0}})
+    assert given.k_bounds == (0.001, 7.0)
+
+
+@pytest.mark.parametrize("eps", [1e-2, 1.7e-4, 4.0])
+def test_nndsc_gain_is_capped_at_one_over_two_root_eps(eps):
+    """max over k_hat > 0 of k_hat/(k_hat^2 + eps) is 1/(2 sqrt(eps)), at k_hat = sqrt(eps)
+    (AM-GM); checked on a dense grid, the closed form the gain warning uses."""
+    k_hat = np.geomspace(1e-6, 1e3, 200_001)
+    g = k_hat / (k_hat ** 2 + eps)
+    assert g.max() == pytest.approx(0.5 / math.sqrt(eps), rel=1e-8)
+    assert k_hat[g.argmax()] == pytest.approx(math.sqrt(eps), rel=1e-3)
+
+
+@pytest.mark.parametrize("plant, controller, share", [
+    ({"preset": "lab-10kg"}, {}, None),                              # k/(2 sqrt eps) = 2/0.2 = 10
+    ({"preset": "pioneer-3dx"}, {}, None),                           # 1.56/0.2 = 7.8
+    ({"preset": "turtlebot3-burger"}, {}, "63%"),                    # 0.12613/0.2 = 0.63
+    ({"preset": "turtlebot3-burger"}, {"eps": 0.00017}, None),        # the Burger's design: 4.8
+    ({"preset": "lab-10kg", "k_scale": 0.05}, {}, "50%"),            # true k = 0.1: 0.1/0.2
+])
+def test_gain_cap_below_the_inverse_drive_gain_is_warned(plant, controller, share):
+    """The warning appears exactly when k_true/(2 sqrt(eps)) < 1, and says that share."""
+    from wmrctl.scenario.prerun import gain_warnings
+
+    w = gain_warnings(scenario(plant=plant, controller={"type": "nndsc", **controller}))
+    assert bool(w) == (share is not None)
+    if share:
+        assert f"at most {share} of what the laws ask" in w[0] and "controller.eps" in w[0]
+    assert not gain_warnings(scenario(plant=plant, controller={"type": "dsc"}))
+
+
 # --- a design for the Burger (docs/robots.md) ----------------------------------------
 
 
@@ -334,7 +379,8 @@ def _judged(scs, labels):
 
 
 def test_burger_designed_nndsc_ends_ok_after_600_s_with_k_hat_inside_its_bounds(burger_design):
-    """The shipped design, on the real loop (100 Hz, 11.1 V, encoders, noise): both NN
+    """The shipped design, on the real loop (100 Hz, 11.1 V, encoders, noise), with the
+    default safeguard (bounds [k/20, 50 k] of the Burger's nominal k = 0.12613): both NN
     controllers end ok after 600 s, and the k_hat state stays in [k_min, k_max]."""
     from wmrctl.experiments.compare import scenarios
 
@@ -345,11 +391,14 @@ def test_burger_designed_nndsc_ends_ok_after_600_s_with_k_hat_inside_its_bounds(
     runs = _judged([scs[i] for i in pick], [labels[i] for i in pick])
     for r in runs:
         proj = r.scenario.controller.k_projection
+        assert proj.enabled and proj.k_min is None and proj.k_max is None      # the defaults
+        k_min, k_max = r.scenario.k_bounds
+        assert (k_min, k_max) == pytest.approx((0.12613 / 20, 0.12613 * 50), rel=1e-12)
         assert r.scenario.simulation.duration == 600 and r.scenario.controller.rate_hz == "preset"
         assert HARDWARE["turtlebot3-burger"]["rate_hz"] == 100.0
         assert r.outcome == "ok", (r.label, r.outcome)
         k_hat = r.ts["k_hat"]
-        assert proj.k_min <= k_hat.min() and k_hat.max() <= proj.k_max
+        assert k_min <= k_hat.min() and k_hat.max() <= k_max
         assert np.abs(r.ts["u_r"]).max() <= 11.1 and np.abs(r.ts["u_l"]).max() <= 11.1
 
 

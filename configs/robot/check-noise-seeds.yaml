@@ -55,53 +55,53 @@ expect:
       rms_error_d: null
     job-00002:
       settling_time_v: null
-      ss_max_abs_error_v: 0.2653983271552325
-      ss_mean_abs_error_v: 0.09544239280514298
-      ss_max_abs_error_phi: 0.04076658103812836
-      ss_mean_abs_error_phi: 0.025002398770445945
-      rms_error_v: 0.13661171252320772
-      rms_error_phi: 0.03171949292754983
-      iae_phi: 0.12216177682743168
+      ss_max_abs_error_v: 0.22788733391562704
+      ss_mean_abs_error_v: 0.09174547121201672
+      ss_max_abs_error_phi: 0.04500037286427973
+      ss_mean_abs_error_phi: 0.02901899008421176
+      rms_error_v: 0.1370672597247398
+      rms_error_phi: 0.034335195152277814
+      iae_phi: 0.1395784933979365
       max_abs_u_r: 12.0
       max_abs_u_l: 12.0
-      control_energy: 722.3630106418854
+      control_energy: 723.3389055360528
       rms_error_d: null
     job-00003:
       settling_time_v: null
-      ss_max_abs_error_v: 0.23243463032706885
-      ss_mean_abs_error_v: 0.09579771300058253
-      ss_max_abs_error_phi: 0.04054402603750107
-      ss_mean_abs_error_phi: 0.025422396590175388
-      rms_error_v: 0.13978587235727635
-      rms_error_phi: 0.03194585935901686
-      iae_phi: 0.12498722584132532
+      ss_max_abs_error_v: 0.23532254924734958
+      ss_mean_abs_error_v: 0.0959519358821644
+      ss_max_abs_error_phi: 0.045184896511701586
+      ss_mean_abs_error_phi: 0.02993041455446499
+      rms_error_v: 0.13598100201884805
+      rms_error_phi: 0.03427609176067756
+      iae_phi: 0.1395527151051495
       max_abs_u_r: 12.0
       max_abs_u_l: 12.0
-      control_energy: 745.1439151444179
+      control_energy: 716.3846078864409
       rms_error_d: null
     job-00004:
       settling_time_v: null
-      ss_max_abs_error_v: 0.2570661589012929
-      ss_mean_abs_error_v: 0.09840625093707826
-      ss_max_abs_error_phi: 0.043176458658118824
-      ss_mean_abs_error_phi: 0.026081013338278284
-      rms_error_v: 0.1448144601008373
-      rms_error_phi: 0.03281821926524949
-      iae_phi: 0.1306431610717445
+      ss_max_abs_error_v: 0.21846212109666419
+      ss_mean_abs_error_v: 0.09394976463775756
+      ss_max_abs_error_phi: 0.04543379146310979
+      ss_mean_abs_error_phi: 0.029948316921622465
+      rms_error_v: 0.14250854724601072
+      rms_error_phi: 0.03542963704371496
+      iae_phi: 0.1470394436061221
       max_abs_u_r: 12.0
       max_abs_u_l: 12.0
-      control_energy: 785.4386750868243
-      rms_error_d: 16.756419953828836
+      control_energy: 770.9423668288734
+      rms_error_d: 16.560356532997055
     job-00005:
-      settling_time_v: null
-      ss_max_abs_error_v: 0.3042063061806941
-      ss_mean_abs_error_v: 0.10050550886683772
-      ss_max_abs_error_phi: 0.04397302097457739
-      ss_mean_abs_error_phi: 0.027302466776668692
-      rms_error_v: 0.14514740668728457
-      rms_error_phi: 0.03289491716383185
-      iae_phi: 0.13079521333850122
+      settling_time_v: 5.0
+      ss_max_abs_error_v: 0.2732435512141432
+      ss_mean_abs_error_v: 0.09957088996057507
+      ss_max_abs_error_phi: 0.048169949580808016
+      ss_mean_abs_error_phi: 0.03073347590891786
+      rms_error_v: 0.1438287593742581
+      rms_error_phi: 0.03523836682010512
+      iae_phi: 0.14595962581369717
       max_abs_u_r: 12.0
       max_abs_u_l: 12.0
-      control_energy: 788.6134336877977
-      rms_error_d: 16.875121374718855
+      control_energy: 770.4762465764189
+      rms_error_d: 16.82492821628839

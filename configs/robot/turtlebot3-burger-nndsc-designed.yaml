@@ -9,8 +9,7 @@ name: burger-nndsc-designed
 description: NNDSC (designed gains) on turtlebot3-burger, 600 s, real loop and ideal loop
 controllers: [nndsc, nndsc-obs]
 gains:
-  nndsc: &designed {rate_hz: preset, k1: 12.2, k2: 49, k3: 180, eta1: 17, m1: 0.00285, eps: 0.00017,
-                    k_projection: {enabled: true, k_min: 0.01}}
+  nndsc: &designed {rate_hz: preset, k1: 12.2, k2: 49, k3: 180, eta1: 17, m1: 0.00285, eps: 0.00017}
   nndsc-obs: *designed
 scenario:
   plant: {preset: turtlebot3-burger}

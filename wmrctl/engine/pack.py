@@ -87,7 +87,7 @@ def params(sc: Scenario) -> np.ndarray:
         p[L.P_RBF_MU0], p[L.P_RBF_H], p[L.P_RBF_INV], p[L.P_RBF_Q] = rbf_constants(ct.rbf)
         if ct.k_projection.enabled:
             p[L.P_KPROJ] = 1.0
-        p[L.P_K_MIN], p[L.P_K_MAX] = ct.k_projection.k_min, ct.k_projection.k_max
+        p[L.P_K_MIN], p[L.P_K_MAX] = sc.k_bounds
     else:
         p[L.P_CTRL] = L.CTRL_DSC
     obs = getattr(ct, "observer", None)
@@ -134,7 +134,8 @@ def initial(sc: Scenario, p: np.ndarray) -> np.ndarray:
     if isinstance(ct, NNDSC):
         k_hat0 = sc.plant.k_nominal if ct.k_hat0 is None else ct.k_hat0
         if ct.k_projection.enabled:  # (P2) the state starts inside [k_min, k_max]
-            k_hat0 = min(max(k_hat0, ct.k_projection.k_min), ct.k_projection.k_max)
+            lo, hi = sc.k_bounds
+            k_hat0 = min(max(k_hat0, lo), hi)
         th1, th2 = ct.theta1_hat0, ct.theta2_hat0
     obs = getattr(ct, "observer", None)
     d_hat0 = obs.d_hat0 if obs is not None else 0.0

@@ -50,21 +50,37 @@ class Rbf(Strict):
         return self
 
 
+K_MIN_DIVISOR = 20.0    # default k_min = nominal k / 20 (0.1 on lab-10kg, k = 2)
+K_MAX_FACTOR = 50.0     # default k_max = 50 x nominal k (100 on lab-10kg)
+
+
 class KProjection(Strict):
-    """Project's safeguard, not in the paper: keep k_hat in [k_min, k_max] ((P1) the rate is
+    r"""Project's safeguard, not in the paper: keep k_hat in [k_min, k_max] ((P1) the rate is
     projected at the bounds, (P2) the state is clamped after every step).  On by default:
-    under the printed law (26) every 600-s run collapses or diverges (docs/paper.md)."""
+    under the printed law (26) every 600-s run collapses or diverges (docs/paper.md).
+
+    The default bounds follow the plant's nominal k, which is all the controller knows of
+    the drive gain: :math:`k_{\min} = k/20`, :math:`k_{\max} = 50\,k` (0.1 and 100 on
+    lab-10kg, 0.078 and 78 on pioneer-3dx, 0.0063 and 6.3 on turtlebot3-burger)."""
 
     enabled: bool = Field(True, description="Project k_hat onto [k_min, k_max] (on by default; false: the printed law (26), "
                                             "as configs/paper/ pins it).")
-    k_min: Pos = Field(0.1, description="Lower bound for k_hat; below k_max.")
-    k_max: Pos = Field(100.0, description="Upper bound for k_hat.")
+    k_min: Optional[Pos] = Field(None, description="Lower bound for k_hat (N m/V); below k_max. null: the plant's nominal "
+                                                   "k / 20 (0.1 on lab-10kg, k = 2).")
+    k_max: Optional[Pos] = Field(None, description="Upper bound for k_hat (N m/V). null: 50 x the plant's nominal k "
+                                                   "(100 on lab-10kg).")
 
     @model_validator(mode="after")
     def _bounds(self):
-        if self.k_max <= self.k_min:
+        if self.k_min is not None and self.k_max is not None and self.k_max <= self.k_min:
             raise ValueError(f"k_max ({self.k_max}) must be above k_min ({self.k_min})")
         return self
+
+    def bounds(self, k_nominal: float) -> tuple[float, float]:
+        """``(k_min, k_max)``: the given bounds, or the defaults of the plant's nominal k."""
+        lo = k_nominal / K_MIN_DIVISOR if self.k_min is None else self.k_min
+        hi = k_nominal * K_MAX_FACTOR if self.k_max is None else self.k_max
+        return lo, hi
 
 
 RateHz = Optional[Union[Literal["preset"], Pos]]

@@ -69,6 +69,26 @@ def sampling_warnings(sc: Scenario) -> list[str]:
             f"forward-Euler update of the controller is unstable"]
 
 
+def gain_warnings(sc: Scenario) -> list[str]:
+    r"""NNDSC only: a warning when :math:`\varepsilon` caps the gain
+    :math:`\hat k/(\hat k^2+\varepsilon)` of (25)/(32) below the inverse of the plant's true
+    drive gain.  Its largest value over :math:`\hat k > 0` is :math:`1/(2\sqrt\varepsilon)`,
+    at :math:`\hat k = \sqrt\varepsilon`; the loop gain :math:`k\,\hat k/(\hat k^2+\varepsilon)`
+    that (25) and (32) presume to be 1 is then at most :math:`k/(2\sqrt\varepsilon) < 1`,
+    whatever :math:`\hat k` does (paper's eps = 0.01 and k = 2: at most 10)."""
+    ct = sc.controller
+    if not isinstance(ct, NNDSC):
+        return []
+    cap = 0.5 / ct.eps ** 0.5
+    k = sc.plant.k_nominal * sc.plant.k_scale
+    if k * cap >= 1.0:
+        return []
+    return [f"controller.eps = {ct.eps:g} caps the NNDSC gain k_hat/(k_hat^2 + eps) of (25)/(32) at 1/(2 sqrt(eps)) = "
+            f"{cap:.3g} for '{sc.name}': below 1/k = {1.0 / k:.3g} of the true drive gain k = {k:.4g}, so u1 and u_ND "
+            f"reach at most {k * cap:.0%} of what the laws ask, whatever k_hat does; an eps below {k * k / 4:.3g} "
+            f"lifts the cap (docs/robots.md, 'A design for the Burger')"]
+
+
 def timeseries_bytes(sc: Scenario) -> int:
     rows = sc.simulation.n_steps // sc.sample_every + 1
     return rows * N_OUT * BYTES_PER_CELL
@@ -91,7 +111,7 @@ def advise(scenarios: list[Scenario], path, ts_copies: int = 1) -> list[str]:
 
     seen, out = set(), []
     for sc in scenarios:
-        for w in step_warnings(sc) + sampling_warnings(sc):
+        for w in step_warnings(sc) + sampling_warnings(sc) + gain_warnings(sc):
             key = w.split(" of '")[0] + w.split("':")[-1]
             if key not in seen:
                 seen.add(key)

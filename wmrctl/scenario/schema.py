@@ -150,6 +150,7 @@ class Scenario(Strict):
             raise ValueError(
                 f"output.sample_interval ({self.output.sample_interval}) must be a whole multiple of simulation.dt ({self.simulation.dt})")
         self._hardware_checks()
+        self._k_bound_checks()
         if self.metrics.steady_state_start >= self.simulation.duration:
             raise ValueError(
                 f"metrics.steady_state_start ({self.metrics.steady_state_start}) must be before the end of the run ({self.simulation.duration})")
@@ -198,6 +199,26 @@ class Scenario(Strict):
         lim = self.u_limits
         if lim is not None and not (lim[0] < lim[1] and lim[2] < lim[3]):
             raise ValueError(f"actuator: empty voltage range {lim}")
+
+    def _k_bound_checks(self):
+        kp = getattr(self.controller, "k_projection", None)
+        if kp is None:
+            return
+        lo, hi = self.k_bounds
+        k = self.plant.k_nominal
+        if hi > lo:
+            return
+        if kp.k_max is None:
+            raise ValueError(f"controller.k_projection.k_max defaults to {hi:g} (50 x the nominal k {k:g}), not above "
+                             f"k_min ({lo:g}); give k_max too")
+        raise ValueError(f"controller.k_projection.k_min defaults to {lo:g} (the nominal k {k:g} / 20), not below "
+                         f"k_max ({hi:g}); give k_min too")
+
+    @property
+    def k_bounds(self) -> tuple[float, float]:
+        """``(k_min, k_max)`` of the k_hat safeguard, defaults resolved from the plant's
+        nominal k (NNDSC controllers only)."""
+        return self.controller.k_projection.bounds(self.plant.k_nominal)
 
     @property
     def rate_hz(self) -> Optional[float]:
