@@ -193,6 +193,12 @@ CASES = {
                                   "invalid {d}/c.yaml", "c.yaml:3: controller.observer: not a field of the nndsc controller; dsc-obs, nndsc-obs have it", 0),
     "msg-dsc-has-no-k-projection": ({"c.yaml": "controller: {type: dsc, k_projection: {enabled: false}}\n"}, ["simulate", "{d}/c.yaml"], 2, CFG,
                                     "c.yaml:1: controller.k_projection: not a field of the dsc controller; nndsc, nndsc-obs have it", 0),
+    # a default beside the key, in the section the --set made: named by the option and its own path
+    "msg-set-beside-its-key": ({"c.yaml": "controller: {type: nndsc}\n"},
+                               ["simulate", "{d}/c.yaml", "--set", "controller.k_projection.k_min=200"], 2, CFG,
+                               "--set controller.k_projection.k_min (controller.k_projection.k_max): defaults to 100", 0),
+    "msg-set-section-check": ({"c.yaml": "name: x\n"}, ["simulate", "{d}/c.yaml", "--set", "sensors.noise.v=0.1"], 2, CFG,
+                              "c.yaml: --set sensors.noise.v: needs controller.rate_hz", 0),
     "msg-set-field-of-another-type": ({"c.yaml": "controller: {type: dsc}\n"}, ["simulate", "{d}/c.yaml", "--set", "controller.rbf.nodes=3"],
                                       2, CFG, "{d}/c.yaml: --set controller.rbf.nodes: not a field of the dsc controller; nndsc, nndsc-obs have it", 0),
     "msg-axis-makes-a-section-of-another-type": ({"s.yaml": "name: s\nbase: {controller: {type: dsc}}\naxes:\n  grid:\n    controller.rbf.nodes: [3, 5]\n"},

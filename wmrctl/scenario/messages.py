@@ -234,8 +234,16 @@ def validation_lines(exc: ValidationError, doc, model: type[BaseModel]) -> list[
 
 
 def shown(doc, loc: tuple) -> str:
-    """The field path of data path ``loc`` in the file (through ``doc.remap``)."""
+    """The field path of data path ``loc`` in the file (through ``doc.remap``).  A field
+    beside an option's key, in a section the option created (``--set a.b.c`` makes ``a.b``,
+    whose default ``a.b.d`` fails a check), is named by the option and its own path."""
     prefix, n = doc.source(loc)
+    if len(prefix) == 1 and isinstance(prefix[0], str) and prefix[0].startswith("--"):
+        key = prefix[0].partition(" ")[2]
+        own = tuple(int(x) if x.isdigit() else x for x in key.split("."))
+        loc = tuple(loc)
+        if key and loc[:len(own)] != own and own[:len(loc)] != loc:   # neither the key, inside it, nor its section
+            return f"{prefix[0]} ({dotted(loc, doc.data)})"
     return dotted(loc, doc.data, skip=n, head=dotted(prefix) if prefix else "")
 
 
