@@ -125,11 +125,21 @@ def test_axes_carry_mathtext_symbols_and_units(friction, tmp_path):
         fig = F.figure_of(job)
         assert cfg.name in fig._suptitle.get_text()
         for ax in fig.axes:
-            if ax.get_lines():
-                assert ax.get_xlabel().endswith("(s)") or ax.get_xlabel().endswith("(m)") or not ax.get_xlabel()
-                assert any(ax.get_ylabel().endswith(u) for u in ("(s)", "(m/s)", "(rad)", "(V)", "(m)",
-                                                                 "(rad/s$^2$)", "(N m/V)", "(-)")) \
-                    or not ax.get_ylabel(), (job.stem.name, ax.get_ylabel())
+            if not ax.get_lines():
+                continue
+            # an axis that prints tick values says what they are and in which unit
+            if ax.xaxis.get_tick_params()["labelbottom"]:
+                assert ax.get_xlabel().endswith(("(s)", "(m)")), (job.stem.name, ax.get_xlabel())
+            else:   # a panel above another on the same time axis: the lower one shows it
+                assert not ax.get_xlabel(), job.stem.name
+                below = [o for o in fig.axes if o is not ax and ax.get_shared_x_axes().joined(ax, o)
+                         and o.get_position().y1 <= ax.get_position().y0
+                         and o.xaxis.get_tick_params()["labelbottom"] and o.get_xlabel().endswith("(s)")]
+                assert below, job.stem.name
+                np.testing.assert_array_equal(ax.get_xlim(), below[0].get_xlim())
+            if ax.yaxis.get_tick_params()["labelleft"]:
+                assert ax.get_ylabel().endswith(("(s)", "(m/s)", "(rad)", "(V)", "(m)", "(rad/s$^2$)", "(N m/V)",
+                                                 "(-)")), (job.stem.name, ax.get_ylabel())
         assert any(t.get_text().startswith("overrides: x=1") for t in fig.texts) or job.kind == "disturbance"
 
 

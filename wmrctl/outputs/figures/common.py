@@ -110,11 +110,16 @@ def colour(s: Series, i: int = 0) -> str:
 
 
 def new_figure(width: float, height: float, rows: int, cols: int, left=0.09, right=0.98, bottom=0.11,
-               top=0.80, wspace=0.28, hspace=0.35, width_ratios=None, sharex_cols=False):
-    """A figure with a fixed grid of axes (no tight_layout: the margins are set here)."""
+               top=0.80, wspace=0.28, hspace=None, width_ratios=None, sharex_cols=False):
+    """A figure with a fixed grid of axes (no tight_layout: the margins are set here).
+
+    With ``sharex_cols`` the rows of each column share one x-axis, whose tick labels
+    (and axis label, set by the caller) are drawn under the bottom row only."""
     from matplotlib.figure import Figure
 
     fig = Figure(figsize=(width, height), dpi=DPI)
+    if hspace is None:                 # rows sharing a time axis need no room for its tick labels
+        hspace = 0.12 if sharex_cols else 0.35
     gs = fig.add_gridspec(rows, cols, left=left, right=right, bottom=bottom, top=top,
                           wspace=wspace, hspace=hspace, width_ratios=width_ratios)
     axes = np.empty((rows, cols), dtype=object)
@@ -124,6 +129,8 @@ def new_figure(width: float, height: float, rows: int, cols: int, left=0.09, rig
             axes[r, c] = fig.add_subplot(gs[r, c], sharex=share)
             axes[r, c].grid(alpha=0.3)
             axes[r, c].locator_params(nbins=6)
+            if sharex_cols and r < rows - 1:   # the bottom row's time axis says it for the column
+                axes[r, c].xaxis.set_tick_params(labelbottom=False)
     return fig, axes
 
 

@@ -128,7 +128,7 @@ def error(runs: list[Series], col: str, ref: str, title: str, subtitle: str = ""
             include = [v for p in paper if p["kind"] == "band" for v in (-p["value"], p["value"])]
             include += [p["value"] for p in paper if p["kind"] == "hline"]
         ys = _signal_panel(ax, runs, col, m, err_of=ref)
-        _finish(ax, runs, ys, m, f"{sym} $-$ {esym} ({unit}" if c == 0 else "", include=include)
+        _finish(ax, runs, ys, m, f"{sym} $-$ {esym} ({unit}", include=include)   # each panel its own y scale
         panel_title(ax, name)
     titles(fig, title, subtitle)
     legend_above(fig, axes, y=0.875, ncol=4)
