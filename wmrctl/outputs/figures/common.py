@@ -117,6 +117,8 @@ def new_figure(width: float, height: float, rows: int, cols: int, left=0.09, rig
     (and axis label, set by the caller) are drawn under the bottom row only."""
     from matplotlib.figure import Figure
 
+    from .ticks import InViewLocator
+
     fig = Figure(figsize=(width, height), dpi=DPI)
     if hspace is None:                 # rows sharing a time axis need no room for its tick labels
         hspace = 0.12 if sharex_cols else 0.35
@@ -128,7 +130,8 @@ def new_figure(width: float, height: float, rows: int, cols: int, left=0.09, rig
             share = axes[0, c] if (sharex_cols and r > 0) else None
             axes[r, c] = fig.add_subplot(gs[r, c], sharex=share)
             axes[r, c].grid(alpha=0.3)
-            axes[r, c].locator_params(nbins=6)
+            for axis in (axes[r, c].xaxis, axes[r, c].yaxis):   # at most 7 ticks; none built beyond the view
+                axis.set_major_locator(InViewLocator(nbins=6))
             if sharex_cols and r < rows - 1:   # the bottom row's time axis says it for the column
                 axes[r, c].xaxis.set_tick_params(labelbottom=False)
     return fig, axes
