@@ -239,23 +239,43 @@ def mark_outcome(ax, s: Series, y: np.ndarray | None = None, note: bool = True) 
                     ha="right", va="top", fontsize=7, color=OUTCOME_COLOUR, gid="outcome-note")
 
 
+def _write_png(canvas, path: Path) -> None:
+    r"""Draw ``canvas`` with Agg and write it as PNG through Pillow: RGB when every pixel
+    is opaque (the figures' white background; about 12 % smaller and faster to encode
+    than RGBA), RGBA otherwise; zlib level 1 (4x faster than the default, ~1.5x bigger),
+    the resolution in the file, no text chunks (the bytes repeat run to run)."""
+    from PIL import Image
+
+    canvas.draw()
+    w, h = canvas.get_width_height(physical=True)
+    im = Image.frombuffer("RGBA", (w, h), canvas.buffer_rgba(), "raw", "RGBA", 0, 1)
+    if im.getextrema()[3][0] == 255:
+        im = im.convert("RGB")
+    im.save(path, format="png", compress_level=1, dpi=(DPI, DPI))
+
+
 def save(fig, stem: Path, formats=("png",)) -> list[Path]:
     """Write ``stem.<fmt>`` for each format (no creation date, and SVG ids hashed with a
-    fixed salt instead of a random one, so the bytes repeat)."""
+    fixed salt instead of a random one, so the bytes repeat).  PNG goes from the Agg
+    buffer through Pillow (:func:`_write_png`); SVG and PDF through ``savefig``."""
     from contextlib import nullcontext
 
     import matplotlib
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
-    FigureCanvasAgg(fig)
+    canvas = FigureCanvasAgg(fig)
     out = []
     for fmt in formats:
         p = Path(stem).parent / f"{Path(stem).name}.{fmt}"   # stems may hold dots (plant.k_scale)
-        meta = {"Software": None} if fmt == "png" else ({"Date": None} if fmt == "svg" else {"CreationDate": None})
-        extra = {"pil_kwargs": {"compress_level": 1}} if fmt == "png" else {}   # zlib level 1: 4x faster, ~1.5x bigger
+        meta = {"Date": None} if fmt == "svg" else {"CreationDate": None}
         try:
-            with matplotlib.rc_context({"svg.hashsalt": "wmrctl"}) if fmt == "svg" else nullcontext():
-                fig.savefig(p, format=fmt, dpi=DPI, metadata=meta, **extra)
+            if fmt == "png" and fig.dpi == DPI:
+                _write_png(canvas, p)
+            elif fmt == "png":          # a figure made at another resolution: savefig redraws it at DPI
+                fig.savefig(p, format=fmt, dpi=DPI, metadata={"Software": None}, pil_kwargs={"compress_level": 1})
+            else:
+                with matplotlib.rc_context({"svg.hashsalt": "wmrctl"}) if fmt == "svg" else nullcontext():
+                    fig.savefig(p, format=fmt, dpi=DPI, metadata=meta)
         except OSError as exc:         # a full disk: the writer's error names no file
             if not exc.filename:
                 exc.filename = str(p)
