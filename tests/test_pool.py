@@ -9,6 +9,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from wmrctl.engine.runner import run_scenarios
@@ -53,11 +54,36 @@ def test_workers_write_the_same_bytes_in_the_jobs_order(run, tmp_path):
     with pool.Drawer(2) as d:
         assert len(d._conns) == 2
         paths = d.draw(there)
-    # each job's own file, in order: the round-robin split is undone
+    # each job's own file, in order: the split between the workers is undone
     assert [[p.name for p in ps] for ps in paths] == [[p.name for p in ps] for ps in inline]
     assert [p[0].name for p in paths] == [f"{j.stem.name}.png" for j in there]
     for a, b in zip(inline, paths):   # same machine, same versions: same bytes
         assert a[0].read_bytes() == b[0].read_bytes(), a[0].name
+
+
+@pytest.mark.parametrize("seed", range(30))
+@pytest.mark.parametrize("n", [2, 3])
+def test_share_gives_every_job_once_within_grahams_bound(monkeypatch, seed, n):
+    """Longest processing time first: the busiest worker's cost is at most
+    (4/3 - 1/(3n)) of the best possible (Graham 1969), found here by trying every split."""
+    import itertools
+
+    monkeypatch.setattr(pool, "cost", lambda c: c)       # a job is its cost
+    rng = np.random.default_rng(seed)
+    costs = [int(c) for c in rng.integers(1, 9, size=int(rng.integers(n, 10)))]
+    parts = pool.share(costs, n)
+    assert sorted(k for p in parts for k in p) == list(range(len(costs)))
+    busiest = max(sum(costs[k] for k in p) for p in parts)
+    best = min(max(sum(c for c, w in zip(costs, ws) if w == i) for i in range(n))
+               for ws in itertools.product(range(n), repeat=len(costs)))
+    assert busiest <= (4 / 3 - 1 / (3 * n)) * best + 1e-9
+
+
+def test_cost_counts_each_figures_panels(run, tmp_path):
+    jobs = _jobs(run, tmp_path / "f")
+    assert {j.kind for j in jobs} >= {"tracking", "error", "disturbance", "k_hat", "inputs", "path"}
+    for j in jobs:
+        assert pool.cost(j) == len(F.figure_of(j).axes) + 1, j.stem.name
 
 
 @linux

@@ -23,8 +23,9 @@ import os
 import signal
 import time
 
-from .worker import DRAW, draw_one, figure_of  # noqa: F401 - the drawing functions, re-exported
+from .worker import DRAW, cost, draw_one, figure_of  # noqa: F401 - the drawing functions, re-exported
 from .worker import _leader as _lead
+
 
 class WorkerDied(OSError):
     """A figure-drawing worker ended before it answered: the figures were not written."""
@@ -65,6 +66,19 @@ def _zombie_status(pid: int, wait_s: float = 1.0):
         if time.monotonic() > deadline:
             return None
         time.sleep(0.01)
+
+
+def share(jobs, n: int) -> list[list[int]]:
+    """The job indices each of ``n`` workers draws: heaviest first (by :func:`cost`), each
+    to the worker with the least cost so far (longest processing time first), so that
+    the workers finish together; ties go to the lower job index and the lower worker."""
+    costs = [cost(j) for j in jobs]
+    load, parts = [0] * n, [[] for _ in range(n)]
+    for k in sorted(range(len(jobs)), key=lambda k: -costs[k]):
+        i = load.index(min(load))
+        parts[i].append(k)
+        load[i] += costs[k]
+    return parts
 
 
 def _children(pid: int) -> list[int]:
@@ -146,22 +160,21 @@ class Drawer:
         formats = tuple(formats or self.formats)
         if not jobs or not self._conns:
             return ("done", [draw_one(j, formats) for j in jobs])
-        n = len(self._conns)
-        batches = [jobs[i::n] for i in range(n)]    # one message per worker; heavy figures spread round-robin
-        busy = [i for i, b in enumerate(batches) if b]
+        parts = share(jobs, len(self._conns))     # one message per worker (its jobs share their runs' arrays)
+        busy = [i for i, part in enumerate(parts) if part]
         for i in busy:
             try:
-                self._conns[i].send((batches[i], formats))
+                self._conns[i].send(([jobs[k] for k in parts[i]], formats))
             except OSError:
                 raise self._died(i) from None
-        return ("sent", (len(jobs), n, busy))
+        return ("sent", (len(jobs), parts, busy))
 
     def result(self, ticket) -> list[list]:
         """The paths of a :meth:`submit`, in the order of its jobs; re-raises a worker's error."""
         state, data = ticket
         if state == "done":
             return data
-        count, n, busy = data
+        count, parts, busy = data
         out = [None] * count
         error = None
         for i in busy:
@@ -172,8 +185,8 @@ class Drawer:
             if not ok:
                 error = error or paths
                 continue
-            for k, p in enumerate(paths):
-                out[i + k * n] = p
+            for k, p in zip(parts[i], paths):
+                out[k] = p
         if error is not None:
             raise error
         return out

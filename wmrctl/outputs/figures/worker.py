@@ -15,6 +15,16 @@ DRAW = {
 }
 
 
+def cost(job) -> int:
+    """A job's rough drawing cost, to share the jobs out: its panels, plus one for what
+    every figure has (titles, legend, saving).  Measured on the simulate set, a figure
+    costs about 40 ms plus 30 ms per panel."""
+    k = job.kwargs
+    panels = {"tracking": 4 if k.get("error_panel") else 2, "error": 3, "disturbance": 4, "k_hat": 2,
+              "inputs": 4, "path": 1, "heatmap": len({r.get("controller") for r in k.get("table", ())}) or 1}
+    return panels.get(job.kind, 1) + 1
+
+
 def figure_of(job):
     """The :class:`matplotlib.figure.Figure` of one job (drawn, not saved)."""
     import importlib
