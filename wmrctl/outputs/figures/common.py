@@ -247,9 +247,10 @@ def _write_png(canvas, path: Path) -> None:
     from PIL import Image
 
     canvas.draw()
+    buf = canvas.buffer_rgba()
     w, h = canvas.get_width_height(physical=True)
-    im = Image.frombuffer("RGBA", (w, h), canvas.buffer_rgba(), "raw", "RGBA", 0, 1)
-    if im.getextrema()[3][0] == 255:
+    im = Image.frombuffer("RGBA", (w, h), buf, "raw", "RGBA", 0, 1)
+    if np.asarray(buf)[..., 3].min() == 255:   # (Pillow's getextrema() takes 8x longer)
         im = im.convert("RGB")
     im.save(path, format="png", compress_level=1, dpi=(DPI, DPI))
 
