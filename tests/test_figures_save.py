@@ -53,3 +53,21 @@ def test_same_bytes_each_time_and_every_format(tmp_path):
     for x, y in zip(a, b):
         assert x.read_bytes() == y.read_bytes(), x.name
     assert a[1].read_text().lstrip().startswith("<?xml") and a[2].read_bytes().startswith(b"%PDF")
+
+
+def test_a_full_disk_names_the_png_and_leaves_no_partial_file(monkeypatch, tmp_path):
+    import errno
+    import os
+
+    from PIL import Image as PILImage
+
+    def full(im, fp, filename):
+        fp.write(b"\x89PNG\r\n\x1a\n")        # a start, then the disk is full
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    PILImage.init()
+    monkeypatch.setitem(PILImage.SAVE, "PNG", full)
+    with pytest.raises(OSError) as exc:
+        save(_figure(), tmp_path / "f", ("png",))
+    assert exc.value.errno == errno.ENOSPC and exc.value.filename == str(tmp_path / "f.png")
+    assert not (tmp_path / "f.png").exists()
