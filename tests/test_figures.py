@@ -326,3 +326,22 @@ def test_a_sweep_with_a_zip_axis_gets_one_heatmap_per_zipped_value(tmp_path):
         cells = [(r["controller"], r["values"]["controller.rate_hz"], r["values"]["sensors.noise.seed"])
                  for r in f.kwargs["table"]]
         assert len(cells) == len(set(cells))      # one job per cell: nothing drawn over
+
+
+def test_a_legend_moved_beside_the_panels_keeps_the_gaps_between_them():
+    """The gap between panels holds the next panel's y tick and axis labels: when a long
+    legend narrows the panels, the gap keeps its width in inches."""
+    from wmrctl.outputs.figures.common import legend_above, new_figure
+
+    fig, axes = new_figure(12, 4.0, 1, 3, width_ratios=[1.6, 1, 1], wspace=0.32, left=0.07)
+
+    def gaps():
+        boxes = [ax.get_position() for ax in axes[0]]
+        return [(b.x0 - a.x1) * fig.get_figwidth() for a, b in zip(boxes, boxes[1:])]
+
+    before, right = gaps(), axes[0, 2].get_position().x1
+    for i in range(7):
+        axes[0, 0].plot([0, 1], [0, i], label=f"a rather long legend entry number {i}")
+    legend_above(fig, axes)
+    assert axes[0, 2].get_position().x1 < right - 0.1      # the legend went to the right
+    np.testing.assert_allclose(gaps(), before, rtol=1e-9)

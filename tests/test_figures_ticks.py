@@ -48,3 +48,26 @@ def test_the_default_locator_does_build_ticks_outside_the_view():
     # what the locator is for: on a padded 0-20 s axis matplotlib's own builds 7 ticks, draws 5
     ref = _axes(None, (-1.0, 21.0))
     assert len(ref.xaxis.majorTicks) == 7 and len(_drawn(ref)) == 5
+
+
+def test_a_narrow_axis_gets_fewer_ticks_whose_labels_do_not_collide():
+    def labels(locator):
+        fig = Figure(figsize=(2.0, 2.0), dpi=150)
+        ax = fig.add_axes((0.25, 0.2, 0.7, 0.7))      # 1.4 in wide, like a panel beside a legend
+        ax.plot([5, 20], [0, 1])
+        if locator is None:
+            ax.locator_params(axis="x", nbins=6)
+        else:
+            ax.xaxis.set_major_locator(locator)
+        ax.set_xlim(5, 20)
+        c = FigureCanvasAgg(fig)
+        c.draw()
+        r = c.get_renderer()
+        return [t.label1.get_window_extent(r) for t in ax.xaxis._update_ticks()]
+
+    def collide(boxes):
+        return any(a.x1 > b.x0 for a, b in zip(boxes, boxes[1:]))
+
+    assert collide(labels(None))               # 5.0, 7.5, ..., 20.0 run into each other at 6 bins
+    ours = labels(InViewLocator(nbins=6))
+    assert len(ours) >= 3 and not collide(ours)

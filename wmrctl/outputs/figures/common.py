@@ -188,7 +188,11 @@ def legend_above(fig, axes, y: float = 0.885, ncol: int | None = None) -> None:
     gs = np.ravel(axes)[0].get_subplotspec().get_gridspec()
     cols = 1 if len(labels) * 0.17 <= (gs.top - gs.bottom) * h_in else 2
     room = (cols * entry + 0.2) / w_in
-    gs.update(right=min(gs.right, 1.0 - room))
+    right = min(gs.right, 1.0 - room)
+    n = gs.get_geometry()[1]
+    ws = gs.wspace or 0.0            # keep the gap between columns as wide (in inches) as it was:
+    gap = ws * (gs.right - gs.left) / (n + (n - 1) * ws)      # room for a panel's y tick and axis labels
+    gs.update(right=right, wspace=gap * n / ((right - gs.left) - (n - 1) * gap) if n > 1 else ws)
     for ax in fig.axes:              # update() moves only the axes it knows of; move every one of this grid
         spec = ax.get_subplotspec()
         if spec is not None and spec.get_gridspec() is gs:
