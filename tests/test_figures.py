@@ -125,11 +125,21 @@ def test_axes_carry_mathtext_symbols_and_units(friction, tmp_path):
         fig = F.figure_of(job)
         assert cfg.name in fig._suptitle.get_text()
         for ax in fig.axes:
-            if ax.get_lines():
-                assert ax.get_xlabel().endswith("(s)") or ax.get_xlabel().endswith("(m)") or not ax.get_xlabel()
-                assert any(ax.get_ylabel().endswith(u) for u in ("(s)", "(m/s)", "(rad)", "(V)", "(m)",
-                                                                 "(rad/s$^2$)", "(N m/V)", "(-)")) \
-                    or not ax.get_ylabel(), (job.stem.name, ax.get_ylabel())
+            if not ax.get_lines():
+                continue
+            # an axis that prints tick values says what they are and in which unit
+            if ax.xaxis.get_tick_params()["labelbottom"]:
+                assert ax.get_xlabel().endswith(("(s)", "(m)")), (job.stem.name, ax.get_xlabel())
+            else:   # a panel above another on the same time axis: the lower one shows it
+                assert not ax.get_xlabel(), job.stem.name
+                below = [o for o in fig.axes if o is not ax and ax.get_shared_x_axes().joined(ax, o)
+                         and o.get_position().y1 <= ax.get_position().y0
+                         and o.xaxis.get_tick_params()["labelbottom"] and o.get_xlabel().endswith("(s)")]
+                assert below, job.stem.name
+                np.testing.assert_array_equal(ax.get_xlim(), below[0].get_xlim())
+            if ax.yaxis.get_tick_params()["labelleft"]:
+                assert ax.get_ylabel().endswith(("(s)", "(m/s)", "(rad)", "(V)", "(m)", "(rad/s$^2$)", "(N m/V)",
+                                                 "(-)")), (job.stem.name, ax.get_ylabel())
         assert any(t.get_text().startswith("overrides: x=1") for t in fig.texts) or job.kind == "disturbance"
 
 
@@ -316,3 +326,22 @@ def test_a_sweep_with_a_zip_axis_gets_one_heatmap_per_zipped_value(tmp_path):
         cells = [(r["controller"], r["values"]["controller.rate_hz"], r["values"]["sensors.noise.seed"])
                  for r in f.kwargs["table"]]
         assert len(cells) == len(set(cells))      # one job per cell: nothing drawn over
+
+
+def test_a_legend_moved_beside_the_panels_keeps_the_gaps_between_them():
+    """The gap between panels holds the next panel's y tick and axis labels: when a long
+    legend narrows the panels, the gap keeps its width in inches."""
+    from wmrctl.outputs.figures.common import legend_above, new_figure
+
+    fig, axes = new_figure(12, 4.0, 1, 3, width_ratios=[1.6, 1, 1], wspace=0.32, left=0.07)
+
+    def gaps():
+        boxes = [ax.get_position() for ax in axes[0]]
+        return [(b.x0 - a.x1) * fig.get_figwidth() for a, b in zip(boxes, boxes[1:])]
+
+    before, right = gaps(), axes[0, 2].get_position().x1
+    for i in range(7):
+        axes[0, 0].plot([0, 1], [0, i], label=f"a rather long legend entry number {i}")
+    legend_above(fig, axes)
+    assert axes[0, 2].get_position().x1 < right - 0.1      # the legend went to the right
+    np.testing.assert_allclose(gaps(), before, rtol=1e-9)

@@ -110,11 +110,18 @@ def colour(s: Series, i: int = 0) -> str:
 
 
 def new_figure(width: float, height: float, rows: int, cols: int, left=0.09, right=0.98, bottom=0.11,
-               top=0.80, wspace=0.28, hspace=0.35, width_ratios=None, sharex_cols=False):
-    """A figure with a fixed grid of axes (no tight_layout: the margins are set here)."""
+               top=0.80, wspace=0.28, hspace=None, width_ratios=None, sharex_cols=False):
+    """A figure with a fixed grid of axes (no tight_layout: the margins are set here).
+
+    With ``sharex_cols`` the rows of each column share one x-axis, whose tick labels
+    (and axis label, set by the caller) are drawn under the bottom row only."""
     from matplotlib.figure import Figure
 
+    from .ticks import InViewLocator
+
     fig = Figure(figsize=(width, height), dpi=DPI)
+    if hspace is None:                 # rows sharing a time axis need no room for its tick labels
+        hspace = 0.12 if sharex_cols else 0.35
     gs = fig.add_gridspec(rows, cols, left=left, right=right, bottom=bottom, top=top,
                           wspace=wspace, hspace=hspace, width_ratios=width_ratios)
     axes = np.empty((rows, cols), dtype=object)
@@ -123,7 +130,10 @@ def new_figure(width: float, height: float, rows: int, cols: int, left=0.09, rig
             share = axes[0, c] if (sharex_cols and r > 0) else None
             axes[r, c] = fig.add_subplot(gs[r, c], sharex=share)
             axes[r, c].grid(alpha=0.3)
-            axes[r, c].locator_params(nbins=6)
+            for axis in (axes[r, c].xaxis, axes[r, c].yaxis):   # at most 7 ticks; none built beyond the view
+                axis.set_major_locator(InViewLocator(nbins=6))
+            if sharex_cols and r < rows - 1:   # the bottom row's time axis says it for the column
+                axes[r, c].xaxis.set_tick_params(labelbottom=False)
     return fig, axes
 
 
@@ -178,7 +188,11 @@ def legend_above(fig, axes, y: float = 0.885, ncol: int | None = None) -> None:
     gs = np.ravel(axes)[0].get_subplotspec().get_gridspec()
     cols = 1 if len(labels) * 0.17 <= (gs.top - gs.bottom) * h_in else 2
     room = (cols * entry + 0.2) / w_in
-    gs.update(right=min(gs.right, 1.0 - room))
+    right = min(gs.right, 1.0 - room)
+    n = gs.get_geometry()[1]
+    ws = gs.wspace or 0.0            # keep the gap between columns as wide (in inches) as it was:
+    gap = ws * (gs.right - gs.left) / (n + (n - 1) * ws)      # room for a panel's y tick and axis labels
+    gs.update(right=right, wspace=gap * n / ((right - gs.left) - (n - 1) * gap) if n > 1 else ws)
     for ax in fig.axes:              # update() moves only the axes it knows of; move every one of this grid
         spec = ax.get_subplotspec()
         if spec is not None and spec.get_gridspec() is gs:
@@ -229,23 +243,44 @@ def mark_outcome(ax, s: Series, y: np.ndarray | None = None, note: bool = True) 
                     ha="right", va="top", fontsize=7, color=OUTCOME_COLOUR, gid="outcome-note")
 
 
+def _write_png(canvas, path: Path) -> None:
+    r"""Draw ``canvas`` with Agg and write it as PNG through Pillow: RGB when every pixel
+    is opaque (the figures' white background; about 12 % smaller and faster to encode
+    than RGBA), RGBA otherwise; zlib level 1 (4x faster than the default, ~1.5x bigger),
+    the resolution in the file, no text chunks (the bytes repeat run to run)."""
+    from PIL import Image
+
+    canvas.draw()
+    buf = canvas.buffer_rgba()
+    w, h = canvas.get_width_height(physical=True)
+    im = Image.frombuffer("RGBA", (w, h), buf, "raw", "RGBA", 0, 1)
+    if np.asarray(buf)[..., 3].min() == 255:   # (Pillow's getextrema() takes 8x longer)
+        im = im.convert("RGB")
+    im.save(path, format="png", compress_level=1, dpi=(DPI, DPI))
+
+
 def save(fig, stem: Path, formats=("png",)) -> list[Path]:
     """Write ``stem.<fmt>`` for each format (no creation date, and SVG ids hashed with a
-    fixed salt instead of a random one, so the bytes repeat)."""
+    fixed salt instead of a random one, so the bytes repeat).  PNG goes from the Agg
+    buffer through Pillow (:func:`_write_png`); SVG and PDF through ``savefig``."""
     from contextlib import nullcontext
 
     import matplotlib
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
-    FigureCanvasAgg(fig)
+    canvas = FigureCanvasAgg(fig)
     out = []
     for fmt in formats:
         p = Path(stem).parent / f"{Path(stem).name}.{fmt}"   # stems may hold dots (plant.k_scale)
-        meta = {"Software": None} if fmt == "png" else ({"Date": None} if fmt == "svg" else {"CreationDate": None})
-        extra = {"pil_kwargs": {"compress_level": 1}} if fmt == "png" else {}   # zlib level 1: 4x faster, ~1.5x bigger
+        meta = {"Date": None} if fmt == "svg" else {"CreationDate": None}
         try:
-            with matplotlib.rc_context({"svg.hashsalt": "wmrctl"}) if fmt == "svg" else nullcontext():
-                fig.savefig(p, format=fmt, dpi=DPI, metadata=meta, **extra)
+            if fmt == "png" and fig.dpi == DPI:
+                _write_png(canvas, p)
+            elif fmt == "png":          # a figure made at another resolution: savefig redraws it at DPI
+                fig.savefig(p, format=fmt, dpi=DPI, metadata={"Software": None}, pil_kwargs={"compress_level": 1})
+            else:
+                with matplotlib.rc_context({"svg.hashsalt": "wmrctl"}) if fmt == "svg" else nullcontext():
+                    fig.savefig(p, format=fmt, dpi=DPI, metadata=meta)
         except OSError as exc:         # a full disk: the writer's error names no file
             if not exc.filename:
                 exc.filename = str(p)
