@@ -60,6 +60,37 @@ def test_workers_write_the_same_bytes_in_the_jobs_order(run, tmp_path):
         assert a[0].read_bytes() == b[0].read_bytes(), a[0].name
 
 
+def test_prebuilt_figures_give_the_same_bytes_and_cover_a_simulate_folder(run, tmp_path):
+    """A worker builds the blank figures of a simulate folder ahead (common.prebuild):
+    the files are the same bytes as without, and every figure of the folder is one of
+    them (the layouts listed for prebuilding are those the drawing functions use)."""
+    from wmrctl.outputs.figures import common, extra, paper
+
+    plain = pool.Drawer(0).draw(_jobs(run, tmp_path / "plain"))
+    assert not common._STOCK
+    keys = paper.LAYOUTS + extra.LAYOUTS
+    try:
+        assert common.prebuild(keys) == len(keys)
+        ahead = pool.Drawer(0).draw(_jobs(run, tmp_path / "ahead"))
+        left = sum(len(v) for v in common._STOCK.values())
+    finally:
+        common._STOCK.clear()
+    assert len(plain) == len(keys) and left == 0
+    for a, b in zip(plain, ahead):
+        assert a[0].read_bytes() == b[0].read_bytes(), a[0].name
+
+
+def test_prebuild_stops_as_soon_as_a_job_arrives():
+    from wmrctl.outputs.figures import common, paper
+
+    answers = iter([False, False, True])
+    try:
+        assert common.prebuild(paper.LAYOUTS, stop=lambda: next(answers)) == 2
+        assert sum(len(v) for v in common._STOCK.values()) == 2
+    finally:
+        common._STOCK.clear()
+
+
 @linux
 def test_a_workers_error_reaches_the_caller_and_the_worker_goes_on(run, tmp_path):
     jobs = _jobs(run, tmp_path / "f")

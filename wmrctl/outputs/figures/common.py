@@ -109,14 +109,42 @@ def colour(s: Series, i: int = 0) -> str:
     return CONTROLLER_COLOURS.get(s.controller, EXTRA_COLOURS[i % len(EXTRA_COLOURS)])
 
 
-def new_figure(width: float, height: float, rows: int, cols: int, left=0.09, right=0.98, bottom=0.11,
-               top=0.80, wspace=0.28, hspace=0.35, width_ratios=None, sharex_cols=False):
-    """A figure with a fixed grid of axes (no tight_layout: the margins are set here)."""
+def layout(width: float, height: float, rows: int, cols: int, left=0.09, right=0.98, bottom=0.11, top=0.80,
+           wspace=0.28, hspace=0.35, width_ratios=None, sharex_cols=False) -> tuple:
+    """The arguments of :func:`new_figure` as one hashable key (every default filled in)."""
+    return (width, height, rows, cols, left, right, bottom, top, wspace, hspace,
+            tuple(width_ratios) if width_ratios is not None else None, bool(sharex_cols))
+
+
+# Blank figures built ahead by a drawing worker while it waits for its first job
+# (:func:`prebuild`), by layout key; :func:`new_figure` hands them out once each.
+_STOCK: dict[tuple, list] = {}
+PREBUILT_TICKS = 9   # Tick objects made ahead per axis (MaxNLocator(nbins=6) places at most 8)
+
+
+def new_figure(width: float, height: float, rows: int, cols: int, **kw):
+    """A figure with a fixed grid of axes (no tight_layout: the margins are set here);
+    keyword arguments as :func:`layout`.  A blank figure of the same layout built ahead
+    by :func:`prebuild` is used when there is one: the same objects, made earlier, so the
+    files are the same bytes."""
+    return figure_for(layout(width, height, rows, cols, **kw))
+
+
+def figure_for(key: tuple):
+    """``(fig, axes)`` of the layout ``key`` (see :func:`layout`): a prebuilt one if any."""
+    stock = _STOCK.get(key)
+    if stock:
+        return stock.pop()
+    return _build(key)
+
+
+def _build(key: tuple):
     from matplotlib.figure import Figure
 
+    width, height, rows, cols, left, right, bottom, top, wspace, hspace, width_ratios, sharex_cols = key
     fig = Figure(figsize=(width, height), dpi=DPI)
     gs = fig.add_gridspec(rows, cols, left=left, right=right, bottom=bottom, top=top,
-                          wspace=wspace, hspace=hspace, width_ratios=width_ratios)
+                          wspace=wspace, hspace=hspace, width_ratios=list(width_ratios) if width_ratios else None)
     axes = np.empty((rows, cols), dtype=object)
     for r in range(rows):
         for c in range(cols):
@@ -125,6 +153,24 @@ def new_figure(width: float, height: float, rows: int, cols: int, left=0.09, rig
             axes[r, c].grid(alpha=0.3)
             axes[r, c].locator_params(nbins=6)
     return fig, axes
+
+
+def prebuild(keys, stop=lambda: False) -> int:
+    """Build one blank figure per layout key, with the Tick objects its axes will need
+    (making them is about a third of drawing a figure), for :func:`new_figure` to use.
+    A drawing worker calls this in the time it waits for the caller's simulation; it
+    stops as soon as ``stop()`` is true (a job has arrived).  Returns how many it built."""
+    n = 0
+    for key in keys:
+        if stop():
+            break
+        fig, axes = _build(key)
+        for ax in fig.axes:
+            ax.xaxis.get_major_ticks(PREBUILT_TICKS)
+            ax.yaxis.get_major_ticks(PREBUILT_TICKS)
+        _STOCK.setdefault(key, []).append((fig, axes))
+        n += 1
+    return n
 
 
 def panel_title(ax, text: str) -> None:

@@ -3,8 +3,16 @@ from __future__ import annotations
 
 import numpy as np
 
-from .common import panel_title, OUTCOME_COLOUR, REF_COLOUR, Series, colour, label, legend_above, new_figure, robust_ylim, titles
+from .common import (panel_title, OUTCOME_COLOUR, REF_COLOUR, Series, colour, figure_for, label, layout, legend_above,
+                     robust_ylim, titles)
 from .paper import STYLES, _finish, _window
+
+# The fixed layouts of these figures (see paper.LAYOUTS)
+K_HAT = {norms: layout(10, 3.9 + (2.2 if norms else 0), 2 if norms else 1, 1, top=0.82 if norms else 0.80,
+                       bottom=0.08 if norms else 0.12, sharex_cols=True, left=0.08) for norms in (False, True)}
+INPUTS = layout(10, 5.6, 2, 2, width_ratios=[1.6, 1], top=0.83, bottom=0.09, sharex_cols=True)
+PATH = layout(8, 5.2, 1, 1, top=0.80, left=0.11, right=0.97)
+LAYOUTS = [K_HAT[True], INPUTS, PATH]
 
 
 def k_hat(runs: list[Series], title: str, subtitle: str = "", k_nominal: float | None = None):
@@ -13,8 +21,7 @@ def k_hat(runs: list[Series], title: str, subtitle: str = "", k_nominal: float |
     series carries them (columns ``theta1_norm``, ``theta2_norm``)."""
     runs = [s for s in runs if np.isfinite(s.ts["k_hat"]).any()]
     norms = any("theta1_norm" in s.ts for s in runs)
-    fig, axes = new_figure(10, 3.9 + (2.2 if norms else 0), 2 if norms else 1, 1, top=0.80 if not norms else 0.82,
-                           bottom=0.12 if not norms else 0.08, sharex_cols=True, left=0.08)
+    fig, axes = figure_for(K_HAT[norms])
     ax = axes[0, 0]
     if k_nominal is not None:
         ax.axhline(k_nominal, color=REF_COLOUR, lw=0.9, ls="--", label=rf"nominal $k$ = {k_nominal:.4g} N m/V")
@@ -49,7 +56,7 @@ def k_hat(runs: list[Series], title: str, subtitle: str = "", k_nominal: float |
 
 def inputs(runs: list[Series], title: str, subtitle: str = "", ss_start: float = 5.0):
     """Wheel inputs u_r and u_l of (4): the full run (start-up spike) and the steady part."""
-    fig, axes = new_figure(10, 5.6, 2, 2, width_ratios=[1.6, 1], top=0.83, bottom=0.09, sharex_cols=True)
+    fig, axes = figure_for(INPUTS)
     tmax = max(float(np.nanmax(s.ts["t"])) for s in runs)
     for r, col in enumerate(("u_r", "u_l")):
         for c, m in enumerate((None, (ss_start, tmax))):
@@ -71,7 +78,7 @@ def inputs(runs: list[Series], title: str, subtitle: str = "", ss_start: float =
 def path(runs: list[Series], title: str, subtitle: str = "", reference=None):
     r"""Path in the plane (x' = v cos phi, y' = v sin phi), the reference path
     (``reference = (x_d, y_d)``, from v_d and phi_d), start and end markers."""
-    fig, axes = new_figure(8, 5.2, 1, 1, top=0.80, left=0.11, right=0.97)
+    fig, axes = figure_for(PATH)
     ax = axes[0, 0]
     xs, ys = [], []
     if reference is not None:

@@ -9,10 +9,18 @@ from __future__ import annotations
 
 import numpy as np
 
-from .common import (panel_title, OUTCOME_COLOUR, REF_COLOUR, Series, colour, label, legend_above, mark_outcome,
-                     new_figure, robust_ylim, titles)
+from .common import (panel_title, OUTCOME_COLOUR, REF_COLOUR, Series, colour, figure_for, label, layout, legend_above,
+                     mark_outcome, robust_ylim, titles)
 
 STYLES = ("-", "--", "-.", ":")
+
+# The fixed layouts of these figures (:func:`~.common.layout` keys); LAYOUTS lists those
+# of one simulate folder in drawing order, which a drawing worker builds ahead.
+TRACKING = {rows: layout(10, 3.9 + 2.2 * (rows - 1), rows, 2, width_ratios=[2.2, 1], top=0.80 if rows == 1 else 0.84,
+                         bottom=0.12 if rows == 1 else 0.08, sharex_cols=True) for rows in (1, 2)}
+ERROR = layout(12, 4.0, 1, 3, width_ratios=[1.6, 1, 1], top=0.78, wspace=0.32, left=0.07)
+DISTURBANCE = layout(10, 6.0, 2, 2, width_ratios=[2.2, 1], top=0.82, bottom=0.08, sharex_cols=True)
+LAYOUTS = [TRACKING[1], TRACKING[2], ERROR, ERROR, DISTURBANCE]   # Figs. 4, 5, 6, 7 or 10, 9
 
 
 def _window(ts, lo, hi):
@@ -87,8 +95,7 @@ def tracking(runs: list[Series], col: str, ref: str, title: str, subtitle: str =
     overlap on the scale of the first row.
     """
     rows = 2 if error_panel else 1
-    fig, axes = new_figure(10, 3.9 + 2.2 * (rows - 1), rows, 2, width_ratios=[2.2, 1],
-                           top=0.80 if rows == 1 else 0.84, bottom=0.12 if rows == 1 else 0.08, sharex_cols=True)
+    fig, axes = figure_for(TRACKING[rows])
     sym, esym = label(col).split(" (")[0], label(ref).split(" (")[0]
     for c, m in enumerate((None, zoom)):
         ax = axes[0, c]
@@ -112,7 +119,7 @@ def error(runs: list[Series], col: str, ref: str, title: str, subtitle: str = ""
           ss_start: float = 5.0, paper=None, paper_panel: str = "steady"):
     r"""Tracking error ``col - ref``: full run, transient zoom, steady-state window
     (Figures 6, 7, 8 and 10).  The paper's values are drawn in ``paper_panel``."""
-    fig, axes = new_figure(12, 4.0, 1, 3, width_ratios=[1.6, 1, 1], top=0.78, wspace=0.32, left=0.07)
+    fig, axes = figure_for(ERROR)
     sym, esym = label(col).split(" (")[0], label(ref).split(" (")[0]
     unit = label(col).split(" (")[1]
     tmax = max(float(np.nanmax(s.ts["t"])) for s in runs)
@@ -142,7 +149,7 @@ def disturbance(obs: Series, title: str, subtitle: str = "", zoom=(0.0, 2.0)):
     ``d`` is the lumped disturbance of (3); friction (51) enters it as ``d = -F``
     (opposing the motion), so this curve is the paper's friction with its sign turned.
     """
-    fig, axes = new_figure(10, 6.0, 2, 2, width_ratios=[2.2, 1], top=0.82, bottom=0.08, sharex_cols=True)
+    fig, axes = figure_for(DISTURBANCE)
     ts = obs.ts
     for c, m in enumerate((None, zoom)):
         sel = slice(None) if m is None else _window(ts, *m)

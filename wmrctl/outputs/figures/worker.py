@@ -1,6 +1,7 @@
 r"""What runs in the figure-drawing processes of :class:`~.pool.Drawer` (and, for
 ``draw_one``, in the calling process when there are none): the leader warms matplotlib,
-forks its siblings and serves its pipe; each sibling serves its own.
+builds the blank figures of a simulate folder ahead (until the first job arrives), forks
+its siblings, which inherit them, and serves its pipe; each sibling serves its own.
 """
 from __future__ import annotations
 
@@ -67,6 +68,16 @@ def _warm() -> None:
     FigureCanvasAgg(fig).draw()
 
 
+def _prebuild(conns) -> None:
+    """Build the blank figures of a simulate folder ahead (common.prebuild), in the time
+    the caller still loads and simulates; stop when a job arrives on any pipe.  Done
+    before the siblings are forked, so that each inherits them."""
+    from . import extra, paper
+    from .common import prebuild
+
+    prebuild(paper.LAYOUTS + extra.LAYOUTS, stop=lambda: any(c.poll(0) for c in conns))
+
+
 def _serve(conns) -> None:
     """Say this process's id on each of ``conns``, then draw what arrives on them until
     ``None`` or end of file; answer each batch with ``(True, paths)`` or ``(False, exception)``."""
@@ -114,6 +125,7 @@ def _leader(conns, others, parent: int) -> None:
         c.close()
     try:
         _warm()
+        _prebuild(conns)
     except Exception:  # noqa: BLE001 - only a head start: the drawing reports the real error
         pass
     kids, mine = [], [conns[0]]
