@@ -55,10 +55,11 @@ def _init(parent: int) -> None:
 
 
 def _warm() -> None:
-    """Import matplotlib and the drawing modules, load the fonts, and parse the axis
-    labels of the units table once (the mathtext parser caches what it has parsed).
-    The worker draws with Agg whatever ``MPLBACKEND`` says (an unknown name would make
-    the import itself fail)."""
+    """Import matplotlib and the drawing modules, and draw one small figure with a mathtext
+    label (loads the fonts and builds the mathtext grammar, both cached per process).
+    Parsed labels are cached per renderer, that is per figure, so parsing more labels here
+    would not help later figures (measured: no gain).  The worker draws with Agg whatever
+    ``MPLBACKEND`` says (an unknown name would make the import itself fail)."""
     os.environ["MPLBACKEND"] = "Agg"
     import matplotlib
 
@@ -67,14 +68,13 @@ def _warm() -> None:
     from matplotlib.figure import Figure
 
     from . import extra, paper, sweep  # noqa: F401
-    from .common import DPI, SYMBOL, label
+    from .common import DPI, label
 
     fig = Figure(dpi=DPI)
     ax = fig.add_subplot()
     ax.plot([0, 1])
     ax.set_xlabel(label("t"))
-    for name in SYMBOL:                # axis labels (10 pt), drawn by most figures
-        fig.text(0, 0, label(name))
+    ax.set_ylabel(label("phi"))
     FigureCanvasAgg(fig).draw()
 
 
