@@ -44,7 +44,7 @@ CASES = {
 AFTER_S = 5.0
 # The project's design for a preset on which the paper's gains cannot work (the gains of
 # its compare file; docs/robots.md), run in the same cases at a speed the robot reaches
-# and a step fine enough for its k, c x2 variant (|a2 c| = 2000 1/s).
+# and a step fine enough for its k, c x2 variant (|a2 c| = 1704 1/s).
 DESIGNS = {"turtlebot3-burger": ROOT / "configs" / "robot" / "turtlebot3-burger-nndsc-designed.yaml"}
 DESIGN_CASES = {
     "nominal, v_d 0.15": {},

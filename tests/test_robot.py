@@ -356,6 +356,18 @@ def test_gain_cap_below_the_inverse_drive_gain_is_warned(plant, controller, shar
     assert not gain_warnings(scenario(plant=plant, controller={"type": "dsc"}))
 
 
+def test_gain_cap_warning_is_given_once_for_jobs_that_share_it():
+    """A sweep's Burger jobs (other names, initial states, rates) share one warning; a job with
+    another true k (its own share) gets its own."""
+    from wmrctl.scenario.prerun import advise
+
+    burger = [scenario(name=f"job-{i}", plant={"preset": "turtlebot3-burger"}, initial_state={"v": 0.1 * i},
+                       controller={"type": "nndsc", "rate_hz": [None, 100.0, 200.0][i]}) for i in range(3)]
+    other = scenario(name="half", plant={"preset": "turtlebot3-burger", "k_scale": 0.5}, controller={"type": "nndsc"})
+    caps = [w for w in advise(burger + [other], None) if "caps the NNDSC gain" in w]
+    assert len(caps) == 2 and "63%" in caps[0] and "32%" in caps[1]
+
+
 # --- a design for the Burger (docs/robots.md) ----------------------------------------
 
 

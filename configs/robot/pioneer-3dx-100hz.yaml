@@ -20,7 +20,7 @@ scenario:
   sensors:
     encoders: {ticks_per_rev: preset}
     noise: {v: 0.005, phi: 0.002, omega: 0.01, seed: 1}
-  simulation: {dt: 0.0005, duration: 20}   # the Burger's |a2 c| ~ 1000 1/s needs dt < 0.6 ms
+  simulation: {dt: 0.0005, duration: 20}   # the Burger's |a2 c| = 852 1/s needs dt < 0.59 ms
 variants:
   - label: nominal
     set: {}

@@ -15,7 +15,7 @@ base:
     encoders: {ticks_per_rev: preset}
     noise: {v: 0.005, phi: 0.002, omega: 0.01, seed: 1}
   controller: {type: nndsc-obs, rate_hz: 100}
-  simulation: {dt: 0.0005, duration: 20}   # the Burger's |a2 c| ~ 1000 1/s needs dt < 0.6 ms
+  simulation: {dt: 0.0005, duration: 20}   # the Burger's |a2 c| = 852 1/s needs dt < 0.59 ms
 axes:
   grid:
     controller.type: [dsc, nndsc, nndsc-obs]

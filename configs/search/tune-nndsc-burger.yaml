@@ -21,7 +21,7 @@ base:
   references:
     v: {type: constant, value: 0.15}
     phi: {type: sine, amplitude: 1.0, omega: 1.0}
-  simulation: {dt: 0.0005, duration: 30}   # the Burger's |a2 c| ~ 1000 1/s needs dt < 0.6 ms
+  simulation: {dt: 0.0005, duration: 30}   # the Burger's |a2 c| = 852 1/s needs dt < 0.59 ms
 scenarios:
   - label: seed 1
   - label: seed 2

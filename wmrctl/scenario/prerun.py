@@ -83,10 +83,10 @@ def gain_warnings(sc: Scenario) -> list[str]:
     k = sc.plant.k_nominal * sc.plant.k_scale
     if k * cap >= 1.0:
         return []
-    return [f"controller.eps = {ct.eps:g} caps the NNDSC gain k_hat/(k_hat^2 + eps) of (25)/(32) at 1/(2 sqrt(eps)) = "
-            f"{cap:.3g} for '{sc.name}': below 1/k = {1.0 / k:.3g} of the true drive gain k = {k:.4g}, so u1 and u_ND "
-            f"reach at most {k * cap:.0%} of what the laws ask, whatever k_hat does; an eps below {k * k / 4:.3g} "
-            f"lifts the cap (docs/robots.md, 'A design for the Burger')"]
+    return [f"controller.eps = {ct.eps:g} caps the NNDSC gain k_hat/(k_hat^2 + eps) of '{sc.name}': "
+            f"1/(2 sqrt(eps)) = {cap:.3g} is below 1/k = {1.0 / k:.3g} of the true drive gain k = {k:.4g}, so u1 and "
+            f"u_ND of (25)/(32) reach at most {k * cap:.0%} of what the laws ask, whatever k_hat does; an eps below "
+            f"{k * k / 4:.3g} lifts the cap (docs/robots.md, 'A design for the Burger')"]
 
 
 def timeseries_bytes(sc: Scenario) -> int:
@@ -105,7 +105,8 @@ def output_errors(sc: Scenario, copies: int = 1, what: str = "timeseries.csv") -
 
 
 def advise(scenarios: list[Scenario], path, ts_copies: int = 1) -> list[str]:
-    """Step-size warnings of ``scenarios``, each once; raise a :class:`ConfigError` naming
+    """Step-size, controller-rate and gain-cap warnings of ``scenarios``, each once (one
+    per message, whatever run it names: a sweep's jobs share it); raise a :class:`ConfigError` naming
     ``path`` if the time series to write would be too large."""
     from .loader import ConfigError
 
