@@ -166,3 +166,32 @@ def test_a_word_that_is_not_a_controller_says_what_it_looks_like(runner, tmp_pat
     assert r.exit_code == 2
     assert f"controller {word!r} is unknown" in r.output and hint in r.output
     assert not (tmp_path / "r").exists()
+
+
+def test_variant_columns_say_what_each_run_ran_with(runner, tmp_path):
+    """A variant that sets a list, a section or a preset value: its metrics.csv column
+    holds the run's value (JSON for a list or a section, the number a 'preset' stood for,
+    null where the section is absent), never an empty cell that hides a friction."""
+    import csv
+    import json
+
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text("controllers: [dsc]\n"
+                   "scenario:\n  plant: {preset: pioneer-3dx}\n  controller: {rate_hz: preset}\n"
+                   "  sensors: {encoders: {ticks_per_rev: preset}}\n  simulation: {duration: 6, dt: 0.0005}\n"
+                   "variants:\n  - {label: nominal, set: {}}\n"
+                   "  - {label: friction, set: {disturbances: [{type: friction, Fc: 0.5, B: 0.2}]}}\n"
+                   "  - {label: ideal, set: {sensors.encoders: null, controller.rate_hz: null}}\n")
+    res = runner.invoke(app, ["compare", "-c", str(cfg), "-o", str(tmp_path / "out"), "--no-plots"])
+    assert res.exit_code in (0, 1), res.output
+    (folder,) = _folders(tmp_path / "out")
+    rows = {r["run"]: r for r in csv.DictReader((folder / "metrics.csv").open())}
+    assert rows["dsc nominal"]["disturbances"] == "[]"
+    (fr,) = json.loads(rows["dsc friction"]["disturbances"])
+    assert (fr["type"], fr["Fc"], fr["B"]) == ("friction", 0.5, 0.2)
+    from wmrctl.scenario.schema import HARDWARE
+
+    hw = HARDWARE["pioneer-3dx"]
+    assert json.loads(rows["dsc nominal"]["sensors.encoders"]) == {"ticks_per_rev": hw["ticks_per_rev"]}
+    assert float(rows["dsc nominal"]["controller.rate_hz"]) == hw["rate_hz"]
+    assert rows["dsc ideal"]["sensors.encoders"] == "null" and rows["dsc ideal"]["controller.rate_hz"] == "null"

@@ -368,6 +368,24 @@ def test_gain_cap_warning_is_given_once_for_jobs_that_share_it():
     assert len(caps) == 2 and "63%" in caps[0] and "32%" in caps[1]
 
 
+def test_the_written_scenario_names_what_preset_and_default_bounds_stood_for():
+    """The scenario file of a results folder writes 'preset' hardware values and the
+    default k_hat bounds as the numbers that ran; read back, it packs the same engine
+    parameters to the bit."""
+    from wmrctl.experiments.simulate import resolved
+    from wmrctl.scenario.schema import Scenario
+
+    sc = scenario(plant={"preset": "turtlebot3-burger"}, controller={"type": "nndsc", "rate_hz": "preset"},
+                  actuator={"u_max": "preset"}, sensors={"encoders": {"ticks_per_rev": "preset"}},
+                  simulation={"dt": 0.0005, "duration": 6})
+    data = resolved(sc)
+    assert data["controller"]["rate_hz"] == 100.0 and data["actuator"]["u_max"] == 11.1
+    assert data["sensors"]["encoders"]["ticks_per_rev"] == 4096
+    assert (data["controller"]["k_projection"]["k_min"], data["controller"]["k_projection"]["k_max"]) == sc.k_bounds
+    back = Scenario.model_validate(data)
+    assert np.array_equal(assemble.params(back), assemble.params(sc))
+
+
 # --- a design for the Burger (docs/robots.md) ----------------------------------------
 
 

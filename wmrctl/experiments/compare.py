@@ -106,10 +106,24 @@ def _with_controllers(cfg: CompareConfig, controllers: Optional[list[str]]) -> C
 
 
 def _value_at(scenario, key: str):
-    """The value a run's scenario has at a dotted path (a variant's field), for a column."""
-    from ..outputs.diffing import flatten
+    """The value a run's scenario had at a dotted path (a variant's field), for a column:
+    a section or a list (``disturbances``, ``sensors.encoders``) as compact JSON, and an
+    absent one as ``null``, so that every run's cell says what it ran with."""
+    import json
 
-    return flatten(scenario.model_dump(mode="json")).get(key)
+    from .simulate import resolved
+
+    cur = resolved(scenario)     # 'preset' and the default bounds as the numbers that ran
+    for part in key.split("."):
+        if isinstance(cur, list) and part.lstrip("-").isdigit() and -len(cur) <= int(part) < len(cur):
+            cur = cur[int(part)]
+        elif isinstance(cur, dict):
+            cur = cur.get(part)
+        else:
+            cur = None
+    if cur is None:
+        return "null"
+    return json.dumps(cur, separators=(", ", ": ")) if isinstance(cur, (dict, list)) else cur
 
 
 def _slug(label: str) -> str:

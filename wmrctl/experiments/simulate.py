@@ -40,11 +40,25 @@ def metrics_rows(runs: list[Run]) -> list[list]:
 
 
 def resolved(scenario: Scenario) -> dict:
-    """The scenario as it ran, every field filled in, as a valid scenario file.
+    """The scenario as it ran, every field filled in, as a valid scenario file: a
+    ``preset`` hardware value (controller rate, voltage limit, encoder ticks) and the
+    default k_hat bounds of the safeguard (from the nominal k) are written as the numbers
+    that ran, so the folder says what ran even if a preset or a default changes later.
 
     Its ``expect:`` block is left out: expectations belong to the source file (a copy in
     a results folder would go stale as soon as anything is overridden)."""
-    return scenario.model_dump(mode="json", exclude={"expect"})
+    data = scenario.model_dump(mode="json", exclude={"expect"})
+    ctrl, act, enc = data["controller"], data["actuator"], data["sensors"].get("encoders")
+    if ctrl.get("rate_hz") == "preset":
+        ctrl["rate_hz"] = scenario.rate_hz
+    if act.get("u_max") == "preset":
+        act["u_max"] = scenario._preset_value("u_max", "actuator.u_max")
+    if enc and enc.get("ticks_per_rev") == "preset":
+        enc["ticks_per_rev"] = scenario.encoder_ticks
+    kp = ctrl.get("k_projection")
+    if kp and kp.get("enabled"):
+        kp["k_min"], kp["k_max"] = scenario.k_bounds
+    return data
 
 
 def write_timeseries(path: Path, run: Run) -> None:
