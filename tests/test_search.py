@@ -123,6 +123,17 @@ def _tune_file(tmp_path, gens=2, pop=8):
     return p
 
 
+def test_tune_without_a_feasible_candidate_does_not_call_it_best(tmp_path):
+    """A voltage bound no candidate can meet (0.01 V): exit 1, and the printed gains are
+    named the least infeasible, not the best."""
+    f = _tune_file(tmp_path, gens=1, pop=5)
+    res = runner.invoke(app, ["tune", str(f), "-o", str(tmp_path / "r"), "--no-plots",
+                              "--set", "constraints.bounds.0.le=0.01"])
+    assert res.exit_code == 1, res.output
+    assert "no feasible candidate; the least infeasible: controller.k1 = " in res.output
+    assert "\nbest: " not in res.output and "no candidate met the constraints" in res.output
+
+
 def _tune(tmp_path, *extra):
     f = _tune_file(tmp_path)
     out = tmp_path / f"r{len(list(tmp_path.iterdir()))}"

@@ -90,7 +90,8 @@ def tune(
                            f"{r['best_ratio']:.3g}")
             console.print(t2)
             console.print(fit_conclusion(trows), markup=False)
-        console.print("best: " + ", ".join(f"{k} = {v:.6g}" if isinstance(v, float) else f"{k} = {v}" for k, v in res.best.items()),
+        head = "best: " if res.feasible else "no feasible candidate; the least infeasible: "
+        console.print(head + ", ".join(f"{k} = {v:.6g}" if isinstance(v, float) else f"{k} = {v}" for k, v in res.best.items()),
                       markup=False)
         from ..outputs.objectives import PENALTY
 
