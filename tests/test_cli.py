@@ -140,6 +140,19 @@ def test_compare_default_is_the_papers_nominal_case(runner, tmp_path):
     assert (folder / "path.png").exists()
 
 
+def test_validate_prints_the_warnings_the_run_would_print(runner, tmp_path):
+    """validate gives the pre-run warnings of a valid file (exit 0): the paper's gains on
+    the Burger (eps caps the NNDSC gain) and a step too large, in a scenario and a compare."""
+    sc = tmp_path / "s.yaml"
+    sc.write_text("plant: {preset: turtlebot3-burger}\ncontroller: {type: nndsc}\nsimulation: {dt: 0.002}\n")
+    cmp_ = tmp_path / "c.yaml"
+    cmp_.write_text("controllers: [dsc, nndsc]\nscenario: {plant: {preset: turtlebot3-burger}}\n")
+    res = runner.invoke(app, ["validate", str(sc), str(cmp_)])
+    assert res.exit_code == 0, res.output
+    assert res.output.count("caps the NNDSC gain") == 2
+    assert "simulation.dt = 0.002 s is large" in res.output
+
+
 def test_validate_and_schema(runner, paper_configs):
     files = [str(p) for p in sorted(paper_configs.rglob("*.yaml"))]
     res = runner.invoke(app, ["validate", *files])

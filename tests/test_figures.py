@@ -331,7 +331,8 @@ def test_a_sweep_with_a_zip_axis_gets_one_heatmap_per_zipped_value(tmp_path):
 def test_a_legend_moved_beside_the_panels_keeps_the_gaps_between_them():
     """The gap between panels holds the next panel's y tick and axis labels: when a long
     legend narrows the panels, the gap keeps its width in inches."""
-    from wmrctl.outputs.figures.common import legend_above, new_figure
+    from wmrctl.outputs.figures.common import legend_above
+    from wmrctl.outputs.figures.layouts import new_figure
 
     fig, axes = new_figure(12, 4.0, 1, 3, width_ratios=[1.6, 1, 1], wspace=0.32, left=0.07)
 

@@ -8,7 +8,8 @@ pytest.importorskip("matplotlib")
 from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: E402
 from PIL import Image  # noqa: E402
 
-from wmrctl.outputs.figures.common import DPI, new_figure, save  # noqa: E402
+from wmrctl.outputs.figures.common import DPI, save  # noqa: E402
+from wmrctl.outputs.figures.layouts import new_figure  # noqa: E402
 
 
 def _figure(facecolor=None):

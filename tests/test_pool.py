@@ -87,10 +87,11 @@ def test_cost_counts_each_figures_panels(run, tmp_path):
 
 
 def test_prebuilt_figures_give_the_same_bytes_and_cover_a_simulate_folder(run, tmp_path):
-    """A worker builds the blank figures of a simulate folder ahead (common.prebuild):
+    """A worker builds the blank figures of a simulate folder ahead (layouts.prebuild):
     the files are the same bytes as without, and every figure of the folder is one of
     them (the layouts listed for prebuilding are those the drawing functions use)."""
-    from wmrctl.outputs.figures import common, extra, paper
+    from wmrctl.outputs.figures import extra, paper
+    from wmrctl.outputs.figures import layouts as common
 
     plain = pool.Drawer(0).draw(_jobs(run, tmp_path / "plain"))
     assert not common._STOCK
@@ -107,7 +108,8 @@ def test_prebuilt_figures_give_the_same_bytes_and_cover_a_simulate_folder(run, t
 
 
 def test_prebuild_stops_as_soon_as_a_job_arrives():
-    from wmrctl.outputs.figures import common, paper
+    from wmrctl.outputs.figures import paper
+    from wmrctl.outputs.figures import layouts as common
 
     answers = iter([False, False, True])
     try:

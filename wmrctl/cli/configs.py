@@ -13,7 +13,7 @@ from .app import EXIT_CONFIG, EXIT_OK, app, console, err, guarded
 def validate(
     configs: Annotated[list[Path], typer.Argument(help="Scenario, compare or sweep files.")],
 ):
-    """Check config files without running them."""
+    """Check config files without running them (and print the warnings a run would print)."""
     from ..scenario.formats import validate_any
     from ..scenario.loader import ConfigError, read
 
@@ -24,12 +24,29 @@ def validate(
             if kind in ("tune", "falsify"):  # its scenario set and searched fields, as the command checks them
                 _check_search(kind, path)
             console.print(f"[green]ok[/] {path} ({kind})")
+            _warnings(kind, path)
         except ConfigError as exc:
             bad += 1
             err.print(f"[bold red]invalid[/] {path}")
             for line in exc.lines:
                 err.print(f"  - {line}", markup=False)
     raise typer.Exit(EXIT_CONFIG if bad else EXIT_OK)
+
+
+def _warnings(kind: str, path: Path) -> None:
+    """The pre-run warnings ``simulate`` and ``compare`` would print (step size, controller
+    rate, gain cap) for a valid scenario or compare file."""
+    from ..scenario.loader import load
+    from ..scenario.schema import Scenario
+    from .app import _advise
+
+    if kind == "scenario":
+        _advise([load(path, Scenario, None)], path, 0)
+    elif kind == "compare":
+        from ..scenario.compare import scenarios
+        from ..scenario.formats import load_compare
+
+        _advise(scenarios(load_compare(path, []), path)[0], path, 0)
 
 
 def _check_search(kind: str, path: Path) -> None:

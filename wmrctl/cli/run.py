@@ -87,6 +87,8 @@ def _setting(key: str, value, default) -> str:
                 if value is False else "k_projection.enabled = true (the project's safeguard)")
     if isinstance(value, (int, float)) and isinstance(default, (int, float)) and not isinstance(value, bool):
         return f"{key} = {value:g} (paper {default:g})"
+    if key == "rate_hz" and default is None:
+        return f"{key} = {value} (default: continuous control)"
     return f"{key} = {value} (default {default})"
 
 

@@ -7,37 +7,14 @@ the paper's 5.2); controllers and observer only ever see the nominal ones.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
+from .coefficients import Coefficients, coefficients  # noqa: F401 - (2), numba-free
 from .jit import njit
 from .slots import (
     P_A1C_TRUE, P_A2C_TRUE, P_B1K_TRUE, P_B2K_TRUE, P_PATH, X_OMEGA, X_PHI, X_POSX, X_POSY,
     X_V,
 )
-
-
-@dataclass(frozen=True)
-class Coefficients:
-    r"""Coefficients (2) of the state model (3).
-
-    .. math::
-        a_1 = -\frac{2}{M r^2 + 2 I_w},\quad b_1 = \frac{r}{M r^2 + 2 I_w},\quad
-        a_2 = -\frac{2 L^2}{I_v r^2 + 2 I_w L^2},\quad b_2 = \frac{r L}{I_v r^2 + 2 I_w L^2}
-    """
-
-    a1: float
-    b1: float
-    a2: float
-    b2: float
-
-
-def coefficients(M: float, r: float, Iw: float, Iv: float, L: float) -> Coefficients:
-    """(2) from the physical parameters of (1)."""
-    den1 = M * r**2 + 2.0 * Iw
-    den2 = Iv * r**2 + 2.0 * Iw * L**2
-    return Coefficients(a1=-2.0 / den1, b1=r / den1, a2=-2.0 * L**2 / den2, b2=r * L / den2)
 
 
 def drive_gain(i: float, km: float, Ra: float) -> float:

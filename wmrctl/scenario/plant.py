@@ -93,12 +93,11 @@ class Plant(Strict):
                              "(the range of plant.k)")
         import math
 
-        # (2) a1, b1, a2, b2 (physics.plant.coefficients; not imported: it loads numba)
+        from ..physics.coefficients import coefficients
+
         try:
-            den1 = self.M * self.r**2 + 2.0 * self.Iw
-            den2 = self.Iv * self.r**2 + 2.0 * self.Iw * self.L**2
-            co = (-2.0 / den1, self.r / den1, -2.0 * self.L**2 / den2, self.r * self.L / den2)
-            finite = all(math.isfinite(v) and v != 0 for v in co)
+            co = coefficients(self.M, self.r, self.Iw, self.Iv, self.L)       # (2)
+            finite = all(math.isfinite(v) and v != 0 for v in (co.a1, co.b1, co.a2, co.b2))
         except (OverflowError, ZeroDivisionError):
             finite = False
         if not finite:

@@ -3,7 +3,7 @@ fastest dynamics (a warning) and output that would fill a disk (an error).
 """
 from __future__ import annotations
 
-from ..physics.plant import coefficients
+from ..physics.coefficients import coefficients
 from ..physics.slots import N_OUT
 from .schema import NNDSC, Scenario
 

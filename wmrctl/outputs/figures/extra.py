@@ -3,7 +3,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .common import (panel_title, OUTCOME_COLOUR, REF_COLOUR, Series, colour, figure_for, label, layout, legend_above,
+from .layouts import figure_for, layout
+from .common import (panel_title, OUTCOME_COLOUR, REF_COLOUR, Series, colour, label, legend_above,
                      robust_ylim, titles)
 from .paper import STYLES, _finish, _window
 

@@ -9,12 +9,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from .common import (panel_title, OUTCOME_COLOUR, REF_COLOUR, Series, colour, figure_for, label, layout, legend_above,
+from .layouts import figure_for, layout
+from .common import (panel_title, OUTCOME_COLOUR, REF_COLOUR, Series, colour, label, legend_above,
                      mark_outcome, robust_ylim, titles)
 
 STYLES = ("-", "--", "-.", ":")
 
-# The fixed layouts of these figures (:func:`~.common.layout` keys); LAYOUTS lists those
+# The fixed layouts of these figures (:func:`~.layouts.layout` keys); LAYOUTS lists those
 # of one simulate folder in drawing order, which a drawing worker builds ahead.
 TRACKING = {rows: layout(10, 3.9 + 2.2 * (rows - 1), rows, 2, width_ratios=[2.2, 1], top=0.80 if rows == 1 else 0.84,
                          bottom=0.12 if rows == 1 else 0.08, sharex_cols=True) for rows in (1, 2)}

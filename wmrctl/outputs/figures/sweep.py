@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .common import panel_title, CONTROLLER_COLOURS, EXTRA_COLOURS, OUTCOME_COLOUR, label, legend_above, new_figure, titles
+from .common import panel_title, CONTROLLER_COLOURS, EXTRA_COLOURS, OUTCOME_COLOUR, label, legend_above, titles
+from .layouts import new_figure
 
 MARKERS = ("o", "s", "^", "D", "v", "P")
 

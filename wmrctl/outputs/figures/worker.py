@@ -79,11 +79,11 @@ def _warm() -> None:
 
 
 def _prebuild(conns) -> None:
-    """Build the blank figures of a simulate folder ahead (common.prebuild), in the time
+    """Build the blank figures of a simulate folder ahead (layouts.prebuild), in the time
     the caller still loads and simulates; stop when a job arrives on any pipe.  Done
     before the siblings are forked, so that each inherits them."""
     from . import extra, paper
-    from .common import prebuild
+    from .layouts import prebuild
 
     prebuild(paper.LAYOUTS + extra.LAYOUTS, stop=lambda: any(c.poll(0) for c in conns))
 
