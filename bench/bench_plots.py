@@ -7,11 +7,13 @@ kernel cache.  Targets (issue 14): ratio <= 1.3, reproduce <= 3 s on 2 cores.
 Prints min and median of each; on a shared machine compare the ratios of one run.
 
 It then measures, in this process, what drawing costs: the CPU time to draw and save the
-simulate figure set (every figure of ``configs/example.yaml``), and matplotlib's own floor
-on this machine, the cost of a figure and of one axes (a line of 2001 points, labels and
-a grid, saved as a 150-dpi PNG; fitted from figures of 1 and 4 axes).  The floor times
-the set's figure and axes counts, shared by the two drawing workers, gives the smallest
-ratio any drawing of that set can reach here.
+simulate figure set (every figure of ``configs/example.yaml``), the part the drawing
+workers do ahead (the blank figures of its layouts, built while the command simulates),
+the part left after the hand-over, and matplotlib's own floor on this machine, the cost
+of a figure and of one axes (a line of 2001 points, labels and a grid, this project's
+layout and 150-dpi PNG save; fitted from figures of 1 and 4 axes).  The part left after
+the hand-over, shared by the two drawing workers, gives the smallest ratio this drawing
+of that set can reach here.
 """
 from __future__ import annotations
 
@@ -83,51 +85,60 @@ def _cpu(fn, repeat=3) -> float:
 
 
 def floor(cfg: str, base: float, plots: float) -> None:
-    """The drawing cost of the simulate figure set against matplotlib's per-figure and
-    per-axes floor (both measured here, warm, in CPU seconds)."""
-    import io
-
+    """The drawing cost of the simulate figure set, split into what the workers build ahead
+    (blank figures of the set's layouts, while the command still simulates) and what is
+    left after the hand-over, against matplotlib's per-figure and per-axes floor with the
+    project's own layout and save (all measured here, warm, in CPU seconds)."""
     import matplotlib
     matplotlib.use("Agg")
     import numpy as np
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
 
     from wmrctl.engine.runner import run_scenarios
     from wmrctl.experiments.simulate import measure
     from wmrctl.outputs import figures as F
+    from wmrctl.outputs.figures import extra, layouts, paper
+    from wmrctl.outputs.figures.common import label, save
     from wmrctl.scenario.loader import load
     from wmrctl.scenario.schema import Scenario
 
     run = run_scenarios([load(Path(cfg), Scenario, None)])[0]
     measure([run])
+    keys = paper.LAYOUTS + extra.LAYOUTS
     with tempfile.TemporaryDirectory() as out:
         jobs = F.standard([run], Path(out), run.scenario.name)
         n_axes = sum(len(F.figure_of(j).axes) for j in jobs)
         set_cpu = _cpu(lambda: [F.draw_one(j) for j in jobs])
+        ahead = _cpu(lambda: (layouts.prebuild(keys), layouts._STOCK.clear()))
 
-    t = np.linspace(0, 20, 2001)
+        def after():
+            layouts.prebuild(keys)
+            t0 = time.process_time()
+            for j in jobs:
+                F.draw_one(j)
+            layouts._STOCK.clear()
+            return time.process_time() - t0
 
-    def one(k):
-        fig = Figure(figsize=(10, 4), dpi=F.DPI)
-        gs = fig.add_gridspec(1, k)
-        for i in range(k):
-            ax = fig.add_subplot(gs[0, i])
-            ax.grid(alpha=0.3)
-            ax.plot(t, np.sin(t))
-            ax.set(xlabel="time t (s)", ylabel="v (m/s)")
-        FigureCanvasAgg(fig)
-        fig.savefig(io.BytesIO(), format="png", dpi=F.DPI, pil_kwargs={"compress_level": 1})
+        left = min(after() for _ in range(3))
+        t = np.linspace(0, 20, 2001)
 
-    one(1)
-    c1, c4 = _cpu(lambda: [one(1) for _ in range(5)]) / 5, _cpu(lambda: [one(4) for _ in range(5)]) / 5
+        def one(k):
+            fig, axes = layouts.new_figure(10, 4, 1, k)
+            for ax in np.ravel(axes):
+                ax.plot(t, np.sin(t))
+                ax.set(xlabel=label("t"), ylabel=label("v"))
+            save(fig, Path(out) / "floor", ("png",))
+
+        one(1)
+        c1, c4 = _cpu(lambda: [one(1) for _ in range(5)]) / 5, _cpu(lambda: [one(4) for _ in range(5)]) / 5
     per_axes = (c4 - c1) / 3
     per_fig = c1 - per_axes
     fl = len(jobs) * per_fig + n_axes * per_axes
     print(f"figure set of simulate   {len(jobs)} figures, {n_axes} axes: {set_cpu:.2f} s CPU to draw and save (warm)")
+    print(f"  built ahead            {ahead:.2f} s CPU (blank figures and their ticks, while the command simulates)")
+    print(f"  left after hand-over   {left:.2f} s CPU, {left / 2:.2f} s on each of 2 workers at best")
     print(f"matplotlib floor here    {per_fig * 1e3:.0f} ms per figure + {per_axes * 1e3:.0f} ms per axes "
-          f"-> {fl:.2f} s CPU for that set")
-    print(f"smallest ratio possible  (no-plots + floor / 2 workers) / no-plots = {(base + fl / 2) / base:.2f}"
+          f"-> {fl:.2f} s CPU for that set (one line per axes, labels, grid, this project's layout and PNG save)")
+    print(f"smallest ratio possible  (no-plots + left / 2 workers) / no-plots = {(base + left / 2) / base:.2f}"
           f"   (measured {plots / base:.2f})")
 
 
