@@ -1,5 +1,5 @@
 r"""What every figure shares: the run data handed to a drawing process, labels with units,
-colours, fixed layouts, outcome markers and saving in several formats.
+colours, fixed layouts and saving in several formats (outcome marks: :mod:`.marks`).
 
 Figures only draw.  A :class:`Series` carries one run's finished columns (the
 ``timeseries.csv`` content) and its outcome; nothing here computes a metric.  This module
@@ -266,27 +266,6 @@ def robust_ylim(ax, arrays, ok_flags, pad: float = 0.08, include=()) -> None:
     a, b = min(lo), max(hi)
     span = (b - a) or (abs(a) or 1.0) * 0.1
     ax.set_ylim(a - pad * span, b + pad * span)
-
-
-def mark_outcome(ax, s: Series, y: np.ndarray | None = None, note: bool = True) -> None:
-    """A marker and a note at the outcome time of a run that is not ok."""
-    if s.ok or s.outcome_t is None:
-        return
-    t = s.outcome_t
-    ax.axvline(t, color=OUTCOME_COLOUR, lw=1.0, ls=":", gid="outcome-marker")
-    if y is not None:
-        tt = np.asarray(s.ts["t"])
-        good = np.isfinite(y) & (tt <= t)
-        if good.any():
-            k = np.flatnonzero(good)[-1]
-            lo, hi = ax.get_ylim()
-            yy = min(max(y[k], lo), hi)
-            ax.plot([tt[k]], [yy], "X", color=OUTCOME_COLOUR, ms=8, zorder=5, gid="outcome-marker",
-                    label=f"_{s.label} {s.outcome}")
-    if note:
-        ax.annotate(f"{s.label}: {s.outcome.replace('_', ' ')} at t = {t:.3g} s", xy=(t, 1.0),
-                    xycoords=("data", "axes fraction"), xytext=(-3, -3), textcoords="offset points",
-                    ha="right", va="top", fontsize=7, color=OUTCOME_COLOUR, gid="outcome-note")
 
 
 def _write_png(canvas, path: Path) -> None:

@@ -10,7 +10,8 @@ from __future__ import annotations
 import numpy as np
 
 from .common import (panel_title, OUTCOME_COLOUR, REF_COLOUR, Series, colour, figure_for, label, layout, legend_above,
-                     mark_outcome, robust_ylim, titles)
+                     robust_ylim, titles)
+from .marks import mark_outcome, stack_notes
 
 STYLES = ("-", "--", "-.", ":")
 
@@ -73,6 +74,7 @@ def _finish(ax, runs, ys, m=None, ylabel="", include=(), xlabel=True):
     for s, y in zip(runs, ys):
         _mark(ax, s, y, slice(None) if m is None else _window(s.ts, *m), m)
     ax.set_ylabel(ylabel)
+    stack_notes(ax)                  # after the limits: the notes go where they cover the least data
     if xlabel:
         ax.set_xlabel(label("t"))
 

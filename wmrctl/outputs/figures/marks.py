@@ -1,0 +1,88 @@
+r"""Marks of the runs that are not ok: a dotted line and a cross at the time of the
+outcome, and a note per run, stacked one line each inside the panel (several runs lost
+at nearly the same time would otherwise print their notes over each other).
+
+The notes of a panel are placed together by :func:`stack_notes` once the panel is
+finished, in the corner of the axes that covers the fewest drawn points.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .common import OUTCOME_COLOUR, Series, _text_width_in
+
+NOTE_SIZE = 7.0                       # points
+NOTE_LINE = 1.3 * NOTE_SIZE / 72.0    # inches from one note's baseline to the next
+CORNERS = ("upper left", "upper right", "lower left", "lower right")   # preference on a tie
+
+
+def note_text(s: Series) -> str:
+    return f"{s.label}: {s.outcome.replace('_', ' ')} at t = {s.outcome_t:.3g} s"
+
+
+def mark_outcome(ax, s: Series, y: np.ndarray | None = None, note: bool = True) -> None:
+    """A marker at the outcome time of a run that is not ok, and its note (placed by
+    :func:`stack_notes`)."""
+    if s.ok or s.outcome_t is None:
+        return
+    t = s.outcome_t
+    ax.axvline(t, color=OUTCOME_COLOUR, lw=1.0, ls=":", gid="outcome-marker")
+    if y is not None:
+        tt = np.asarray(s.ts["t"])
+        good = np.isfinite(y) & (tt <= t)
+        if good.any():
+            k = np.flatnonzero(good)[-1]
+            lo, hi = ax.get_ylim()
+            yy = min(max(y[k], lo), hi)
+            ax.plot([tt[k]], [yy], "X", color=OUTCOME_COLOUR, ms=8, zorder=5, gid="outcome-marker",
+                    label=f"_{s.label} {s.outcome}")
+    if note:
+        ax.text(0.0, 1.0, note_text(s), transform=ax.transAxes, fontsize=NOTE_SIZE, color=OUTCOME_COLOUR,
+                gid="outcome-note", zorder=6,
+                bbox=dict(boxstyle="square,pad=0.15", fc="white", ec="none", alpha=0.8))
+
+
+MARKER_WEIGHT = 10_000   # an outcome cross under a note counts as this many points: never hidden if avoidable
+
+
+def _points_in(ax, box) -> int:
+    """Drawn line points inside ``box = (x0, y0, x1, y1)`` (axes fraction); the crosses
+    at the outcomes count :data:`MARKER_WEIGHT` each."""
+    x0, y0, x1, y1 = box
+    n = 0
+    for ln in ax.get_lines():
+        xy = np.asarray(ln.get_xydata(), float)
+        if xy.size == 0:
+            continue
+        a = (ln.get_transform() - ax.transAxes).transform(xy)
+        inside = int(np.count_nonzero((a[:, 0] >= x0) & (a[:, 0] <= x1) & (a[:, 1] >= y0) & (a[:, 1] <= y1)))
+        cross = ln.get_gid() == "outcome-marker" and ln.get_marker() == "X"
+        n += inside * (MARKER_WEIGHT if cross else 1)
+    return n
+
+
+def stack_notes(ax) -> str | None:
+    """Put the outcome notes of ``ax`` one under the other (in the order they were made),
+    in the corner of the axes with the fewest data points under them.  Call it once the
+    panel's data and limits are final.  Returns the corner chosen, None without notes."""
+    notes = [t for t in ax.texts if t.get_gid() == "outcome-note"]
+    if not notes:
+        return None
+    fig = ax.figure
+    pos = ax.get_position()
+    w_in, h_in = pos.width * fig.get_figwidth(), pos.height * fig.get_figheight()
+    pad_x, pad_y = 0.06 / w_in, 0.06 / h_in
+    bw = min(1.0, max(_text_width_in(t.get_text(), NOTE_SIZE) for t in notes) / w_in + 2 * pad_x)
+    bh = min(1.0, len(notes) * NOTE_LINE / h_in + 2 * pad_y)
+    boxes = {"upper left": (0, 1 - bh, bw, 1), "upper right": (1 - bw, 1 - bh, 1, 1),
+             "lower left": (0, 0, bw, bh), "lower right": (1 - bw, 0, 1, bh)}
+    corner = min(CORNERS, key=lambda c: _points_in(ax, boxes[c]))   # min keeps the first of equals
+    upper, left = corner.startswith("upper"), corner.endswith("left")
+    x = pad_x if left else 1 - pad_x
+    for i, t in enumerate(notes):
+        k = i if upper else len(notes) - 1 - i      # the first run's note on top either way
+        y = 1 - pad_y - k * NOTE_LINE / h_in if upper else pad_y + k * NOTE_LINE / h_in
+        t.set_position((x, y))
+        t.set_horizontalalignment("left" if left else "right")
+        t.set_verticalalignment("top" if upper else "bottom")
+    return corner
