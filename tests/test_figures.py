@@ -229,7 +229,7 @@ def test_heatmap_log_axes_grid_ticks_shared_scale_and_hatched_nan():
     assert vmax == pytest.approx(2 * xs[-1] * ys[-2])   # the larger controller's largest finite value
     hatches = [p.get_gid() for ax in panels for p in ax.patches]
     assert hatches.count("nan:diverged") == 2 and hatches.count("nan:no value (never settled)") == 2
-    assert {t.get_text() for lg in fig.legends for t in lg.get_texts()} == {"diverged", "no value (never settled)"}
+    assert {t.get_text() for lg in fig.legends for t in lg.get_texts()} == {"not ok: diverged", "no value (never settled)"}
     assert any(ax.get_ylabel() == "settling time of $v$ (s)" for ax in fig.axes)   # the colour bar
 
 

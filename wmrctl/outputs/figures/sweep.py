@@ -148,9 +148,46 @@ def _edges(v, log):
     return np.concatenate([[v[0] - (mid[0] - v[0])], mid, [v[-1] + (v[-1] - mid[-1])]])
 
 
+NEVER_SETTLED = "no value (never settled)"
+NO_JOB = "no job in this cell"
+
+
+def _cells(rows, cell, shape, metric):
+    r"""One controller's grid: the metric per cell (the median of the cell's jobs that
+    have a value; one job: its value), the jobs per cell, the jobs not ok per cell, and
+    their outcomes (``cell(row) -> (j, i)``)."""
+    Z, N, B = np.full(shape, np.nan), np.zeros(shape, int), np.zeros(shape, int)
+    W = np.empty(shape, dtype=object)
+    got: dict = {}
+    for r in rows:
+        got.setdefault(cell(r), []).append(r)
+    for (j, i), rs in got.items():
+        v = np.asarray([r["metrics"].get(metric, np.nan) for r in rs], float)
+        v = v[np.isfinite(v)]
+        Z[j, i] = np.median(v) if v.size else np.nan
+        bad = [r.get("outcome", "ok") for r in rs if r.get("outcome", "ok") != "ok"]
+        N[j, i], B[j, i], W[j, i] = len(rs), len(bad), tuple(sorted(set(bad)))
+    return Z, N, B, W
+
+
+def _hatch_cell(ax, ex, ey, j, i, hatch, colour, gid, halo=False):
+    from matplotlib.patches import Rectangle
+
+    box = ((ex[i], ey[j]), ex[i + 1] - ex[i], ey[j + 1] - ey[j])
+    if halo:      # a white line under each hatch line: the mark shows on dark and bright colours alike
+        ax.add_patch(Rectangle(*box, fill=False, hatch=hatch, edgecolor="white", lw=0, hatch_linewidth=2.6,
+                               gid=f"halo:{gid}"))
+    ax.add_patch(Rectangle(*box, fill=False, hatch=hatch, edgecolor=colour, lw=0, hatch_linewidth=1.2, gid=gid))
+
+
 def heatmap(table: list[dict], ax_x: str, ax_y: str, metric: str, title: str = ""):
-    """A metric over a two-axis grid, one panel per controller, one shared colour scale;
-    cells without a value are hatched and say why (not ok, or never settled)."""
+    """A metric over a two-axis grid, one panel per controller, one shared colour scale.
+
+    A cell whose job (or any of its jobs, when several share it) is not ok carries a red
+    cross hatch over its colour (the value is still drawn: it says how far off it went);
+    a cell without a value is white, hatched grey when its jobs are ok (never settled).
+    When several jobs share a cell its colour is their median, and a cell with some of
+    them not ok says how many."""
     from matplotlib.colors import LogNorm, Normalize
     from matplotlib.patches import Patch
 
@@ -162,17 +199,9 @@ def heatmap(table: list[dict], ax_x: str, ax_y: str, metric: str, title: str = "
     xs = sorted({r["values"][ax_x] for r in table})
     ys = sorted({r["values"][ax_y] for r in table})
     ix, iy = {v: i for i, v in enumerate(xs)}, {v: i for i, v in enumerate(ys)}
-    Zs, why = {}, {}
-    for c in ctrls:
-        Z = np.full((len(ys), len(xs)), np.nan)
-        W = np.full((len(ys), len(xs)), "", dtype=object)
-        for r in table:
-            if r["controller"] == c:
-                j, i = iy[r["values"][ax_y]], ix[r["values"][ax_x]]
-                Z[j, i] = r["metrics"].get(metric, np.nan)
-                W[j, i] = r.get("outcome", "ok")
-        Zs[c], why[c] = Z, W
-    finite = np.concatenate([Z[np.isfinite(Z)] for Z in Zs.values()]) if Zs else np.array([])
+    cell = lambda r: (iy[r["values"][ax_y]], ix[r["values"][ax_x]])  # noqa: E731
+    grids = {c: _cells([r for r in table if r["controller"] == c], cell, (len(ys), len(xs)), metric) for c in ctrls}
+    finite = np.concatenate([g[0][np.isfinite(g[0])] for g in grids.values()]) if grids else np.array([])
     if finite.size and finite.min() > 0 and finite.max() / finite.min() > 100:
         norm = LogNorm(finite.min(), finite.max())
     elif finite.size:
@@ -181,21 +210,31 @@ def heatmap(table: list[dict], ax_x: str, ax_y: str, metric: str, title: str = "
         norm = Normalize(0, 1)
     logx, logy = log_spaced(xs), log_spaced(ys)
     ex, ey = _edges(xs, logx), _edges(ys, logy)
-    reasons = set()
+    bad_outcomes, reasons, valued_bad, shared = set(), set(), False, False
     im = None
     for k, c in enumerate(ctrls):
         ax = axes[0, k]
         ax.grid(False)
-        Z, W = Zs[c], why[c]
+        Z, N, B, W = grids[c]
         im = ax.pcolormesh(ex, ey, np.ma.masked_invalid(Z), shading="flat", norm=norm, cmap="viridis",
                            gid=f"heatmap:{c}")
-        for j, i in zip(*np.nonzero(~np.isfinite(Z))):
-            reason = W[j, i] if W[j, i] not in ("ok", "") else "no value (never settled)"
+        for j, i in zip(*np.nonzero(B > 0)):
+            outs = "+".join(W[j, i])
+            bad_outcomes.update(W[j, i])
+            valued = bool(np.isfinite(Z[j, i]))
+            valued_bad |= valued
+            _hatch_cell(ax, ex, ey, j, i, "xx", OUTCOME_COLOUR, f"not-ok:{outs}" if valued else f"nan:{outs}",
+                        halo=valued)
+            if N[j, i] > 1:
+                shared = True
+                ax.text(np.sqrt(ex[i] * ex[i + 1]) if logx else 0.5 * (ex[i] + ex[i + 1]),
+                        np.sqrt(ey[j] * ey[j + 1]) if logy else 0.5 * (ey[j] + ey[j + 1]), f"{B[j, i]}/{N[j, i]}",
+                        ha="center", va="center", fontsize=6.5, color="k", gid="not-ok-count",
+                        bbox=dict(boxstyle="round,pad=0.15", fc="white", ec="none", alpha=0.85))
+        for j, i in zip(*np.nonzero((B == 0) & ~np.isfinite(Z))):
+            reason = NEVER_SETTLED if N[j, i] else NO_JOB
             reasons.add(reason)
-            hatch = "xxxx" if W[j, i] not in ("ok", "") else "////"
-            ax.add_patch(__import__("matplotlib").patches.Rectangle(
-                (ex[i], ey[j]), ex[i + 1] - ex[i], ey[j + 1] - ey[j], fill=False, hatch=hatch,
-                edgecolor=OUTCOME_COLOUR if hatch == "xxxx" else "0.45", lw=0, gid=f"nan:{reason}"))
+            _hatch_cell(ax, ex, ey, j, i, "////" if N[j, i] else "..", "0.45", f"nan:{reason}")
         if logx:
             ax.set_xscale("log")
         if logy:
@@ -217,14 +256,25 @@ def heatmap(table: list[dict], ax_x: str, ax_y: str, metric: str, title: str = "
 
         cb.formatter = FuncFormatter(lambda v, _: f"{v:.3g}")
         cb.update_ticks()
-    handles = [Patch(facecolor="white", edgecolor=OUTCOME_COLOUR if r not in ("no value (never settled)",) else "0.45",
-                     hatch="xxxx" if r != "no value (never settled)" else "////", label=r.replace("_", " "))
-               for r in sorted(reasons)]
+    handles = []
+    if bad_outcomes:
+        what = "not ok: " + ", ".join(o.replace("_", " ") for o in sorted(bad_outcomes))
+        if shared:
+            what += " (any of the cell's jobs; count: not ok / jobs)"
+        handles.append(Patch(facecolor="0.75" if valued_bad else "white", edgecolor=OUTCOME_COLOUR, hatch="xx",
+                             label=what))
+    handles += [Patch(facecolor="white", edgecolor="0.45", hatch="////" if r == NEVER_SETTLED else "..", label=r)
+                for r in sorted(reasons)]
     if handles:
         fig.legend(handles=handles, loc="center", bbox_to_anchor=(0.5, 0.855), ncol=len(handles), fontsize=8,
                    frameon=False)
-    titles(fig, _title(title, f"{label(metric)} over {label(ax_x)} and {label(ax_y)}"),
-           "one colour scale for all controllers")
+    njobs = max((int(g[1].max()) for g in grids.values() if g[1].size), default=1)
+    note = "one colour scale for all controllers"
+    if bad_outcomes and valued_bad:
+        note += "; a crossed cell keeps the colour of its value, but its run did not do its job"
+    if njobs > 1:
+        note += f"; several jobs per cell (up to {njobs}): colour = their median"
+    titles(fig, _title(title, f"{label(metric)} over {label(ax_x)} and {label(ax_y)}"), note)
     return fig
 
 

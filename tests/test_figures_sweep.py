@@ -1,0 +1,109 @@
+"""Sweep heatmaps (wmrctl.outputs.figures.sweep.heatmap) never show a run that is not ok
+as an ordinary cell: every such cell, with a value or without, carries the not-ok hatch
+over exactly its own rectangle, no ok cell does, and the legend says what it means; a
+cell shared by several jobs (seeds) is marked when any of them is not ok, and says how
+many."""
+import numpy as np
+import pytest
+from matplotlib.colors import to_rgba
+
+from wmrctl.outputs.figures.common import OUTCOME_COLOUR
+from wmrctl.outputs.figures.sweep import heatmap
+
+X, Y = "controller.rate_hz", "sensors.noise.seed"
+RATES, SEEDS = [50, 100, 200, 500, 1000], [1, 2, 3]
+
+
+def _row(c, rate, seed, value, outcome, **extra):
+    return dict(values={X: rate, Y: seed, **extra}, controller=c, metrics={"ss_max_abs_error_v": value},
+                outcome=outcome)
+
+
+def _lost(c, rate, seed):
+    """The robot sweep's pattern: NNDSC loses tracking at the low rates, DSC never."""
+    return c != "dsc" and rate <= 100
+
+
+def _table(lost=_lost, extra=None):
+    rows = []
+    for c in ("dsc", "nndsc"):
+        for rate in RATES:
+            for seed in SEEDS:
+                # lost runs keep a finite value (the metric of a run that lost tracking):
+                # drawn as colour, it looks like any other cell
+                v = 0.01 * rate ** 0.5 * seed
+                rows.append(_row(c, rate, seed, v, "lost_tracking" if lost(c, rate, seed) else "ok", **(extra or {})))
+    return rows
+
+
+def _panels(fig):
+    return {c.get_gid().split(":", 1)[1]: ax for ax in fig.axes for c in ax.collections
+            if (c.get_gid() or "").startswith("heatmap:")}
+
+
+def _cell_of(ax, patch):
+    """(rate, seed) whose cell the patch covers exactly."""
+    x0, y0 = patch.get_xy()
+    x1, y1 = x0 + patch.get_width(), y0 + patch.get_height()
+    (rate,) = [r for r in RATES if x0 < r < x1]
+    (seed,) = [s for s in SEEDS if y0 < s < y1]
+    return rate, seed, (x0, x1, y0, y1)
+
+
+def test_every_cell_not_ok_is_marked_and_no_ok_cell_is():
+    table = _table()
+    fig = heatmap(table, X, Y, "ss_max_abs_error_v")
+    for c, ax in _panels(fig).items():
+        marked = {}
+        for p in ax.patches:
+            if p.get_gid() == "not-ok:lost_tracking":
+                rate, seed, box = _cell_of(ax, p)
+                marked[(rate, seed)] = box
+                assert p.get_hatch() and p.get_edgecolor() == pytest.approx(to_rgba(OUTCOME_COLOUR))
+        expect = {(r["values"][X], r["values"][Y]) for r in table if r["controller"] == c and r["outcome"] != "ok"}
+        assert set(marked) == expect, c
+        assert (c == "dsc") == (not expect)
+        # the colour is kept: the lost cells still show their value
+        Z = ax.collections[0].get_array()
+        assert np.ma.count(Z) == len(RATES) * len(SEEDS)
+    texts = [t.get_text() for lg in fig.legends for t in lg.get_texts()]
+    assert texts == ["not ok: lost tracking"]
+
+
+def test_a_cell_of_several_jobs_is_marked_when_any_is_not_ok_and_counts_them():
+    """Five seeds share each (rate, k scale) cell; one seed is lost."""
+    rows = []
+    for c in ("dsc", "nndsc"):
+        for rate in RATES:
+            for p in (1.0, 2.0):
+                for seed in range(5):
+                    lost = c == "nndsc" and rate == 100 and p == 2.0 and seed == 3
+                    rows.append(dict(values={X: rate, "plant.k_scale": p}, controller=c,
+                                     metrics={"m": float(seed + 1)}, outcome="lost_tracking" if lost else "ok"))
+    fig = heatmap(rows, X, "plant.k_scale", "m")
+    panels = _panels(fig)
+    marks = [p for p in panels["nndsc"].patches if (p.get_gid() or "").startswith("not-ok:")]
+    assert len(marks) == 1
+    x0 = marks[0].get_xy()[0]
+    assert x0 < 100 < x0 + marks[0].get_width()
+    assert not [p for p in panels["dsc"].patches if (p.get_gid() or "").startswith("not-ok:")]
+    (count,) = [t for t in panels["nndsc"].texts if t.get_gid() == "not-ok-count"]
+    assert count.get_text() == "1/5"
+    # the colour is the median of the five seeds' values 1..5
+    assert set(np.ravel(panels["nndsc"].collections[0].get_array())) == {3.0}
+    (legend,) = [t.get_text() for lg in fig.legends for t in lg.get_texts()]
+    assert legend.startswith("not ok: lost tracking") and "any of the cell's jobs" in legend
+    assert any("several jobs per cell (up to 5)" in t.get_text() for t in fig.texts)
+
+
+def test_cells_without_a_value_say_why():
+    table = _table(lost=lambda c, rate, seed: c == "nndsc" and rate == 1000 and seed == 1)
+    for r in table:
+        if r["values"][X] == 1000 and r["values"][Y] == 1:
+            r["metrics"]["ss_max_abs_error_v"] = float("nan")     # dsc: ok, never settled; nndsc: lost
+    fig = heatmap(table, X, Y, "ss_max_abs_error_v")
+    p = _panels(fig)
+    assert [q.get_gid() for q in p["nndsc"].patches] == ["nan:lost_tracking"]
+    assert [q.get_gid() for q in p["dsc"].patches] == ["nan:no value (never settled)"]
+    texts = {t.get_text() for lg in fig.legends for t in lg.get_texts()}
+    assert texts == {"not ok: lost tracking", "no value (never settled)"}
