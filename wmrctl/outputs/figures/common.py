@@ -197,7 +197,20 @@ def titles(fig, title: str, subtitle: str = "") -> None:
         title = "\n".join(textwrap.wrap(title, width))
     fig.suptitle(title, x=0.01, y=0.995, ha="left", va="top", fontsize=11, fontweight="bold")
     if subtitle:
-        fig.text(0.01, 0.935, subtitle, ha="left", va="top", fontsize=8, color="0.3")
+        fig.text(0.01, 0.935, _wrap(subtitle, int(fig.get_figwidth() * 16)), ha="left", va="top", fontsize=8,
+                 color="0.3")
+
+
+def _wrap(text: str, width: int) -> str:
+    """``text`` in lines of at most ``width`` characters (8 pt), never broken inside a
+    ``$...$`` formula."""
+    import textwrap
+
+    if len(text) <= width:
+        return text
+    parts = text.split("$")
+    keep = "$".join(p.replace(" ", "\0") if k % 2 else p for k, p in enumerate(parts))   # no break in a formula
+    return "\n".join(textwrap.wrap(keep, width)).replace("\0", " ")
 
 
 def _text_width_in(text: str, size: float = 8.0) -> float:

@@ -67,8 +67,10 @@ def _signal_panel(ax, runs, col, m=None, err_of=None):
     return ys
 
 
-def _finish(ax, runs, ys, m=None, ylabel="", include=(), xlabel=True):
-    robust_ylim(ax, ys, [s.ok for s in runs], include=include)
+def _finish(ax, runs, ys, m=None, ylabel="", include=(), xlabel=True, oks=None):
+    """Limits (``ys`` with ``oks``, the runs' outcomes by default; ``ys`` may hold more
+    curves than runs), outcome marks on the runs' curves, axis labels, notes."""
+    robust_ylim(ax, ys, [s.ok for s in runs] if oks is None else oks, include=include)
     if m is not None:
         ax.set_xlim(*m)
     for s, y in zip(runs, ys):

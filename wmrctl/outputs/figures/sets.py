@@ -41,6 +41,21 @@ def _k_nominal(run):
         return None
 
 
+def k_bounds(run) -> tuple[float, float] | None:
+    """``(k_min, k_max)`` of a run's k_hat safeguard, None under the printed law (26)/(33)."""
+    kp = getattr(run.scenario.controller, "k_projection", None)
+    if kp is None or not kp.enabled:
+        return None
+    lo, hi = run.scenario.k_bounds
+    return float(lo), float(hi)
+
+
+def u_limits(run) -> tuple[float, float, float, float] | None:
+    """``(u_r_min, u_r_max, u_l_min, u_l_max)`` at the plant input, None without saturation."""
+    lim = run.scenario.u_limits
+    return None if lim is None else tuple(float(v) for v in lim)
+
+
 def standard(runs, folder: Path, experiment: str, subtitle: str = "", paper: dict | None = None,
              ss_start: float | None = None, path_plot: bool = True) -> list[FigJob]:
     """Figures 4-7 (or 10 under a disturbance), 9 with an observer, k_hat, inputs, path."""
@@ -89,12 +104,15 @@ def standard(runs, folder: Path, experiment: str, subtitle: str = "", paper: dic
     if nn:
         k0 = next((_k_nominal(r) for r in runs if _is_nn(r)), None)
         jobs.append(FigJob("k_hat", folder / "k_hat", dict(
-            runs=nn, title=f"{head}adaptive gain " + r"$\hat k$ (26)/(33)", subtitle=subtitle, k_nominal=k0), "",
-            "The NN controllers' estimate k\u0302 against the nominal k, and the norms of the RBF weights; "
-            "a drift of k\u0302 toward 0 is the paper's weakness."))
+            runs=nn, title=f"{head}adaptive gain " + r"$\hat k$ (26)/(33)", subtitle=subtitle, k_nominal=k0,
+            k_bounds={s.label: k_bounds(r) for s, r in zip(S, runs) if _is_nn(r)}), "",
+            "The NN controllers' estimate k\u0302 against the nominal k (and the safeguard's k_min, k_max where "
+            "it is on), and the norms of the RBF weights; a drift of k\u0302 toward 0 is the paper's weakness."))
     jobs.append(FigJob("inputs", folder / "inputs", dict(
-        runs=S, title=f"{head}wheel inputs (4)", subtitle=subtitle, ss_start=ss), "",
-        "Wheel voltages: the start-up spike (left) and the steady part on its own scale (right)."))
+        runs=S, title=f"{head}wheel inputs (4)", subtitle=subtitle, ss_start=ss,
+        **({"u_limits": {s.label: u_limits(r) for s, r in zip(S, runs)}} if any(u_limits(r) for r in runs) else {})),
+        "", "Wheel voltages: the start-up spike (left) and the steady part on its own scale (right); with "
+        "saturation, the commanded voltages (thin dashed) beside the applied ones, and the limits."))
     if path_plot:
         jobs.append(FigJob("path", folder / "path", dict(
             runs=S, title=f"{head}path in the plane", subtitle=subtitle, reference=reference_path(runs[0].ts)), "",
