@@ -68,3 +68,18 @@ def test_notes_keep_clear_of_the_outcome_crosses():
     (cross,) = [ln for ln in ax.get_lines() if ln.get_gid() == "outcome-marker" and ln.get_marker() == "X"]
     x, yy = ax.transData.transform(cross.get_xydata()[0])
     assert not any(b.x0 <= x <= b.x1 and b.y0 <= yy <= b.y1 for b in boxes)
+
+
+def test_path_notes_of_runs_ending_at_one_place_are_stacked_too():
+    from wmrctl.outputs.figures.extra import path
+
+    t = np.linspace(0.0, 6.0, 601)
+    runs = [Series(f"run {i}", "variant", {"t": t, "x": 0.5 * t, "y": 0.2 * np.sin(t) + 1e-3 * i},
+                   outcome="lost_tracking", outcome_t=5.8 + 0.05 * i) for i in range(6)]
+    fig = path(runs, "notes")
+    boxes, frame = _boxes(fig, fig.axes[0])
+    assert len(boxes) == 6
+    for i, a in enumerate(boxes):
+        assert frame.x0 - 0.5 <= a.x0 and a.x1 <= frame.x1 + 0.5
+        for b in boxes[i + 1:]:
+            assert min(a.x1, b.x1) - max(a.x0, b.x0) <= 1 or min(a.y1, b.y1) - max(a.y0, b.y0) <= 1

@@ -5,6 +5,7 @@ import numpy as np
 
 from .common import (panel_title, OUTCOME_COLOUR, REF_COLOUR, Series, colour, figure_for, label, layout, legend_above,
                      robust_ylim, titles)
+from .marks import add_note, stack_notes
 from .paper import STYLES, _finish, _window
 
 # The fixed layouts of these figures (see paper.LAYOUTS)
@@ -222,10 +223,8 @@ def path(runs: list[Series], title: str, subtitle: str = "", reference=None):
             ax.plot(x[good[0]], y[good[0]], "o", color=colour(s, i), ms=6, mfc="white", label="_start")
             ax.plot(x[good[-1]], y[good[-1]], "s" if s.ok else "X", color=colour(s, i) if s.ok else OUTCOME_COLOUR,
                     ms=6 if s.ok else 9, label="_end", gid=None if s.ok else "outcome-marker")
-            if not s.ok:
-                ax.annotate(f"{s.label}: {s.outcome.replace('_', ' ')} at t = {s.outcome_t:.3g} s",
-                            (x[good[-1]], y[good[-1]]), xytext=(6, 6), textcoords="offset points", fontsize=7,
-                            color=OUTCOME_COLOUR, gid="outcome-note")
+            if not s.ok and s.outcome_t is not None:
+                add_note(ax, s)
         xs.append(x)
         ys.append(y)
     ax.plot([], [], "o", color="0.3", mfc="white", label="start")
@@ -245,6 +244,7 @@ def path(runs: list[Series], title: str, subtitle: str = "", reference=None):
     else:
         note = f"not to scale: 1 m in y is drawn {stretch:.2g}x as long as 1 m in x"
     ax.set(xlabel=label("x"), ylabel=label("y"))
+    stack_notes(ax)
     titles(fig, title, (subtitle + "; " if subtitle else "") + note)
     legend_above(fig, axes, y=0.875)
     return fig

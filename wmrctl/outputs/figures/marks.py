@@ -37,9 +37,13 @@ def mark_outcome(ax, s: Series, y: np.ndarray | None = None, note: bool = True) 
             ax.plot([tt[k]], [yy], "X", color=OUTCOME_COLOUR, ms=8, zorder=5, gid="outcome-marker",
                     label=f"_{s.label} {s.outcome}")
     if note:
-        ax.text(0.0, 1.0, note_text(s), transform=ax.transAxes, fontsize=NOTE_SIZE, color=OUTCOME_COLOUR,
-                gid="outcome-note", zorder=6,
-                bbox=dict(boxstyle="square,pad=0.15", fc="white", ec="none", alpha=0.8))
+        add_note(ax, s)
+
+
+def add_note(ax, s: Series) -> None:
+    """The note of a run that is not ok, on its own line (placed by :func:`stack_notes`)."""
+    ax.text(0.0, 1.0, note_text(s), transform=ax.transAxes, fontsize=NOTE_SIZE, color=OUTCOME_COLOUR,
+            gid="outcome-note", zorder=6, bbox=dict(boxstyle="square,pad=0.15", fc="white", ec="none", alpha=0.8))
 
 
 MARKER_WEIGHT = 10_000   # an outcome cross under a note counts as this many points: never hidden if avoidable
