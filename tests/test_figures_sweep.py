@@ -107,3 +107,15 @@ def test_cells_without_a_value_say_why():
     assert [q.get_gid() for q in p["dsc"].patches] == ["nan:no value (never settled)"]
     texts = {t.get_text() for lg in fig.legends for t in lg.get_texts()}
     assert texts == {"not ok: lost tracking", "no value (never settled)"}
+
+
+def test_a_median_line_marks_the_levels_whose_jobs_are_not_all_ok():
+    from wmrctl.outputs.figures.sweep import metric_vs_axis
+
+    fig = metric_vs_axis(_table(), X, "ss_max_abs_error_v")
+    lines = {ln.get_gid(): ln for ln in fig.axes[0].get_lines()}
+    assert "not-ok-level:dsc" not in lines                      # every dsc job ok: a plain line
+    crossed = lines["not-ok-level:nndsc"]
+    assert list(crossed.get_xdata()) == [50, 100]               # the levels with lost jobs, and only those
+    np.testing.assert_array_equal(crossed.get_ydata(), lines["median:nndsc"].get_ydata()[:2])
+    assert "level with jobs not ok (in its median)" in [t.get_text() for lg in fig.legends for t in lg.get_texts()]

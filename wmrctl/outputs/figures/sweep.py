@@ -80,7 +80,7 @@ def metric_vs_axis(table: list[dict], axis: str, metric: str, title: str = "", m
     levels = {r["values"][axis] for r in table}
     numeric = _numeric(levels)
     scatter = numeric and (random or len(levels) > max_levels)
-    meds = {}
+    meds, any_bad = {}, False
     for i, c in enumerate(_controllers(table)):
         rows = [r for r in table if r["controller"] == c]
         col = _colour(c, i)
@@ -97,8 +97,10 @@ def metric_vs_axis(table: list[dict], axis: str, metric: str, title: str = "", m
                         clip_on=False, label=f"_{c} not ok", gid=f"not-ok:{c}")
             continue
         g: dict = {}
+        bad: dict = {}
         for r in rows:
             g.setdefault(r["values"][axis], []).append(r["metrics"].get(metric, np.nan))
+            bad[r["values"][axis]] = bad.get(r["values"][axis], 0) + (r.get("outcome", "ok") != "ok")
         xs = sorted(g) if numeric else list(g)
         st = []
         for x in xs:
@@ -111,6 +113,11 @@ def metric_vs_axis(table: list[dict], axis: str, metric: str, title: str = "", m
                 label=lab, gid=f"median:{c}")
         if np.any(lo != hi):
             ax.fill_between(pos, lo, hi, alpha=0.12, color=col, lw=0)
+        hit = np.array([bad[x] > 0 for x in xs]) & np.isfinite(med)
+        if hit.any():                 # the median of a level holds jobs that are not ok: say so on the line
+            any_bad = True
+            ax.plot(np.asarray(pos, float)[hit], med[hit], "x", ms=7, mew=1.6, color=OUTCOME_COLOUR, zorder=4,
+                    label="_", gid=f"not-ok-level:{c}")
         if not numeric:
             ax.set_xticks(pos, [str(x) for x in xs])
         meds[c] = med
@@ -130,6 +137,8 @@ def metric_vs_axis(table: list[dict], axis: str, metric: str, title: str = "", m
     finite = [y for y in finite if np.isfinite(y)]
     if finite and min(finite) > 0 and max(finite) / min(finite) > 1e3:
         ax.set_yscale("log")
+    if any_bad:
+        ax.plot([], [], "x", ms=7, mew=1.6, color=OUTCOME_COLOUR, label="level with jobs not ok (in its median)")
     ax.set(xlabel=label(axis), ylabel=label(metric))
     titles(fig, _title(title, f"{label(metric)} against {label(axis)}"),
            "; ".join(notes + (["line: median over the other axes, band: min-max"] if not scatter else
