@@ -1,5 +1,5 @@
 r"""What every figure shares: the run data handed to a drawing process, labels with units,
-colours, fixed layouts, outcome markers and saving in several formats.
+colours, fixed layouts and saving in several formats (outcome marks: :mod:`.marks`).
 
 Figures only draw.  A :class:`Series` carries one run's finished columns (the
 ``timeseries.csv`` content) and its outcome; nothing here computes a metric.  This module
@@ -123,7 +123,20 @@ def titles(fig, title: str, subtitle: str = "") -> None:
         title = "\n".join(textwrap.wrap(title, width))
     fig.suptitle(title, x=0.01, y=0.995, ha="left", va="top", fontsize=11, fontweight="bold")
     if subtitle:
-        fig.text(0.01, 0.935, subtitle, ha="left", va="top", fontsize=8, color="0.3")
+        fig.text(0.01, 0.935, _wrap(subtitle, int(fig.get_figwidth() * 16)), ha="left", va="top", fontsize=8,
+                 color="0.3")
+
+
+def _wrap(text: str, width: int) -> str:
+    """``text`` in lines of at most ``width`` characters (8 pt), never broken inside a
+    ``$...$`` formula."""
+    import textwrap
+
+    if len(text) <= width:
+        return text
+    parts = text.split("$")
+    keep = "$".join(p.replace(" ", "\0") if k % 2 else p for k, p in enumerate(parts))   # no break in a formula
+    return "\n".join(textwrap.wrap(keep, width)).replace("\0", " ")
 
 
 def _text_width_in(text: str, size: float = 8.0) -> float:
@@ -192,27 +205,6 @@ def robust_ylim(ax, arrays, ok_flags, pad: float = 0.08, include=()) -> None:
     a, b = min(lo), max(hi)
     span = (b - a) or (abs(a) or 1.0) * 0.1
     ax.set_ylim(a - pad * span, b + pad * span)
-
-
-def mark_outcome(ax, s: Series, y: np.ndarray | None = None, note: bool = True) -> None:
-    """A marker and a note at the outcome time of a run that is not ok."""
-    if s.ok or s.outcome_t is None:
-        return
-    t = s.outcome_t
-    ax.axvline(t, color=OUTCOME_COLOUR, lw=1.0, ls=":", gid="outcome-marker")
-    if y is not None:
-        tt = np.asarray(s.ts["t"])
-        good = np.isfinite(y) & (tt <= t)
-        if good.any():
-            k = np.flatnonzero(good)[-1]
-            lo, hi = ax.get_ylim()
-            yy = min(max(y[k], lo), hi)
-            ax.plot([tt[k]], [yy], "X", color=OUTCOME_COLOUR, ms=8, zorder=5, gid="outcome-marker",
-                    label=f"_{s.label} {s.outcome}")
-    if note:
-        ax.annotate(f"{s.label}: {s.outcome.replace('_', ' ')} at t = {t:.3g} s", xy=(t, 1.0),
-                    xycoords=("data", "axes fraction"), xytext=(-3, -3), textcoords="offset points",
-                    ha="right", va="top", fontsize=7, color=OUTCOME_COLOUR, gid="outcome-note")
 
 
 def _write_png(canvas, path: Path) -> None:

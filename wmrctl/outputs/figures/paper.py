@@ -9,9 +9,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from .common import (panel_title, OUTCOME_COLOUR, REF_COLOUR, Series, colour, label, legend_above, robust_ylim,
+                     titles)
 from .layouts import figure_for, layout
-from .common import (panel_title, OUTCOME_COLOUR, REF_COLOUR, Series, colour, label, legend_above,
-                     mark_outcome, robust_ylim, titles)
+from .marks import mark_outcome, stack_notes
 
 STYLES = ("-", "--", "-.", ":")
 
@@ -67,13 +68,16 @@ def _signal_panel(ax, runs, col, m=None, err_of=None):
     return ys
 
 
-def _finish(ax, runs, ys, m=None, ylabel="", include=(), xlabel=True):
-    robust_ylim(ax, ys, [s.ok for s in runs], include=include)
+def _finish(ax, runs, ys, m=None, ylabel="", include=(), xlabel=True, oks=None):
+    """Limits (``ys`` with ``oks``, the runs' outcomes by default; ``ys`` may hold more
+    curves than runs), outcome marks on the runs' curves, axis labels, notes."""
+    robust_ylim(ax, ys, [s.ok for s in runs] if oks is None else oks, include=include)
     if m is not None:
         ax.set_xlim(*m)
     for s, y in zip(runs, ys):
         _mark(ax, s, y, slice(None) if m is None else _window(s.ts, *m), m)
     ax.set_ylabel(ylabel)
+    stack_notes(ax)                  # after the limits: the notes go where they cover the least data
     if xlabel:
         ax.set_xlabel(label("t"))
 
