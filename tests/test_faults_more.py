@@ -25,7 +25,7 @@ search: {generations: 1, population: 5}
 CASES = {
     # a sample interval longer than the run, or no sample in the steady-state window: metrics of nothing
     "sample-interval-longer-than-run": (["simulate", DSC, *SHORT, "output.sample_interval=2"], 2,
-                                        "is longer than the run (1.0): there would be one sample only"),
+                                        "is longer than the run (simulation.duration = 1): there would be one sample only"),
     "no-sample-in-steady-window": (["simulate", DSC, *SHORT, "output.sample_interval=0.7",
                                     "metrics.steady_state_start=0.8"], 2, "the steady-state window would hold no sample"),
     "compare-no-sample-in-window": (["compare", "dsc", "nndsc", *SHORT, "output.sample_interval=2"], 2,

@@ -182,13 +182,42 @@ def test_unknown_keys_are_never_suggested_as_themselves():
 
 
 @pytest.mark.parametrize("text,expected", [
-    ("plant: {tau: 3}\n", "<input>:1: plant.tau: unknown key"),  # a controller field, not one of plant: no suggestion
-    ("plant: {k1: 3}\n", "<input>:1: plant.k1: unknown key; did you mean 'k'?"),  # the plant's own k
+    # a controller field, not one of plant: where it lives, never a plant field for it
+    ("plant: {tau: 3}\n", "<input>:1: plant.tau: not a field of plant; it is a field of controller: controller.tau"),
+    # where it lives, and the plant's own k (a typo is as likely)
+    ("plant: {k1: 3}\n", "<input>:1: plant.k1: not a field of plant; it is a field of controller: controller.k1 (or did you mean 'k'?)"),
     ("controller: {type: dsc, kk1: 3}\n", "<input>:1: controller.kk1: unknown key; did you mean 'k1'?"),
     ("simulation: {dtt: 0.1}\n", "<input>:1: simulation.dtt: unknown key; did you mean 'dt'?"),
 ])
 def test_unknown_key_suggestions_come_from_its_section(text, expected):
     assert _errors(text) == [expected]
+
+
+def test_a_field_of_another_section_is_named_where_it_lives():
+    """Any field name of the schema put in a section that does not have it, where another
+    section (found here by walking the schema's sections, independently of the message
+    code) has it: the message names that section's path of it."""
+    homes: dict[str, set[str]] = {}
+    for loc, model, _ in _sections(Scenario):
+        for n in model.model_fields:
+            homes.setdefault(n, set()).add(".".join(loc + (n,)))
+    checked = 0
+    for loc, model, tags in _sections(Scenario):
+        for name, where in sorted(homes.items()):
+            if name in model.model_fields or name == "type":
+                continue
+            data: dict = {}
+            for path, tag in tags:
+                yamlio.set_path(data, ".".join(path), tag)
+            yamlio.set_path(data, ".".join(loc + (name,)), 1)
+            mine = [ln for ln in _errors(yaml.safe_dump(data)) if f" {'.'.join(loc + (name,))}:" in ln]
+            assert mine, (loc, name)
+            said = mine[0].partition(": ")[2]
+            if "it (choose one of them as type" in said:
+                continue  # a field of another type of this same section: said so
+            assert any(f" {w}" in said for w in where), (mine[0], where)
+            checked += 1
+    assert checked > 500
 
 
 @pytest.mark.parametrize("data,key,message", [
@@ -269,3 +298,46 @@ def test_a_symbolic_link_loop_is_not_a_missing_file(tmp_path, kind):
     with pytest.raises(yamlio.ConfigError) as e:
         yamlio.read(p)
     assert e.value.lines == [f"{p}: {expected}"]
+
+
+def test_a_union_is_said_in_words_from_its_members():
+    """The words follow the members and their bounds, in order, null last."""
+    from typing import Annotated, Literal, Optional, Union
+
+    from pydantic import Field
+
+    from wmrctl.scenario.accepts import accepts
+
+    assert accepts(Optional[Union[Literal["a", "b"], Annotated[float, Field(ge=0, lt=1)]]]) == "'a' or 'b', a number >= 0 and < 1 or null"
+    assert accepts(Union[Literal["preset"], Annotated[int, Field(ge=1, le=10)]]) == "'preset' or a whole number from 1 to 10"
+    assert accepts(Union[str, dict, list]) == "text, a mapping or a list"
+
+
+def _plain_unions():
+    """Every field of the scenario format whose annotation is a union of plain kinds, with
+    the data path that reaches it (its section's types set)."""
+    from wmrctl.scenario.accepts import is_plain_union
+
+    for loc, model, tags in _sections(Scenario):
+        for name, f in model.model_fields.items():
+            if is_plain_union(f.annotation):
+                yield loc + (name,), tags
+
+
+UNIONS = sorted(_plain_unions())
+
+
+def test_the_scenario_has_plain_unions():
+    assert {".".join(loc) for loc, _ in UNIONS} >= {"actuator.u_max", "controller.rate_hz", "sensors.encoders.ticks_per_rev"}
+
+
+@pytest.mark.parametrize("loc,tags", UNIONS, ids=[".".join(loc) for loc, _ in UNIONS])
+def test_a_bad_value_of_a_union_field_is_one_line(loc, tags):
+    """A value that no member takes (a mapping): one line, at the field, no member labels."""
+    data: dict = {}
+    for path, tag in tags:
+        yamlio.set_path(data, ".".join(path), tag)
+    yamlio.set_path(data, ".".join(loc), {"x": 1})
+    mine = [ln for ln in _errors(yaml.safe_dump(data)) if ".".join(loc) in ln]
+    assert len(mine) == 1, mine
+    assert mine[0].partition(f" {'.'.join(loc)}: ")[2].startswith("'preset'") or " or " in mine[0], mine

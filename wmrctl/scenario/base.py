@@ -17,3 +17,49 @@ class Strict(BaseModel):
 
 Pos = Annotated[float, Field(gt=0)]
 NonNeg = Annotated[float, Field(ge=0)]
+
+
+class CrossFieldError(ValueError):
+    r"""A check across fields that names them: ``text`` holds ``{a.b}`` for each dotted path
+    of ``fields`` (relative to the model that raises it), which maps the path to its value.
+
+    The error is shown at the first of ``fields`` that the data give (the field the user
+    wrote; a run too short for the steady-state window is the duration's error when only
+    the duration was written): that field's value begins the sentence, every other path is
+    written as ``a.b = value``, as ``the default a.b = value`` where the data left it out.
+    ``str()`` (outside a file) names every path."""
+
+    _FIELD = re.compile(r"\{([A-Za-z_][A-Za-z_0-9]*(?:\.[A-Za-z_][A-Za-z_0-9]*)*)\}")
+
+    def __init__(self, model: BaseModel, text: str, fields: dict[str, object]):
+        self.text, self.fields = text, fields
+        self.given = {p: _given(model, p) for p in fields}
+        super().__init__(self.render(named=True))
+
+    def __reduce__(self):  # pickled (to another process) as the plain ValueError it reads as
+        return ValueError, (str(self),)
+
+    @property
+    def subject(self) -> str:
+        """The path the error is shown at."""
+        return next((p for p in self.fields if self.given[p]), next(iter(self.fields)))
+
+    def render(self, named: bool = False) -> str:
+        def one(m):
+            p, v = m[1], self.fields[m[1]]
+            v = f"{v:g}" if isinstance(v, float) else v
+            if p == self.subject and m.start() == 0 and not named:  # the sentence's subject: the path is the bullet's
+                return f"{v}" + ("" if self.given[p] else " (the default)")
+            return ("" if self.given[p] else "the default ") + f"{p} = {v}"
+
+        return self._FIELD.sub(one, self.text)
+
+
+def _given(model: BaseModel, path: str) -> bool:
+    """Whether the data gave the field at dotted ``path`` of ``model`` (not its default)."""
+    cur = model
+    for part in path.split("."):
+        if not isinstance(cur, BaseModel) or part not in cur.model_fields_set:
+            return False
+        cur = getattr(cur, part)
+    return True

@@ -21,7 +21,7 @@ from __future__ import annotations
 import copy
 import difflib
 from pathlib import Path
-from typing import Any, Optional
+from typing import Any, ClassVar, Optional
 
 from pydantic import BaseModel, Field, PrivateAttr, ValidationError, model_validator
 
@@ -38,6 +38,8 @@ class Variant(Strict):
 
 class CompareConfig(Strict):
     """Several controllers (and variants) on one scenario."""
+
+    HOLDS: ClassVar[dict] = {"scenario": Scenario}  # for the messages: the fields under `scenario:`
 
     name: str = Field("compare", description="Name of the results folder.")
     description: str = Field("", description="Free text.")

@@ -4,8 +4,12 @@ Used by :mod:`loader` only (it re-exports :func:`validation_lines`).  The field 
 path in the file (a document built from several places, such as a compare's run or a
 sweep's job, maps its paths back through ``Document.remap``); an unknown key is checked
 against the fields of the section it is in, and of the other types of that section
-(``rbf`` under a ``dsc`` controller belongs to nndsc and nndsc-obs), never suggested as
-itself.
+(``rbf`` under a ``dsc`` controller belongs to nndsc and nndsc-obs), and of the other
+sections of the format (``freeze_adaptation`` under ``controller`` is a field of
+``actuator``), never suggested as itself.  The errors of a plain union's members are one
+line saying what the field takes (:mod:`accepts`); a check across fields
+(:class:`base.CrossFieldError`) is shown at the field the data give.  One line per field
+path.
 """
 from __future__ import annotations
 
@@ -16,7 +20,9 @@ from pathlib import Path
 
 from pydantic import BaseModel, ValidationError
 
-from . import guards
+from . import accepts, guards
+from .base import CrossFieldError
+from .sections import _all_fields, _choices, _tag, homes, section  # noqa: F401 (_choices, _tag: tests)
 
 
 def where(path: Path | None, line: int | None, col: int | None = None) -> str:
@@ -55,6 +61,8 @@ def _data_loc(data, loc) -> tuple:
     cur = data
     out = []
     for part in loc:
+        if part == "[key]":  # the key itself is the error's place, whatever its value
+            continue
         if isinstance(cur, dict) and part not in cur and isinstance(part, str):
             part = next((k for k in cur if not isinstance(k, str) and part in (str(k), repr(k))), part)
         if isinstance(cur, dict) and part in cur:
@@ -94,82 +102,13 @@ def _is_tag(part: str) -> bool:
     return part in CONTROLLER_TYPES or part in {"constant", "step", "ramp", "sine", "friction"}
 
 
-def _all_fields(model: type[BaseModel], seen=None) -> set[str]:
-    seen = set() if seen is None else seen
-    if model in seen:
-        return set()
-    seen.add(model)
-    names = set(model.model_fields)
-    for f in model.model_fields.values():
-        for sub in _models_in(f.annotation):
-            names |= _all_fields(sub, seen)
-    return names
-
-
-def _models_in(tp) -> list[type[BaseModel]]:
-    if isinstance(tp, type) and issubclass(tp, BaseModel):
-        return [tp]
-    out = []
-    for a in typing.get_args(tp):
-        out += _models_in(a)
-    return out
-
-
-# --- the section an error is in ----------------------------------------------------
-
-
-def _choices(tp) -> list[type[BaseModel]]:
-    """The models a value of annotation ``tp`` can be (a union's members; not the items
-    of a list or a mapping)."""
-    if isinstance(tp, type) and issubclass(tp, BaseModel):
-        return [tp]
-    if typing.get_origin(tp) in (typing.Union, typing.Annotated) or type(tp).__name__ == "UnionType":
-        args = typing.get_args(tp)
-        return [m for a in (args[:1] if typing.get_origin(tp) is typing.Annotated else args) for m in _choices(a)]
-    return []
-
-
-def _tag(model: type[BaseModel]) -> str | None:
-    f = model.model_fields.get("type")
-    return f.default if f is not None and isinstance(f.default, str) else None
-
-
-def _pick(tp, value) -> type[BaseModel] | None:
-    """The model of annotation ``tp`` that ``value`` is validated as (by its ``type``)."""
-    models = _choices(tp)
-    if len(models) == 1:
-        return models[0]
-    tag = value.get("type") if isinstance(value, dict) else None
-    return next((m for m in models if tag is not None and _tag(m) == tag), None)
-
-
-def section(root: type[BaseModel], data, loc: tuple):
-    """``(model, annotation)`` of the mapping at data path ``loc`` (``(None, None)`` where
-    the schema holds free data there)."""
-    tp, cur = root, data
-    for part in loc:
-        model = _pick(tp, cur)
-        if model is not None:
-            if part not in model.model_fields:
-                return None, None
-            tp = model.model_fields[part].annotation
-        else:
-            origin, args = typing.get_origin(tp), typing.get_args(tp)
-            if origin is list and isinstance(part, int):
-                tp = args[0]
-            elif origin is dict and len(args) == 2:
-                tp = args[1]
-            else:
-                return None, None
-        cur = cur.get(part) if isinstance(cur, dict) else (
-            cur[part] if isinstance(cur, list) and isinstance(part, int) and 0 <= part < len(cur) else None)
-    return _pick(tp, cur), tp
-
-
-def unknown_key(root: type[BaseModel], data, loc: tuple) -> str:
-    """The message of a key that its section does not have."""
+def unknown_key(root: type[BaseModel], data, loc: tuple, doc=None) -> str:
+    """The message of a key that its section does not have: a field of another type of
+    the section (``rbf`` under dsc), a field of another section of the format (with its
+    path in the file, through ``doc``), or the closest name of the section."""
     key = loc[-1] if loc else ""
     model, tp = section(root, data, loc[:-1])
+    names = sorted(_all_fields(root) - {key})
     if model is not None:
         tag = _tag(model)
         owners = [_tag(m) for m in _choices(tp) if m is not model and key in m.model_fields and _tag(m)]
@@ -180,10 +119,26 @@ def unknown_key(root: type[BaseModel], data, loc: tuple) -> str:
             return (f"not a field of {noun}; {', '.join(owners)} {'has' if len(owners) == 1 else 'have'} it "
                     "(choose one of them as type, or remove the key)")
         names = [n for n in model.model_fields if n != key]
-    else:
-        names = sorted(_all_fields(root) - {key})
     guess = difflib.get_close_matches(str(key), names, n=1, cutoff=0.6)
-    return "unknown key" + (f"; did you mean '{guess[0]}'?" if guess else "")
+    mean = f"did you mean '{guess[0]}'?" if guess else ""
+    own = dotted(loc, data).replace("[", ".[")
+    places = [(p, t) for p, t in homes(root, key) if not _same_place(p, own)] if model is not None else []
+    if not places:
+        return "unknown key" + (f"; {mean}" if mean else "")
+    prefix, _ = doc.source(()) if doc is not None else ((), 0)
+    head = dotted(prefix) + "." if prefix and not str(prefix[0]).startswith("--") else ""
+    shown_places = [head + p + (f" (type {' or '.join(t)})" if t else "") for p, t in places[:3]]
+    parent = head + places[0][0].rpartition(".")[0]
+    full = shown(doc, loc) if doc is not None else dotted(loc, data)
+    sec = full[:-len(str(key)) - 1] if full.endswith(f".{key}") and not full.startswith("--") else dotted(loc[:-1], data)
+    where_ = f"not a field of {sec}" if loc[:-1] else "not a top-level field"
+    also = f"; also {', '.join(shown_places[1:])}" if len(shown_places) > 1 else ""
+    return f"{where_}; it is a field of {parent}: {shown_places[0]}{also}" + (f" (or did you mean '{guess[0]}'?)" if guess else "")
+
+
+def _same_place(path: str, own: str) -> bool:
+    """``disturbances[i].Fc`` is the place of ``disturbances.[0].Fc``."""
+    return re.sub(r"\[\d+\]", "[i]", own).replace(".[", "[") == path
 
 
 _KINDS = {bool: "a boolean", int: "an integer", float: "a number"}
@@ -194,15 +149,77 @@ def _bad_key(key) -> str:
     return f"a key must be a name (text), not {kind}; quote it if a name is meant"
 
 
+def _annotation(root: type[BaseModel], data, loc: tuple):
+    """The annotation of the value at data path ``loc``: a model's field, an item of a
+    list or a value of a mapping (None where the schema holds free data)."""
+    model, tp = section(root, data, loc[:-1]) if loc else (None, None)
+    if model is not None:
+        f = model.model_fields.get(loc[-1])
+        return f.annotation if f is not None else None
+    origin, args = typing.get_origin(tp), typing.get_args(tp)
+    return args[-1] if (origin is dict and len(args) == 2) or (origin is list and args) else None
+
+
+def _at(data, loc: tuple):
+    for part in loc:
+        data = data.get(part) if isinstance(data, dict) else (
+            data[part] if isinstance(data, list) and isinstance(part, int) and 0 <= part < len(data) else None)
+    return data
+
+
+def _union_member(root, data, loc: tuple) -> int | None:
+    """The index in ``loc`` of a plain union's member label (``actuator.u_max.constrained-float``: 2)."""
+    for i in range(len(loc) - 1, 0, -1):
+        here = _at(data, loc[:i])
+        if isinstance(loc[i], str) and not (isinstance(here, dict) and loc[i] in here):
+            tp = _annotation(root, data, loc[:i])
+            if tp is not None and accepts.is_plain_union(tp):
+                return i
+    return None
+
+
+def _errors(exc: ValidationError, data, model) -> list[tuple[dict, tuple]]:
+    """``(error, data path)`` of every error; the errors of a plain union's members become
+    one error of its field, ``type`` ``union_plain`` (a member that failed inside, such as a
+    mapping with a bad key, keeps its own errors instead)."""
+    out, groups = [], {}
+    for err in exc.errors(include_url=False):
+        loc = _data_loc(data, err["loc"])
+        i = _union_member(model, data, loc)
+        if i is None:
+            out.append((err, loc))
+            continue
+        if loc[:i] not in groups:
+            groups[loc[:i]] = []
+            out.append((None, loc[:i]))
+        raw = tuple(err["loc"])
+        j = raw.index(loc[i]) if loc[i] in raw else len(raw)
+        groups[loc[:i]].append((err, _data_loc(data, raw[:j] + raw[j + 1:]), len(loc) > i + 1))
+    merged = []
+    for err, loc in out:
+        if err is not None:
+            merged.append((err, loc))
+            continue
+        group = groups[loc]
+        inside = [(e, lc) for e, lc, deeper in group if deeper]
+        if inside:
+            merged += inside
+            continue
+        quoted = any(e["type"] in ("float_type", "int_type") and isinstance(e.get("input"), str) and guards.is_number(e["input"])
+                     for e, _, _ in group)
+        what = accepts.accepts(_annotation(model, data, loc))
+        merged.append(({"type": "union_plain", "msg": what, "input": group[0][0].get("input"), "quoted": quoted}, loc))
+    return merged
+
+
 def validation_lines(exc: ValidationError, doc, model: type[BaseModel]) -> list[str]:
     """One line per error: ``file:line: field.path: message``."""
-    lines = []
-    for err in exc.errors(include_url=False):
-        loc = _data_loc(doc.data, err["loc"])
+    found: list[tuple[tuple, str]] = []
+    for err, loc in _errors(exc, doc.data, model):
         msg = err["msg"]
         is_key = err["type"] == "invalid_key" or (err["type"] == "string_type" and err["loc"][-1:] == ("[key]",))
         if err["type"] == "extra_forbidden":
-            msg = unknown_key(model, doc.data, loc)
+            msg = unknown_key(model, doc.data, loc, doc)
         elif is_key:  # a key that is not text (1:, true:, null:)
             loc = loc[:-1] + (err["input"],) if err["type"] == "invalid_key" else loc
             msg = _bad_key(err["input"])
@@ -218,7 +235,12 @@ def validation_lines(exc: ValidationError, doc, model: type[BaseModel]) -> list[
         elif err["type"] in ("float_type", "int_type", "bool_type") and isinstance(err.get("input"), str) \
                 and guards.is_number(err["input"]):
             msg = f"a number given as a quoted string; write it without quotes (got {err['input']!r})"
-            lines.append(line(doc, loc, msg))
+            found.append((loc, msg))
+            continue
+        elif isinstance(err.get("ctx", {}).get("error"), CrossFieldError):  # shown at the field the data give
+            exc_ = err["ctx"]["error"]
+            loc, msg = loc + tuple(exc_.subject.split(".")), exc_.render()
+            found.append((loc, msg))
             continue
         elif msg.startswith("Value error, "):
             msg = msg[len("Value error, "):]
@@ -229,8 +251,20 @@ def validation_lines(exc: ValidationError, doc, model: type[BaseModel]) -> list[
         if "input" in err and not is_key and err["type"] not in ("missing", "extra_forbidden") \
                 and not isinstance(err["input"], (dict, list)):
             msg += f" (got {err['input']!r})"
-        lines.append(line(doc, loc, msg))
-    return lines
+        if err.get("quoted"):
+            msg += "; a number given as a quoted string: write it without quotes"
+        found.append((loc, msg))
+    return _one_per_path(doc, found)
+
+
+def _one_per_path(doc, found: list[tuple[tuple, str]]) -> list[str]:
+    """One line per field path: two problems of one path (a key that is not text, and a
+    value of the wrong kind) are one line, their messages joined."""
+    merged: dict[str, tuple[tuple, list[str]]] = {}
+    for loc, msg in found:
+        key = f"{doc.line_of(loc)}:{shown(doc, loc)}"
+        merged.setdefault(key, (loc, []))[1].append(msg)
+    return [line(doc, loc, "; ".join(dict.fromkeys(msgs))) for loc, msgs in merged.values()]
 
 
 def shown(doc, loc: tuple) -> str:

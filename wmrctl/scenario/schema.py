@@ -12,7 +12,7 @@ from typing import Annotated, Literal, Optional
 
 from pydantic import Field, model_validator
 
-from .base import NAME_RE, NonNeg, Pos, Strict
+from .base import NAME_RE, CrossFieldError, NonNeg, Pos, Strict
 from .controllers import (
     CONTROLLER_MODELS, CONTROLLER_TYPES, DSC, NNDSC, Controller, DSCObs, KProjection, NNDSCObs, Observer, Rbf,
 )
@@ -46,12 +46,12 @@ class Simulation(Strict):
     @model_validator(mode="after")
     def _grid(self):
         if self.dt > self.duration:
-            raise ValueError(f"dt ({self.dt}) is longer than the duration ({self.duration})")
+            raise CrossFieldError(self, "{dt} is longer than the duration ({duration})", {"dt": self.dt, "duration": self.duration})
         n = self.duration / self.dt
         if not n <= 50_000_000:   # also inf (a subnormal dt) and NaN
             raise ValueError(f"{n:.3g} steps is more than 5e7; use a larger dt or a shorter duration")
         if abs(n - round(n)) > 1e-6 * max(1.0, n):
-            raise ValueError(f"duration ({self.duration}) must be a whole number of steps dt ({self.dt})")
+            raise CrossFieldError(self, "{duration} must be a whole number of steps ({dt})", {"duration": self.duration, "dt": self.dt})
         if round(n) > 50_000_000:
             raise ValueError(f"{round(n)} steps is more than 5e7; use a larger dt or a shorter duration")
         return self
@@ -147,22 +147,26 @@ class Scenario(Strict):
                 f"name {self.name!r} must be 1-80 letters, digits, '.', '_' or '-' and start with a letter or digit (it names the results folder)")
         ratio = self.output.sample_interval / self.simulation.dt
         if ratio < 1 - 1e-9 or abs(ratio - round(ratio)) > 1e-6 * ratio:
-            raise ValueError(
-                f"output.sample_interval ({self.output.sample_interval}) must be a whole multiple of simulation.dt ({self.simulation.dt})")
+            raise CrossFieldError(self, "{output.sample_interval} must be a whole multiple of {simulation.dt}",
+                                  {"output.sample_interval": self.output.sample_interval, "simulation.dt": self.simulation.dt})
         self._hardware_checks()
         self._k_bound_checks()
         if self.metrics.steady_state_start >= self.simulation.duration:
-            raise ValueError(
-                f"metrics.steady_state_start ({self.metrics.steady_state_start}) must be before the end of the run ({self.simulation.duration})")
+            raise CrossFieldError(self, "{metrics.steady_state_start} must be before the end of the run ({simulation.duration}); "
+                                  "lower metrics.steady_state_start or lengthen simulation.duration",
+                                  {"metrics.steady_state_start": self.metrics.steady_state_start,
+                                   "simulation.duration": self.simulation.duration})
         last = (self.simulation.n_steps // self.sample_every) * self.sample_every * self.simulation.dt  # the last sample
         if self.output.sample_interval > self.simulation.duration:
-            raise ValueError(
-                f"output.sample_interval ({self.output.sample_interval}) is longer than the run ({self.simulation.duration}): "
-                "there would be one sample only")
+            raise CrossFieldError(self, "{output.sample_interval} is longer than the run ({simulation.duration}): there would "
+                                  "be one sample only; shorten output.sample_interval or lengthen simulation.duration",
+                                  {"output.sample_interval": self.output.sample_interval, "simulation.duration": self.simulation.duration})
         if last < self.metrics.steady_state_start - 1e-12:
-            raise ValueError(
-                f"metrics.steady_state_start ({self.metrics.steady_state_start}) is after the last sample (t = {last:g} s): "
-                "the steady-state window would hold no sample; lower it or output.sample_interval")
+            raise CrossFieldError(self, f"{{metrics.steady_state_start}} is after the last sample (t = {last:g} s, every "
+                                  "{output.sample_interval} s to the end of the run at {simulation.duration} s): the steady-state "
+                                  "window would hold no sample; lower metrics.steady_state_start or output.sample_interval",
+                                  {"metrics.steady_state_start": self.metrics.steady_state_start,
+                                   "output.sample_interval": self.output.sample_interval, "simulation.duration": self.simulation.duration})
         return self
 
     def _preset_value(self, key: str, field: str):
@@ -177,8 +181,8 @@ class Scenario(Strict):
         if rate is not None:
             n = 1.0 / (rate * self.simulation.dt)
             if n < 1 - 1e-9 or abs(n - round(n)) > 1e-6 * n:
-                raise ValueError(f"controller.rate_hz {rate:g} Hz: its period 1/rate_hz must be a whole number "
-                                 f"of simulation.dt ({self.simulation.dt:g} s) steps")
+                raise CrossFieldError(self, "{controller.rate_hz} Hz: its period 1/rate_hz must be a whole number of "
+                                      "steps ({simulation.dt} s)", {"controller.rate_hz": rate, "simulation.dt": self.simulation.dt})
             if self.simulation.integrator != "rk4":
                 raise ValueError("controller.rate_hz (sampled-data control) needs simulation.integrator: rk4")
         else:

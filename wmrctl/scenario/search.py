@@ -14,12 +14,13 @@ from __future__ import annotations
 
 from pathlib import Path
 from types import SimpleNamespace
-from typing import Any, Literal, Optional, Union
+from typing import Any, ClassVar, Literal, Optional, Union
 
 from pydantic import Field, PrivateAttr, model_validator
 
 from .base import NAME_RE, Strict
 from .metric_names import METRIC_COLUMNS
+from .schema import Scenario
 
 
 class Bound(Strict):
@@ -122,6 +123,7 @@ class Search(Strict):
 
 
 class _SearchFile(Strict):
+    HOLDS: ClassVar[dict] = {"base": Scenario}  # for the messages: the fields under an inline `base:`
     name: str = Field("search", description="Name of the results folder.")
     description: str = Field("", description="Free text.")
     base: Union[str, dict[str, Any]] = Field(default_factory=dict, description="Base scenario: inline, or a path relative to this file.")

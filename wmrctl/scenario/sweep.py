@@ -16,7 +16,7 @@ from __future__ import annotations
 import copy
 from collections.abc import Iterator
 from pathlib import Path
-from typing import Any, Literal, Optional, Union
+from typing import Any, ClassVar, Literal, Optional, Union
 
 from pydantic import Field, PrivateAttr, ValidationError, field_validator, model_validator
 
@@ -93,6 +93,8 @@ class Axes(Strict):
 
 class SweepConfig(Strict):
     """A base scenario and the axes swept over it."""
+
+    HOLDS: ClassVar[dict] = {"base": Scenario}  # for the messages: the fields under an inline `base:`
 
     name: str = Field("sweep", description="Name of the results folder.")
     description: str = Field("", description="Free text.")
