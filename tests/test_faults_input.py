@@ -314,6 +314,98 @@ CASES = {
                                "c.yaml:3: 2020-01-01: a key must be a name (text), not a date (2020-01-01)", 0),
     "msg-integer-key-of-a-free-mapping": ({"c.yaml": "name: a\nexpect:\n  values:\n    3: {}\n"}, ["validate", "{d}/c.yaml"], 2, "invalid {d}/c.yaml",
                                           "c.yaml:4: expect.values.3: a key must be a name (text), not an integer (3)", 0),
+    "msg-key-of-a-free-mapping-with-a-value": ({"c.yaml": "name: a\nexpect:\n  values:\n    3: 5\n"}, ["validate", "{d}/c.yaml"], 2,
+                                               "invalid {d}/c.yaml", "c.yaml:4: expect.values.3: a key must be a name (text), not an integer (3)", 0),
+    # a field taking one of several kinds ('preset' or a number): one bullet saying what it takes, from its schema
+    "msg-union-u-max-negative": ({"c.yaml": "name: a\nactuator: {u_max: -12}\n"}, ["simulate", "{d}/c.yaml"], 2, CFG,
+                                 "c.yaml:2: actuator.u_max: 'preset', a number > 0 or null (got -12)", 0),
+    "msg-union-u-max-zero": ({"c.yaml": "actuator:\n  u_max: 0\n"}, ["simulate", "{d}/c.yaml"], 2, CFG,
+                             "c.yaml:2: actuator.u_max: 'preset', a number > 0 or null (got 0)", 0),
+    "msg-union-u-max-with-a-unit": ({"c.yaml": "actuator: {u_max: 12V}\n"}, ["validate", "{d}/c.yaml"], 2, "invalid {d}/c.yaml",
+                                    "c.yaml:1: actuator.u_max: 'preset', a number > 0 or null (got '12V')", 0),
+    "msg-union-u-max-quoted-number": ({"c.yaml": "actuator: {u_max: \"12\"}\n"}, ["simulate", "{d}/c.yaml"], 2, CFG,
+                                      "c.yaml:1: actuator.u_max: 'preset', a number > 0 or null (got '12'); "
+                                      "a number given as a quoted string: write it without quotes", 0),
+    "msg-union-rate-negative": ({"c.yaml": "controller: {type: dsc, rate_hz: -100}\n"}, ["simulate", "{d}/c.yaml"], 2, CFG,
+                                "c.yaml:1: controller.rate_hz: 'preset', a number > 0 or null (got -100)", 0),
+    "msg-union-rate-zero": ({"c.yaml": "controller:\n  type: nndsc\n  rate_hz: 0\n"}, ["simulate", "{d}/c.yaml"], 2, CFG,
+                            "c.yaml:3: controller.rate_hz: 'preset', a number > 0 or null (got 0)", 0),
+    "msg-union-rate-misspelt-preset": ({"c.yaml": "controller: {type: dsc, rate_hz: presets}\n"}, ["simulate", "{d}/c.yaml"], 2, CFG,
+                                       "c.yaml:1: controller.rate_hz: 'preset', a number > 0 or null (got 'presets')", 0),
+    "msg-union-ticks-zero": ({"c.yaml": "controller: {type: dsc, rate_hz: 100}\nsensors:\n  encoders: {ticks_per_rev: 0}\n"},
+                             ["simulate", "{d}/c.yaml"], 2, CFG,
+                             "c.yaml:3: sensors.encoders.ticks_per_rev: 'preset' or a whole number from 1 to 1000000000 (got 0)", 0),
+    "msg-union-ticks-fraction": ({"c.yaml": "controller: {type: dsc, rate_hz: 100}\nsensors: {encoders: {ticks_per_rev: 3.5}}\n"},
+                                 ["simulate", "{d}/c.yaml"], 2, CFG,
+                                 "c.yaml:2: sensors.encoders.ticks_per_rev: 'preset' or a whole number from 1 to 1000000000 (got 3.5)", 0),
+    "msg-union-in-compare-gains": ({"c.yaml": "controllers: [dsc, nndsc]\ngains:\n  nndsc: {rate_hz: -100}\n"},
+                                   ["compare", "--config", "{d}/c.yaml", "-o", "{d}/../results"], 2, CFG,
+                                   "[nndsc] {d}/c.yaml:3: gains.nndsc.rate_hz: 'preset', a number > 0 or null (got -100)", 0),
+    "msg-union-in-sweep-axis": ({"s.yaml": "name: s\nbase: {controller: {type: dsc}}\naxes:\n  grid:\n    actuator.u_max: [12, -12]\n"},
+                                ["sweep", "{d}/s.yaml"], 2, CFG,
+                                "job-00001 {'actuator.u_max': -12}: {d}/s.yaml:5: axes.grid.actuator.u_max: 'preset', a number > 0 or null (got -12)", 0),
+    "msg-union-set-override": ({"c.yaml": "controller: {type: dsc}\n"}, ["simulate", "{d}/c.yaml", "--set", "controller.rate_hz=0"], 2, CFG,
+                               "{d}/c.yaml: --set controller.rate_hz: 'preset', a number > 0 or null (got 0)", 0),
+    "msg-union-sweep-axis-spec": ({"s.yaml": "name: s\nbase: {controller: {type: dsc}}\naxes:\n  grid:\n    controller.k1: 7\n"},
+                                  ["sweep", "{d}/s.yaml"], 2, CFG, "s.yaml:5: axes.grid.controller.k1: a list or text (got 7)", 0),
+    "msg-union-sweep-base": ({"s.yaml": "name: s\nbase: 5\naxes: {grid: {controller.k1: [1, 2]}}\n"}, ["sweep", "{d}/s.yaml"], 2, CFG,
+                             "s.yaml:2: base: text or a mapping (got 5)", 0),
+    "msg-union-member-fails-inside": ({"s.yaml": "name: s\nbase: {1: x}\naxes: {grid: {controller.k1: [1, 2]}}\n"}, ["sweep", "{d}/s.yaml"],
+                                      2, CFG, "s.yaml:2: base.1: a key must be a name (text), not an integer (1)", 0),
+    # a key of another section: where it lives (in the file's own terms)
+    "msg-key-of-another-section": ({"c.yaml": "name: a\ncontroller:\n  type: nndsc\n  freeze_adaptation: true\n"}, ["simulate", "{d}/c.yaml"],
+                                   2, CFG, "c.yaml:4: controller.freeze_adaptation: not a field of controller; it is a field of actuator: "
+                                   "actuator.freeze_adaptation", 0),
+    "msg-key-of-another-section-at-the-top": ({"c.yaml": "name: a\nduration: 3\n"}, ["simulate", "{d}/c.yaml"], 2, CFG,
+                                              "c.yaml:2: duration: not a top-level field; it is a field of simulation: simulation.duration", 0),
+    "msg-key-of-a-subsection": ({"c.yaml": "sensors: {seed: 3}\n"}, ["validate", "{d}/c.yaml"], 2, "invalid {d}/c.yaml",
+                                "c.yaml:1: sensors.seed: not a field of sensors; it is a field of sensors.noise: sensors.noise.seed", 0),
+    "msg-key-of-a-list-item": ({"c.yaml": "plant: {Fc: 3}\n"}, ["validate", "{d}/c.yaml"], 2, "invalid {d}/c.yaml",
+                               "c.yaml:1: plant.Fc: not a field of plant; it is a field of disturbances[i]: disturbances[i].Fc (type friction)", 0),
+    "msg-key-of-a-tagged-section": ({"c.yaml": "actuator: {rbf: {nodes: 3}}\n"}, ["validate", "{d}/c.yaml"], 2, "invalid {d}/c.yaml",
+                                    "c.yaml:1: actuator.rbf: not a field of actuator; it is a field of controller: controller.rbf (type nndsc or nndsc-obs)", 0),
+    "msg-key-of-another-section-in-compare-gains": ({"c.yaml": "controllers: [dsc, nndsc]\ngains:\n  nndsc:\n    freeze_adaptation: true\n"},
+                                                    ["compare", "--config", "{d}/c.yaml", "-o", "{d}/../results"], 2, CFG,
+                                                    "[nndsc] {d}/c.yaml:4: gains.nndsc.freeze_adaptation: not a field of gains.nndsc; "
+                                                    "it is a field of scenario.actuator: scenario.actuator.freeze_adaptation", 0),
+    "msg-key-of-another-section-in-a-sweep-base": ({"s.yaml": "name: s\nbase:\n  controller: {type: dsc, seed: 3}\naxes: {grid: {controller.k1: [1, 2]}}\n"},
+                                                   ["sweep", "{d}/s.yaml"], 2, CFG, "s.yaml:3: base.controller.seed: not a field of base.controller; "
+                                                   "it is a field of base.sensors.noise: base.sensors.noise.seed", 0),
+    "msg-key-of-another-section-set": ({"c.yaml": "controller: {type: dsc}\n"}, ["simulate", "{d}/c.yaml", "--set", "controller.freeze_adaptation=true"],
+                                       2, CFG, "{d}/c.yaml: --set controller.freeze_adaptation: not a field of controller; it is a field of actuator: "
+                                       "actuator.freeze_adaptation", 0),
+    "msg-key-of-the-scenario-at-a-compare-top-level": ({"c.yaml": "controllers: [dsc]\nsimulation: {duration: 3}\n"}, ["validate", "{d}/c.yaml"],
+                                                       2, "invalid {d}/c.yaml", "c.yaml:2: simulation: not a top-level field; it is a field of "
+                                                       "scenario: scenario.simulation", 0),
+    "msg-key-of-the-base-at-a-sweep-top-level": ({"s.yaml": "name: s\nbase: {}\naxes: {grid: {controller.k1: [1, 2]}}\nduration: 3\n"},
+                                                 ["sweep", "{d}/s.yaml"], 2, CFG, "s.yaml:4: duration: not a top-level field; it is a field of "
+                                                 "base.simulation: base.simulation.duration", 0),
+    "msg-key-of-the-base-at-a-tune-top-level": ({"t.yaml": "kind: tune\nname: t\nbase: {}\nparams:\n  controller.k1: {low: 1, high: 5}\n"
+                                                           "objective: {terms: {ss_max_abs_error_phi: 1}}\nactuator: {u_max: 3}\n"},
+                                                ["tune", "{d}/t.yaml", "-o", "{d}/../results"], 2, CFG,
+                                                "t.yaml:7: actuator: not a top-level field; it is a field of base: base.actuator", 0),
+    # a check across fields: at the field the file gives, naming the other one and its default
+    "msg-run-shorter-than-steady-window": ({"c.yaml": "name: a\nsimulation: {duration: 1}\n"}, ["simulate", "{d}/c.yaml"], 2, CFG,
+                                           "c.yaml:2: simulation.duration: the default metrics.steady_state_start = 5 must be before the end of "
+                                           "the run (simulation.duration = 1); lower metrics.steady_state_start or lengthen simulation.duration", 0),
+    "msg-steady-window-after-a-default-run": ({"c.yaml": "name: a\nmetrics:\n  steady_state_start: 30\n"}, ["simulate", "{d}/c.yaml"], 2, CFG,
+                                              "c.yaml:3: metrics.steady_state_start: 30 must be before the end of the run (the default "
+                                              "simulation.duration = 20); lower metrics.steady_state_start or lengthen simulation.duration", 0),
+    "msg-sample-interval-and-default-dt": ({"c.yaml": "output: {sample_interval: 0.0015}\n"}, ["validate", "{d}/c.yaml"], 2, "invalid {d}/c.yaml",
+                                           "c.yaml:1: output.sample_interval: 0.0015 must be a whole multiple of the default simulation.dt = 0.001", 0),
+    "msg-dt-and-default-duration": ({"c.yaml": "name: a\nsimulation: {dt: 0.003}\n"}, ["validate", "{d}/c.yaml"], 2, "invalid {d}/c.yaml",
+                                    "c.yaml:2: simulation.dt: the default duration = 20 must be a whole number of steps (dt = 0.003)", 0),
+    "msg-run-shorter-than-steady-window-in-compare": ({"c.yaml": "controllers: [dsc]\nscenario:\n  simulation: {duration: 1}\n"},
+                                                      ["compare", "--config", "{d}/c.yaml", "-o", "{d}/../results"],
+                                                      2, CFG, "[dsc] {d}/c.yaml:3: scenario.simulation.duration: the default metrics.steady_state_start = 5 "
+                                                      "must be before the end of the run (simulation.duration = 1)", 0),
+    "msg-run-shorter-than-steady-window-sweep-axis": ({"s.yaml": "name: s\nbase: {controller: {type: dsc}}\naxes:\n  grid:\n"
+                                                                 "    simulation.duration: [1, 30]\n"}, ["sweep", "{d}/s.yaml"], 2, CFG,
+                                                      "job-00000 {'simulation.duration': 1}: {d}/s.yaml:5: axes.grid.simulation.duration: the default "
+                                                      "metrics.steady_state_start = 5 must be before the end of the run", 0),
+    "msg-run-shorter-than-steady-window-set": ({"c.yaml": "controller: {type: dsc}\n"}, ["simulate", "{d}/c.yaml", "--set", "simulation.duration=2"],
+                                               2, CFG, "{d}/c.yaml: --set simulation.duration: the default metrics.steady_state_start = 5 must be "
+                                               "before the end of the run (simulation.duration = 2)", 0),
 }
 
 
@@ -364,6 +456,22 @@ def test_fault(runner, tmp_path, case):
         statuses = _statuses(made[0])
         expected = folders[0] if isinstance(folders[0], list) else folders
         assert statuses == expected
+
+
+ONE_BULLET = sorted(c for c in CASES if c.startswith(("msg-union-", "msg-key-of-", "msg-run-", "msg-steady-", "msg-sample-", "msg-dt-")))
+
+
+@pytest.mark.parametrize("case", ONE_BULLET)
+def test_one_bullet_per_field_path(runner, tmp_path, case):
+    """One bad value is one bullet: a union's members, a misplaced key, a check across fields."""
+    files, argv, *_ = CASES[case]
+    d = tmp_path / "in"
+    d.mkdir()
+    _make(d, files)
+    args = [a.replace("{d}", str(d)) for a in argv] + (["-o", str(tmp_path / "results")] if argv[0] in ("simulate", "sweep") else [])
+    text = runner.invoke(app, args, env={"COLUMNS": "250"}).output
+    bullets = [ln for ln in text.splitlines() if ln.lstrip().startswith("- ")]
+    assert len(bullets) == 1, text
 
 
 def test_dev_stdin_pipe_is_refused_in_a_process(tmp_path):
