@@ -47,9 +47,12 @@ def main() -> None:
         from ._process import reopen_closed_fds
 
         reopen_closed_fds()          # before any pipe is opened: a closed fd 1 must not become one
-        from .outputs.figures.pool import prestart
+        from ._process import draws
 
-        prestart(sys.argv[1:])
+        if draws(sys.argv[1:]):          # other commands do not import the drawing code (numpy)
+            from .outputs.figures.pool import prestart
+
+            prestart(sys.argv[1:])
         from .cli import main as cli_main
 
         cli_main()

@@ -47,3 +47,16 @@ class Terminated(BaseException):
 class Interrupted(BaseException):
     """Raised from the console script's SIGINT handler outside a command's guarded block
     (not a KeyboardInterrupt, which click catches while it parses the command line)."""
+
+
+DRAWING_COMMANDS = ("simulate", "compare", "reproduce")
+
+
+def draws(argv: list[str]) -> bool:
+    """Whether a command line names a command that draws figures and does not say
+    ``--no-plots`` (nor asks for help): then the console script starts the drawing
+    workers first thing; any other command does not even import the drawing code."""
+    words = [a for a in argv if not a.startswith("-")]
+    if not words or words[0] not in DRAWING_COMMANDS:
+        return False
+    return not any(a in ("--no-plots", "-h", "--help", "--version") for a in argv)

@@ -23,6 +23,7 @@ import os
 import signal
 import time
 
+from ..._process import DRAWING_COMMANDS, draws  # noqa: F401 - the rule, where the console script reads it
 from .worker import DRAW, cost, draw_one, figure_of  # noqa: F401 - the drawing functions, re-exported
 from .worker import _leader as _lead
 
@@ -227,7 +228,6 @@ class Drawer:
 # A drawer started by :func:`prestart` before the command line was parsed, waiting for
 # the command to claim it with :func:`drawer`.
 _PRESTARTED: Drawer | None = None
-DRAWING_COMMANDS = ("simulate", "compare", "reproduce")
 
 
 def prestart(argv: list[str], workers: int = 2) -> None:
@@ -236,10 +236,7 @@ def prestart(argv: list[str], workers: int = 2) -> None:
     command's own imports and simulation instead of following them.  Unclaimed workers
     end with the process (they are daemons, and die with their parent)."""
     global _PRESTARTED
-    words = [a for a in argv if not a.startswith("-")]
-    if _PRESTARTED is not None or not words or words[0] not in DRAWING_COMMANDS:
-        return
-    if any(a in ("--no-plots", "-h", "--help", "--version") for a in argv):
+    if _PRESTARTED is not None or not draws(argv):
         return
     _PRESTARTED = Drawer(workers)    # no fork, no pipes: a drawer that draws in the command's process
 
