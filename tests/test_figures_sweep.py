@@ -119,3 +119,38 @@ def test_a_median_line_marks_the_levels_whose_jobs_are_not_all_ok():
     assert list(crossed.get_xdata()) == [50, 100]               # the levels with lost jobs, and only those
     np.testing.assert_array_equal(crossed.get_ydata(), lines["median:nndsc"].get_ydata()[:2])
     assert "level with jobs not ok (in its median)" in [t.get_text() for lg in fig.legends for t in lg.get_texts()]
+
+
+def test_a_text_axis_gets_one_cell_per_name_in_grid_order():
+    """A grid over presets (text) and k1: the heatmap draws (it raised on the names),
+    one cell per name in the grid's order, ticks named, and the not-ok run is marked."""
+    presets = ["pioneer-3dx", "turtlebot3-burger", "lab-10kg"]
+    rows = [dict(values={"plant.preset": p, "controller.k1": k}, controller="dsc",
+                 metrics={"ss_max_abs_error_v": 0.01 * (i + 1) * k}, outcome="lost_tracking" if (i, k) == (1, 8) else "ok")
+            for i, p in enumerate(presets) for k in (4, 8)]
+    fig = heatmap(rows, "plant.preset", "controller.k1", "ss_max_abs_error_v")
+    (ax,) = _panels(fig).values()
+    assert [t.get_text() for t in ax.get_xticklabels()] == presets
+    assert ax.get_xlim() == (-0.5, 2.5)
+    (mesh,) = [c for c in ax.collections if (c.get_gid() or "").startswith("heatmap:")]
+    assert mesh.get_array().shape == (2, 3)
+    bad = [p for p in ax.patches if (p.get_gid() or "").startswith("not-ok:")]
+    assert len(bad) == 1 and bad[0].get_xy()[0] == 0.5        # the Burger's column, k1 = 8 row
+    assert bad[0].get_xy()[1] > 4
+
+
+def test_list_valued_axes_are_one_level_each_not_a_crash():
+    """A grid over `disturbances` (lists: unhashable) draws: one level or cell per
+    distinct list, named by its JSON text."""
+    from wmrctl.outputs.figures.sweep import metric_vs_axis
+
+    lists = [[], [{"type": "friction"}]]
+    rows = [dict(values={"disturbances": d, "controller.k1": k}, controller="dsc",
+                 metrics={"ss_max_abs_error_v": 0.01 * (i + 1) * k}, outcome="ok")
+            for i, d in enumerate(lists) for k in (4, 8)]
+    fig = metric_vs_axis(rows, "disturbances", "ss_max_abs_error_v")
+    ax = fig.axes[0]
+    assert [t.get_text() for t in ax.get_xticklabels()] == ["[]", '[{"type": "friction"}]']
+    fig = heatmap(rows, "disturbances", "controller.k1", "ss_max_abs_error_v")
+    (ax,) = _panels(fig).values()
+    assert [t.get_text() for t in ax.get_xticklabels()] == ["[]", '[{"type": "friction"}]']

@@ -76,6 +76,7 @@ def metric_vs_axis(table: list[dict], axis: str, metric: str, title: str = "", m
     axis (``random``) or many levels: every job a point; jobs that are not ok are crosses
     on the top edge.
     """
+    table = _plain(table)
     fig, axes = new_figure(9, 4.6, 1, 1, top=0.78, left=0.10, right=0.97)
     ax = axes[0, 0]
     levels = {r["values"][axis] for r in table}
@@ -148,6 +149,23 @@ def metric_vs_axis(table: list[dict], axis: str, metric: str, title: str = "", m
     return fig
 
 
+def _plain(table: list[dict]) -> list[dict]:
+    """The rows with every axis value hashable: a list or a mapping (a ``disturbances``
+    axis) becomes its compact JSON text, one level per distinct value."""
+    import json
+
+    def plain(v):
+        return v if v is None or isinstance(v, (str, int, float, bool)) else json.dumps(v, separators=(", ", ": "))
+
+    return [{**r, "values": {k: plain(v) for k, v in r["values"].items()}} for r in table]
+
+
+def _axis_levels(table, axis) -> list:
+    """The distinct values of a swept axis: numbers sorted, anything else in grid order."""
+    vals = list(dict.fromkeys(r["values"][axis] for r in table))
+    return sorted(vals) if _numeric(vals) else vals
+
+
 def _edges(v, log):
     v = np.asarray(v, float)
     if log:
@@ -201,13 +219,13 @@ def heatmap(table: list[dict], ax_x: str, ax_y: str, metric: str, title: str = "
     from matplotlib.colors import LogNorm, Normalize
     from matplotlib.patches import Patch
 
+    table = _plain(table)
     ctrls = _controllers(table)
     n = len(ctrls)
     width = max(6.5, 3.6 * n + 2.4)  # room for the y label and the colour bar's numbers and label
     fig, axes = new_figure(width, 4.4, 1, n, top=0.76, bottom=0.14, left=0.95 / width, right=1 - 1.75 / width,
                            wspace=0.30)
-    xs = sorted({r["values"][ax_x] for r in table})
-    ys = sorted({r["values"][ax_y] for r in table})
+    xs, ys = _axis_levels(table, ax_x), _axis_levels(table, ax_y)
     ix, iy = {v: i for i, v in enumerate(xs)}, {v: i for i, v in enumerate(ys)}
     cell = lambda r: (iy[r["values"][ax_y]], ix[r["values"][ax_x]])  # noqa: E731
     grids = {c: _cells([r for r in table if r["controller"] == c], cell, (len(ys), len(xs)), metric) for c in ctrls}
@@ -218,8 +236,10 @@ def heatmap(table: list[dict], ax_x: str, ax_y: str, metric: str, title: str = "
         norm = Normalize(finite.min(), finite.max())
     else:
         norm = Normalize(0, 1)
-    logx, logy = log_spaced(xs), log_spaced(ys)
-    ex, ey = _edges(xs, logx), _edges(ys, logy)
+    numx, numy = _numeric(xs), _numeric(ys)      # text levels (presets, types): one cell each, in grid order
+    logx, logy = numx and log_spaced(xs), numy and log_spaced(ys)
+    ex = _edges(xs if numx else range(len(xs)), logx)
+    ey = _edges(ys if numy else range(len(ys)), logy)
     bad_outcomes, reasons, valued_bad, shared = set(), set(), False, False
     im = None
     for k, c in enumerate(ctrls):
@@ -249,11 +269,14 @@ def heatmap(table: list[dict], ax_x: str, ax_y: str, metric: str, title: str = "
             ax.set_xscale("log")
         if logy:
             ax.set_yscale("log")
-        _grid_ticks(ax, xs, "x")
-        _grid_ticks(ax, ys, "y")
+        for levels, numeric, which in ((xs, numx, "x"), (ys, numy, "y")):
+            if numeric:
+                _grid_ticks(ax, levels, which)
+            else:
+                (ax.set_xticks if which == "x" else ax.set_yticks)(range(len(levels)), [str(v) for v in levels])
         ax.set_xlim(ex[0], ex[-1])
         ax.set_ylim(ey[0], ey[-1])
-        ax.tick_params(axis="x", labelrotation=60, labelsize=7)
+        ax.tick_params(axis="x", labelrotation=60 if numx else 0, labelsize=7)   # names read level
         ax.tick_params(axis="y", labelsize=7)
         panel_title(ax, f"{c} ({_counts(table, c)})")
         ax.set_xlabel(label(ax_x))
