@@ -328,3 +328,22 @@ def test_dry_run_estimate_calibrates_every_controller_type_of_the_sweep():
     est = estimate_wall(cfg, path, count(cfg), 2, steps=2000)
     assert all(f"({c})" in est["job"] for c in ("dsc", "nndsc", "nndsc-obs"))
     assert est["seconds"] > 0 and est["workers"] == 2
+
+
+def test_a_list_axis_value_is_written_as_json_in_the_summary(tmp_path):
+    """A swept disturbances list: its summary.csv cell is JSON that reads back as the list."""
+    import csv
+    import json
+
+    from typer.testing import CliRunner
+
+    from wmrctl.cli import app
+
+    f = tmp_path / "s.yaml"
+    f.write_text("name: s\nbase:\n  controller: {type: dsc}\n  simulation: {duration: 6}\n"
+                 "axes:\n  grid:\n    disturbances: [[], [{type: friction, Fc: 0.5, B: 0.2}]]\n")
+    res = CliRunner().invoke(app, ["sweep", str(f), "-o", str(tmp_path / "r"), "--no-plots"])
+    assert res.exit_code == 0, res.output
+    (folder,) = (tmp_path / "r").iterdir()
+    rows = list(csv.DictReader((folder / "summary.csv").open()))
+    assert [json.loads(r["disturbances"]) for r in rows] == [[], [{"type": "friction", "Fc": 0.5, "B": 0.2}]]

@@ -65,7 +65,7 @@ def write_text(path: Path, text: str) -> None:
 
 
 def fmt(x) -> str:
-    """Deterministic text of one CSV cell: empty for NaN/None."""
+    """Deterministic text of one CSV cell: empty for NaN/None, JSON for a list or mapping."""
     if x is None:
         return ""
     if isinstance(x, (bool, np.bool_)):
@@ -80,6 +80,8 @@ def fmt(x) -> str:
             return "0"
         text = repr(xf)  # the shortest text that reads back as the same double
         return text[:-2] if text.endswith(".0") else text
+    if isinstance(x, (list, tuple, dict)):   # a list or a section (a swept disturbances list): JSON, as compare writes it
+        return json.dumps(x, separators=(", ", ": "))
     return str(x)
 
 
