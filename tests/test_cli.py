@@ -179,3 +179,24 @@ def test_light_commands_import_nothing_heavy(argv):
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)
     line = [ln for ln in out.stdout.splitlines() if ln.startswith("HEAVY:")][-1]
     assert line == "HEAVY:", line
+
+
+@pytest.mark.parametrize("debug", [False, True])
+def test_an_internal_error_is_exit_70_with_one_line_and_nothing_kept(runner, tmp_path, monkeypatch, debug):
+    """A bug (here: a drawing function that raises) is not a run that is not ok (1): exit
+    70, one line naming it, nothing half-written kept; the traceback only on request."""
+    import wmrctl.outputs.figures.extra as extra
+
+    def boom(*a, **k):
+        raise ValueError("boom from a figure")
+
+    monkeypatch.setattr(extra, "path", boom)
+    if debug:
+        monkeypatch.setenv("WMRCTL_DEBUG", "1")
+    res = runner.invoke(app, ["simulate", str(ROOT / "configs" / "example.yaml"), "-o", str(tmp_path / "r"),
+                              "--set", "simulation.duration=6"])
+    assert res.exit_code == 70, res.output
+    assert "internal error, a bug in wmrctl: ValueError: boom from a figure" in res.output
+    assert "nothing was kept" in res.output
+    assert ("Traceback" in res.output) == debug
+    assert not (tmp_path / "r").exists() or not any((tmp_path / "r").iterdir())

@@ -30,6 +30,7 @@ from .._process import SIGNALS, Interrupted, Terminated  # raised (and recorded)
 from .._version import __version__
 
 EXIT_OK, EXIT_FAILED, EXIT_CONFIG, EXIT_WRITE, EXIT_INT, EXIT_TERM = 0, 1, 2, 3, 130, 143
+EXIT_BUG = 70   # sysexits' EX_SOFTWARE: an internal error, a bug in wmrctl (never 1, which means a run that is not ok)
 
 app = typer.Typer(
     name="wmrctl",
@@ -115,6 +116,25 @@ def _stopped(what: str, mark: int) -> None:
         err.print(f"{what}: nothing was kept (the unfinished results folder was removed)")
 
 
+def _internal(exc: BaseException, mark: int) -> None:
+    """One line for an error that is a bug in wmrctl (no input or system error explains
+    it): the exception, where it was raised, what was kept; the traceback with
+    ``WMRCTL_DEBUG=1``."""
+    import os
+    import traceback
+
+    frames = traceback.extract_tb(exc.__traceback__)
+    own = [f for f in frames if f"{os.sep}wmrctl{os.sep}" in f.filename] or frames
+    where = f" (at {own[-1].filename.rsplit(os.sep + 'wmrctl' + os.sep, 1)[-1]}:{own[-1].lineno})" if own else ""
+    err.print("[bold red]error:[/] ", end="")
+    err.print(f"internal error, a bug in wmrctl: {type(exc).__name__}: {exc}{where}", markup=False)
+    _stopped("stopped by it", mark)
+    if os.environ.get("WMRCTL_DEBUG") == "1":
+        err.print("".join(traceback.format_exception(exc)), markup=False)
+    else:
+        err.print("set WMRCTL_DEBUG=1 to see the traceback (please include it in a bug report)", markup=False)
+
+
 @contextmanager
 def guarded():
     """Map errors to one clear message and an exit code; never a traceback.
@@ -123,7 +143,8 @@ def guarded():
     :data:`wmrctl.outputs.folders.PUBLISHED`) says which folder was kept; the exit code
     still says the command was interrupted (130) or terminated (143).  An exception with
     ``usage_error = True`` (e.g. a malformed Dask address) is a usage error: its message
-    and exit code 2.
+    and exit code 2.  Any other exception is a bug in wmrctl: one line naming it and where
+    it was raised, what was kept, and exit code 70 (not 1, which means a run not ok).
     """
     from ..scenario.loader import ConfigError
 
@@ -155,9 +176,13 @@ def guarded():
             terminated = SIGNALS[-1] == signal.SIGTERM
             _stopped("terminated" if terminated else "interrupted", mark)
             raise typer.Exit(EXIT_TERM if terminated else EXIT_INT)
+        if isinstance(exc, (typer.Exit, typer.Abort)) or any(   # the command's own exit and usage errors
+                c.__name__ in ("ClickException", "TyperException") for c in type(exc).__mro__):
+            raise
         if not isinstance(exc, OSError):
             if getattr(exc, "usage_error", False) is not True:
-                raise
+                _internal(exc, mark)
+                raise typer.Exit(EXIT_BUG) from None
             err.print("[bold red]error:[/] ", end="")
             err.print(str(exc), markup=False)
             raise typer.Exit(EXIT_CONFIG)
