@@ -9,6 +9,7 @@ Exit codes, one rule for every command:
   (nothing written).  ``check``: a value drifted or a determinism check failed.
 - 2: usage or configuration error (nothing run, no folder).
 - 3: results could not be written.
+- 70: an internal error, a bug in wmrctl (one line; the traceback with ``WMRCTL_DEBUG=1``).
 - 130: interrupted (Ctrl-C); 143: terminated (SIGTERM).
 
 Nothing heavy is imported here: numba, scipy and matplotlib load inside the commands.
