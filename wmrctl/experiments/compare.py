@@ -53,7 +53,10 @@ def write_compare(folder: Path, cfg: CompareConfig, controllers, scs, labels, ru
     for r in runs:
         results.write_columns(folder / f"timeseries-{_slug(r.label)}.csv", r.ts)
     varied = list(dict.fromkeys(k for v in cfg.variants for k in v.set))
-    rows = [row[:2] + [_value_at(run.scenario, k) for k in varied] + row[2:] for row, run in zip(metrics_rows(runs), runs)]
+    rows = []
+    for row, run in zip(metrics_rows(runs), runs):
+        ran = resolved(run.scenario)     # 'preset' and the default k_hat bounds as the numbers that ran
+        rows.append(row[:2] + [_value_at(ran, k) for k in varied] + row[2:])
     results.write_csv(folder / "metrics.csv", METRICS_HEADER[:2] + varied + METRICS_HEADER[2:], rows)
     if timings is not None:
         timings.write_s += time.perf_counter() - t0
@@ -105,15 +108,11 @@ def _with_controllers(cfg: CompareConfig, controllers: Optional[list[str]]) -> C
     return cfg.model_copy(update={"controllers": list(dict.fromkeys(controllers))})
 
 
-def _value_at(scenario, key: str):
-    """The value a run's scenario had at a dotted path (a variant's field), for a column:
-    a section or a list (``disturbances``, ``sensors.encoders``) as compact JSON, and an
-    absent one as ``null``, so that every run's cell says what it ran with."""
-    import json
-
-    from .simulate import resolved
-
-    cur = resolved(scenario)     # 'preset' and the default bounds as the numbers that ran
+def _value_at(data: dict, key: str):
+    """The value at a dotted path (a variant's field) of a run's resolved scenario, for a
+    column; ``null`` where the section is absent (a list or a section is written as JSON
+    by the CSV writer), so that every run's cell says what it ran with."""
+    cur = data
     for part in key.split("."):
         if isinstance(cur, list) and part.lstrip("-").isdigit() and -len(cur) <= int(part) < len(cur):
             cur = cur[int(part)]
@@ -121,9 +120,7 @@ def _value_at(scenario, key: str):
             cur = cur.get(part)
         else:
             cur = None
-    if cur is None:
-        return "null"
-    return json.dumps(cur, separators=(", ", ": ")) if isinstance(cur, (dict, list)) else cur
+    return "null" if cur is None else cur
 
 
 def _slug(label: str) -> str:
