@@ -1,6 +1,6 @@
-"""PNG files hold exactly the pixels Agg drew: RGB when the figure is opaque (its white
-background), RGBA when it is not, at the figures' resolution, the same bytes each time;
-SVG and PDF still go through matplotlib."""
+"""PNG files hold exactly the pixels Agg drew (read back with Pillow, an independent
+decoder): RGB when the figure is opaque (its white background), RGBA when it is not, at
+the figures' resolution, the same bytes each time; SVG and PDF still go through matplotlib."""
 import numpy as np
 import pytest
 
@@ -57,18 +57,64 @@ def test_same_bytes_each_time_and_every_format(tmp_path):
 
 
 def test_a_full_disk_names_the_png_and_leaves_no_partial_file(monkeypatch, tmp_path):
+    import builtins
     import errno
     import os
 
-    from PIL import Image as PILImage
+    real_open = builtins.open
 
-    def full(im, fp, filename):
-        fp.write(b"\x89PNG\r\n\x1a\n")        # a start, then the disk is full
-        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+    class Full:
+        def __init__(self, f):
+            self.f = f
 
-    PILImage.init()
-    monkeypatch.setitem(PILImage.SAVE, "PNG", full)
+        def __enter__(self):
+            return self
+
+        def __exit__(self, *exc):
+            self.f.close()
+
+        def write(self, data):
+            self.f.write(data[:8])           # a start, then the disk is full
+            raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    def opener(path, mode="r", *a, **k):
+        f = real_open(path, mode, *a, **k)
+        return Full(f) if str(path).endswith(".png") and "w" in mode else f
+
+    monkeypatch.setattr(builtins, "open", opener)
     with pytest.raises(OSError) as exc:
         save(_figure(), tmp_path / "f", ("png",))
     assert exc.value.errno == errno.ENOSPC and exc.value.filename == str(tmp_path / "f.png")
     assert not (tmp_path / "f.png").exists()
+
+
+@pytest.mark.parametrize("shape", [(1, 1), (1, 7), (5, 1), (37, 23)])
+@pytest.mark.parametrize("alpha", [False, True])
+def test_png_encoder_round_trips_random_pixels(shape, alpha):
+    """Random bytes (no structure for a filter to exploit, every value 0..255, rows that
+    wrap modulo 256 under the Up filter) decode, through Pillow's independent decoder, to
+    exactly the image given; colour type follows the alpha channel."""
+    import io
+
+    from wmrctl.outputs.figures import png
+
+    rng = np.random.default_rng(len(shape) + shape[0] * 31 + shape[1])
+    a = rng.integers(0, 256, size=(*shape, 4), dtype=np.uint8)
+    if not alpha:
+        a[..., 3] = 255
+    else:
+        a[0, 0, 3] = 254
+    data = png.encode(a, DPI)
+    Image.open(io.BytesIO(data)).verify()     # CRCs and the zlib stream check out
+    im = Image.open(io.BytesIO(data))
+    assert im.size == (shape[1], shape[0]) and im.mode == ("RGBA" if alpha else "RGB")
+    np.testing.assert_array_equal(np.asarray(im), a if alpha else a[..., :3])
+
+
+def test_png_encoder_refuses_what_is_not_rgba8():
+    from wmrctl.outputs.figures import png
+
+    with pytest.raises(ValueError, match="uint8"):
+        png.encode(np.zeros((4, 4, 3), np.uint8), DPI)
+    with pytest.raises(ValueError, match="uint8"):
+        png.encode(np.zeros((4, 4, 4), np.float64), DPI)

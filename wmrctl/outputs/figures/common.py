@@ -8,6 +8,7 @@ figures does not load it.
 """
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -207,26 +208,41 @@ def robust_ylim(ax, arrays, ok_flags, pad: float = 0.08, include=()) -> None:
     ax.set_ylim(a - pad * span, b + pad * span)
 
 
-def _write_png(canvas, path: Path) -> None:
-    r"""Draw ``canvas`` with Agg and write it as PNG through Pillow: RGB when every pixel
-    is opaque (the figures' white background; about 12 % smaller and faster to encode
-    than RGBA), RGBA otherwise; zlib level 1 (4x faster than the default, ~1.5x bigger),
-    the resolution in the file, no text chunks (the bytes repeat run to run)."""
-    from PIL import Image
+# The mathtext parser of the first Agg renderer of this process, given to every later
+# one: matplotlib caches parsed labels per parser (each renderer, so each figure, makes its
+# own), so without this every figure parses "time $t$ (s)" again.  The cache key holds
+# everything the result depends on (text, dpi, font, antialiasing, hinting).  A forked
+# child starts without it: parsed labels hold the parent's font objects, whose file
+# offset the two processes would share (matplotlib drops its own font cache at a fork).
+_MATH = []
+if hasattr(os, "register_at_fork"):
+    os.register_at_fork(after_in_child=_MATH.clear)
 
+
+def share_mathtext(canvas) -> None:
+    """Give ``canvas``'s Agg renderer the parser (and parse cache) of this process's first."""
+    renderer = canvas.get_renderer()
+    if _MATH:
+        renderer.mathtext_parser = _MATH[0]
+    else:
+        _MATH.append(renderer.mathtext_parser)
+
+
+def _write_png(canvas, path: Path) -> None:
+    r"""Draw ``canvas`` with Agg and write its pixels as PNG (:mod:`.png`: RGB when every
+    pixel is opaque, the figures' white background; RGBA otherwise; the resolution in
+    the file, no text chunks, so the bytes repeat run to run)."""
+    from . import png
+
+    share_mathtext(canvas)
     canvas.draw()
-    buf = canvas.buffer_rgba()
-    w, h = canvas.get_width_height(physical=True)
-    im = Image.frombuffer("RGBA", (w, h), buf, "raw", "RGBA", 0, 1)
-    if np.asarray(buf)[..., 3].min() == 255:   # (Pillow's getextrema() takes 8x longer)
-        im = im.convert("RGB")
-    im.save(path, format="png", compress_level=1, dpi=(DPI, DPI))
+    png.write(path, png.encode(np.asarray(canvas.buffer_rgba()), DPI))
 
 
 def save(fig, stem: Path, formats=("png",)) -> list[Path]:
     """Write ``stem.<fmt>`` for each format (no creation date, and SVG ids hashed with a
     fixed salt instead of a random one, so the bytes repeat).  PNG goes from the Agg
-    buffer through Pillow (:func:`_write_png`); SVG and PDF through ``savefig``."""
+    buffer (:func:`_write_png`); SVG and PDF through ``savefig``."""
     from contextlib import nullcontext
 
     import matplotlib

@@ -55,11 +55,11 @@ def _init(parent: int) -> None:
 
 
 def _warm() -> None:
-    """Import matplotlib and the drawing modules, and draw one small figure with a mathtext
-    label (loads the fonts and builds the mathtext grammar, both cached per process).
-    Parsed labels are cached per renderer, that is per figure, so parsing more labels here
-    would not help later figures (measured: no gain).  The worker draws with Agg whatever
-    ``MPLBACKEND`` says (an unknown name would make the import itself fail)."""
+    """Import matplotlib and the drawing modules, and draw one small figure with the time
+    label most figures carry (loads the fonts and builds the mathtext grammar, cached per
+    process; the parsed label stays in the parser this process's figures share,
+    :func:`~.common.share_mathtext`, which a forked sibling does not inherit).  The worker draws
+    with Agg whatever ``MPLBACKEND`` says (an unknown name would make the import fail)."""
     os.environ["MPLBACKEND"] = "Agg"
     import matplotlib
 
@@ -68,14 +68,15 @@ def _warm() -> None:
     from matplotlib.figure import Figure
 
     from . import extra, paper, sweep  # noqa: F401
-    from .common import DPI, label
+    from .common import DPI, label, share_mathtext
 
     fig = Figure(dpi=DPI)
     ax = fig.add_subplot()
     ax.plot([0, 1])
     ax.set_xlabel(label("t"))
-    ax.set_ylabel(label("phi"))
-    FigureCanvasAgg(fig).draw()
+    canvas = FigureCanvasAgg(fig)
+    share_mathtext(canvas)
+    canvas.draw()
 
 
 def _prebuild(conns) -> None:
