@@ -9,7 +9,8 @@ Prints min and median of each; on a shared machine compare the ratios of one run
 It then measures, in this process, what drawing costs: the CPU time to draw and save the
 simulate figure set (every figure of ``configs/example.yaml``), the part the drawing
 workers do ahead (the blank figures of its layouts, built while the command simulates),
-the part left after the hand-over, and matplotlib's own floor on this machine, the cost
+the part left after the hand-over (drawn in a process forked after the blank figures are
+built, as the sibling worker draws it, with per-process caches dropped), and matplotlib's own floor on this machine, the cost
 of a figure and of one axes (a line of 2001 points, labels and a grid, this project's
 layout and 150-dpi PNG save; fitted from figures of 1 and 4 axes).  The part left after
 the hand-over, shared by the two drawing workers, gives the smallest ratio this drawing
@@ -111,12 +112,25 @@ def floor(cfg: str, base: float, plots: float) -> None:
         ahead = _cpu(lambda: (layouts.prebuild(keys), layouts._STOCK.clear()))
 
         def after():
+            """As a sibling worker draws: forked after the blank figures are built, so it
+            starts with matplotlib's font cache and the shared mathtext parser dropped
+            (both are per process); the CPU time comes back through a pipe."""
             layouts.prebuild(keys)
-            t0 = time.process_time()
-            for j in jobs:
-                F.draw_one(j)
+            r, w = os.pipe()
+            pid = os.fork()
+            if pid == 0:
+                os.close(r)
+                t0 = time.process_time()
+                for j in jobs:
+                    F.draw_one(j)
+                os.write(w, repr(time.process_time() - t0).encode())
+                os._exit(0)
+            os.close(w)
+            with os.fdopen(r) as f:
+                cpu = float(f.read())
+            os.waitpid(pid, 0)
             layouts._STOCK.clear()
-            return time.process_time() - t0
+            return cpu
 
         left = min(after() for _ in range(3))
         t = np.linspace(0, 20, 2001)
