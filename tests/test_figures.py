@@ -67,6 +67,21 @@ def test_fig9_draws_d_and_d_hat_from_the_observer_run(friction, tmp_path):
     np.testing.assert_array_equal(d.get_xdata(), obs.ts["t"])
 
 
+def test_fig9_title_names_the_observer_run_once(friction, tmp_path):
+    """A compare names the observer run beside the experiment; a single run is the
+    experiment, so its name is not said twice."""
+    cfg, runs = friction
+    title = _job(F.compare(runs, tmp_path, cfg.name), "fig9_disturbance_observer").kwargs["title"]
+    assert title.count("nndsc-obs") == 1 and title.startswith(f"{cfg.name}: ")
+    obs = next(r for r in runs if r.label == "nndsc-obs")
+    obs.label = "solo"
+    try:
+        title = _job(F.standard([obs], tmp_path, "solo"), "fig9_disturbance_observer").kwargs["title"]
+    finally:
+        obs.label = "nndsc-obs"
+    assert title.count("solo") == 1
+
+
 @pytest.mark.parametrize("exp", ["tracking", "friction"])
 def test_every_run_line_is_that_runs_own_signal(exp, request, tmp_path):
     cfg, runs = request.getfixturevalue(exp)
@@ -247,6 +262,27 @@ def test_metric_vs_axis_one_colour_per_controller_and_counts():
     fig = distribution(_table([1.0, 2.0, 3.0, 4.0], [1.0, 2.0]), "settling_time_v")
     (ln,) = [ln for ln in fig.axes[0].get_lines() if ln.get_gid() == "ecdf:dsc"]
     assert max(ln.get_ydata()) == pytest.approx(6 / 8)   # 2 of 8 jobs have no value
+
+
+def test_distribution_counts_only_ok_jobs_and_marks_the_others():
+    """A job that lost tracking still has a value; it must not count toward the ECDF of
+    jobs that did their job, but be shown (and counted) apart."""
+    from wmrctl.outputs.figures.sweep import distribution
+
+    table = _table([1.0, 2.0, 3.0, 4.0], [1.0, 2.0])
+    lost = next(r for r in table if r["controller"] == "dsc" and r["values"]["plant.k_scale"] == 3.0)
+    lost["outcome"] = "lost_tracking"
+    fig = distribution(table, "settling_time_v")
+    lines = {ln.get_gid(): ln for ln in fig.axes[0].get_lines()}
+    ok_vals = sorted(r["metrics"]["settling_time_v"] for r in table if r["controller"] == "dsc"
+                     and r["outcome"] == "ok" and np.isfinite(r["metrics"]["settling_time_v"]))
+    np.testing.assert_array_equal(lines["ecdf:dsc"].get_xdata(), ok_vals)
+    assert max(lines["ecdf:dsc"].get_ydata()) == pytest.approx(5 / 8)
+    np.testing.assert_array_equal(lines["not_ok:dsc"].get_xdata(), [lost["metrics"]["settling_time_v"]])
+    assert max(lines["not_ok:dsc"].get_ydata()) < 0          # below the curves, on the rug
+    assert "not_ok:nndsc" not in lines                       # its not-ok job has no value
+    labels = [t.get_text() for lg in fig.legends for t in lg.get_texts()]
+    assert any(lab.startswith("dsc:") and "lost_tracking 1" in lab and "ok with a value 5" in lab for lab in labels)
 
 
 def test_format_svg_writes_every_figure_and_bad_format_exits_2(runner, tmp_path):

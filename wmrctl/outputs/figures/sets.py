@@ -96,8 +96,9 @@ def standard(runs, folder: Path, experiment: str, subtitle: str = "", paper: dic
     obs = [s for s, r in zip(S, runs) if r.scenario.has_observer and _has_dist(r)]
     for s in obs:
         suffix = "" if len(obs) == 1 else "-" + _slug(s.label)
+        who = "" if s.label == experiment else f", {s.label}"    # a single run is the experiment
         jobs.append(FigJob("disturbance", folder / f"fig9_disturbance_observer{suffix}", dict(
-            obs=s, title=f"{head}real and observed disturbance, {s.label} (cf. paper Fig. 9)", subtitle="", zoom=ZOOM),
+            obs=s, title=f"{head}real and observed disturbance{who} (cf. paper Fig. 9)", subtitle="", zoom=ZOOM),
             "9", "d and d\u0302 of the observer run, and the observer error d \u2212 d\u0302 (lower row); d = \u2212F, "
             "the paper plots F."))
     nn = [s for s, r in zip(S, runs) if _is_nn(r)]
