@@ -144,6 +144,7 @@ def floor(cfg: str, base: float, plots: float) -> None:
 
         one(1)
         c1, c4 = _cpu(lambda: [one(1) for _ in range(5)]) / 5, _cpu(lambda: [one(4) for _ in range(5)]) / 5
+        pngs = _png_encoders([F.figure_of(j) for j in jobs])
     per_axes = (c4 - c1) / 3
     per_fig = c1 - per_axes
     fl = len(jobs) * per_fig + n_axes * per_axes
@@ -152,8 +153,44 @@ def floor(cfg: str, base: float, plots: float) -> None:
     print(f"  left after hand-over   {left:.2f} s CPU, {left / 2:.2f} s on each of 2 workers at best")
     print(f"matplotlib floor here    {per_fig * 1e3:.0f} ms per figure + {per_axes * 1e3:.0f} ms per axes "
           f"-> {fl:.2f} s CPU for that set (one line per axes, labels, grid, this project's layout and PNG save)")
+    (ours, ours_b), (pil, pil_b) = pngs
+    print(f"PNG encoding of that set {ours:.3f} s CPU, {ours_b / 1e3:.0f} kB (rows Up-filtered with numpy, zlib 1); "
+          f"Pillow {pil:.3f} s, {pil_b / 1e3:.0f} kB (its adaptive filters, zlib 1); same pixels")
     print(f"smallest ratio possible  (no-plots + left / 2 workers) / no-plots = {(base + left / 2) / base:.2f}"
           f"   (measured {plots / base:.2f})")
+
+
+def _png_encoders(figs):
+    """CPU time and bytes to encode the set's drawn pixels: the project's PNG writer
+    against Pillow's (RGB, zlib level 1, as the project wrote them before); both must
+    decode to the same pixels."""
+    import io
+
+    import numpy as np
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from PIL import Image
+
+    from wmrctl.outputs.figures import png
+    from wmrctl.outputs.figures.common import DPI
+
+    bufs = []
+    for fig in figs:
+        c = FigureCanvasAgg(fig)
+        c.draw()
+        bufs.append(np.asarray(c.buffer_rgba()).copy())
+    ours = [png.encode(b, DPI) for b in bufs]
+
+    def pil(b):
+        f = io.BytesIO()
+        Image.fromarray(b).convert("RGB").save(f, format="png", compress_level=1, dpi=(DPI, DPI))
+        return f.getvalue()
+
+    theirs = [pil(b) for b in bufs]
+    for a, b, px in zip(ours, theirs, bufs):
+        assert (np.asarray(Image.open(io.BytesIO(a))) == np.asarray(Image.open(io.BytesIO(b)))).all()
+        assert (np.asarray(Image.open(io.BytesIO(a))) == px[..., :3]).all()
+    return ((_cpu(lambda: [png.encode(b, DPI) for b in bufs], 5), sum(map(len, ours))),
+            (_cpu(lambda: [pil(b) for b in bufs], 5), sum(map(len, theirs))))
 
 
 if __name__ == "__main__":
