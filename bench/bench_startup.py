@@ -50,6 +50,36 @@ def main() -> None:
         t = wall(args)
         mods = heavy_imports(args[3:])
         print(f"{name:36s} {t:10.3f} {t / base:16.1f}x  {', '.join(mods) or 'none'}")
+    exit_freeze()
+
+
+# The console script, run with its exit handler that freezes the collector left out.
+WITHOUT_FREEZE = ("import atexit, sys\n"
+                  "import wmrctl._entry as e\n"
+                  "reg = atexit.register\n"
+                  "atexit.register = lambda f, *a, **k: f if f is e._freeze_at_exit else reg(f, *a, **k)\n"
+                  "sys.argv = ['wmrctl'] + sys.argv[1:]\n"
+                  "e.main()\n")
+
+
+def exit_freeze(runs: int = 9) -> None:
+    """What the exit handler that freezes the collector saves: ``simulate --no-plots`` of
+    configs/example.yaml through the console script with it and without it, interleaved
+    (the same work; only the interpreter's finalization differs)."""
+    import tempfile
+
+    cfg = str(ROOT / "configs" / "example.yaml")
+    with tempfile.TemporaryDirectory() as out:
+        args = ["simulate", cfg, "-o", out, "--no-plots"]
+        with_, without = [sys.executable, "-m", "wmrctl", *args], [sys.executable, "-c", WITHOUT_FREEZE, *args]
+        wall(with_, 1), wall(without, 1)             # kernel cache and OS file cache warm
+        a, b = [], []
+        for _ in range(runs):
+            a.append(wall(with_, 1))
+            b.append(wall(without, 1))
+    ma, mb = statistics.median(a), statistics.median(b)
+    print(f"{'simulate --no-plots, exit freeze':36s} {ma:10.3f}   without it {mb:.3f} s: "
+          f"{mb - ma:.3f} s saved (median of {runs}, interleaved)")
 
 
 if __name__ == "__main__":

@@ -38,8 +38,25 @@ def _leave(code: int, what: str) -> None:
     os._exit(code)
 
 
+def _freeze_at_exit() -> None:
+    """The last exit handler (registered first): move every object to the collector's
+    permanent generation.  The interpreter's finalization then still runs (modules
+    cleared, objects freed by their reference counts, standard streams flushed), but its
+    collections no longer walk the ~130,000 objects numpy, numba, pydantic and rich leave:
+    they took about 0.15 s of every command after its work was done (``python
+    bench/bench_startup.py`` prints it).
+    Every results file is closed before this (written through ``outputs.atomic``)."""
+    import gc
+
+    gc.freeze()
+
+
 def main() -> None:
+    import atexit
+
     from ._process import SIGNALS, Interrupted, Terminated
+
+    atexit.register(_freeze_at_exit)
 
     for s in (signal.SIGINT, signal.SIGTERM):
         signal.signal(s, _raise)
