@@ -52,7 +52,7 @@ def resolved(scenario: Scenario) -> dict:
     if ctrl.get("rate_hz") == "preset":
         ctrl["rate_hz"] = scenario.rate_hz
     if act.get("u_max") == "preset":
-        act["u_max"] = scenario._preset_value("u_max", "actuator.u_max")
+        act["u_max"] = scenario.u_max
     if enc and enc.get("ticks_per_rev") == "preset":
         enc["ticks_per_rev"] = scenario.encoder_ticks
     kp = ctrl.get("k_projection")

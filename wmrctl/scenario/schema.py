@@ -243,6 +243,12 @@ class Scenario(Strict):
         return self.actuator.limits(hw.get("u_max"))
 
     @property
+    def u_max(self) -> Optional[float]:
+        """The voltage limit ``actuator.u_max`` (V), 'preset' resolved; None: no limit."""
+        u = self.actuator.u_max
+        return float(self._preset_value("u_max", "actuator.u_max")) if u == "preset" else u
+
+    @property
     def encoder_ticks(self) -> int:
         """Encoder ticks per wheel revolution; 0: no encoders."""
         e = self.sensors.encoders
