@@ -250,7 +250,8 @@ def test_heatmap_log_axes_grid_ticks_shared_scale_and_hatched_nan():
 
 def test_metric_vs_axis_one_colour_per_controller_and_counts():
     from wmrctl.outputs.figures.common import CONTROLLER_COLOURS
-    from wmrctl.outputs.figures.sweep import distribution, metric_vs_axis
+    from wmrctl.outputs.figures.ecdf import distribution
+    from wmrctl.outputs.figures.sweep import metric_vs_axis
 
     fig = metric_vs_axis(_table([1.0, 2.0, 3.0, 4.0, 5.0], [1.0]), "plant.k_scale", "settling_time_v")
     lines = {ln.get_gid(): ln for ln in fig.axes[0].get_lines()}
@@ -267,7 +268,7 @@ def test_metric_vs_axis_one_colour_per_controller_and_counts():
 def test_distribution_counts_only_ok_jobs_and_marks_the_others():
     """A job that lost tracking still has a value; it must not count toward the ECDF of
     jobs that did their job, but be shown (and counted) apart."""
-    from wmrctl.outputs.figures.sweep import distribution
+    from wmrctl.outputs.figures.ecdf import distribution
 
     table = _table([1.0, 2.0, 3.0, 4.0], [1.0, 2.0])
     lost = next(r for r in table if r["controller"] == "dsc" and r["values"]["plant.k_scale"] == 3.0)

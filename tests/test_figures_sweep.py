@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from matplotlib.colors import to_rgba
 
-from wmrctl.outputs.figures.common import OUTCOME_COLOUR
+from wmrctl.outputs.figures.common import CONTROLLER_COLOURS, OUTCOME_COLOUR
 from wmrctl.outputs.figures.sweep import heatmap
 
 X, Y = "controller.rate_hz", "sensors.noise.seed"
@@ -154,3 +154,31 @@ def test_list_valued_axes_are_one_level_each_not_a_crash():
     fig = heatmap(rows, "disturbances", "controller.k1", "ss_max_abs_error_v")
     (ax,) = _panels(fig).values()
     assert [t.get_text() for t in ax.get_xticklabels()] == ["[]", '[{"type": "friction"}]']
+
+
+def test_a_text_axis_has_no_line_or_band_between_its_names():
+    """Presets have no order and nothing lies between two of them: each controller gets
+    a marker and a min-max bar per name, offset side by side, and no connecting line."""
+    from wmrctl.outputs.figures.sweep import metric_vs_axis
+
+    presets = ["pioneer-3dx", "turtlebot3-burger", "lab-10kg"]
+    rows = [dict(values={"plant.preset": p, "controller.k1": k}, controller=c,
+                 metrics={"ss_max_abs_error_v": 0.01 * (i + 1) * k * (2 if c == "nndsc" else 1)}, outcome="ok")
+            for c in ("dsc", "nndsc") for i, p in enumerate(presets) for k in (4, 8)]
+    ax = metric_vs_axis(rows, "plant.preset", "ss_max_abs_error_v").axes[0]
+    assert [t.get_text() for t in ax.get_xticklabels()] == presets
+    np.testing.assert_allclose(ax.get_xticks(), [0, 1, 2])
+    lines = {ln.get_gid(): ln for ln in ax.get_lines()}
+    for c in ("dsc", "nndsc"):
+        assert lines[f"median:{c}"].get_linestyle() == "None"
+    xd, xn = lines["median:dsc"].get_xdata(), lines["median:nndsc"].get_xdata()
+    assert np.all(np.asarray(xd) < np.asarray(xn)) and np.all(np.abs(np.asarray(xn) - [0, 1, 2]) < 0.5)
+    np.testing.assert_allclose(lines["median:dsc"].get_ydata(), [0.06 * (i + 1) for i in range(3)])
+    assert not [c for c in ax.collections if c.__class__.__name__ == "PolyCollection"]   # no band
+    from matplotlib.container import ErrorbarContainer
+
+    bars = [c for c in ax.containers if isinstance(c, ErrorbarContainer)]
+    assert len(bars) == 2                                   # one per controller
+    (segs,) = [c.lines[2][0].get_segments() for c in bars if c.lines[2][0].get_color()[0].tolist()
+               == list(to_rgba(CONTROLLER_COLOURS["dsc"]))]
+    np.testing.assert_allclose([seg[:, 1] for seg in segs], [[0.04 * (i + 1), 0.08 * (i + 1)] for i in range(3)])

@@ -3,7 +3,7 @@ r"""Figures like the paper's (Figures 4-10 of Luo et al. 2014) and sweep figures
 - :mod:`.common`: run data (:class:`Series`), labels and units, layout, saving;
 - :mod:`.marks`: markers and notes of runs that are not ok;
 - :mod:`.paper`: Figures 4-10; :mod:`.extra`: k_hat, wheel inputs, path;
-- :mod:`.sweep`: metric against an axis, heatmaps, distributions;
+- :mod:`.sweep`: metric against an axis, heatmaps; :mod:`.ecdf`: distributions;
 - :mod:`.sets`: which figures a folder gets, as :class:`FigJob` lists (no matplotlib);
 - :mod:`.pool`: drawing them here or in worker processes (:class:`Drawer`).
 

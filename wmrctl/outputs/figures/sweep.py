@@ -1,6 +1,6 @@
-r"""Sweep figures: a metric against one axis, heatmaps over a two-axis grid (one colour
-scale per metric, shared by the controllers), and per-controller distributions (ECDF)
-with outcome counts.
+r"""Sweep figures: a metric against one axis, and heatmaps over a two-axis grid (one colour
+scale per metric, shared by the controllers), with outcome counts (the per-controller
+distributions of Monte Carlo sweeps: :mod:`.ecdf`).
 
 ``table`` rows are ``dict(values=..., controller=..., metrics=..., outcome=...)``; the
 values drawn are the jobs' metrics as the sweep computed them.
@@ -72,7 +72,8 @@ def metric_vs_axis(table: list[dict], axis: str, metric: str, title: str = "", m
                    random: bool = False):
     """A metric against one swept axis, one colour per controller.
 
-    Few levels (grid or zip): median over the other axes, band from min to max.  A random
+    Few levels (grid or zip): median over the other axes, band from min to max (names, such
+    as presets, get a marker and a min-max bar each, no line between them).  A random
     axis (``random``) or many levels: every job a point; jobs that are not ok are crosses
     on the top edge.
     """
@@ -110,18 +111,22 @@ def metric_vs_axis(table: list[dict], axis: str, metric: str, title: str = "", m
             ys = ys[np.isfinite(ys)]
             st.append((np.median(ys), ys.min(), ys.max()) if ys.size else (np.nan,) * 3)
         med, lo, hi = (np.array(v) for v in zip(*st))
-        pos = xs if numeric else list(range(len(xs)))
-        ax.plot(pos, med, marker=MARKERS[i % 6], ms=4, color=col, lw=1.3, ls=("-", "--", "-.", ":")[i % 4],
-                label=lab, gid=f"median:{c}")
-        if np.any(lo != hi):
+        # names (presets, lists) have no order: side-by-side markers and min-max bars, no line
+        pos = xs if numeric else list(np.arange(len(xs)) + 0.12 * (i - (len(_controllers(table)) - 1) / 2))
+        ax.plot(pos, med, marker=MARKERS[i % 6], ms=4 if numeric else 6, color=col, lw=1.3,
+                ls=("-", "--", "-.", ":")[i % 4] if numeric else "none", label=lab, gid=f"median:{c}")
+        if np.any(lo != hi) and numeric:
             ax.fill_between(pos, lo, hi, alpha=0.12, color=col, lw=0)
+        elif np.any(lo != hi):
+            ax.errorbar(pos, med, yerr=[med - lo, hi - med], fmt="none", ecolor=col, capsize=3, lw=1,
+                        gid=f"range:{c}")
         hit = np.array([bad[x] > 0 for x in xs]) & np.isfinite(med)
         if hit.any():                 # the median of a level holds jobs that are not ok: say so on the line
             any_bad = True
             ax.plot(np.asarray(pos, float)[hit], med[hit], "x", ms=7, mew=1.6, color=OUTCOME_COLOUR, zorder=4,
                     label="_", gid=f"not-ok-level:{c}")
         if not numeric:
-            ax.set_xticks(pos, [str(x) for x in xs])
+            ax.set_xticks(range(len(xs)), [str(x) for x in xs])
         meds[c] = med
     notes = []
     names = list(meds)
@@ -143,7 +148,8 @@ def metric_vs_axis(table: list[dict], axis: str, metric: str, title: str = "", m
         ax.plot([], [], "x", ms=7, mew=1.6, color=OUTCOME_COLOUR, label="level with jobs not ok (in its median)")
     ax.set(xlabel=label(axis), ylabel=label(metric))
     titles(fig, _title(title, f"{label(metric)} against {label(axis)}"),
-           "; ".join(notes + (["line: median over the other axes, band: min-max"] if not scatter else
+           "; ".join(notes + ([("line" if numeric else "marker") + ": median over the other axes, "
+                               + ("band" if numeric else "bar") + ": min-max"] if not scatter else
                               ["one point per job; x on the top edge: job not ok"])))
     legend_above(fig, axes, y=0.86, ncol=3)
     return fig
@@ -308,38 +314,4 @@ def heatmap(table: list[dict], ax_x: str, ax_y: str, metric: str, title: str = "
     if njobs > 1:
         note += f"; several jobs per cell (up to {njobs}): colour = their median"
     titles(fig, _title(title, f"{label(metric)} over {label(ax_x)} and {label(ax_y)}"), note)
-    return fig
-
-
-def distribution(table: list[dict], metric: str, title: str = ""):
-    """Empirical CDF of a metric per controller over its jobs that ended ok: a curve ends
-    at the fraction of its jobs that are ok and have a value (dotted line).  A job that is
-    not ok never counts toward a curve; its value, when it has one, is a red mark on the
-    controller's rug below 0.  The legend counts every outcome."""
-    fig, axes = new_figure(9, 4.6, 1, 1, top=0.76, left=0.10, right=0.97)
-    ax = axes[0, 0]
-    allv, ctrls = [], _controllers(table)
-    for i, c in enumerate(ctrls):
-        rows = [r for r in table if r["controller"] == c]
-        y = np.array([r["metrics"].get(metric, np.nan) for r in rows], float)
-        ok = np.array([r.get("outcome", "ok") == "ok" for r in rows]) & np.isfinite(y)
-        fin, bad = np.sort(y[ok]), y[~ok & np.isfinite(y)]
-        ax.step(fin, np.arange(1, fin.size + 1) / len(rows), where="post", color=_colour(c, i), lw=1.4,
-                ls=("-", "--", "-.", ":")[i % 4], label=f"{c}: {_counts(table, c)}; ok with a value {fin.size}",
-                gid=f"ecdf:{c}")
-        if fin.size < len(rows):
-            ax.axhline(fin.size / len(rows), color=_colour(c, i), lw=0.6, ls=":")
-        if bad.size:
-            ax.plot(bad, np.full(bad.size, -0.03 * (i + 1)), ls="", marker="|", ms=7, color=OUTCOME_COLOUR,
-                    gid=f"not_ok:{c}")
-        allv += [fin, bad]
-    allv = np.concatenate(allv) if allv else np.array([])
-    if allv.size and allv.min() > 0 and allv.max() / allv.min() > 100:
-        ax.set_xscale("log")
-    ax.set_ylim(-0.03 * (len(ctrls) + 1), 1.02)
-    ax.set(xlabel=label(metric), ylabel="fraction of jobs ok with value $\\leq$ x")
-    titles(fig, _title(title, f"distribution of {label(metric)} per controller"),
-           "curves: jobs that ended ok, up to the fraction that did (dotted); red marks below 0: "
-           "values of jobs that are not ok")
-    legend_above(fig, axes, y=0.855, ncol=1)
     return fig

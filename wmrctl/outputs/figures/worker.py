@@ -12,7 +12,7 @@ DRAW = {
     "tracking": ("paper", "tracking"), "error": ("paper", "error"), "disturbance": ("paper", "disturbance"),
     "k_hat": ("extra", "k_hat"), "inputs": ("extra", "inputs"), "path": ("extra", "path"),
     "metric_vs_axis": ("sweep", "metric_vs_axis"), "heatmap": ("sweep", "heatmap"),
-    "distribution": ("sweep", "distribution"),
+    "distribution": ("ecdf", "distribution"),
 }
 
 
