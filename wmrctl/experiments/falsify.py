@@ -21,6 +21,7 @@ from ..outputs import folders as results
 from ..outputs.objectives import margins, robustness
 from ..scenario import loader
 from ..scenario.search import FalsifyConfig, resolve_base
+from ..scenario.search import load as load_search
 from ..scenario.sweep import apply
 from .search import Evaluation, history_header, history_rows, members, run_search
 
@@ -41,7 +42,7 @@ class FalsifyResult:
 
 def load(path: Path, overrides: list[str] | None = None) -> FalsifyConfig:
     """The search file, through the one YAML entry point (overrides applied, validated)."""
-    return loader.load(path, FalsifyConfig, overrides)
+    return load_search(path, FalsifyConfig, overrides)
 
 
 def describe(cfg: FalsifyConfig, ok: bool, t_end: float, metrics: dict) -> str:
@@ -89,7 +90,7 @@ def falsify(cfg: FalsifyConfig, path: Path | None, jobs: int = 1, executor: str 
 
 def counterexample(cfg: FalsifyConfig, path: Path | None, res: FalsifyResult) -> dict:
     """The worst case as a scenario: the base, the worst member's overrides, the values."""
-    base, _ = resolve_base(cfg.base, path)
+    base, _ = resolve_base(cfg, path)
     member = next((m for m in cfg.scenarios if m.label == res.worst_member), None)
     data = apply(base, dict(member.set)) if member is not None else base
     data = apply(data, res.worst)
@@ -118,7 +119,7 @@ def falsify_to_folder(cfg: FalsifyConfig, path: Path | None, results_dir: Path, 
     res = falsify(cfg, path, jobs, executor, scheduler, progress)
     with results.staging(Path(results_dir), cfg.name, started) as (tmp, holder):
         resolved = cfg.model_dump(mode="json")
-        resolved["base"], _ = resolve_base(cfg.base, path)
+        resolved["base"], _ = resolve_base(cfg, path)
         (tmp / "config.yaml").write_text(loader.dump(resolved), encoding="utf-8")
         results.write_csv(tmp / "history.csv", history_header(res.trace, EXTRA), history_rows(res.trace, EXTRA))
         t_plot = 0.0

@@ -17,13 +17,14 @@ from pathlib import Path
 from collections.abc import Callable
 
 import numpy as np
+from pydantic import ValidationError
 
 from ..engine.evaluate import Evaluator
 from ..outputs.objectives import PENALTY
 from ..scenario import loader
 from ..scenario.schema import Scenario
-from ..scenario.bases import member_document
-from ..scenario.search import Bound, resolve_base
+from ..scenario.bases import member_document, options
+from ..scenario.search import Bound, base_doc
 from ..scenario.sweep import apply
 
 
@@ -69,7 +70,14 @@ class Member:
 def members(cfg, path: Path | None) -> list[Member]:
     """The scenario set: the base with each member's overrides (the base alone if none);
     each is validated here, so a bad set is a config error before anything runs."""
-    base, base_path = resolve_base(cfg.base, path, cfg._source)
+    bdoc = base_doc(cfg, path)
+    base, opts = bdoc.data, options(bdoc)
+    if bdoc.path != path:  # a base file: its own errors at its lines (its --set at the options), before any member
+        try:
+            Scenario.model_validate(base)
+        except ValidationError as exc:
+            lines = loader.validation_lines(exc, bdoc, Scenario)
+            raise loader.ConfigError(bdoc.path, [f"base: {ln}" for ln in lines]) from None
     out = []
     for i, m in enumerate(cfg.scenarios or [None]):
         label = m.label if m is not None else "base"
@@ -77,13 +85,9 @@ def members(cfg, path: Path | None) -> list[Member]:
         data["name"] = re.sub(r"[^A-Za-z0-9._-]+", "_", f"{cfg.name}-{label}")[:80]
         try:
             Scenario.model_validate(data)
-        except Exception as exc:  # noqa: BLE001 - reported as a config error
-            from pydantic import ValidationError
-
-            if isinstance(exc, ValidationError):
-                doc = member_document(cfg, path, base, data, i if m is not None else None)
-                raise loader.ConfigError(path, [f"scenarios[{label}]: {ln}" for ln in loader.validation_lines(exc, doc, Scenario)]) from None
-            raise
+        except ValidationError as exc:  # reported as a config error
+            doc = member_document(cfg, path, base, data, i if m is not None else None, opts)
+            raise loader.ConfigError(path, [f"scenarios[{label}]: {ln}" for ln in loader.validation_lines(exc, doc, Scenario)]) from None
         out.append(Member(label, data))
     check_params(cfg, out[0], path)
     return out

@@ -20,6 +20,7 @@ from ..outputs import folders as results
 from ..outputs.objectives import PENALTY, log_ratio_max, tune_objective, violation
 from ..scenario import loader
 from ..scenario.search import TuneConfig, resolve_base
+from ..scenario.search import load as load_search
 from ..scenario.sweep import apply
 from .search import Evaluation, evaluate, history_header, history_rows, members, run_search
 
@@ -40,7 +41,7 @@ class TuneResult:
 
 def load(path: Path, overrides: list[str] | None = None) -> TuneConfig:
     """The search file, through the one YAML entry point (overrides applied, validated)."""
-    return loader.load(path, TuneConfig, overrides)
+    return load_search(path, TuneConfig, overrides)
 
 
 def tune(cfg: TuneConfig, path: Path | None, jobs: int = 1, executor: str = "local", scheduler: str | None = None,
@@ -108,7 +109,7 @@ def fit_conclusion(rows: list[dict]) -> str:
 
 def best_scenario(cfg: TuneConfig, path: Path | None, best: dict) -> dict:
     """The base scenario with the best values set: a file ``wmrctl simulate`` runs."""
-    base, _ = resolve_base(cfg.base, path)
+    base, _ = resolve_base(cfg, path)
     data = apply(base, best)
     data["name"] = f"{cfg.name}-best"
     data["description"] = (f"Gains found by `wmrctl tune` ({cfg.name}): " +
@@ -126,7 +127,7 @@ def tune_to_folder(cfg: TuneConfig, path: Path | None, results_dir: Path, jobs: 
                                      [b.metric for b in cfg.constraints.bounds]))
     with results.staging(Path(results_dir), cfg.name, started) as (tmp, holder):
         resolved = cfg.model_dump(mode="json")
-        resolved["base"], _ = resolve_base(cfg.base, path)
+        resolved["base"], _ = resolve_base(cfg, path)
         (tmp / "config.yaml").write_text(loader.dump(resolved), encoding="utf-8")
         (tmp / "best-scenario.yaml").write_text(
             "# Best gains of `wmrctl tune`; rerun with `wmrctl simulate best-scenario.yaml`.\n" +

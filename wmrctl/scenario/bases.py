@@ -23,33 +23,78 @@ def _source(cfg, path: Path | None) -> yamlio.Document:
 
 def in_file(src: yamlio.Document, data, remap: dict[tuple, tuple]) -> yamlio.Document:
     """A document of ``data`` whose paths ``remap`` maps to paths of the sweep (or search),
-    and on to the file's (a scenario file swept directly has no `base:` of its own)."""
+    and on to the file's (a scenario file swept directly has no `base:` of its own).  What
+    the source maps below a target (a ``--set base.KEY`` of a search file) is mapped below
+    its path here too, unless a longer path of ``remap`` covers it (set later)."""
     out = {}
     for k, t in remap.items():
         prefix, n = src.source(t)
         out[k] = prefix + t[n:]
+    for k, t in remap.items():
+        for s, u in src.remap.items():
+            sub = k + s[len(t):]
+            if len(s) > len(t) and s[:len(t)] == t and sub not in out and not any(
+                    len(k) < len(r) <= len(sub) and sub[:len(r)] == r for r in remap):
+                out[sub] = u
     return yamlio.Document(src.path, data, src.lines, src.notes, out)
 
 
-def base_document(cfg, path: Path | None, of: str = "a sweep file") -> yamlio.Document:
+def options(doc: yamlio.Document) -> dict[tuple, tuple]:
+    """The paths of ``doc`` that command-line options set (``--set KEY``)."""
+    return {k: t for k, t in doc.remap.items() if t and isinstance(t[0], str) and t[0].startswith("--")}
+
+
+def base_document(cfg, path: Path | None, of: str = "a sweep file", head: str = "") -> yamlio.Document:
     """The base scenario (a copy of its data) with the lines where it was written: its
-    own file's, or the sweep file's for an inline base.  A base must be a scenario: a
+    own file's, or the sweep file's for an inline base; then the ``--set`` overrides of
+    the base (``cfg._base_set``), each mapped to its option (``--set HEAD.KEY``, as given).  A base must be a scenario: a
     sweep or compare file (or an inline base with their keys) is an error at `base:`."""
     src = _source(cfg, path)
     if isinstance(cfg.base, str):
-        doc = yamlio.read_base(cfg.base, path, src, of=of)
-        return yamlio.Document(doc.path, copy.deepcopy(doc.data), doc.lines, doc.notes)
-    if detect(cfg.base) != "scenario":
+        got = yamlio.read_base(cfg.base, path, src, of=of)
+        doc = yamlio.Document(got.path, copy.deepcopy(got.data), got.lines, got.notes)
+    elif detect(cfg.base) != "scenario":
         at = yamlio.messages.where(path, src.line_of(("base",)))
         raise yamlio.ConfigError(path, [f"{at}: base: an inline {detect(cfg.base)} (it has "
                                         f"{yamlio.KIND_KEYS[detect(cfg.base)]}); the base of {of} must be a scenario"])
-    return in_file(src, copy.deepcopy(cfg.base), {(): ("base",)})
+    else:
+        doc = in_file(src, copy.deepcopy(cfg.base), {(): ("base",)})
+    return yamlio.override(doc, getattr(cfg, "_base_set", None), head=head)
 
 
-def job_context(cfg, path: Path | None) -> tuple[yamlio.Document, dict[str, str], dict[str, tuple]]:
-    """``(the sweep's document, origins, paths)``: for each swept key its path in the sweep
+def set_base(cfg, path: Path | None, overrides: list[str]):
+    """A sweep with ``--set`` overrides of its base scenario, kept as ``_base_set`` (applied
+    by :func:`base_document`, so that a base read from its file keeps its lines).  A key of
+    the sweep file (``axes.grid.K``, ``base.K``) or a list of values is refused, saying
+    what to write instead; a bad form is an error now, before anything is read."""
+    from . import misplaced
+
+    for a in overrides:
+        why = misplaced.sweep(a)
+        if why:
+            raise yamlio.ConfigError(None, [why])
+        yamlio.set_dotted({}, a)  # key=value, with its errors
+        text = a.partition("=")[2].strip()
+        try:
+            value = yamlio.parse_value(text) if text else None
+        except Exception:  # noqa: BLE001 - set_dotted above reported a bad value
+            value = None
+        if text.startswith(("linspace(", "range(")) or (
+                isinstance(value, list) and value and all(isinstance(v, (int, float, str)) for v in value)):
+            raise yamlio.ConfigError(None, [f"--set {a!r}: --set sets one value of the base scenario; "
+                                            f"to sweep over these values use --axis {a}"])
+    out = cfg.model_copy()
+    out._base_set = list(getattr(cfg, "_base_set", None) or []) + list(overrides)
+    base_document(out, path)  # a key into a list that is not there, a value that is not a section: now
+    return out
+
+
+def job_context(cfg, path: Path | None, opts: dict[tuple, tuple] | None = None
+                ) -> tuple[yamlio.Document, dict[str, str], dict[str, tuple], dict[tuple, tuple]]:
+    """``(the sweep's document, origins, paths, options)``: for each swept key its path in the sweep
     file (``axes.grid.KEY``) and ``file:line: axes.grid.KEY``, where its errors point
-    (``--axis KEY`` for an axis given on the command line)."""
+    (``--axis KEY`` for an axis given on the command line); the base's paths that ``--set``
+    options set (see :func:`options`)."""
     src, a = _source(cfg, path), cfg.axes
     locs = {k: ("axes", "grid", k) for k in a.grid} | {k: ("axes", "zip", k) for k in a.zip}
     locs |= {k: ("axes", "random", "params", k) for k in (a.random.params if a.random else {})}
@@ -59,14 +104,15 @@ def job_context(cfg, path: Path | None) -> tuple[yamlio.Document, dict[str, str]
             locs[k] = (f"--axis {k}",)
     origins = {k: f"{yamlio.messages.where(path, src.line_of(loc))}: {yamlio.messages.dotted(loc)}" if len(loc) > 1 else loc[0]
                for k, loc in locs.items()}
-    return src, origins, locs
+    return src, origins, locs, dict(opts or {})
 
 
-def member_document(cfg, path: Path | None, base: dict, data: dict, index: int | None) -> yamlio.Document:
+def member_document(cfg, path: Path | None, base: dict, data: dict, index: int | None,
+                    opts: dict[tuple, tuple] | None = None) -> yamlio.Document:
     """A search member's data (``base`` with its ``set``) for its errors: its keys at their lines in the search
-    file (``scenarios[i].set.KEY``), the rest where the base was written (inline: its own
-    line; a base file: the line of `base:`)."""
-    remap = {(): ("base",)}
+    file (``scenarios[i].set.KEY``), the paths ``--set`` options set at the options (``opts``: of a base
+    read from its file), the rest where the base was written (inline: its own line; a base file: the line of `base:`)."""
+    remap = {(): ("base",)} | dict(opts or {})
     for key in cfg.scenarios[index].set if index is not None else ():
         yamlio.map_key(remap, base, key, ("scenarios", index, "set", key))
     return in_file(_source(cfg, path), data, remap)

@@ -26,6 +26,7 @@ from typing import Any, ClassVar, Optional
 from pydantic import BaseModel, Field, PrivateAttr, ValidationError, model_validator
 
 from . import loader as yamlio
+from . import misplaced
 from .schema import CONTROLLER_MODELS, CONTROLLER_TYPES, NAME_RE, Expect, Scenario, Strict
 
 
@@ -164,6 +165,8 @@ def apply_overrides(cfg: CompareConfig, overrides: list[str] | None, strict: boo
     applied: dict[str, list[str]] = {}
     set_by: dict[tuple, str] = {}
     for a in overrides or []:
+        if misplaced.compare(a):  # a key of the compare file (scenario.K, gains.T.K, variants, ...)
+            raise yamlio.ConfigError(None, [misplaced.compare(a)])
         holder: dict = {}
         yamlio.set_dotted(holder, a)  # parses key=value, with its errors
         key = a.partition("=")[0].strip()
@@ -193,12 +196,16 @@ def apply_overrides(cfg: CompareConfig, overrides: list[str] | None, strict: boo
                 targets = [head] if head in ctrls else []
                 if not targets and strict:
                     raise yamlio.ConfigError(None, [f"{origin}: {head} is not among the compared controllers ({', '.join(ctrls)})"])
+            if strict and targets and misplaced.variant_wins(origin, f"controller.{field}", cfg.variants):
+                raise yamlio.ConfigError(None, [misplaced.variant_wins(origin, f"controller.{field}", cfg.variants)])
             for c in targets:
                 block = gains.setdefault(c, {})
                 yamlio.map_key(set_by.setdefault(("gains", c), {}), block, field, (origin,))
                 yamlio.set_path(block, field, copy.deepcopy(value), origin=origin)
             applied[a] = targets
         else:
+            if strict and misplaced.variant_wins(origin, key, cfg.variants):
+                raise yamlio.ConfigError(None, [misplaced.variant_wins(origin, key, cfg.variants)])
             yamlio.map_key(set_by.setdefault(("scenario",), {}), scenario, key, (origin,))
             yamlio.set_path(scenario, key, value, origin=origin)
             applied[a] = ["scenario"]

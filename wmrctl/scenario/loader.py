@@ -10,7 +10,6 @@ as numbers, as YAML 1.2 does (:class:`guards.Loader`).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -18,53 +17,8 @@ import yaml
 from pydantic import BaseModel, ValidationError
 
 from . import guards, limits, messages, nodes
-
-
-class ConfigError(Exception):
-    """A configuration problem; ``lines`` are the one-per-field messages."""
-
-    def __init__(self, path: Path | str | None, lines: list[str]):
-        self.path = Path(path) if path is not None else None
-        self.lines = lines
-        super().__init__("\n".join(lines))
-
-
-@dataclass
-class Document:
-    """Parsed data, and where their fields were written.  ``lines`` and ``notes`` (how a
-    value was reached, e.g. through an alias) are keyed by field paths of the *file*;
-    ``remap`` maps a data path prefix to the file's path of it, for data built from several
-    places (a compare's run: its controller block from ``gains.<type>``; a sweep's job)."""
-
-    path: Path | None
-    data: Any
-    lines: dict[tuple, int] = field(default_factory=dict)  # field path -> 1-based line
-    notes: dict[tuple, str] = field(default_factory=dict)
-    remap: dict[tuple, tuple] = field(default_factory=dict)
-
-    def source(self, loc: tuple) -> tuple[tuple, int]:
-        """``(file path of the longest remapped prefix of loc, its length)``; ``((), 0)``
-        without a remap."""
-        loc = tuple(loc)
-        for n in range(len(loc), -1, -1):
-            if loc[:n] in self.remap:
-                return self.remap[loc[:n]], n
-        return (), 0
-
-    def _up(self, table: dict, loc: tuple):
-        prefix, n = self.source(loc)
-        loc = prefix + tuple(loc)[n:]
-        while loc:
-            if loc in table:
-                return table[loc]
-            loc = loc[:-1]
-        return table.get(())
-
-    def line_of(self, loc: tuple) -> int | None:
-        return self._up(self.lines, loc)
-
-    def note_of(self, loc: tuple) -> str | None:
-        return self._up(self.notes, loc)
+from .document import ConfigError, Document
+from .overrides import key_loc, map_key, override, parse_value, set_dotted, set_path  # noqa: F401 (re-exported)
 
 
 _where = messages.where
@@ -223,99 +177,24 @@ def dump(data: Any) -> str:
     return yaml.safe_dump(data, sort_keys=False, default_flow_style=False, allow_unicode=True)
 
 
-def parse_value(raw: str):
-    """One value given on the command line, read as YAML within the same limits as a file
-    (size, depth, alias expansion); raises ``yaml.YAMLError`` or ``guards.Refused``."""
-    if len(raw) > limits.MAX_YAML_BYTES:
-        raise guards.Refused(f"larger than {limits.MAX_YAML_BYTES:,} bytes")
-    guards.compose(raw)
-    return yaml.load(raw, Loader=guards.Loader)  # noqa: S506 - a SafeLoader
-
-
-def set_dotted(data: dict, assignment: str) -> None:
-    """Apply one ``dotted.key=value`` override in place; the value is read as YAML."""
-    if "=" not in assignment:
-        raise ConfigError(None, [f"--set {assignment!r}: expected dotted.key=value"])
-    key, _, raw = assignment.partition("=")
-    key = key.strip()
-    if not key:
-        raise ConfigError(None, [f"--set {assignment!r}: the key is empty"])
-    try:
-        value = parse_value(raw) if raw.strip() else None
-    except (yaml.YAMLError, guards.Refused, ValueError, OverflowError, TypeError) as exc:
-        why = f": {exc}" if isinstance(exc, guards.Refused) else ""
-        raise ConfigError(None, [f"--set {assignment!r}: value is not valid YAML{why}"]) from None
-    if isinstance(value, float) and not math.isfinite(value):
-        raise ConfigError(None, [f"--set {assignment!r}: {value} is not a finite number"])
-    set_path(data, key, value, origin=f"--set {key}")
-
-
-def set_path(data: dict, key: str, value: Any, origin: str | None = None) -> None:
-    """Set ``data[a][b]... = value`` for a dotted ``key`` (list items by index).  A missing
-    section is made; a list is never made or grown: an index into a list that is not there,
-    or past its end, is an error saying how many entries the list has."""
-    origin = origin or key
-    parts = key.split(".")
-    cur: Any = data
-    for i, part in enumerate(parts):
-        here, last = ".".join(parts[:i]), i == len(parts) - 1
-        if isinstance(cur, list):
-            part = _index(cur, part, here, origin)
-        elif not last:
-            nxt = cur.get(part)
-            if nxt is None and parts[i + 1].isdigit():
-                what = "is null" if part in cur else "does not exist"
-                raise ConfigError(None, [f"{origin}: {'.'.join(parts[:i + 1])} {what}, so it has no entry {parts[i + 1]}; "
-                                         f"give the whole list (e.g. {'.'.join(parts[:i + 1])}=[...])"])
-            if nxt is None:
-                cur[part] = {}
-        if last:
-            cur[part] = value
-            return
-        if not isinstance(cur[part], (dict, list)):
-            raise ConfigError(None, [f"{origin}: {'.'.join(parts[:i + 1])} is a value, not a section"])
-        cur = cur[part]
-
-
-def _index(items: list, part: str, here: str, origin: str) -> int:
-    n = len(items)
-    has = f"{here} has {n} entr{'y' if n == 1 else 'ies'}" + (f" (indices 0 to {n - 1})" if n > 1 else " (index 0)" if n else "")
-    try:
-        i = int(part)
-    except ValueError:
-        raise ConfigError(None, [f"{origin}: {here} is a list: give an index, not {part!r}; {has}"]) from None
-    if not -n <= i < n:
-        raise ConfigError(None, [f"{origin}: {has}; index {i} was asked for"])
-    return i
-
-
-def key_loc(key: str) -> tuple:
-    """The data path of a dotted key (``disturbances.0.Fc`` -> ``('disturbances', 0, 'Fc')``)."""
-    return tuple(int(x) if x.isdigit() else x for x in key.split("."))
-
-
-def map_key(remap: dict, base: Any, key: str, target: tuple) -> None:
-    """Map the data path of dotted ``key`` to ``target`` in ``remap`` (see :class:`Document`),
-    and so every section on its way that ``base`` does not have: setting the key makes
-    them, so an error there (``controller.rbf`` under dsc) is the key's."""
-    loc, cur = key_loc(key), base
-    for n, part in enumerate(loc, start=1):
-        present = (isinstance(cur, dict) and part in cur) or (
-            isinstance(cur, list) and isinstance(part, int) and -len(cur) <= part < len(cur))
-        if not present or n == len(loc):
-            remap[loc[:n]] = target
-        cur = cur[part] if present else None
-
-
 def load(path: Path | str, model: type[BaseModel], overrides: list[str] | None = None):
     """Read, override and validate one file: the single entry point for configs.  An
-    error of an overridden field is named as ``--set KEY``."""
+    error of an overridden field is named as ``--set KEY``.  A ``--set base.KEY`` of a
+    file whose base is read from another file (a search's ``base: other.yaml``) is kept
+    for that file's fields (``_base_set``), applied when it is read, so that its own
+    errors keep its lines."""
     doc = read(path)
     if model.__name__ in _KIND_OF:
         expect_kind(doc, (_KIND_OF[model.__name__],))
+    held = []
     for assignment in overrides or []:
         key = assignment.partition("=")[0].strip()
-        if key and "=" in assignment:
-            map_key(doc.remap, doc.data, key, (f"--set {key}",))
-        set_dotted(doc.data, assignment)
-    return validate(doc, model)
+        if "base" in getattr(model, "HOLDS", {}) and key.startswith("base.") and isinstance(doc.data.get("base"), str):
+            set_dotted({}, assignment)  # its form checked now
+            held.append(key[len("base."):] + "=" + assignment.partition("=")[2])
+            continue
+        override(doc, [assignment], model)
+    obj = validate(doc, model)
+    if held:
+        obj._base_set = held
+    return obj

@@ -274,10 +274,16 @@ def shown(doc, loc: tuple) -> str:
     prefix, n = doc.source(loc)
     if len(prefix) == 1 and isinstance(prefix[0], str) and prefix[0].startswith("--"):
         key = prefix[0].partition(" ")[2]
-        own = tuple(int(x) if x.isdigit() else x for x in key.split("."))
+        given = tuple(int(x) if x.isdigit() else x for x in key.split("."))
+        # the key's own path in these data: the longest path mapped to the option (the
+        # others are sections it made); a document built on a base (a search's member)
+        # holds ``base.KEY`` at ``KEY``, so the option's path of ``loc`` keeps that head
+        own = max((k for k, t in doc.remap.items() if t == prefix), key=len, default=given)
+        parts = sum(len(str(p).split(".")) if isinstance(p, str) else 1 for p in own)
+        head = dotted(given[:len(given) - parts]) if len(given) > parts else ""
         loc = tuple(loc)
         if key and loc[:len(own)] != own and own[:len(loc)] != loc:   # neither the key, inside it, nor its section
-            return f"{prefix[0]} ({dotted(loc, doc.data)})"
+            return f"{prefix[0]} ({dotted(loc, doc.data, head=head)})"
     return dotted(loc, doc.data, skip=n, head=dotted(prefix) if prefix else "")
 
 
@@ -285,4 +291,8 @@ def line(doc, loc: tuple, msg: str) -> str:
     """``file:line: field.path: msg`` for data path ``loc`` of ``doc`` (with how the value
     was reached, e.g. through an alias)."""
     note = doc.note_of(loc)
+    loc = tuple(loc)
+    if loc and not str(doc.source(loc)[0][:1]).startswith("('--"):  # a section of the file holding fields set by options
+        given = [t[0] for k, t in doc.remap.items() if len(k) > len(loc) and k[:len(loc)] == loc and str(t[:1]).startswith("('--")]
+        note = "; ".join([*([note] if note else []), *([f"with {', '.join(dict.fromkeys(given))}"] if given else [])])
     return f"{where(doc.path, doc.line_of(loc))}: {shown(doc, loc)}: {msg}" + (f" ({note})" if note else "")

@@ -71,6 +71,8 @@ class Requirement(Strict):
 class Member(Strict):
     """One scenario of the set: the base with these overrides."""
 
+    DOTTED: ClassVar[tuple] = ("set",)  # mappings keyed by dotted field names (loader.key_loc)
+
     label: str = Field(description="Label in tables.")
     set: dict[str, Any] = Field(default_factory=dict, description="dotted.key: value overrides of the base scenario.")
 
@@ -124,6 +126,7 @@ class Search(Strict):
 
 class _SearchFile(Strict):
     HOLDS: ClassVar[dict] = {"base": Scenario}  # for the messages: the fields under an inline `base:`
+    DOTTED: ClassVar[tuple] = ("params",)  # mappings keyed by dotted field names (loader.key_loc)
     name: str = Field("search", description="Name of the results folder.")
     description: str = Field("", description="Free text.")
     base: Union[str, dict[str, Any]] = Field(default_factory=dict, description="Base scenario: inline, or a path relative to this file.")
@@ -131,6 +134,7 @@ class _SearchFile(Strict):
     params: dict[str, Bound] = Field(description="Searched fields: dotted.field -> interval.")
     search: Search = Field(default_factory=Search, description="Optimiser budget and seed.")
     _source: Any = PrivateAttr(None)  # the loader's Document: the line of `base:` for its errors
+    _base_set: list = PrivateAttr(default_factory=list)  # --set base.KEY of a base file, applied where it is read (bases.py)
 
     @model_validator(mode="after")
     def _check(self):
@@ -181,12 +185,33 @@ def model_for(data: dict):
     return SEARCH_MODELS[kind]
 
 
-def resolve_base(base: Union[str, dict], path: Path | None, owner=None) -> tuple[dict, Path | None]:
-    """The base scenario as data, reading it (relative to the search file) if it is a path
-    (a scenario file: see :func:`loader.read_base`; ``owner`` is the search file's document)."""
+def base_doc(cfg, path: Path | None):
+    """The base scenario of a search as a document: read (relative to the search file) if
+    it is a path (a scenario file: see :func:`loader.read_base`), with its ``--set base.KEY``
+    overrides (:func:`bases.base_document`); without ``expect:``."""
     from .bases import base_document
 
-    holder = SimpleNamespace(base=base, _source=owner)
-    doc = base_document(holder, path, of=f"a {owner.data.get('kind', 'search') if owner is not None else 'search'} file")
+    owner = cfg._source
+    holder = SimpleNamespace(base=cfg.base, _source=owner, _base_set=cfg._base_set)
+    doc = base_document(holder, path, of=f"a {owner.data.get('kind', 'search') if owner is not None else 'search'} file", head="base.")
     doc.data.pop("expect", None)
+    return doc
+
+
+def resolve_base(cfg, path: Path | None) -> tuple[dict, Path | None]:
+    """The base scenario of a search as data, and the file it was read from (see :func:`base_doc`)."""
+    doc = base_doc(cfg, path)
     return doc.data, doc.path
+
+
+def load(path: Path, model, overrides: list[str] | None = None):
+    """A search file through the one YAML entry point, overrides applied; a scenario field
+    given at the top (``--set plant.M=3``) is an error saying it goes under ``base.``."""
+    from . import loader, misplaced
+
+    kind = model.model_fields["kind"].default
+    for a in overrides or []:
+        why = misplaced.search(a, kind, model.model_fields, Scenario.model_fields)
+        if why:
+            raise loader.ConfigError(None, [why])
+    return loader.load(path, model, overrides)

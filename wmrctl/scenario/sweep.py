@@ -23,7 +23,7 @@ from pydantic import Field, PrivateAttr, ValidationError, field_validator, model
 from . import limits
 from . import loader as yamlio
 from .axes import Lazy, Rows, axis_length, parse_values
-from .bases import base_data, base_document, in_file, job_context
+from .bases import base_data, base_document, in_file, job_context, options, set_base
 from .schema import NAME_RE, Expect, Scenario, Strict
 
 MAX_JOBS_WITHOUT_YES = limits.MAX_JOBS_WITHOUT_YES
@@ -57,6 +57,8 @@ class Dist(Strict):
 class RandomAxes(Strict):
     """n samples of several parameters, from a recorded seed."""
 
+    DOTTED: ClassVar[tuple] = ("params",)
+
     n: int = Field(ge=1, le=limits.MAX_RANDOM_SAMPLES,
                    description=f"Number of samples (at most {limits.MAX_RANDOM_SAMPLES:,}: they are drawn at once from the seed).")
     seed: int = Field(0, ge=0, description="Seed of numpy's default_rng; recorded so the sweep reruns.")
@@ -65,6 +67,8 @@ class RandomAxes(Strict):
 
 class Axes(Strict):
     """The swept fields."""
+
+    DOTTED: ClassVar[tuple] = ("grid", "zip")  # mappings keyed by dotted field names (loader.key_loc)
 
     grid: dict[str, ValueSpec] = Field(default_factory=dict, description="Cartesian product: dotted.field -> values.")
     zip: dict[str, ValueSpec] = Field(default_factory=dict, description="Paired axes of equal length: dotted.field -> values.")
@@ -104,6 +108,7 @@ class SweepConfig(Strict):
                                     description="Metrics drawn against each axis (and as heatmaps for two-axis grids).")
     expect: Optional[Expect] = Field(None, description="Expected metrics for `wmrctl check` (run labels: job ids such as job-00003).")
     _source: Any = PrivateAttr(None)  # the loader's Document: the lines of the file, for the jobs' errors
+    _base_set: list = PrivateAttr(default_factory=list)  # --set of the base scenario, applied where it is read (bases.py)
 
     @model_validator(mode="after")
     def _check(self):
@@ -146,7 +151,7 @@ class Job:
         if self._doc is None:
             return yamlio.Document(self._path, self.data, {})
         src, locs = self._doc[0], self._doc[2]
-        remap: dict[tuple, tuple] = {(): ("base",)}
+        remap: dict[tuple, tuple] = {(): ("base",)} | self._doc[3]  # the base's --set options, then the axes
         for k in self.values:
             if k in locs:
                 yamlio.map_key(remap, self._base[0], k, locs[k])
@@ -227,9 +232,10 @@ class Jobs(Lazy):
     of any size holds only the jobs in use.  Sweeps of at most ``limits.EXPAND_WINDOW``
     jobs are kept once validated."""
 
-    def __init__(self, cfg: SweepConfig, path: Path | None, base: dict, limit: int | None = None):
+    def __init__(self, cfg: SweepConfig, path: Path | None, base: dict, limit: int | None = None,
+                 opts: dict[tuple, tuple] | None = None):
         self.cfg, self.path, self.base = cfg, path, base
-        self.context = job_context(cfg, path)
+        self.context = job_context(cfg, path, opts)
         self.rows = Rows(cfg)
         self.total = len(self.rows)
         self.n = self.total if limit is None else min(limit, self.total)
@@ -271,7 +277,7 @@ def expand(cfg: SweepConfig, path: Path | None = None, limit: int | None = None,
     except ValidationError as exc:
         lines = yamlio.validation_lines(exc, doc, Scenario)
         raise yamlio.ConfigError(doc.path, lines if doc.path == path else ["base: " + ln for ln in lines]) from None
-    jobs = Jobs(cfg, path, doc.data, limit)
+    jobs = Jobs(cfg, path, doc.data, limit, options(doc))
     return jobs.validate() if check else jobs
 
 
@@ -310,23 +316,7 @@ def load(path: Path, axis_overrides: list[str] | None = None, base_overrides: li
         doc.lines.pop(("axes", where, key.strip()), None)  # no longer the file's axis
         doc.remap[("axes", where, key.strip())] = (f"--axis {key.strip()}",)  # its errors are the option's
     cfg = yamlio.validate(doc, SweepConfig)
-    if base_overrides:
-        base, _ = base_data(cfg, path)
-        for a in base_overrides:
-            _, _, raw = a.partition("=")
-            text = raw.strip()
-            try:
-                value = yamlio.parse_value(text) if text else None
-            except Exception:  # noqa: BLE001 - set_dotted below reports a bad value with its own words
-                value = None
-            looks_like_axis = text.startswith(("linspace(", "range(")) or (
-                isinstance(value, list) and value and all(isinstance(v, (int, float, str)) for v in value))
-            if looks_like_axis:
-                raise yamlio.ConfigError(None, [f"--set {a!r}: --set sets one value of the base scenario; "
-                                                f"to sweep over these values use --axis {a}"])
-            yamlio.set_dotted(base, a)
-        cfg = cfg.model_copy(update={"base": base})
-    return cfg
+    return set_base(cfg, path, base_overrides) if base_overrides else cfg
 
 
 def is_scenario_file(data) -> bool:

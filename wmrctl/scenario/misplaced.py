@@ -1,0 +1,82 @@
+"""A ``--set`` key that names a key of the command's own file format instead of a field of
+what ``--set`` sets there: what ``--set`` does in that command, and what to use instead.
+
+``--set`` sets a field of the scenario in ``simulate``; of the base scenario in ``sweep``
+(``plant.M=3``, not ``base.plant.M=3``; axes come with ``--axis``); of the base scenario,
+or a controller's gain, in ``compare``; a key of the search file in ``tune`` and
+``falsify`` (``base.plant.M=3``).  Each function returns the message of a misplaced key,
+or None; the key and value are the option's, as given.
+"""
+from __future__ import annotations
+
+# keys of a sweep, compare or search file that are not fields of a scenario (name,
+# description and expect are both)
+SWEEP_KEYS = ("base", "axes", "plot_metrics")
+COMPARE_KEYS = ("scenario", "controllers", "gains", "variants", "figures")
+
+
+def _split(assignment: str) -> tuple[str, str, list[str]]:
+    key, _, raw = assignment.partition("=")
+    key = key.strip()
+    return key, raw.strip(), key.split(".")
+
+
+def sweep(assignment: str) -> str | None:
+    """``--set axes.grid.K=V``, ``--set base.K=V``, ``--set plot_metrics=...`` in a sweep."""
+    key, raw, parts = _split(assignment)
+    head = parts[0]
+    if head not in SWEEP_KEYS:
+        return None
+    does = f"--set {key}: --set sets a field of the base scenario"
+    if head == "base":
+        return f"{does}, so its key starts inside the base: write --set {'.'.join(parts[1:]) or 'KEY'}={raw or 'VALUE'}"
+    if head == "axes":
+        if len(parts) >= 3 and parts[1] in ("grid", "zip"):
+            return f"{does}, and axes is not one: replace or add an axis with --axis {'.'.join(parts[2:])}={raw or 'VALUES'}"
+        if len(parts) >= 2 and parts[1] == "random":
+            return (f"{does}, and axes is not one: random axes are changed in the sweep file "
+                    "(--axis KEY=VALUES replaces or adds a grid or zip axis)")
+        return f"{does}, and axes is not one: give an axis with --axis KEY=VALUES"
+    return f"{does}, and {head} is not one (it is a key of the sweep file): change it in the file"
+
+
+def compare(assignment: str) -> str | None:
+    """``--set scenario.K=V``, ``gains.T.K=V``, ``controllers=...``, ``variants...``, ``figures=...``."""
+    key, raw, parts = _split(assignment)
+    head, rest = parts[0], ".".join(parts[1:])
+    if head not in COMPARE_KEYS:
+        return None
+    does = f"--set {key}: --set in compare sets a field of the base scenario (plant.M=3) or a gain (controller.k1=8, nndsc.k1=8)"
+    if head == "scenario":
+        return f"{does}, so its key starts inside the scenario: write --set {rest or 'KEY'}={raw or 'VALUE'}"
+    if head == "gains":
+        if len(parts) >= 3:
+            return f"{does}: write --set {rest}={raw or 'VALUE'}"
+        return f"{does}: give one gain of one controller, e.g. --set nndsc.k1=8"
+    if head == "controllers":
+        return f"{does}; the controllers are chosen by name: wmrctl compare dsc nndsc --config FILE"
+    if head == "variants":
+        return f"{does}, for every variant; a variant's own set: is changed in the compare file"
+    return f"{does}; {head} is a key of the compare file: change it in the file"
+
+
+def search(assignment: str, kind: str, file_keys, scenario_keys) -> str | None:
+    """A scenario field at the top of a ``tune`` or ``falsify`` file's ``--set``
+    (``plant.M=3``): the key goes under ``base.``."""
+    key, raw, parts = _split(assignment)
+    if parts[0] in file_keys or parts[0] not in scenario_keys:
+        return None
+    return (f"--set {key}: --set in {kind} sets a key of the {kind} file; {parts[0]} is a field of its base scenario: "
+            f"write --set base.{key}={raw or 'VALUE'}")
+
+
+def variant_wins(option: str, path: str, variants) -> str | None:
+    """A compare ``--set`` of the base scenario's ``path`` that a variant sets itself (the
+    key or a section holding it): the variant's ``set:`` wins, so the option would be
+    dropped for that variant without a word."""
+    for v in variants:
+        hit = next((k for k in v.set if path == k or path.startswith(k + ".")), None)
+        if hit is not None:
+            return (f"{option}: variant {v.label!r} sets {hit} itself, and its set: wins over --set (which sets the base "
+                    "scenario of every variant); change the variant in the compare file")
+    return None

@@ -1,0 +1,143 @@
+"""Command-line overrides (``--set dotted.key=value``): read, applied to a document's data,
+and mapped in its ``remap`` to the option, so that an error of an overridden field (or of
+a section the override made) is named ``--set KEY``, not by a line of the file.  Used
+through :mod:`loader`, which re-exports these functions."""
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import yaml
+from pydantic import BaseModel
+
+from . import guards, limits, sections
+from .document import ConfigError, Document
+
+
+def parse_value(raw: str):
+    """One value given on the command line, read as YAML within the same limits as a file
+    (size, depth, alias expansion); raises ``yaml.YAMLError`` or ``guards.Refused``."""
+    if len(raw) > limits.MAX_YAML_BYTES:
+        raise guards.Refused(f"larger than {limits.MAX_YAML_BYTES:,} bytes")
+    guards.compose(raw)
+    return yaml.load(raw, Loader=guards.Loader)  # noqa: S506 - a SafeLoader
+
+
+def set_dotted(data: dict, assignment: str, root: type[BaseModel] | None = None) -> None:
+    """Apply one ``dotted.key=value`` override in place; the value is read as YAML.  With
+    ``root`` (the model of ``data``), a key that enters a mapping of dotted field names
+    (see :func:`key_loc`) names one entry of it."""
+    if "=" not in assignment:
+        raise ConfigError(None, [f"--set {assignment!r}: expected dotted.key=value"])
+    key, _, raw = assignment.partition("=")
+    key = key.strip()
+    if not key:
+        raise ConfigError(None, [f"--set {assignment!r}: the key is empty"])
+    try:
+        value = parse_value(raw) if raw.strip() else None
+    except (yaml.YAMLError, guards.Refused, ValueError, OverflowError, TypeError) as exc:
+        why = f": {exc}" if isinstance(exc, guards.Refused) else ""
+        raise ConfigError(None, [f"--set {assignment!r}: value is not valid YAML{why}"]) from None
+    if isinstance(value, float) and not math.isfinite(value):
+        raise ConfigError(None, [f"--set {assignment!r}: {value} is not a finite number"])
+    set_path(data, key, value, origin=f"--set {key}", parts=[str(p) for p in key_loc(key, root, data)])
+
+
+def set_path(data: dict, key: str, value: Any, origin: str | None = None, parts: list[str] | None = None) -> None:
+    """Set ``data[a][b]... = value`` for a dotted ``key`` (list items by index; ``parts``:
+    the key already split, where a part is itself a dotted name).  A missing
+    section is made; a list is never made or grown: an index into a list that is not there,
+    or past its end, is an error saying how many entries the list has."""
+    origin = origin or key
+    parts = parts or key.split(".")
+    cur: Any = data
+    for i, part in enumerate(parts):
+        here, last = ".".join(parts[:i]), i == len(parts) - 1
+        if isinstance(cur, list):
+            part = _index(cur, part, here, origin)
+        elif not last:
+            nxt = cur.get(part)
+            if nxt is None and parts[i + 1].isdigit():
+                what = "is null" if part in cur else "does not exist"
+                raise ConfigError(None, [f"{origin}: {'.'.join(parts[:i + 1])} {what}, so it has no entry {parts[i + 1]}; "
+                                         f"give the whole list (e.g. {'.'.join(parts[:i + 1])}=[...])"])
+            if nxt is None:
+                cur[part] = {}
+        if last:
+            cur[part] = value
+            return
+        if not isinstance(cur[part], (dict, list)):
+            raise ConfigError(None, [f"{origin}: {'.'.join(parts[:i + 1])} is a value, not a section"])
+        cur = cur[part]
+
+
+def _index(items: list, part: str, here: str, origin: str) -> int:
+    n = len(items)
+    has = f"{here} has {n} entr{'y' if n == 1 else 'ies'}" + (f" (indices 0 to {n - 1})" if n > 1 else " (index 0)" if n else "")
+    try:
+        i = int(part)
+    except ValueError:
+        raise ConfigError(None, [f"{origin}: {here} is a list: give an index, not {part!r}; {has}"]) from None
+    if not -n <= i < n:
+        raise ConfigError(None, [f"{origin}: {has}; index {i} was asked for"])
+    return i
+
+
+def key_loc(key: str, root: type[BaseModel] | None = None, data: Any = None) -> tuple:
+    """The data path of a dotted key (``disturbances.0.Fc`` -> ``('disturbances', 0, 'Fc')``).
+    With ``root``, the model of ``data``: where a key enters a mapping whose keys are dotted
+    field names (a model's ``DOTTED`` fields: a search's ``params``, a member's ``set``),
+    the longest of its keys that the key goes on with is one part
+    (``params.controller.k1.low`` -> ``('params', 'controller.k1', 'low')``), or, if none,
+    the rest of the key (``scenarios.1.set.sensors.noise.seed`` -> ``(..., 'set', 'sensors.noise.seed')``)."""
+    parts = key.split(".")
+    out: list = []
+    i = 0
+    while i < len(parts):
+        part = parts[i]
+        out.append(int(part) if part.isdigit() else part)
+        i += 1
+        if root is None or i == len(parts):
+            continue
+        model, _ = sections.section(root, data, tuple(out[:-1]))
+        if model is None or part not in getattr(model, "DOTTED", ()):
+            continue
+        held = _at(data, tuple(out))
+        names = held if isinstance(held, dict) else {}
+        j = next((j for j in range(len(parts), i, -1) if ".".join(parts[i:j]) in names), len(parts))
+        out.append(".".join(parts[i:j]))
+        i = j
+    return tuple(out)
+
+
+def _at(data, loc: tuple):
+    for part in loc:
+        data = data.get(part) if isinstance(data, dict) else (
+            data[part] if isinstance(data, list) and isinstance(part, int) and -len(data) <= part < len(data) else None)
+    return data
+
+
+def map_key(remap: dict, base: Any, key: str, target: tuple, root: type[BaseModel] | None = None) -> None:
+    """Map the data path of dotted ``key`` to ``target`` in ``remap`` (see :class:`Document`),
+    and so every section on its way that ``base`` does not have: setting the key makes
+    them, so an error there (``controller.rbf`` under dsc) is the key's."""
+    loc, cur = key_loc(key, root, base), base
+    for n, part in enumerate(loc, start=1):
+        present = (isinstance(cur, dict) and part in cur) or (
+            isinstance(cur, list) and isinstance(part, int) and -len(cur) <= part < len(cur))
+        if not present or n == len(loc):
+            remap[loc[:n]] = target
+        cur = cur[part] if present else None
+
+
+def override(doc: Document, overrides: list[str] | None, root: type[BaseModel] | None = None, head: str = "") -> Document:
+    """Apply ``--set`` overrides to ``doc.data`` in place, each key (and every section it
+    makes) mapped to its option, so that an error there is named ``--set KEY`` and not by
+    a line of the file that never said it (``--set HEAD.KEY``: the option as given, for
+    the keys of a base read from its file, given as ``base.KEY``)."""
+    for assignment in overrides or []:
+        key = assignment.partition("=")[0].strip()
+        if key and "=" in assignment:
+            map_key(doc.remap, doc.data, key, (f"--set {head}{key}",), root)
+        set_dotted(doc.data, assignment, root)
+    return doc
