@@ -101,16 +101,22 @@ def check_params(cfg, member: Member, path: Path | None) -> None:
 
     current = current_values(member, list(cfg.params))
     lines = []
+
+    def at(key: str, msg: str) -> str:  # file:line: params.KEY (a --set params.KEY: the option)
+        if cfg._source is None:
+            return f"{path}: params.{key}: {msg}" if path else f"params.{key}: {msg}"
+        return loader.messages.line(cfg._source, ("params", key), msg)
+
     for key, b in cfg.params.items():
         if key not in current:
-            lines.append(f"params.{key}: not a field of the scenario")
+            lines.append(at(key, "not a field of the scenario"))
             continue
         v = current[key]
         if isinstance(v, bool) or not isinstance(v, (int, float)):
-            lines.append(f"params.{key}: the field holds {v!r}, not a number to search")
+            lines.append(at(key, f"the field holds {v!r}, not a number to search"))
             continue
         if isinstance(v, int) and not b.integer and "nodes" in key:
-            lines.append(f"params.{key}: a whole-number field; add integer: true")
+            lines.append(at(key, "a whole-number field; add integer: true"))
             continue
         for end in (b.low, b.high):
             value = int(round(end)) if b.integer else end
@@ -118,10 +124,10 @@ def check_params(cfg, member: Member, path: Path | None) -> None:
                 scenario_for(member, {key: value})
             except ValidationError as exc:
                 first = exc.errors()[0]
-                lines.append(f"params.{key}: {value:g} is outside what the schema accepts ({first['msg']})")
+                lines.append(at(key, f"{value:g} is outside what the schema accepts ({first['msg']})"))
                 break
     if lines:
-        raise loader.ConfigError(path, [f"{path}: {ln}" if path else ln for ln in lines])
+        raise loader.ConfigError(path, lines)
 
 
 def current_values(member: Member, keys: list[str]) -> dict:

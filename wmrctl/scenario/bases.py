@@ -69,12 +69,13 @@ def set_base(cfg, path: Path | None, overrides: list[str]):
     what to write instead; a bad form is an error now, before anything is read."""
     from . import misplaced
 
+    ax = cfg.axes
     for a in overrides:
         why = misplaced.sweep(a)
         if why:
             raise yamlio.ConfigError(None, [why])
         yamlio.set_dotted({}, a)  # key=value, with its errors
-        text = a.partition("=")[2].strip()
+        key, _, text = (x.strip() for x in a.partition("="))
         try:
             value = yamlio.parse_value(text) if text else None
         except Exception:  # noqa: BLE001 - set_dotted above reported a bad value
@@ -83,6 +84,9 @@ def set_base(cfg, path: Path | None, overrides: list[str]):
                 isinstance(value, list) and value and all(isinstance(v, (int, float, str)) for v in value)):
             raise yamlio.ConfigError(None, [f"--set {a!r}: --set sets one value of the base scenario; "
                                             f"to sweep over these values use --axis {a}"])
+        why = misplaced.axis_wins(f"--set {key}", key, [*ax.grid, *ax.zip], list(ax.random.params if ax.random else ()))
+        if why:
+            raise yamlio.ConfigError(None, [why])
     out = cfg.model_copy()
     out._base_set = list(getattr(cfg, "_base_set", None) or []) + list(overrides)
     base_document(out, path)  # a key into a list that is not there, a value that is not a section: now

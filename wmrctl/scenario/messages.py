@@ -239,7 +239,10 @@ def validation_lines(exc: ValidationError, doc, model: type[BaseModel]) -> list[
             continue
         elif isinstance(err.get("ctx", {}).get("error"), CrossFieldError):  # shown at the field the data give
             exc_ = err["ctx"]["error"]
-            loc, msg = loc + tuple(exc_.subject.split(".")), exc_.render()
+            at, loc, msg = loc, loc + tuple(exc_.subject.split(".")), exc_.render()
+            opts = [f"{p} from {_option(doc, at + tuple(p.split('.')))}" for p in exc_.fields
+                    if p != exc_.subject and _option(doc, at + tuple(p.split(".")))]
+            msg += f" ({'; '.join(opts)})" if opts else ""
             found.append((loc, msg))
             continue
         elif msg.startswith("Value error, "):
@@ -255,6 +258,12 @@ def validation_lines(exc: ValidationError, doc, model: type[BaseModel]) -> list[
             msg += "; a number given as a quoted string: write it without quotes"
         found.append((loc, msg))
     return _one_per_path(doc, found)
+
+
+def _option(doc, loc: tuple) -> str | None:
+    """The command-line option that set data path ``loc`` of ``doc`` (``--set KEY``), if one did."""
+    prefix, _ = doc.source(loc)
+    return prefix[0] if len(prefix) == 1 and isinstance(prefix[0], str) and prefix[0].startswith("--") else None
 
 
 def _one_per_path(doc, found: list[tuple[tuple, str]]) -> list[str]:
@@ -292,7 +301,7 @@ def line(doc, loc: tuple, msg: str) -> str:
     was reached, e.g. through an alias)."""
     note = doc.note_of(loc)
     loc = tuple(loc)
-    if loc and not str(doc.source(loc)[0][:1]).startswith("('--"):  # a section of the file holding fields set by options
-        given = [t[0] for k, t in doc.remap.items() if len(k) > len(loc) and k[:len(loc)] == loc and str(t[:1]).startswith("('--")]
+    if loc and not _option(doc, loc):  # a section of the file holding fields set by options
+        given = [t[0] for k, t in doc.remap.items() if len(k) > len(loc) and k[:len(loc)] == loc and _option(doc, k)]
         note = "; ".join([*([note] if note else []), *([f"with {', '.join(dict.fromkeys(given))}"] if given else [])])
     return f"{where(doc.path, doc.line_of(loc))}: {shown(doc, loc)}: {msg}" + (f" ({note})" if note else "")

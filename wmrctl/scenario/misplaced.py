@@ -46,7 +46,7 @@ def compare(assignment: str) -> str | None:
     head, rest = parts[0], ".".join(parts[1:])
     if head not in COMPARE_KEYS:
         return None
-    does = f"--set {key}: --set in compare sets a field of the base scenario (plant.M=3) or a gain (controller.k1=8, nndsc.k1=8)"
+    does = f"--set {key}: --set sets a field of the compared scenario (plant.M=3) or a gain (controller.k1=8, nndsc.k1=8)"
     if head == "scenario":
         return f"{does}, so its key starts inside the scenario: write --set {rest or 'KEY'}={raw or 'VALUE'}"
     if head == "gains":
@@ -70,13 +70,25 @@ def search(assignment: str, kind: str, file_keys, scenario_keys) -> str | None:
             f"write --set base.{key}={raw or 'VALUE'}")
 
 
-def variant_wins(option: str, path: str, variants) -> str | None:
-    """A compare ``--set`` of the base scenario's ``path`` that a variant sets itself (the
-    key or a section holding it): the variant's ``set:`` wins, so the option would be
-    dropped for that variant without a word."""
+def variant_wins(option: str, path: str, variants, of: str = "compare") -> str | None:
+    """A ``--set`` of the base scenario's ``path`` that a variant of a compare (or a member
+    of a search's ``scenarios``) sets itself (the key or a section holding it): its
+    ``set:`` wins, so the option would be dropped there without a word."""
+    what, file = ("variant", "compare file") if of == "compare" else ("member of scenarios", f"{of} file")
     for v in variants:
         hit = next((k for k in v.set if path == k or path.startswith(k + ".")), None)
         if hit is not None:
-            return (f"{option}: variant {v.label!r} sets {hit} itself, and its set: wins over --set (which sets the base "
-                    "scenario of every variant); change the variant in the compare file")
+            return (f"{option}: {what} {v.label!r} sets {hit} itself, and its set: wins over --set (which sets the base "
+                    f"scenario of every {what.split()[0]}); change it in the {file}")
     return None
+
+
+def axis_wins(option: str, path: str, axes: list[str], random: list[str] = ()) -> str | None:
+    """A sweep's ``--set`` of a field that an axis (grid, zip; or ``random``) sets in every
+    job (the key or a section holding it): the option would be dropped without a word."""
+    hit = next((k for k in [*axes, *random] if path == k or path.startswith(k + ".")), None)
+    if hit is None:
+        return None
+    how = (f"change the axis with --axis {hit}=VALUES" if hit not in random
+           else "change its distribution in the sweep file (axes.random.params)")
+    return f"{option}: the axis {hit} sets it in every job, so this --set would never be used; {how}, or leave out the --set"

@@ -214,4 +214,10 @@ def load(path: Path, model, overrides: list[str] | None = None):
         why = misplaced.search(a, kind, model.model_fields, Scenario.model_fields)
         if why:
             raise loader.ConfigError(None, [why])
-    return loader.load(path, model, overrides)
+    cfg = loader.load(path, model, overrides)
+    for a in overrides or []:
+        key = a.partition("=")[0].strip()
+        why = misplaced.variant_wins(f"--set {key}", key[len("base."):], cfg.scenarios, kind) if key.startswith("base.") else None
+        if why:
+            raise loader.ConfigError(None, [why])
+    return cfg
