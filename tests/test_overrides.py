@@ -1,0 +1,173 @@
+"""``--set`` overrides in every command that takes them (simulate, compare, sweep, tune,
+falsify): an error of an overridden key, or of a section an override made, is named by
+the option (``--set KEY``), never by a line of the file that did not say it; the file's
+own errors keep their lines (also in a base read from its own file); a key of the
+command's own file format (axes, base, scenario, gains, variants, ...) says what --set
+does there and what to use instead; an override that something else would overwrite
+without a word is an error.  Each case: exit 2, the option named, no results folder.
+"""
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+import yaml
+
+from wmrctl.cli import app
+from wmrctl.scenario import bases, loader
+from wmrctl.scenario.search import TuneConfig
+
+CFG = "error: invalid configuration"
+SHORT = {"simulation": {"duration": 0.2}, "metrics": {"steady_state_start": 0.1}}
+SEARCH = {"search": {"generations": 1, "population": 5}}
+
+
+def _files(d: Path) -> None:
+    """The configs of the cases: a scenario (good.yaml) and one with a bad field on line 5
+    (bad.yaml), a sweep, tune and falsify over each, inline or as a base file, a compare."""
+    (d / "good.yaml").write_text("name: good\ncontroller: {type: dsc}\nsimulation: {duration: 0.2}\n"
+                                 "metrics: {steady_state_start: 0.1}\n")
+    (d / "bad.yaml").write_text("name: bad\ncontroller: {type: dsc}\nsimulation: {duration: 0.2}\n"
+                                "metrics: {steady_state_start: 0.1}\nplant: {M: -1}\n")
+    dump = lambda name, data: (d / name).write_text(yaml.safe_dump(data, sort_keys=False))  # noqa: E731
+    axes = {"grid": {"controller.k1": [5, 10]}}
+    dump("inline.yaml", {"name": "sw", "base": {"controller": {"type": "dsc"}, **SHORT}, "axes": axes})
+    dump("onfile.yaml", {"name": "sw", "base": "good.yaml", "axes": axes})
+    dump("onbad.yaml", {"name": "sw", "base": "bad.yaml", "axes": axes})
+    dump("random.yaml", {"name": "sw", "base": {"controller": {"type": "dsc"}, **SHORT},
+                         "axes": {"random": {"n": 2, "params": {"plant.M": {"dist": "uniform", "low": 2, "high": 3}}}}})
+    tune = {"kind": "tune", "name": "t", "base": {"controller": {"type": "dsc"}, **SHORT},
+            "scenarios": [{"label": "one"}, {"label": "two", "set": {"controller.k2": 3}}],
+            "params": {"controller.k1": {"low": 1, "high": 10}}, "objective": {"terms": {"ss_max_abs_error_v": 1}}, **SEARCH}
+    dump("tune.yaml", tune)
+    dump("tune-onfile.yaml", {**tune, "base": "good.yaml"})
+    dump("tune-onbad.yaml", {**tune, "base": "bad.yaml", "scenarios": []})
+    dump("falsify.yaml", {"kind": "falsify", "name": "f", "base": {"controller": {"type": "dsc"}, **SHORT},
+                          "params": {"plant.k_scale": {"low": 0.5, "high": 2}},
+                          "requirement": {"bounds": [{"metric": "ss_max_abs_error_v", "le": 0.1}]}, **SEARCH})
+    dump("compare.yaml", {"name": "c", "scenario": SHORT, "controllers": ["dsc", "nndsc"],
+                          "variants": [{"label": "a", "set": {"plant.k_scale": 2}},
+                                       {"label": "b", "set": {"disturbances": [{"type": "friction", "Fc": 1}]}}]})
+
+
+def _line(d: Path, name: str, key: str) -> int:
+    """The 1-based line of top-level ``key:`` in file ``name``."""
+    return next(i for i, ln in enumerate((d / name).read_text().splitlines(), 1) if ln.startswith(f"{key}:"))
+
+
+# id: (argv with {d} = the folder of the configs, fragments that must be in the message,
+#      (file, top-level key) whose line must NOT be named for the overridden key, or None)
+CASES = {
+    # --- sweep: --set sets the base scenario ------------------------------------------------
+    "sweep-unknown-key": (["sweep", "{d}/inline.yaml", "--set", "foo=1"], ["inline.yaml: --set foo: unknown key"], ("inline.yaml", "base")),
+    "sweep-wrong-type": (["sweep", "{d}/inline.yaml", "--set", "controller.k2=x"],
+                         ["inline.yaml: --set controller.k2: Input should be a valid number (got 'x')"], ("inline.yaml", "base")),
+    "sweep-section-made": (["sweep", "{d}/inline.yaml", "--set", "controller.k_projection.k_min=200"],
+                           ["--set controller.k_projection.k_min: not a field of the dsc controller"], ("inline.yaml", "base")),
+    "sweep-cross-field": (["sweep", "{d}/inline.yaml", "--set", "simulation.duration=0.05"],
+                          ["(simulation.duration from --set simulation.duration)"], None),
+    "sweep-in-a-job": (["sweep", "{d}/inline.yaml", "--axis", "simulation.duration=[0.2, 0.05]", "--set", "metrics.steady_state_start=0.1"],
+                       ["--set metrics.steady_state_start: 0.1 must be before the end of the run",
+                        "(simulation.duration from --axis simulation.duration)"], ("inline.yaml", "base")),
+    "sweep-random-axis": (["sweep", "{d}/inline.yaml", "--set", "axes.random.n=60"],
+                          ["--set axes.random.n: --set sets a field of the base scenario, and axes is not one",
+                           "random axes are changed in the sweep file"], ("inline.yaml", "base")),
+    "sweep-grid-axis": (["sweep", "{d}/inline.yaml", "--set", "axes.grid.controller.k2=[1, 2]"],
+                        ["--set axes.grid.controller.k2:", "replace or add an axis with --axis controller.k2=[1, 2]"], ("inline.yaml", "base")),
+    "sweep-base-head": (["sweep", "{d}/inline.yaml", "--set", "base.plant.M=3"],
+                        ["--set base.plant.M:", "write --set plant.M=3"], ("inline.yaml", "base")),
+    "sweep-plot-metrics": (["sweep", "{d}/inline.yaml", "--set", "plot_metrics=[settling_time_v]"],
+                           ["--set plot_metrics:", "it is a key of the sweep file"], None),
+    "sweep-swept-key": (["sweep", "{d}/inline.yaml", "--set", "controller.k1=3"],
+                        ["--set controller.k1: the axis controller.k1 sets it in every job", "--axis controller.k1=VALUES"], None),
+    "sweep-random-key": (["sweep", "{d}/random.yaml", "--set", "plant.M=3"],
+                         ["--set plant.M: the axis plant.M sets it in every job", "axes.random.params"], None),
+    "sweep-base-file": (["sweep", "{d}/onfile.yaml", "--set", "plant.M=-1"], ["good.yaml: --set plant.M: Input should be greater"],
+                        ("onfile.yaml", "base")),
+    "sweep-base-file-own-error": (["sweep", "{d}/onbad.yaml", "--set", "foo=1"],
+                                  ["bad.yaml:5: plant.M: Input should be greater", "bad.yaml: --set foo: unknown key"], ("onbad.yaml", "base")),
+    # --- tune, falsify: --set sets a key of the search file ---------------------------------
+    "tune-base-key": (["tune", "{d}/tune.yaml", "--set", "base.foo=1"], ["tune.yaml: --set base.foo: unknown key"], ("tune.yaml", "base")),
+    "tune-scenario-key-at-top": (["tune", "{d}/tune.yaml", "--set", "plant.M=3"], ["--set plant.M:", "write --set base.plant.M=3"], None),
+    "tune-base-file": (["tune", "{d}/tune-onfile.yaml", "--set", "base.plant.M=-3"],
+                       ["good.yaml: --set base.plant.M: Input should be greater than or equal to 0.001"], ("tune-onfile.yaml", "base")),
+    "tune-base-file-own-error": (["tune", "{d}/tune-onbad.yaml", "--set", "base.foo=1"],
+                                 ["bad.yaml:5: plant.M: Input should be greater", "bad.yaml: --set base.foo: unknown key"],
+                                 ("tune-onbad.yaml", "base")),
+    "tune-member-set": (["tune", "{d}/tune.yaml", "--set", "scenarios.1.set.controller.k2=-3"],
+                        ["tune.yaml: --set scenarios.1.set.controller.k2: Input should be greater than 0 (got -3)"], ("tune.yaml", "scenarios")),
+    "tune-member-wins": (["tune", "{d}/tune.yaml", "--set", "base.controller.k2=1"],
+                         ["--set base.controller.k2: member of scenarios 'two' sets controller.k2 itself"], None),
+    "tune-params-entry": (["tune", "{d}/tune.yaml", "--set", "params.controller.k1.low=20"],
+                          ["params.controller.k1: low (20.0) must be below high (10.0) (with --set params.controller.k1.low)"], None),
+    "tune-params-new": (["tune", "{d}/tune.yaml", "--set", "params.controller.k9={low: 1, high: 2}"],
+                        ["tune.yaml: --set params.controller.k9: not a field of the scenario"], ("tune.yaml", "params")),
+    "falsify-base-key": (["falsify", "{d}/falsify.yaml", "--set", "base.foo=1"], ["falsify.yaml: --set base.foo: unknown key"],
+                         ("falsify.yaml", "base")),
+    # --- compare: --set sets the compared scenario or a gain ---------------------------------
+    "compare-scenario-head": (["compare", "-c", "{d}/compare.yaml", "--set", "scenario.plant.M=3"],
+                              ["--set scenario.plant.M:", "write --set plant.M=3"], ("compare.yaml", "scenario")),
+    "compare-gains-head": (["compare", "-c", "{d}/compare.yaml", "--set", "gains.dsc.k1=3"], ["--set gains.dsc.k1:", "write --set dsc.k1=3"], None),
+    "compare-controllers": (["compare", "-c", "{d}/compare.yaml", "--set", "controllers=[dsc]"],
+                            ["--set controllers:", "the controllers are chosen by name"], None),
+    "compare-variants": (["compare", "-c", "{d}/compare.yaml", "--set", "variants.0.set.plant.k_scale=3"],
+                         ["--set variants.0.set.plant.k_scale:", "a variant's own set: is changed in the compare file"], None),
+    "compare-variant-wins": (["compare", "-c", "{d}/compare.yaml", "--set", "plant.k_scale=3"],
+                             ["--set plant.k_scale: variant 'a' sets plant.k_scale itself"], None),
+    "compare-variant-replaces": (["compare", "-c", "{d}/compare.yaml", "--set", "disturbances=[]"],
+                                 ["--set disturbances: variant 'b' sets disturbances itself"], None),
+}
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_an_override_is_named_as_the_option(runner, tmp_path, case):
+    argv, fragments, not_at = CASES[case]
+    d = tmp_path / "in"
+    d.mkdir()
+    _files(d)
+    out = tmp_path / "results"
+    res = runner.invoke(app, [a.replace("{d}", str(d)) for a in argv] + ["-o", str(out)], env={"COLUMNS": "300"})
+    text = res.output
+    assert res.exit_code == 2, text
+    assert text.splitlines()[0] == CFG, text
+    assert "Traceback" not in text, text
+    for f in fragments:
+        assert f in text, (f, text)
+    if not_at is not None:  # the file's line is not named for the overridden key
+        name, key = not_at
+        assert not re.search(rf"{re.escape(name)}:{_line(d, name, key)}: ", text), text
+    assert not out.exists() or list(out.iterdir()) == []
+
+
+def test_an_override_that_is_fine_runs(runner, tmp_path):
+    """The same mechanism lets good overrides through: a --set of a base read from its file
+    runs, and the resolved config.yaml of the sweep holds the value set."""
+    d = tmp_path / "in"
+    d.mkdir()
+    _files(d)
+    res = runner.invoke(app, ["sweep", str(d / "onfile.yaml"), "--set", "controller.k2=7", "-o", str(tmp_path / "r"), "--no-plots"])
+    assert res.exit_code == 0, res.output
+    (folder,) = (tmp_path / "r").iterdir()
+    assert yaml.safe_load((folder / "config.yaml").read_text())["base"]["controller"]["k2"] == 7
+
+
+def test_a_key_into_a_mapping_of_dotted_names_is_one_entry():
+    data = {"params": {"controller.k1": {"low": 1, "high": 2}}, "scenarios": [{"label": "a", "set": {}}]}
+    assert loader.key_loc("params.controller.k1.low", TuneConfig, data) == ("params", "controller.k1", "low")
+    assert loader.key_loc("params.plant.M", TuneConfig, data) == ("params", "plant.M")  # a new entry: the rest of the key
+    assert loader.key_loc("scenarios.0.set.sensors.noise.seed", TuneConfig, data) == ("scenarios", 0, "set", "sensors.noise.seed")
+    assert loader.key_loc("base.sensors.noise.seed", TuneConfig, data) == ("base", "sensors", "noise", "seed")
+    loader.set_dotted(data, "scenarios.0.set.sensors.noise.seed=4", TuneConfig)
+    assert data["scenarios"][0]["set"] == {"sensors.noise.seed": 4}
+
+
+def test_a_document_built_on_another_keeps_the_options_of_its_source():
+    """A member's data (``base`` of the search file, at the top) keep the option that set
+    ``base.foo`` in the file; a path that the member maps itself wins."""
+    src = loader.Document(Path("t.yaml"), {}, {("base",): 3}, {}, {("base", "foo"): ("--set base.foo",), ("base", "k"): ("--set base.k",)})
+    doc = bases.in_file(src, {"foo": 1, "k": 2}, {(): ("base",), ("k",): ("scenarios", 0, "set", "k")})
+    assert doc.source(("foo",)) == (("--set base.foo",), 1)
+    assert doc.source(("k",)) == (("scenarios", 0, "set", "k"), 1)
+    assert loader.messages.shown(doc, ("foo",)) == "--set base.foo"
+    assert doc.line_of(("other",)) == 3  # the rest: where the base was written
