@@ -38,7 +38,11 @@ described at the end of this page (see also [sweeps.md](sweeps.md) and
 
 `--set` (in `simulate`, `compare`, `reproduce`, and for the base scenario in `sweep`) takes a dotted
 path into the scenario, `controller.k1=8` or `disturbances.0.Fc=3`; the value is read as
-YAML. `wmrctl validate FILE...` checks files without running them.
+YAML. An error in an overridden field is named `--set KEY`, not by a line of the file. In
+`compare` a key of the compare file (`scenario.plant.M`, `gains.dsc.k1`, `controllers`,
+`variants`) is refused with what to write instead, and so is a field that a variant's
+`set:` sets itself (the variant's value would win). `wmrctl validate FILE...` checks files
+without running them.
 
 Editors that speak the YAML language server get completion and checking with a first line
 `# yaml-language-server: $schema=./scenario.schema.json`, after
