@@ -25,6 +25,8 @@ def sweep(assignment: str) -> str | None:
     """``--set axes.grid.K=V``, ``--set base.K=V``, ``--set plot_metrics=...`` in a sweep."""
     key, raw, parts = _split(assignment)
     head = parts[0]
+    if key == "name":
+        return unused_name(key, "job", "sweep")
     if head not in SWEEP_KEYS:
         return None
     does = f"--set {key}: --set sets a field of the base scenario"
@@ -92,3 +94,10 @@ def axis_wins(option: str, path: str, axes: list[str], random: list[str] = ()) -
     how = (f"change the axis with --axis {hit}=VALUES" if hit not in random
            else "change its distribution in the sweep file (axes.random.params)")
     return f"{option}: the axis {hit} sets it in every job, so this --set would never be used; {how}, or leave out the --set"
+
+
+def unused_name(key: str, what: str, kind: str) -> str:
+    """``--set name=...`` of a sweep's base (``--set base.name=...`` of a search): every
+    job (member) is named after the file, so the value would never be used."""
+    return (f"--set {key}: every {what} is named after the {kind} (its name, then the {what}), so the base's name is never "
+            f"used; the {kind}'s name (and its results folder's) is changed in the {kind} file")

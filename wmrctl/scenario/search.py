@@ -212,6 +212,7 @@ def load(path: Path, model, overrides: list[str] | None = None):
     kind = model.model_fields["kind"].default
     for a in overrides or []:
         why = misplaced.search(a, kind, model.model_fields, Scenario.model_fields)
+        why = why or (misplaced.unused_name("base.name", "member", kind) if a.partition("=")[0].strip() == "base.name" else None)
         if why:
             raise loader.ConfigError(None, [why])
     cfg = loader.load(path, model, overrides)
