@@ -37,6 +37,8 @@ def _files(d: Path) -> None:
     dump("onbad.yaml", {"name": "sw", "base": "bad.yaml", "axes": axes})
     dump("random.yaml", {"name": "sw", "base": {"controller": {"type": "dsc"}, **SHORT},
                          "axes": {"random": {"n": 2, "params": {"plant.M": {"dist": "uniform", "low": 2, "high": 3}}}}})
+    dump("types.yaml", {"name": "sw", "base": {"controller": {"type": "nndsc"}, **SHORT},
+                        "axes": {"grid": {"controller.type": ["dsc", "nndsc", "nndsc-obs"]}}})
     tune = {"kind": "tune", "name": "t", "base": {"controller": {"type": "dsc"}, **SHORT},
             "scenarios": [{"label": "one"}, {"label": "two", "set": {"controller.k2": 3}}],
             "params": {"controller.k1": {"low": 1, "high": 10}}, "objective": {"terms": {"ss_max_abs_error_v": 1}}, **SEARCH}
@@ -85,6 +87,9 @@ CASES = {
                          ["--set plant.M: the axis plant.M sets it in every job", "axes.random.params"], None),
     "sweep-name": (["sweep", "{d}/inline.yaml", "--set", "name=x"],
                    ["--set name: every job is named after the sweep", "so the base's name is never used"], None),
+    "sweep-type-axis": (["sweep", "{d}/types.yaml", "--set", "controller.k1=8"],
+                        ["--set controller.k1: the axis controller.type starts dsc, nndsc-obs from their own gains",
+                         "--axis controller.k1=[8]"], ("types.yaml", "base")),
     "sweep-base-file": (["sweep", "{d}/onfile.yaml", "--set", "plant.M=-1"], ["good.yaml: --set plant.M: Input should be greater"],
                         ("onfile.yaml", "base")),
     "sweep-base-file-own-error": (["sweep", "{d}/onbad.yaml", "--set", "foo=1"],
@@ -154,6 +159,16 @@ def test_an_override_that_is_fine_runs(runner, tmp_path):
     assert res.exit_code == 0, res.output
     (folder,) = (tmp_path / "r").iterdir()
     assert yaml.safe_load((folder / "config.yaml").read_text())["base"]["controller"]["k2"] == 7
+
+
+def test_a_type_axis_keeps_what_reaches_every_type(runner, tmp_path):
+    """k_projection is kept for every NNDSC type and DSC has none: such a --set reaches all
+    the jobs that have the field, so it is not refused."""
+    d = tmp_path / "in"
+    d.mkdir()
+    _files(d)
+    res = runner.invoke(app, ["sweep", str(d / "types.yaml"), "--set", "controller.k_projection.k_min=0.05", "--dry-run"])
+    assert res.exit_code == 0, res.output
 
 
 def test_a_key_into_a_mapping_of_dotted_names_is_one_entry():

@@ -89,8 +89,32 @@ def set_base(cfg, path: Path | None, overrides: list[str]):
             raise yamlio.ConfigError(None, [why])
     out = cfg.model_copy()
     out._base_set = list(getattr(cfg, "_base_set", None) or []) + list(overrides)
-    base_document(out, path)  # a key into a list that is not there, a value that is not a section: now
+    base = base_document(out, path).data  # a key into a list that is not there, a value that is not a section: now
+    _type_axis(ax, base, overrides)
     return out
+
+
+def _type_axis(ax, base: dict, overrides: list[str]) -> None:
+    """A ``--set controller.FIELD`` of a sweep whose axis ``controller.type`` starts other
+    types from their own gains (see :func:`sweep.apply`) would reach only the jobs of the
+    base's type: an error, naming a one-value axis that reaches them all."""
+    from . import misplaced
+    from .axes import parse_values
+    from .compare import CONTROLLER_TYPES, has_field
+
+    spec = ax.grid.get("controller.type", ax.zip.get("controller.type"))
+    if spec is None:
+        return
+    ctrl = base.get("controller") if isinstance(base.get("controller"), dict) else {}
+    own = ctrl.get("type", "nndsc")
+    others = [t for t in dict.fromkeys(parse_values(spec, "controller.type")) if t != own and t in CONTROLLER_TYPES]
+    for a in overrides:
+        key, _, raw = (x.strip() for x in a.partition("="))
+        field = key.split(".")[1:] if key.startswith("controller.") else []
+        missed = [t for t in others if field and has_field(t, field)
+                  and not (field[0] == "k_projection" and t.startswith("nndsc"))]  # kept for every NNDSC type
+        if missed:
+            raise yamlio.ConfigError(None, [misplaced.type_axis(key, raw, own, missed)])
 
 
 def job_context(cfg, path: Path | None, opts: dict[tuple, tuple] | None = None

@@ -101,3 +101,11 @@ def unused_name(key: str, what: str, kind: str) -> str:
     job (member) is named after the file, so the value would never be used."""
     return (f"--set {key}: every {what} is named after the {kind} (its name, then the {what}), so the base's name is never "
             f"used; the {kind}'s name (and its results folder's) is changed in the {kind} file")
+
+
+def type_axis(key: str, raw: str, own: str, missed: list[str]) -> str:
+    """A sweep's ``--set controller.FIELD`` that an axis ``controller.type`` keeps from
+    the jobs of other types (they start from their own gains)."""
+    return (f"--set {key}: the axis controller.type starts {', '.join(missed)} from {'its' if len(missed) == 1 else 'their'} "
+            f"own gains (only jobs of the base's type, {own}, keep its controller block), so this --set would reach the "
+            f"{own} jobs only; to set it in every job give a one-value axis: --axis {key}=[{raw or 'VALUE'}]")
