@@ -1,5 +1,5 @@
 """``--set`` overrides in every command that takes them (simulate, compare, sweep, tune,
-falsify): an error of an overridden key, or of a section an override made, is named by
+falsify), and the other places a value is set on a base (a search member's ``set:``): an error of an overridden key, or of a section an override made, is named by
 the option (``--set KEY``), never by a line of the file that did not say it; the file's
 own errors keep their lines (also in a base read from its own file); a key of the
 command's own file format (axes, base, scenario, gains, variants, ...) says what --set
@@ -45,6 +45,8 @@ def _files(d: Path) -> None:
     dump("tune.yaml", tune)
     dump("tune-onfile.yaml", {**tune, "base": "good.yaml"})
     dump("tune-onbad.yaml", {**tune, "base": "bad.yaml", "scenarios": []})
+    dump("tune-value.yaml", {**tune, "base": {"controller": {"type": "dsc"}, "plant": 3, **SHORT},
+                             "scenarios": [{"label": "one", "set": {"plant.k_scale": 2}}]})
     dump("falsify.yaml", {"kind": "falsify", "name": "f", "base": {"controller": {"type": "dsc"}, **SHORT},
                           "params": {"plant.k_scale": {"low": 0.5, "high": 2}},
                           "requirement": {"bounds": [{"metric": "ss_max_abs_error_v", "le": 0.1}]}, **SEARCH})
@@ -108,6 +110,11 @@ CASES = {
                         ["tune.yaml: --set scenarios.1.set.controller.k2: Input should be greater than 0 (got -3)"], ("tune.yaml", "scenarios")),
     "tune-member-wins": (["tune", "{d}/tune.yaml", "--set", "base.controller.k2=1"],
                          ["--set base.controller.k2: member of scenarios 'two' sets controller.k2 itself"], None),
+    "tune-base-value-under-a-member": (["tune", "{d}/tune.yaml", "--set", "base.controller=3"],
+                                       ["--set base.controller: member of scenarios 'two' sets controller.k2, inside controller, "
+                                        "so controller must stay a section"], None),
+    "tune-member-into-a-value": (["tune", "{d}/tune-value.yaml"], ["tune-value.yaml:{line}: scenarios[0].set.plant.k_scale: plant is a value, "
+                                                                    "not a section"], None),
     "tune-params-entry": (["tune", "{d}/tune.yaml", "--set", "params.controller.k1.low=20"],
                           ["params.controller.k1: low (20.0) must be below high (10.0) (with --set params.controller.k1.low)"], None),
     "tune-params-new": (["tune", "{d}/tune.yaml", "--set", "params.controller.k9={low: 1, high: 2}"],
@@ -124,6 +131,8 @@ CASES = {
                          ["--set variants.0.set.plant.k_scale:", "a variant's own set: is changed in the compare file"], None),
     "compare-variant-wins": (["compare", "-c", "{d}/compare.yaml", "--set", "plant.k_scale=3"],
                              ["--set plant.k_scale: variant 'a' sets plant.k_scale itself"], None),
+    "compare-value-under-a-variant": (["compare", "-c", "{d}/compare.yaml", "--set", "plant=3"],
+                                      ["--set plant: variant 'a' sets plant.k_scale, inside plant, so plant must stay a section"], None),
     "compare-variant-replaces": (["compare", "-c", "{d}/compare.yaml", "--set", "disturbances=[]"],
                                  ["--set disturbances: variant 'b' sets disturbances itself"], None),
 }
@@ -142,6 +151,9 @@ def test_an_override_is_named_as_the_option(runner, tmp_path, case):
     assert text.splitlines()[0] == CFG, text
     assert "Traceback" not in text, text
     for f in fragments:
+        if "{line}" in f:  # the line that wrote the member's key
+            f = f.replace("{line}", str(next(i for i, ln in enumerate((d / "tune-value.yaml").read_text().splitlines(), 1)
+                                             if "plant.k_scale:" in ln)))
         assert f in text, (f, text)
     if not_at is not None:  # the file's line is not named for the overridden key
         name, key = not_at

@@ -81,7 +81,10 @@ def members(cfg, path: Path | None) -> list[Member]:
     out = []
     for i, m in enumerate(cfg.scenarios or [None]):
         label = m.label if m is not None else "base"
-        data = apply(base, dict(m.set)) if m is not None else dict(base)
+        src = cfg._source if cfg._source is not None else loader.Document(path, {})
+        origins = {k: f"{loader.messages.where(path, src.line_of(('scenarios', i, 'set', k)))}: scenarios[{i}].set.{k}"
+                   for k in (m.set if m is not None else ())}
+        data = apply(base, dict(m.set), origins) if m is not None else dict(base)
         data["name"] = re.sub(r"[^A-Za-z0-9._-]+", "_", f"{cfg.name}-{label}")[:80]
         try:
             Scenario.model_validate(data)

@@ -204,8 +204,8 @@ def apply_overrides(cfg: CompareConfig, overrides: list[str] | None, strict: boo
                 yamlio.set_path(block, field, copy.deepcopy(value), origin=origin)
             applied[a] = targets
         else:
-            if strict and misplaced.variant_wins(origin, key, cfg.variants):
-                raise yamlio.ConfigError(None, [misplaced.variant_wins(origin, key, cfg.variants)])
+            if strict and misplaced.variant_wins(origin, key, cfg.variants, value=value):
+                raise yamlio.ConfigError(None, [misplaced.variant_wins(origin, key, cfg.variants, value=value)])
             yamlio.map_key(set_by.setdefault(("scenario",), {}), scenario, key, (origin,))
             yamlio.set_path(scenario, key, value, origin=origin)
             applied[a] = ["scenario"]

@@ -72,16 +72,21 @@ def search(assignment: str, kind: str, file_keys, scenario_keys) -> str | None:
             f"write --set base.{key}={raw or 'VALUE'}")
 
 
-def variant_wins(option: str, path: str, variants, of: str = "compare") -> str | None:
+def variant_wins(option: str, path: str, variants, of: str = "compare", value=None) -> str | None:
     """A ``--set`` of the base scenario's ``path`` that a variant of a compare (or a member
     of a search's ``scenarios``) sets itself (the key or a section holding it): its
-    ``set:`` wins, so the option would be dropped there without a word."""
+    ``set:`` wins, so the option would be dropped there without a word; or a ``value``
+    that is not a section where a variant sets a field inside ``path``."""
     what, file = ("variant", "compare file") if of == "compare" else ("member of scenarios", f"{of} file")
     for v in variants:
         hit = next((k for k in v.set if path == k or path.startswith(k + ".")), None)
         if hit is not None:
             return (f"{option}: {what} {v.label!r} sets {hit} itself, and its set: wins over --set (which sets the base "
                     f"scenario of every {what.split()[0]}); change it in the {file}")
+        inside = next((k for k in v.set if k.startswith(path + ".")), None)
+        if inside is not None and not isinstance(value, dict):  # the variant's key could not be set in a value
+            return (f"{option}: {what} {v.label!r} sets {inside}, inside {path}, so {path} must stay a section: "
+                    f"give a mapping or one of its fields")
     return None
 
 

@@ -218,7 +218,8 @@ def load(path: Path, model, overrides: list[str] | None = None):
     cfg = loader.load(path, model, overrides)
     for a in overrides or []:
         key = a.partition("=")[0].strip()
-        why = misplaced.variant_wins(f"--set {key}", key[len("base."):], cfg.scenarios, kind) if key.startswith("base.") else None
+        value = loader.parse_value(a.partition("=")[2]) if a.partition("=")[2].strip() else None  # read by loader.load above
+        why = misplaced.variant_wins(f"--set {key}", key[len("base."):], cfg.scenarios, kind, value) if key.startswith("base.") else None
         if why:
             raise loader.ConfigError(None, [why])
     return cfg
