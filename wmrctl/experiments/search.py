@@ -17,13 +17,14 @@ from pathlib import Path
 from collections.abc import Callable
 
 import numpy as np
+from pydantic import ValidationError
 
 from ..engine.evaluate import Evaluator
 from ..outputs.objectives import PENALTY
 from ..scenario import loader
 from ..scenario.schema import Scenario
-from ..scenario.bases import member_document
-from ..scenario.search import Bound, resolve_base
+from ..scenario.bases import member_document, options
+from ..scenario.search import Bound, base_doc
 from ..scenario.sweep import apply
 
 
@@ -69,21 +70,27 @@ class Member:
 def members(cfg, path: Path | None) -> list[Member]:
     """The scenario set: the base with each member's overrides (the base alone if none);
     each is validated here, so a bad set is a config error before anything runs."""
-    base, base_path = resolve_base(cfg.base, path, cfg._source)
+    bdoc = base_doc(cfg, path)
+    base, opts = bdoc.data, options(bdoc)
+    if bdoc.path != path:  # a base file: its own errors at its lines (its --set at the options), before any member
+        try:
+            Scenario.model_validate(base)
+        except ValidationError as exc:
+            lines = loader.validation_lines(exc, bdoc, Scenario)
+            raise loader.ConfigError(bdoc.path, [f"base: {ln}" for ln in lines]) from None
     out = []
     for i, m in enumerate(cfg.scenarios or [None]):
         label = m.label if m is not None else "base"
-        data = apply(base, dict(m.set)) if m is not None else dict(base)
+        src = cfg._source if cfg._source is not None else loader.Document(path, {})
+        origins = {k: f"{loader.messages.where(path, src.line_of(('scenarios', i, 'set', k)))}: scenarios[{i}].set.{k}"
+                   for k in (m.set if m is not None else ())}
+        data = apply(base, dict(m.set), origins) if m is not None else dict(base)
         data["name"] = re.sub(r"[^A-Za-z0-9._-]+", "_", f"{cfg.name}-{label}")[:80]
         try:
             Scenario.model_validate(data)
-        except Exception as exc:  # noqa: BLE001 - reported as a config error
-            from pydantic import ValidationError
-
-            if isinstance(exc, ValidationError):
-                doc = member_document(cfg, path, base, data, i if m is not None else None)
-                raise loader.ConfigError(path, [f"scenarios[{label}]: {ln}" for ln in loader.validation_lines(exc, doc, Scenario)]) from None
-            raise
+        except ValidationError as exc:  # reported as a config error
+            doc = member_document(cfg, path, base, data, i if m is not None else None, opts)
+            raise loader.ConfigError(path, [f"scenarios[{label}]: {ln}" for ln in loader.validation_lines(exc, doc, Scenario)]) from None
         out.append(Member(label, data))
     check_params(cfg, out[0], path)
     return out
@@ -97,16 +104,22 @@ def check_params(cfg, member: Member, path: Path | None) -> None:
 
     current = current_values(member, list(cfg.params))
     lines = []
+
+    def at(key: str, msg: str) -> str:  # file:line: params.KEY (a --set params.KEY: the option)
+        if cfg._source is None:
+            return f"{path}: params.{key}: {msg}" if path else f"params.{key}: {msg}"
+        return loader.messages.line(cfg._source, ("params", key), msg)
+
     for key, b in cfg.params.items():
         if key not in current:
-            lines.append(f"params.{key}: not a field of the scenario")
+            lines.append(at(key, "not a field of the scenario"))
             continue
         v = current[key]
         if isinstance(v, bool) or not isinstance(v, (int, float)):
-            lines.append(f"params.{key}: the field holds {v!r}, not a number to search")
+            lines.append(at(key, f"the field holds {v!r}, not a number to search"))
             continue
         if isinstance(v, int) and not b.integer and "nodes" in key:
-            lines.append(f"params.{key}: a whole-number field; add integer: true")
+            lines.append(at(key, "a whole-number field; add integer: true"))
             continue
         for end in (b.low, b.high):
             value = int(round(end)) if b.integer else end
@@ -114,10 +127,10 @@ def check_params(cfg, member: Member, path: Path | None) -> None:
                 scenario_for(member, {key: value})
             except ValidationError as exc:
                 first = exc.errors()[0]
-                lines.append(f"params.{key}: {value:g} is outside what the schema accepts ({first['msg']})")
+                lines.append(at(key, f"{value:g} is outside what the schema accepts ({first['msg']})"))
                 break
     if lines:
-        raise loader.ConfigError(path, [f"{path}: {ln}" if path else ln for ln in lines])
+        raise loader.ConfigError(path, lines)
 
 
 def current_values(member: Member, keys: list[str]) -> dict:
