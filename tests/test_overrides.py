@@ -135,6 +135,8 @@ CASES = {
                                       ["--set plant: variant 'a' sets plant.k_scale, inside plant, so plant must stay a section"], None),
     "compare-variant-replaces": (["compare", "-c", "{d}/compare.yaml", "--set", "disturbances=[]"],
                                  ["--set disturbances: variant 'b' sets disturbances itself"], None),
+    "compare-mapping-gives-a-variants-key": (["compare", "-c", "{d}/compare.yaml", "--set", "plant={M: 12, k_scale: 3}"],
+                                             ["--set plant: variant 'a' sets plant.k_scale itself", "over the k_scale"], None),
 }
 
 
@@ -202,3 +204,13 @@ def test_a_document_built_on_another_keeps_the_options_of_its_source():
     assert doc.source(("k",)) == (("scenarios", 0, "set", "k"), 1)
     assert loader.messages.shown(doc, ("foo",)) == "--set base.foo"
     assert doc.line_of(("other",)) == 3  # the rest: where the base was written
+
+
+def test_a_mapping_without_a_variants_key_still_runs(runner, tmp_path):
+    """``--set plant={M: 12}`` gives no key a variant sets (k_scale): it runs."""
+    _files(tmp_path)
+    res = runner.invoke(app, ["compare", "-c", str(tmp_path / "compare.yaml"), "--set", "plant={M: 12}",
+                              "--no-plots", "-o", str(tmp_path / "r")])
+    assert res.exit_code in (0, 1), res.output          # ran (1: a run not ok), not refused
+    (folder,) = list((tmp_path / "r").iterdir())
+    assert "M: 12" in (folder / "config.yaml").read_text()

@@ -192,3 +192,13 @@ def test_documented_friction_sign_dependence(shipped):
     assert plus["dsc"] > plus["nndsc"] > plus["nndsc-obs"]  # the paper's ordering holds with either sign
     assert [round(100 * (plus[k] / minus[k] - 1), 1) for k in ("dsc", "nndsc", "nndsc-obs")] == \
         pytest.approx([1.4, -14, 57], abs=0.5)
+
+
+def test_a_set_that_an_experiments_variants_set_themselves_is_refused(runner, tmp_path):
+    """5.2's variants set plant.k_scale: a --set of it would run 5.2 unchanged (its numbers
+    were those of the nominal reproduce, to the bit) while 5.1 and 5.3 took it."""
+    res = runner.invoke(app, ["reproduce", "--configs", str(ROOT / "configs" / "paper"), "-o", str(tmp_path / "r"),
+                              "--no-plots", "--set", "plant.k_scale=2"])
+    assert res.exit_code == 2, res.output
+    assert "5.2-robustness" in res.output and "--set plant.k_scale" in res.output and "k,c x2" in res.output
+    assert not (tmp_path / "r").exists() or not any((tmp_path / "r").iterdir())

@@ -51,7 +51,8 @@ def load_all(config_dir: Path, overrides: list[str] | None = None) -> dict:
 
     A controller override (``controller.k1=8``, ``nndsc.k1=8``) applies to every
     experiment that compares a controller with that field; one that applies nowhere is a
-    config error.
+    config error, and so is a scenario field that an experiment's variants set themselves
+    (5.2's ``plant.k_scale``: it would run without the override, without a word).
     """
     from ..scenario.compare import apply_overrides
     from ..scenario.loader import ConfigError
@@ -59,7 +60,10 @@ def load_all(config_dir: Path, overrides: list[str] | None = None) -> dict:
     out, used = {}, {a: [] for a in overrides or []}
     for name in EXPERIMENTS:
         path = experiment_file(config_dir, name)
-        cfg, applied = apply_overrides(load_compare(path), overrides, strict=False)
+        try:
+            cfg, applied = apply_overrides(load_compare(path), overrides, strict=False)
+        except ConfigError as exc:      # say which experiment (a --set that its variants set themselves)
+            raise ConfigError(exc.path or path, [f"{name} ({path.name}): {ln}" for ln in exc.lines]) from None
         for a, targets in applied.items():
             used[a] += targets
         out[name] = (cfg, path)

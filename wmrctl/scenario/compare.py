@@ -157,7 +157,8 @@ def apply_overrides(cfg: CompareConfig, overrides: list[str] | None, strict: boo
     base scenario.  With ``strict`` an override that applies to no compared controller
     is a :class:`~wmrctl.scenario.loader.ConfigError`; without it (``reproduce``, where
     each experiment compares different controllers) it is only absent from the result.
-    A field that the named controller type does not have is an error in both modes.
+    A field that the named controller type does not have, and a scenario field that a
+    variant sets itself (its ``set:`` would win), are errors in both modes.
     """
     scenario = copy.deepcopy(cfg.scenario)
     gains = copy.deepcopy(cfg.gains)
@@ -196,7 +197,7 @@ def apply_overrides(cfg: CompareConfig, overrides: list[str] | None, strict: boo
                 targets = [head] if head in ctrls else []
                 if not targets and strict:
                     raise yamlio.ConfigError(None, [f"{origin}: {head} is not among the compared controllers ({', '.join(ctrls)})"])
-            if strict and targets and misplaced.variant_wins(origin, f"controller.{field}", cfg.variants):
+            if targets and misplaced.variant_wins(origin, f"controller.{field}", cfg.variants):
                 raise yamlio.ConfigError(None, [misplaced.variant_wins(origin, f"controller.{field}", cfg.variants)])
             for c in targets:
                 block = gains.setdefault(c, {})
@@ -204,7 +205,7 @@ def apply_overrides(cfg: CompareConfig, overrides: list[str] | None, strict: boo
                 yamlio.set_path(block, field, copy.deepcopy(value), origin=origin)
             applied[a] = targets
         else:
-            if strict and misplaced.variant_wins(origin, key, cfg.variants, value=value):
+            if misplaced.variant_wins(origin, key, cfg.variants, value=value):   # dropped there: in both modes
                 raise yamlio.ConfigError(None, [misplaced.variant_wins(origin, key, cfg.variants, value=value)])
             yamlio.map_key(set_by.setdefault(("scenario",), {}), scenario, key, (origin,))
             yamlio.set_path(scenario, key, value, origin=origin)

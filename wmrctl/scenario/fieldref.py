@@ -41,7 +41,8 @@ path into the scenario, `controller.k1=8` or `disturbances.0.Fc=3`; the value is
 YAML. An error in an overridden field is named `--set KEY`, not by a line of the file. In
 `compare` a key of the compare file (`scenario.plant.M`, `gains.dsc.k1`, `controllers`,
 `variants`) is refused with what to write instead, and so is a field that a variant's
-`set:` sets itself (the variant's value would win). `wmrctl validate FILE...` checks files
+`set:` sets itself (the variant's value would win), in `compare` and in `reproduce` (5.2's
+variants set `plant.k_scale` and `plant.c_scale`). `wmrctl validate FILE...` checks files
 without running them.
 
 Editors that speak the YAML language server get completion and checking with a first line

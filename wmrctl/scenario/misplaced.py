@@ -87,7 +87,20 @@ def variant_wins(option: str, path: str, variants, of: str = "compare", value=No
         if inside is not None and not isinstance(value, dict):  # the variant's key could not be set in a value
             return (f"{option}: {what} {v.label!r} sets {inside}, inside {path}, so {path} must stay a section: "
                     f"give a mapping or one of its fields")
+        given = next((k for k in v.set if k.startswith(path + ".") and _holds(value, k[len(path) + 1:])), None)
+        if given is not None:                                   # a mapping that gives the variant's key
+            return (f"{option}: {what} {v.label!r} sets {given} itself, and its set: wins over the "
+                    f"{given[len(path) + 1:]} this --set gives; change it in the {file}")
     return None
+
+
+def _holds(value, dotted: str) -> bool:
+    """Whether the mapping ``value`` gives the dotted key (``{k_scale: 2}`` gives ``k_scale``)."""
+    for part in dotted.split("."):
+        if not isinstance(value, dict) or part not in value:
+            return False
+        value = value[part]
+    return True
 
 
 def axis_wins(option: str, path: str, axes: list[str], random: list[str] = ()) -> str | None:
