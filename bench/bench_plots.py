@@ -71,6 +71,9 @@ def main() -> None:
     print(f"simulate (figures)       min {min(plots):6.2f} s  median {md(plots):6.2f} s")
     print(f"ratio figures/no-plots   min/min {min(plots) / min(base):5.2f}   median/median {md(plots) / md(base):5.2f}"
           "   (target <= 1.3)")
+    pairs = sorted(p / b for p, b in zip(plots, base))
+    print(f"ratio, pair by pair      median {md(pairs):5.2f}   min {pairs[0]:.2f}   max {pairs[-1]:.2f}"
+          "   (each figures run over the no-plots run just before it: robust to the machine's drift)")
     print(f"reproduce (figures+html) min {min(repro):6.2f} s  median {md(repro):6.2f} s  (n={len(repro)}, target <= 3 s)")
     print(f"reproduce --no-plots     min {min(repro_np):6.2f} s  median {md(repro_np):6.2f} s")
     floor(cfg, min(base), min(plots))
