@@ -4,7 +4,7 @@ Pillow's PNG encoder tries four row filters on every row and keeps the best (its
 adaptive filter choice, which cannot be switched off); on this project's figures that
 choice takes most of its time.  Here every row gets filter 2 ("Up", the byte above
 subtracted), done for the whole image at once with numpy, then zlib level 1.  On the 8
-figures of ``configs/example.yaml`` that takes about half of Pillow's CPU time, for 7 %
+figures of ``configs/example.yaml`` that takes about 60 % of Pillow's CPU time, for 7 %
 more bytes and the same pixels (``python bench/bench_plots.py`` prints both).  The file is
 a plain PNG (PNG specification, 2nd ed., sections 5, 9 and 11): IHDR, pHYs with the
 resolution, one IDAT, IEND; no text chunk, so the bytes repeat run to run.
