@@ -214,3 +214,44 @@ def test_a_mapping_without_a_variants_key_still_runs(runner, tmp_path):
     assert res.exit_code in (0, 1), res.output          # ran (1: a run not ok), not refused
     (folder,) = list((tmp_path / "r").iterdir())
     assert "M: 12" in (folder / "config.yaml").read_text()
+
+
+EXPECT = "expectations are read from the file by wmrctl check, and no run uses them"
+
+
+@pytest.mark.parametrize("argv, option", [
+    (["simulate", "{root}/configs/paper/nominal-dsc.yaml", "--set", "expect.rtol=1"], "--set expect.rtol"),
+    (["simulate", "{root}/configs/paper/nominal-dsc.yaml", "expect={{}}"], "--set expect"),
+    (["compare", "dsc", "--set", "expect.rtol=1"], "--set expect.rtol"),
+    (["reproduce", "--set", "expect.values={{}}"], "--set expect.values"),
+    (["sweep", "{d}/inline.yaml", "--set", "expect.rtol=1"], "--set expect.rtol"),
+    (["sweep", "{d}/inline.yaml", "--axis", "expect.rtol=[1,2]"], "--axis expect.rtol"),
+    (["tune", "{d}/tune.yaml", "--set", "base.expect.rtol=1"], "--set base.expect.rtol"),
+    (["tune", "{d}/tune.yaml", "--set", "expect.rtol=1"], "--set expect.rtol"),
+    (["falsify", "{d}/falsify.yaml", "--set", "base.expect.atol=1"], "--set base.expect.atol"),
+])
+def test_an_override_of_the_expectations_is_refused(runner, tmp_path, argv, option):
+    """``expect:`` is what `wmrctl check` compares against, read from the file; no run
+    reads it, so an override of it changed nothing but the folder's name (it ran, exit 0,
+    in every command)."""
+    _files(tmp_path)
+    root = Path(__file__).resolve().parent.parent
+    out = tmp_path / "r"
+    res = runner.invoke(app, [a.format(d=tmp_path, root=root) for a in argv] + ["-o", str(out)])
+    assert res.exit_code == 2, res.output
+    assert f"{option}: {EXPECT}" in " ".join(res.output.split())
+    assert not out.exists() or not any(out.iterdir())
+
+
+def test_an_axis_of_the_expectations_in_a_sweep_file_is_named_at_its_line(runner, tmp_path):
+    (tmp_path / "sw.yaml").write_text(yaml.safe_dump(
+        {"name": "sw", "base": {"controller": {"type": "dsc"}, **SHORT}, "axes": {"grid": {"expect.rtol": [1, 2]}}},
+        sort_keys=False))
+    res = runner.invoke(app, ["sweep", str(tmp_path / "sw.yaml"), "-o", str(tmp_path / "r")])
+    assert res.exit_code == 2, res.output
+    line = _line_of(tmp_path / "sw.yaml", "expect.rtol")
+    assert f"sw.yaml:{line}: axes.grid.expect.rtol: {EXPECT}" in " ".join(res.output.split())
+
+
+def _line_of(path: Path, text: str) -> int:
+    return next(i for i, ln in enumerate(path.read_text().splitlines(), 1) if text in ln)

@@ -18,7 +18,7 @@ from pydantic import BaseModel, ValidationError
 
 from . import guards, limits, messages, nodes
 from .document import ConfigError, Document
-from .overrides import key_loc, map_key, override, parse_value, set_dotted, set_path  # noqa: F401 (re-exported)
+from .overrides import key_loc, map_key, override, parse_value, refuse_expect, set_dotted, set_path  # noqa: F401 (re-exported)
 
 
 _where = messages.where

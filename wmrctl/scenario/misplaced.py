@@ -66,7 +66,7 @@ def search(assignment: str, kind: str, file_keys, scenario_keys) -> str | None:
     """A scenario field at the top of a ``tune`` or ``falsify`` file's ``--set``
     (``plant.M=3``): the key goes under ``base.``."""
     key, raw, parts = _split(assignment)
-    if parts[0] in file_keys or parts[0] not in scenario_keys:
+    if parts[0] in file_keys or parts[0] not in scenario_keys or parts[0] == "expect":   # expect: refused as such
         return None
     return (f"--set {key}: --set in {kind} sets a key of the {kind} file; {parts[0]} is a field of its base scenario: "
             f"write --set base.{key}={raw or 'VALUE'}")

@@ -40,7 +40,17 @@ def set_dotted(data: dict, assignment: str, root: type[BaseModel] | None = None)
         raise ConfigError(None, [f"--set {assignment!r}: value is not valid YAML{why}"]) from None
     if isinstance(value, float) and not math.isfinite(value):
         raise ConfigError(None, [f"--set {assignment!r}: {value} is not a finite number"])
+    refuse_expect(key.split("."), f"--set {key}")
     set_path(data, key, value, origin=f"--set {key}", parts=[str(p) for p in key_loc(key, root, data)])
+
+
+def refuse_expect(parts, origin: str) -> None:
+    """An override or an axis of ``expect`` (or a search's ``base.expect``): what `wmrctl
+    check` compares against, read from the file; no run reads it, so setting it would
+    change nothing but the names of the results."""
+    if list(parts[:1]) == ["expect"] or list(parts[:2]) == ["base", "expect"]:
+        raise ConfigError(None, [f"{origin}: expectations are read from the file by wmrctl check, and no run uses "
+                                 "them; edit the file's expect: block (wmrctl check --update rewrites it)"])
 
 
 def set_path(data: dict, key: str, value: Any, origin: str | None = None, parts: list[str] | None = None) -> None:

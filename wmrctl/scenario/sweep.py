@@ -220,8 +220,10 @@ def apply(base: dict, values: dict[str, Any], origins: dict[str, str] | None = N
             if "k_projection" in ctrl and new_type.startswith("nndsc"):
                 data["controller"]["k_projection"] = copy.deepcopy(ctrl["k_projection"])
     for key, value in values.items():
+        origin = (origins or {}).get(key, f"axis {key}")
+        yamlio.refuse_expect(key.split("."), origin)
         if key != "controller.type":
-            yamlio.set_path(data, key, value, origin=(origins or {}).get(key, f"axis {key}"))
+            yamlio.set_path(data, key, value, origin=origin)
         else:
             data.setdefault("controller", {})["type"] = value
     return data
