@@ -51,6 +51,7 @@ def main() -> None:
         mods = heavy_imports(args[3:])
         print(f"{name:36s} {t:10.3f} {t / base:16.1f}x  {', '.join(mods) or 'none'}")
     exit_freeze()
+    blas_threads()
 
 
 # The console script, run with its exit handler that freezes the collector left out.
@@ -80,6 +81,52 @@ def exit_freeze(runs: int = 9) -> None:
     ma, mb = statistics.median(a), statistics.median(b)
     print(f"{'simulate --no-plots, exit freeze':36s} {ma:10.3f}   without it {mb:.3f} s: "
           f"{mb - ma:.3f} s saved (median of {runs}, interleaved)")
+
+
+def _run(args: list[str], env: dict) -> tuple[float, float]:
+    """Wall and CPU (user + system, of the process and every child it waited for) seconds."""
+    import os
+    import resource
+
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    subprocess.run(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True, env={**os.environ, **env})
+    t = time.perf_counter() - t0
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return t, (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
+
+
+def blas_threads(runs: int = 9) -> None:
+    """What one OpenBLAS thread per process (the console script's default) saves against
+    OpenBLAS's own default, one thread per core (``OPENBLAS_NUM_THREADS`` set to the core
+    count): ``simulate`` of configs/example.yaml with and without figures, interleaved."""
+    import os
+    import tempfile
+
+    cfg = str(ROOT / "configs" / "example.yaml")
+    cores = {"OPENBLAS_NUM_THREADS": str(os.cpu_count() or 1)}
+    clean = {k: v for k, v in os.environ.items() if k not in ("OPENBLAS_NUM_THREADS", "GOTO_NUM_THREADS",
+                                                               "OMP_NUM_THREADS")}
+    with tempfile.TemporaryDirectory() as out:
+        for label, extra in (("simulate --no-plots", ["--no-plots"]), ("simulate (figures)", [])):
+            args = [sys.executable, "-m", "wmrctl", "simulate", cfg, "-o", out, *extra]
+            saved = os.environ.copy()
+            os.environ.clear()
+            os.environ.update(clean)
+            try:
+                _run(args, {}), _run(args, cores)        # caches warm
+                one, per_core = [], []
+                for _ in range(runs):
+                    one.append(_run(args, {}))
+                    per_core.append(_run(args, cores))
+            finally:
+                os.environ.clear()
+                os.environ.update(saved)
+            md = statistics.median
+            w1, c1 = md(t for t, _ in one), md(c for _, c in one)
+            wn, cn = md(t for t, _ in per_core), md(c for _, c in per_core)
+            print(f"{label + ', 1 BLAS thread':36s} {w1:10.3f}   {cn - c1:.3f} s less CPU ({c1:.2f} against {cn:.2f}), "
+                  f"wall {wn:.3f} s with {cores['OPENBLAS_NUM_THREADS']} (median of {runs}, interleaved)")
 
 
 if __name__ == "__main__":

@@ -1,8 +1,11 @@
 """The console script's way out: the collector is frozen by the last exit handler, and
 nothing a command prints or writes is lost for it, nor is its exit code changed."""
+import os
 import subprocess
 import sys
 from pathlib import Path
+
+import pytest
 
 from wmrctl.cli import app
 
@@ -46,3 +49,39 @@ def test_the_collector_is_frozen_after_the_other_exit_handlers():
     assert out.returncode == 0, out.stderr
     (line,) = [ln for ln in out.stdout.decode().splitlines() if ln.startswith("frozen ")]
     assert int(line.split()[1]) > 10_000
+
+
+@pytest.mark.parametrize("given", [{}, {"OPENBLAS_NUM_THREADS": "3"}, {"GOTO_NUM_THREADS": "2"},
+                                   {"OMP_NUM_THREADS": "4"}])
+def test_one_blas_thread_unless_the_user_set_a_count(monkeypatch, given):
+    """Unset: OpenBLAS gets one thread.  Any of the variables OpenBLAS reads set: the
+    environment is left exactly as the user gave it."""
+    from wmrctl import _entry
+
+    for v in _entry.BLAS_THREAD_VARS:
+        monkeypatch.delenv(v, raising=False)
+    for k, v in given.items():
+        monkeypatch.setenv(k, v)
+    _entry._one_blas_thread()
+    want = given or {"OPENBLAS_NUM_THREADS": "1"}
+    assert {v: os.environ[v] for v in _entry.BLAS_THREAD_VARS if v in os.environ} == want
+
+
+@pytest.mark.skipif(not Path("/proc/self/task").is_dir(), reason="counts threads through /proc (Linux)")
+def test_numpy_starts_no_blas_thread_under_the_console_script():
+    """Through the console script's start (numpy imported after it), the process has one
+    thread: OpenBLAS started none of its own.  Imported the same way without that start
+    and with 2 threads asked, it has more (so the count does see OpenBLAS's threads)."""
+    import numpy  # noqa: F401 - only to know numpy's BLAS is OpenBLAS
+    count = "import numpy, os; print(len(os.listdir('/proc/self/task')))"
+    env = {k: v for k, v in os.environ.items() if k not in ("OPENBLAS_NUM_THREADS", "GOTO_NUM_THREADS",
+                                                           "OMP_NUM_THREADS")}
+    ours = subprocess.run([sys.executable, "-c", "import wmrctl._entry as e; e._one_blas_thread(); " + count],
+                          capture_output=True, text=True, env=env, timeout=60)
+    assert ours.returncode == 0, ours.stderr
+    assert int(ours.stdout) == 1
+    two = subprocess.run([sys.executable, "-c", count], capture_output=True, text=True,
+                         env={**env, "OPENBLAS_NUM_THREADS": "2"}, timeout=60)
+    if int(two.stdout) == 1:
+        pytest.skip("this numpy's BLAS starts no threads of its own")
+    assert int(two.stdout) == 2

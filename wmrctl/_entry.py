@@ -51,12 +51,31 @@ def _freeze_at_exit() -> None:
     gc.freeze()
 
 
+# What OpenBLAS reads for its thread count, in its order; any of them set is the user's choice.
+BLAS_THREAD_VARS = ("OPENBLAS_NUM_THREADS", "GOTO_NUM_THREADS", "OMP_NUM_THREADS")
+
+
+def _one_blas_thread() -> None:
+    """One OpenBLAS thread per process, unless the user set a thread count.
+
+    numpy's OpenBLAS starts one thread per core when numpy is imported, and those threads
+    spin for about 0.1 s of CPU waiting for work that never comes: this project's arrays
+    are elementwise or tiny, and its parallelism is its own worker processes (sweeps,
+    figures), each of which would start its own set.  On 2 cores that spinning took CPU
+    from the drawing workers and the sweep workers; ``python bench/bench_startup.py``
+    prints what it costs.  Set before numpy is imported; inherited by every worker.
+    One thread also keeps any BLAS sum in one order, run to run."""
+    if not any(v in os.environ for v in BLAS_THREAD_VARS):
+        os.environ["OPENBLAS_NUM_THREADS"] = "1"
+
+
 def main() -> None:
     import atexit
 
     from ._process import SIGNALS, Interrupted, Terminated
 
     atexit.register(_freeze_at_exit)
+    _one_blas_thread()
 
     for s in (signal.SIGINT, signal.SIGTERM):
         signal.signal(s, _raise)
