@@ -200,3 +200,66 @@ def test_an_internal_error_is_exit_70_with_one_line_and_nothing_kept(runner, tmp
     assert "nothing was kept" in res.output
     assert ("Traceback" in res.output) == debug
     assert not (tmp_path / "r").exists() or not any((tmp_path / "r").iterdir())
+
+
+def _sweep_through_a_pipe(tmp_path, **env):
+    import os
+    import subprocess
+    import sys
+
+    e = {k: v for k, v in os.environ.items() if k not in ("COLUMNS", "LINES")}
+    cmd = [sys.executable, "-m", "wmrctl", "sweep", str(ROOT / "configs" / "sweeps" / "check-robustness-small.yaml"),
+           "-o", str(tmp_path), "--no-plots"]
+    res = subprocess.run(cmd, capture_output=True, text=True, env={**e, **env}, cwd=ROOT, timeout=300)
+    assert res.returncode == 0, res.stderr
+    return res.stdout.splitlines()
+
+
+ROW = "controller.type=nndsc-obs, plant.k_scale=0.5, plant.c_scale=0.5"
+
+
+def test_off_a_terminal_tables_keep_their_rows_whole(tmp_path):
+    """Through a pipe (a file, a CI log) with no COLUMNS, a table row is one line: the
+    job's values, 66 characters, and the progress line's last column are not cut (rich
+    would wrap both at 80 columns)."""
+    lines = _sweep_through_a_pipe(tmp_path)
+    assert any(ROW in ln and "job-00008" in ln for ln in lines)
+    assert any(ln.startswith("check-robustness-small") and ln.rstrip().endswith("left 0:00:00") for ln in lines)
+    assert max(map(len, lines)) > 80
+
+
+def test_columns_given_is_the_width(tmp_path):
+    """COLUMNS=70 is obeyed off a terminal too: no line is longer (but the folder's path,
+    printed whole on the last line to be copied), and the row wraps."""
+    lines = _sweep_through_a_pipe(tmp_path, COLUMNS="70")
+    assert lines[-1].startswith(str(tmp_path))
+    assert max(map(len, lines[:-1])) <= 70
+    assert not any(ROW in ln for ln in lines)
+
+
+class _Stream:
+    def __init__(self, tty=False, closed=False):
+        self.tty, self.closed = tty, closed
+
+    def isatty(self):
+        if self.closed:
+            raise ValueError("I/O operation on closed file")
+        return self.tty
+
+
+@pytest.mark.parametrize("stream, columns, want", [
+    (_Stream(tty=True), None, None),            # a terminal: its own size
+    (_Stream(), None, "unlimited"),             # a pipe or a file
+    (_Stream(), "120", None),                   # COLUMNS given: rich reads it
+    (_Stream(closed=True), None, "unlimited"),  # a closed stream: no error here
+    (None, None, "unlimited"),                  # no stream at all (pythonw)
+])
+def test_width_rule(monkeypatch, stream, columns, want):
+    import importlib
+
+    app_mod = importlib.import_module("wmrctl.cli.app")
+
+    monkeypatch.delenv("COLUMNS", raising=False)
+    if columns:
+        monkeypatch.setenv("COLUMNS", columns)
+    assert app_mod._width(stream) == (app_mod.UNLIMITED if want == "unlimited" else None)

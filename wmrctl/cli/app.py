@@ -51,9 +51,25 @@ def _sane_terminal_size() -> None:
             del os.environ[var]
 
 
+def _width(stream) -> Optional[int]:
+    """The width to print at: the terminal's (or ``COLUMNS``) on a terminal; off one (a
+    file, a pipe, a CI log) with no ``COLUMNS``, no limit, so that a table keeps each row
+    on one line and a sentence is not cut, where rich would wrap both at 80 columns."""
+    if os.environ.get("COLUMNS"):
+        return None
+    try:
+        if stream is not None and stream.isatty():
+            return None
+    except (OSError, ValueError):          # a closed stream
+        pass
+    return UNLIMITED
+
+
+UNLIMITED = 10_000   # columns: wider than any table or line wmrctl prints
+
 _sane_terminal_size()
-console = Console(highlight=False)
-err = Console(stderr=True, highlight=False, soft_wrap=True)
+console = Console(highlight=False, width=_width(sys.stdout))
+err = Console(stderr=True, highlight=False, soft_wrap=True, width=_width(sys.stderr))
 
 
 
