@@ -383,3 +383,21 @@ def test_a_legend_moved_beside_the_panels_keeps_the_gaps_between_them():
     legend_above(fig, axes)
     assert axes[0, 2].get_position().x1 < right - 0.1      # the legend went to the right
     np.testing.assert_allclose(gaps(), before, rtol=1e-9)
+
+
+def test_no_two_roles_share_a_colour():
+    """Every controller colour, every colour of further runs, the reference's and the red
+    of a run that is not ok are told apart: pairwise RGB distance at least 0.25 (of 1.73
+    across the cube; the closest pair of matplotlib's tab10, gray and brown, is 0.26).
+    Before, the sixth further run was drawn in the outcome red."""
+    import itertools
+    import math
+
+    from matplotlib.colors import to_rgb
+
+    from wmrctl.outputs.figures.common import CONTROLLER_COLOURS, EXTRA_COLOURS, OUTCOME_COLOUR, REF_COLOUR
+
+    roles = {**CONTROLLER_COLOURS, **{f"run {i + 1}": c for i, c in enumerate(EXTRA_COLOURS)},
+             "reference": REF_COLOUR, "not ok": OUTCOME_COLOUR}
+    for (a, ca), (b, cb) in itertools.combinations(roles.items(), 2):
+        assert math.dist(to_rgb(ca), to_rgb(cb)) >= 0.25, (a, b)

@@ -19,7 +19,7 @@ FORMATS = ("png", "svg", "pdf")
 
 # one colour per controller, everywhere (tracking, errors, sweeps)
 CONTROLLER_COLOURS = {"dsc": "#1f77b4", "dsc-obs": "#17becf", "nndsc": "#ff7f0e", "nndsc-obs": "#2ca02c"}
-EXTRA_COLOURS = ("#9467bd", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#d62728")
+EXTRA_COLOURS = ("#9467bd", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#393b79")  # none is a controller's, the reference's or the outcome red
 REF_COLOUR = "k"
 OUTCOME_COLOUR = "#d62728"
 
