@@ -202,3 +202,17 @@ def test_a_set_that_an_experiments_variants_set_themselves_is_refused(runner, tm
     assert res.exit_code == 2, res.output
     assert "5.2-robustness" in res.output and "--set plant.k_scale" in res.output and "k,c x2" in res.output
     assert not (tmp_path / "r").exists() or not any((tmp_path / "r").iterdir())
+
+
+def test_the_terminal_table_says_the_verdict_in_words(runner, tmp_path):
+    """Off a terminal the ratio's colour is lost: each claim's row says ``yes`` or ``no``
+    for 1/3 <= measured/paper <= 3, recomputed here from the row's own two numbers."""
+    res = runner.invoke(app, ["reproduce", "--configs", str(PAPER), "-o", str(tmp_path), "--no-plots"])
+    assert res.exit_code == 0, res.output
+    rows = [ln for ln in res.output.splitlines() if re.match(r"^│ 5\.[123] ", ln)]
+    assert len(rows) == len(CLAIMS)
+    for ln in rows:
+        paper, measured, _, verdict = (c.strip() for c in ln.strip("│ ").split("│")[1:])
+        ratio = float(measured) / float(paper)     # 4 digits: the shipped ratios are far from 1/3 and 3
+        assert verdict == ("yes" if 1 / 3 <= ratio <= 3 else "no"), ln
+    assert {ln.strip("│ ").split("│")[-1].strip() for ln in rows} == {"yes", "no"}   # the shipped set has both

@@ -160,13 +160,15 @@ def reproduce(
         with console.status("running the paper's experiments 5.1, 5.2, 5.3"):
             folder, done, tm = reproduce_to_folder(config_dir, results_dir, set_, sys.argv, not no_plots,
                                                    format_, drawer)
-        table = Table(title="paper vs wmrctl", header_style="bold")
-        for col in ("claim", "paper", "measured", "ratio"):
+        table = Table(title="paper vs wmrctl", header_style="bold",
+                      caption="ratio = measured / paper; within x3: 1/3 <= ratio <= 3 (outside it: docs/paper.md)")
+        for col in ("claim", "paper", "measured", "ratio", "within x3"):
             table.add_column(col, justify="left" if col == "claim" else "right")
         for row in claims_table(done):
             c = row["claim"]
             style = "" if row["within3"] else "[yellow]"
-            table.add_row(f"{c.section} {c.what}", f"{c.paper:g}", f"{row['measured']:.4g}", f"{style}{row['ratio']:.3g}")
+            table.add_row(f"{c.section} {c.what}", f"{c.paper:g}", f"{row['measured']:.4g}", f"{style}{row['ratio']:.3g}",
+                          "yes" if row["within3"] else "[bold yellow]no[/]")
         console.print(table)
         for what, ok, ev in orderings(done):
             console.print(f"{'[green]holds[/]' if ok else '[red]fails[/]'}  {what}: {ev}")
