@@ -99,6 +99,18 @@ def test_init_copies_every_config_and_the_copies_validate(runner, tmp_path):
     assert not [p for p in dest.rglob("*") if p.name.startswith(".")]  # no temporary file left
 
 
+def test_init_help_names_every_top_level_entry_it_copies():
+    """``wmrctl init --help`` lists what it copies: every file and folder at the top of the
+    shipped configs (its first version listed three of the five)."""
+    import typer
+
+    doc = typer.main.get_command(app).commands["init"].help
+    tops = {rel.parts[0] + ("/" if len(rel.parts) > 1 else "") for rel in map(Path, shipped_files())}
+    assert tops == {"example.yaml", "paper/", "robot/", "search/", "sweeps/"}
+    missing = [t for t in sorted(tops) if t not in doc]
+    assert not missing, f"init's help does not name {missing}: {doc!r}"
+
+
 def test_init_never_overwrites_and_copies_nothing_when_any_file_exists(runner, tmp_path):
     dest = tmp_path / "mine"
     (dest / "paper").mkdir(parents=True)

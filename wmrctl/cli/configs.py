@@ -80,7 +80,7 @@ def schema(
 def init(
     folder: Annotated[Path, typer.Argument(help="Folder to copy the configs into (created if needed).")],
 ):
-    """Copy the shipped configs (example.yaml, paper/, sweeps/) into FOLDER to edit.
+    """Copy the shipped configs (example.yaml, paper/, robot/, search/, sweeps/) into FOLDER to edit.
 
     Nothing is overwritten: if any of the files exists already, nothing is copied and
     the command exits 2.
