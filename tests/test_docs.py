@@ -334,3 +334,38 @@ def test_defaults_quoted_in_the_docs_are_the_schemas():
     assert len(quoted) >= 4, quoted
     for name, value in quoted:
         assert metrics.model_fields[name].default == float(value), f"results.md: metrics.{name} = {value}"
+
+
+def _named_paths(text: str) -> set[str]:
+    """Repository paths the text names (``configs/robot/x.yaml``, ``bench/kproj_evidence.py``,
+    ``tests/test_api.py``, ``wmrctl/engine/``), without placeholders (``<...>``, ``*``)."""
+    found = re.findall(r"(?<![\w/.~$-])((?:configs|bench|tests|wmrctl)/[^\s`'\"()\[\],;:|]*)", text)
+    found = {p.rstrip(".") for p in found}
+    return {p for p in found if not re.search(r"[<>*]|/x\.yaml$|numba-$", p)}
+
+
+@pytest.mark.parametrize("doc", DOCS, ids=lambda p: p.relative_to(ROOT).as_posix())
+def test_every_repository_path_and_test_the_docs_name_exists(doc):
+    text = doc.read_text(encoding="utf-8")
+    missing = sorted(p for p in _named_paths(text) if not (ROOT / p).exists())
+    for file, name in re.findall(r"(tests/test_\w+\.py)::(\w+)", text):
+        if not re.search(rf"^(?:async )?def {name}\b", (ROOT / file).read_text(encoding="utf-8"), flags=re.M):
+            missing.append(f"{file}::{name}")
+    assert not missing, f"{doc.name} names what does not exist: {missing}"
+
+
+def test_path_checker_sees_a_moved_file():
+    assert _named_paths("`configs/paper/nominal-dsc.yaml`, tests/test_<module>.py, `configs/x.yaml`, "
+                        "configs/gone.yaml. (`bench/RESULTS-*.txt`)") == {"configs/paper/nominal-dsc.yaml", "configs/gone.yaml"}
+
+
+def test_equation_map_names_real_functions():
+    """Every ``package/module.name`` of docs/paper.md's equation map is importable."""
+    import importlib
+
+    table = (ROOT / "docs" / "paper.md").read_text(encoding="utf-8").split("## Interpretations")[0]
+    refs = re.findall(r"`((?:physics|engine|scenario|outputs|experiments)/[\w/]+)\.(\w+)`", table)
+    assert len(refs) >= 20, refs
+    bad = [f"{mod}.{name}" for mod, name in refs
+           if not hasattr(importlib.import_module("wmrctl." + mod.replace("/", ".")), name)]
+    assert not bad, f"docs/paper.md's equation map names what does not exist: {bad}"
