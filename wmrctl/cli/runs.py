@@ -32,6 +32,11 @@ def runs(
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON for scripts instead of a table.")] = False,
 ):
     """List results folders (read from their manifests; no index to keep in sync)."""
+    with guarded():
+        _runs(results_dir, name, since, outcome, command, as_json)
+
+
+def _runs(results_dir, name, since, outcome, command, as_json) -> None:
     from rich.table import Table
 
     from ..outputs.catalog import NotARun, find, record, select
@@ -83,20 +88,24 @@ def show(
 ):
     """A results folder: its manifest, metrics and resolved config (values that differ from
     the shipped defaults are highlighted)."""
-    import yaml
+    with guarded():
+        _show(run, results_dir, as_json)
+
+
+def _show(run, results_dir, as_json) -> None:
     from rich.table import Table
 
     from ..outputs.catalog import NotARun, command_of, metric_rows, read_manifest, resolve
     from ..outputs.diffing import MISSING, flatten
+    from ..outputs.saved import read_yaml
 
     try:
         folder = resolve(run, results_dir)
         m = read_manifest(folder)
+        rows = metric_rows(folder, command_of(m))
+        cfg = read_yaml(folder / "config.yaml") or {}
     except NotARun as exc:
         _fail(str(exc))
-    rows = metric_rows(folder)
-    cfg_path = folder / "config.yaml"
-    cfg = yaml.safe_load(cfg_path.read_text(encoding="utf-8")) if cfg_path.is_file() else {}
     kind = command_of(m)
     if as_json:
         print_json({"folder": str(folder), "manifest": m, "metrics": rows, "config": cfg})
@@ -148,26 +157,30 @@ def diff(
 ):
     """What differs between two results folders: config as dotted paths with both values,
     then every metric's change per run, absolute and relative."""
-    import yaml
+    with guarded():
+        _diff(run_a, run_b, results_dir, as_json)
+
+
+def _diff(run_a, run_b, results_dir, as_json) -> None:
     from rich.table import Table
 
-    from ..outputs.catalog import NotARun, metric_rows, number, resolve
+    from ..outputs.catalog import NotARun, command_of, metric_rows, number, read_manifest, resolve
     from ..outputs.diffing import MISSING, config_changes, metric_deltas
+    from ..outputs.saved import read_yaml
     from ..scenario.metric_names import METRIC_COLUMNS
 
-    try:
-        fa, fb = resolve(run_a, results_dir), resolve(run_b, results_dir)
-    except NotARun as exc:
-        _fail(str(exc))
-
     def load(f):
-        p = f / "config.yaml"
-        cfg = yaml.safe_load(p.read_text(encoding="utf-8")) if p.is_file() else {}
-        rows = metric_rows(f)
+        kind = command_of(read_manifest(f))
+        cfg = read_yaml(f / "config.yaml")
+        rows = metric_rows(f, kind)
         label = "run" if rows and "run" in rows[0] else "job"
         return cfg or {}, {r.get(label, "?"): {k: number(r.get(k)) for k in METRIC_COLUMNS if k in r} for r in rows}
 
-    (ca, ma), (cb, mb) = load(fa), load(fb)
+    try:
+        fa, fb = resolve(run_a, results_dir), resolve(run_b, results_dir)
+        (ca, ma), (cb, mb) = load(fa), load(fb)
+    except NotARun as exc:
+        _fail(str(exc))
     if len(ma) == 1 and len(mb) == 1 and set(ma) != set(mb):
         # one run on each side (two simulate folders): compare them whatever their names
         (la, va), (lb, vb) = next(iter(ma.items())), next(iter(mb.items()))

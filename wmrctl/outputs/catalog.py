@@ -7,22 +7,17 @@ name does not start with the temporary prefix.
 """
 from __future__ import annotations
 
-import csv
-import json
 import math
+import os
 from collections import Counter
 from dataclasses import dataclass, field
 from datetime import datetime
 from pathlib import Path
 
 from .folders import TMP_PREFIX
+from .saved import KINDS, BadFile, NotARun, check_folder, command_of, read_manifest, read_table  # noqa: F401 (re-exported)
 
-KINDS = ("simulate", "compare", "sweep", "reproduce", "plot", "tune", "falsify")
 KEY_METRICS = ("ss_max_abs_error_phi", "ss_max_abs_error_v")
-
-
-class NotARun(ValueError):
-    """The path is not a results folder (no manifest, or a manifest that cannot be read)."""
 
 
 @dataclass
@@ -48,41 +43,10 @@ class RunRecord:
         }
 
 
-def read_manifest(folder: Path) -> dict:
-    p = Path(folder) / "manifest.json"
-    try:
-        data = json.loads(p.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise NotARun(f"{folder}: not a results folder (no manifest.json)") from None
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise NotARun(f"{folder}: manifest.json cannot be read ({exc})") from None
-    if not isinstance(data, dict):
-        raise NotARun(f"{folder}: manifest.json is not an object")
-    return data
-
-
-def command_of(manifest: dict) -> str:
-    """The command that wrote a folder: recorded as ``kind``; older folders: from argv."""
-    kind = manifest.get("kind")
-    if kind in KINDS:
-        return kind
-    for word in manifest.get("command") or []:
-        if word in KINDS:
-            return word
-    return "?"
-
-
-def read_table(path: Path) -> list[dict[str, str]]:
-    """Rows of a CSV file as dicts of text (empty list if it does not exist)."""
-    try:
-        with open(path, newline="", encoding="utf-8") as fh:
-            return list(csv.DictReader(fh))
-    except FileNotFoundError:
-        return []
-
-
 def number(text: str | None) -> float:
-    """A CSV cell as a float; empty means NaN (undefined)."""
+    """A CSV cell as a float; empty means NaN (undefined).  The tables are checked when
+    read (:func:`wmrctl.outputs.saved.read_table`), so a cell that is not a number is
+    text (a swept preset, a reason)."""
     if text is None or text == "":
         return math.nan
     try:
@@ -91,15 +55,27 @@ def number(text: str | None) -> float:
         return math.nan
 
 
-def metric_rows(folder: Path) -> list[dict[str, str]]:
+TABLES = (("metrics.csv", ("run", "outcome")), ("summary.csv", ("job", "outcome")),
+          ("comparison.csv", ("member", "outcome")), ("worst-case/metrics.csv", ("run", "outcome")))
+
+
+TABLE_OF = {"simulate": "metrics.csv", "compare": "metrics.csv", "sweep": "summary.csv", "tune": "comparison.csv",
+            "falsify": "worst-case/metrics.csv"}
+"""The results table every folder of a command has (reproduce has one per experiment, plot none)."""
+
+
+def metric_rows(folder: Path, kind: str | None = None) -> list[dict[str, str]]:
     """``metrics.csv`` (simulate, compare, reproduce), ``summary.csv`` (sweep),
     ``comparison.csv`` (tune: base and best on every member) or the worst case's
-    ``metrics.csv`` (falsify)."""
+    ``metrics.csv`` (falsify).  Given the folder's ``kind``, a folder without the table
+    that command writes is damaged (:class:`BadFile`)."""
     folder = Path(folder)
-    for name in ("metrics.csv", "summary.csv", "comparison.csv", "worst-case/metrics.csv"):
-        rows = read_table(folder / name)
+    for name, needs in TABLES:
+        rows = read_table(folder / name, needs)
         if rows:
             return rows
+    if kind in TABLE_OF:
+        raise BadFile(f"{folder / TABLE_OF[kind]}: missing or without rows (every {kind} folder has one)")
     return []
 
 
@@ -111,7 +87,7 @@ def record(folder: Path) -> RunRecord:
     """Read one results folder into a :class:`RunRecord`."""
     folder = Path(folder)
     m = read_manifest(folder)
-    rows = metric_rows(folder)
+    rows = metric_rows(folder, command_of(m))
     controllers = list(dict.fromkeys(r.get("controller", "") for r in rows if r.get("controller")))
     outcomes = dict(Counter(_outcome(r) for r in rows))
     key = {}
@@ -131,13 +107,18 @@ def record(folder: Path) -> RunRecord:
 def find(results_dir: Path) -> list[Path]:
     """Results folders directly under ``results_dir``, oldest first (by start time, then name)."""
     d = Path(results_dir)
-    if not d.is_dir():
-        raise NotARun(f"{results_dir}: not a directory")
+    try:
+        check_folder(d)
+    except NotARun:
+        from ..scenario import guards
+
+        why = guards.missing(d)
+        raise NotARun(f"{results_dir}: {why.replace('no such file', 'no such directory') if why else 'not a directory'}") from None
     out = []
     for p in sorted(d.iterdir()):
         if p.name.startswith(TMP_PREFIX) or not p.is_dir():
             continue
-        if (p / "manifest.json").is_file():
+        if os.path.lexists(p / "manifest.json"):   # a damaged one too: record() says what is wrong with it
             out.append(p)
     return out
 
@@ -176,18 +157,20 @@ def resolve(spec: str | Path, results_dir: Path) -> Path:
     """A run given as a path, or as a folder name (or unique prefix or suffix) under
     ``results_dir``."""
     p = Path(spec)
-    if (p / "manifest.json").is_file():
+    if os.path.lexists(p / "manifest.json"):   # damaged or not: the reader says what is wrong with it
         return p
     d = Path(results_dir)
     cand = d / str(spec)
-    if (cand / "manifest.json").is_file():
+    if os.path.lexists(cand / "manifest.json"):
         return cand
-    if d.is_dir():
+    if d.is_dir() and str(spec):
         hits = [f for f in find(d) if f.name.startswith(str(spec)) or f.name.endswith(str(spec))]
         if len(hits) == 1:
             return hits[0]
         if len(hits) > 1:
             raise NotARun(f"{spec}: matches {len(hits)} folders under {d}: " + ", ".join(h.name for h in hits[:5]))
+    if os.path.lexists(p):      # there, but not a results folder: a file, a link loop, a folder of folders
+        read_manifest(p)
     raise NotARun(f"{spec}: no results folder of that name (looked in {d} too)")
 
 

@@ -43,6 +43,7 @@ import numpy as np
 
 from .._version import __version__
 from .atomic import WriteError, atomic_write_text, fsync_dir, rename_noreplace, sync_tree
+from .saved import RESULTS_FORMAT
 from ..scenario import guards
 
 TMP_PREFIX = ".tmp-"
@@ -130,6 +131,7 @@ def package_versions() -> dict[str, str]:
 
 def manifest(command: list[str], started: datetime, timings: dict, extra: dict | None = None) -> dict:
     m = {
+        "format": RESULTS_FORMAT,   # the folder's layout: readers refuse a format newer than theirs
         "wmrctl_version": __version__,
         "git_commit": git_commit(),
         "python": sys.version.split()[0],

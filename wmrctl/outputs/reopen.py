@@ -9,10 +9,9 @@ import math
 import re
 from pathlib import Path
 
-import numpy as np
-
 from .catalog import command_of, metric_rows, number, read_manifest
 from .result import Result, Results
+from .saved import BadFile, NotARun, read_columns, read_yaml  # noqa: F401 (BadFile, read_columns: re-exported)
 
 SKIP = {"run", "job", "controller", "status", "outcome", "outcome_t", "reason", "experiment", "label"}
 
@@ -20,26 +19,6 @@ SKIP = {"run", "job", "controller", "status", "outcome", "outcome_t", "reason", 
 def slug(label: str) -> str:
     """File-name form of a run label (``nndsc k,c x2`` -> ``nndsc_k_c_x2``)."""
     return re.sub(r"[^A-Za-z0-9._-]+", "_", label).strip("_") or "run"
-
-
-class BadFile(ValueError):
-    """A results file that cannot be read back (cut off, edited, not ours)."""
-
-
-def read_columns(path: Path) -> dict[str, np.ndarray]:
-    """A ``timeseries.csv``: header line, then numbers; empty cells are NaN."""
-    try:
-        with open(path, encoding="utf-8") as fh:
-            names = fh.readline().rstrip("\n").split(",")
-            rows = [ln.rstrip("\n").split(",") for ln in fh if ln.strip()]
-        cols = {}
-        for j, name in enumerate(names):
-            cols[name] = np.array([float(r[j]) if r[j] != "" else math.nan for r in rows], dtype=float)
-    except (OSError, UnicodeDecodeError, ValueError, IndexError) as exc:
-        raise BadFile(f"{path}: cannot be read as a time series ({type(exc).__name__}: {exc})") from None
-    if "t" not in cols or cols["t"].size == 0 or any(c.size != cols["t"].size for c in cols.values()):
-        raise BadFile(f"{path}: not a complete time series (no samples, or rows of different lengths)")
-    return cols
 
 
 def _metrics_of(row: dict[str, str]) -> dict[str, float]:
@@ -56,11 +35,20 @@ def _result(label: str, ts_path: Path, row: dict[str, str] | None, folder: Path,
 
 
 def _yaml(p: Path):
-    import yaml
+    return read_yaml(p)
 
-    if not p.is_file():
-        return None
-    return yaml.safe_load(p.read_text(encoding="utf-8"))
+
+def _rows(folder: Path, kind: str) -> list[dict[str, str]]:
+    """The folder's results table; a folder of ``kind`` without one is damaged."""
+    return metric_rows(folder, kind)
+
+
+def _series(folder: Path, name: str) -> Path:
+    """The time series file of a run the results table lists: it must be there."""
+    p = folder / name
+    if not p.exists() and not p.is_symlink():
+        raise BadFile(f"{p}: missing (the results table lists its run)")
+    return p
 
 
 def _config(folder: Path):
@@ -75,21 +63,23 @@ def open_folder(folder: Path | str) -> Result | Results:
     kind = command_of(manifest)
     cfg = _config(folder)
     if kind == "simulate":
-        rows = metric_rows(folder)
-        row = rows[0] if rows else None
-        return _result(row.get("run", folder.name) if row else folder.name, folder / "timeseries.csv", row, folder, cfg)
+        rows = _rows(folder, kind)
+        if len(rows) != 1:
+            raise BadFile(f"{folder / 'metrics.csv'}: {len(rows)} rows; a simulate folder has one run")
+        row = rows[0]
+        return _result(row["run"], _series(folder, "timeseries.csv"), row, folder, cfg)
     if kind == "compare":
-        rows = metric_rows(folder)
-        runs = [_result(r["run"], folder / f"timeseries-{slug(r['run'])}.csv", r, folder,
+        rows = _rows(folder, kind)
+        runs = [_result(r["run"], _series(folder, f"timeseries-{slug(r['run'])}.csv"), r, folder,
                         _yaml(folder / f"scenario-{slug(r['run'])}.yaml"))
-                for r in rows if (folder / f"timeseries-{slug(r['run'])}.csv").is_file()]
+                for r in rows]
         return Results("compare", runs, [_typed(r) for r in rows], folder)
     if kind == "sweep":
-        rows = metric_rows(folder)
+        rows = _rows(folder, kind)
         runs = []
         for r in rows:
-            p = folder / "timeseries" / f"{r.get('job')}.csv"
-            if p.is_file():
+            p = folder / "timeseries" / f"{slug(r['job'])}.csv"   # saved with --save-timeseries only
+            if p.exists() or p.is_symlink():
                 runs.append(_result(r["job"], p, r, folder))
         return Results("sweep", runs, [_typed(r) for r in rows], folder)
     if kind == "reproduce":
@@ -102,14 +92,17 @@ def open_folder(folder: Path | str) -> Result | Results:
                 rows.append({"experiment": sub.name, **_typed(r)})
         return Results("reproduce", runs, rows, folder)
     if kind == "tune":
-        return Results("tune", [], [_typed(r) for r in metric_rows(folder)], folder)
+        return Results("tune", [], [_typed(r) for r in _rows(folder, kind)], folder)
     if kind == "falsify":
         sub = folder / "worst-case"
-        rows = metric_rows(folder)
+        rows = _rows(folder, kind)
         runs = [_result("worst-case", sub / "timeseries.csv", rows[0] if rows else None, sub, _yaml(folder / "worst-case.yaml"))] \
             if (sub / "timeseries.csv").is_file() else []
         return Results("falsify", runs, [_typed(r) for r in rows], folder)
-    raise ValueError(f"{folder}: written by {kind!r}, which cannot be read back as runs")
+    if kind == "?":
+        raise BadFile(f"{folder / 'manifest.json'}: says neither which command wrote the folder (kind) nor a command "
+                      "line that names one (command)")
+    raise NotARun(f"{folder}: written by wmrctl {kind}, which holds no runs to read back")
 
 
 def _typed(row: dict[str, str]) -> dict:
