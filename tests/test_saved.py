@@ -119,6 +119,16 @@ CASES = [
     ("manifest-unknown-kind", lambda f: _manifest(f, lambda m: {**m, "kind": "simulate2", "wmrctl_version": "9.0"}),
      r"manifest\.json:\d+: kind: 'simulate2' is not a command this wmrctl \(.*\) writes \(simulate, .*\); the folder "
      r"was written by wmrctl 9\.0"),
+    # three more of the class, found after the fix (row 192)
+    ("metrics-nul-byte", lambda f: _edit(f / "metrics.csv", lambda b: b.replace(b"dsc,ok", b"dsc\x00,ok")),
+     r"metrics\.csv:2:16: control character '\\x00' \(the file is not text wmrctl wrote\)"),
+    ("ts-time-inf", lambda f: _line(f / "timeseries.csv", 202, lambda s: "inf" + s[s.index(","):]),
+     r"timeseries\.csv:202: column 't': inf is not a finite number; the sample times must increase"),
+    ("manifest-key-twice", lambda f: _edit(f / "manifest.json", lambda b: b.replace(b'"kind": "simulate"',
+                                                                                   b'"kind": "simulate", "kind": "sweep"')),
+     r"manifest\.json:\d+: key 'kind' is given twice in one object"),
+    ("manifest-kind-of-other-files", lambda f: _manifest(f, lambda m: {**m, "kind": "sweep"}),
+     r"summary\.csv: missing or without rows \(every sweep folder has one\)"),
 ]
 
 

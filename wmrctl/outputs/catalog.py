@@ -67,15 +67,19 @@ TABLE_OF = {"simulate": "metrics.csv", "compare": "metrics.csv", "sweep": "summa
 def metric_rows(folder: Path, kind: str | None = None) -> list[dict[str, str]]:
     """``metrics.csv`` (simulate, compare, reproduce), ``summary.csv`` (sweep),
     ``comparison.csv`` (tune: base and best on every member) or the worst case's
-    ``metrics.csv`` (falsify).  Given the folder's ``kind``, a folder without the table
-    that command writes is damaged (:class:`BadFile`)."""
+    ``metrics.csv`` (falsify).  Given the folder's ``kind``, the table that command writes
+    is read, and a folder without it is damaged (:class:`BadFile`)."""
     folder = Path(folder)
+    if kind in TABLE_OF:
+        name = TABLE_OF[kind]
+        rows = read_table(folder / name, dict(TABLES)[name])
+        if not rows:
+            raise BadFile(f"{folder / name}: missing or without rows (every {kind} folder has one)")
+        return rows
     for name, needs in TABLES:
         rows = read_table(folder / name, needs)
         if rows:
             return rows
-    if kind in TABLE_OF:
-        raise BadFile(f"{folder / TABLE_OF[kind]}: missing or without rows (every {kind} folder has one)")
     return []
 
 

@@ -95,7 +95,16 @@ def read_text(path: Path) -> str:
     except UnicodeDecodeError as exc:
         line = raw[:exc.start].count(b"\n") + 1
         raise BadFile(f"{path}:{line}: not UTF-8 text (byte {exc.start})") from None
-    return text.replace("\r\n", "\n")
+    text = text.replace("\r\n", "\n")
+    bad = _CONTROL.search(text)
+    if bad:
+        line = text.count("\n", 0, bad.start()) + 1
+        col = bad.start() - (text.rfind("\n", 0, bad.start()) + 1) + 1
+        raise BadFile(f"{path}:{line}:{col}: control character {bad.group()!r} (the file is not text wmrctl wrote)")
+    return text
+
+
+_CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f]")
 
 
 def check_folder(folder: Path) -> Path:
@@ -135,10 +144,25 @@ MANIFEST_TYPES = {
 """The manifest keys readers use, and the type each must have when present."""
 
 
-def _json_line(text: str, key: str) -> int | None:
-    """The line of ``"key":`` in a JSON text (the first one), or ``None``."""
-    m = re.search(r'"' + re.escape(key) + r'"\s*:', text)
-    return text.count("\n", 0, m.start()) + 1 if m else None
+def _json_line(text: str, key: str, nth: int = 1) -> int | None:
+    """The line of the ``nth`` ``"key":`` in a JSON text, or ``None``."""
+    found = list(re.finditer(r'"' + re.escape(key) + r'"\s*:', text))
+    return text.count("\n", 0, found[nth - 1].start()) + 1 if len(found) >= nth else None
+
+
+class _Repeated(Exception):
+    def __init__(self, key: str):
+        self.key = key
+
+
+def _no_repeats(pairs: list) -> dict:
+    """A JSON object whose keys are all different (the ``json`` module keeps the last)."""
+    out: dict = {}
+    for k, v in pairs:
+        if k in out:
+            raise _Repeated(k)
+        out[k] = v
+    return out
 
 
 def _shown(v) -> str:
@@ -157,9 +181,12 @@ def read_manifest(folder: Path) -> dict:
         raise NotARun(f"{folder}: not a results folder (no manifest.json){hint}")
     text = read_text(p)
     try:
-        data = json.loads(text)
+        data = json.loads(text, object_pairs_hook=_no_repeats)
     except json.JSONDecodeError as exc:
         raise BadFile(f"{p}:{exc.lineno}:{exc.colno}: not valid JSON ({exc.msg})") from None
+    except _Repeated as exc:
+        line = _json_line(text, exc.key, nth=2)
+        raise BadFile(f"{p}{f':{line}' if line else ''}: key {exc.key!r} is given twice in one object") from None
     if not isinstance(data, dict):
         raise BadFile(f"{p}: expected a JSON object, found {type(data).__name__}")
     for key, (ok, what) in MANIFEST_TYPES.items():
