@@ -99,3 +99,64 @@ def test_sweep_without_a_folder_returns_rows(tmp_path, monkeypatch):
 def test_unknown_attribute_is_an_attribute_error():
     with pytest.raises(AttributeError):
         wmrctl.no_such_function  # noqa: B018
+
+
+DSC = str(ROOT / "configs" / "paper" / "nominal-dsc.yaml")
+SWEEP = str(ROOT / "configs" / "sweeps" / "gain-tuning.yaml")
+WRONG_TYPES = [
+    # (call, exception, the start of its message: the argument named, what it takes)
+    (lambda: wmrctl.simulate(["a.yaml"]), TypeError, "scenario: expected a Scenario, a path to a YAML file"),
+    (lambda: wmrctl.simulate(None), TypeError, "scenario: expected a Scenario"),
+    (lambda: wmrctl.simulate(""), ValueError, "scenario: an empty path"),
+    (lambda: wmrctl.simulate(DSC, overrides="controller.k1=3"), TypeError,
+     "overrides: expected a list of 'dotted.key=value' strings, got one string 'controller.k1=3'; write ['controller.k1=3']"),
+    (lambda: wmrctl.simulate(DSC, overrides={"controller.k1": 3}), TypeError,
+     "overrides: expected a list of 'dotted.key=value' strings, got a dict; write ['controller.k1=3']"),
+    (lambda: wmrctl.simulate(DSC, overrides=[5]), TypeError, "overrides[0]: expected a string, got int 5"),
+    (lambda: wmrctl.simulate(DSC, save_to=5), TypeError, "save_to: expected a path (str or pathlib.Path) or None, got int 5"),
+    (lambda: wmrctl.simulate(DSC, plots="no"), TypeError, "plots: expected True or False or None, got str 'no'"),
+    (lambda: wmrctl.load_scenario({"plant": {}}), TypeError, "path: expected a path (str or pathlib.Path), got dict"),
+    (lambda: wmrctl.load_scenario(DSC, overrides="x=1"), TypeError, "overrides: expected a list"),
+    (lambda: wmrctl.compare("dsc"), TypeError, "controllers: expected a list of controller names ('dsc', 'nndsc', ...), got one string 'dsc'"),
+    (lambda: wmrctl.compare([5]), TypeError, "controllers[0]: expected a string, got int 5"),
+    (lambda: wmrctl.compare({"dsc": 1}), TypeError, "controllers: expected a list of controller names ('dsc', 'nndsc', ...), got a dict"),
+    (lambda: wmrctl.compare(config=5), TypeError, "config: expected a path"),
+    (lambda: wmrctl.compare(["dsc"], plots="yes"), TypeError, "plots: expected True or False, got str 'yes'"),
+    (lambda: wmrctl.sweep({"axes": {}}), TypeError, "config: expected a path (str or pathlib.Path), got dict"),
+    (lambda: wmrctl.sweep(SWEEP, axes="controller.k1=[1]"), TypeError, "axes: expected a list of 'key=values' strings, got one string"),
+    (lambda: wmrctl.sweep(SWEEP, jobs=0), ValueError, "jobs: expected at least 1 worker process, got 0"),
+    (lambda: wmrctl.sweep(SWEEP, jobs="2"), TypeError, "jobs: expected a whole number of worker processes, got str '2'"),
+    (lambda: wmrctl.sweep(SWEEP, jobs=True), TypeError, "jobs: expected a whole number of worker processes, got bool True"),
+    (lambda: wmrctl.sweep(SWEEP, save_timeseries="no"), TypeError, "save_timeseries: expected True or False, got str 'no'"),
+    (lambda: wmrctl.open_run(5), TypeError, "folder: expected a path (str or pathlib.Path), got int 5"),
+    (lambda: wmrctl.find_runs(5), TypeError, "results_dir: expected a path"),
+    (lambda: wmrctl.find_runs(ROOT, outcome=5), TypeError, "outcome: expected a string or None, got int 5"),
+    (lambda: wmrctl.find_runs(ROOT, outcome="OK"), ValueError, "outcome 'OK': not an outcome; choose from ok, diverged"),
+    (lambda: wmrctl.find_runs(ROOT, command="simulat"), ValueError,
+     "command 'simulat': not a command that writes results folders; choose from simulate, compare"),
+]
+
+
+@pytest.mark.parametrize("call, exc, message", WRONG_TYPES, ids=[m.split(":")[0] + "-" + str(i) for i, (_, _, m) in enumerate(WRONG_TYPES)])
+def test_an_argument_of_the_wrong_type_is_named(call, exc, message, tmp_path, monkeypatch):
+    """Wrong types are refused before anything runs, naming the argument (was: a
+    ``TypeError`` from pathlib, ``AttributeError: 'int' object has no attribute 'lower'``,
+    overrides iterated letter by letter ("--set 'c': expected dotted.key=value"), ``plots='no'``
+    taken as true, ``jobs='2'`` failing inside the executor, ``find_runs(command='simulat')``
+    an empty list).  Reliability row 193."""
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(exc) as info:
+        call()
+    assert str(info.value).startswith(message), str(info.value)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_find_runs_skips_a_damaged_folder_with_a_warning(tmp_path):
+    """As ``wmrctl runs`` does: the readable folders are listed, the damaged one named."""
+    good = wmrctl.simulate(DSC, overrides=SHORT, save_to=tmp_path, plots=False).folder
+    bad = tmp_path / "20000101-000000-bad"
+    bad.mkdir()
+    (bad / "manifest.json").write_text('{"kind": 5}\n')
+    with pytest.warns(UserWarning, match=r"skipped: .*20000101-000000-bad/manifest\.json:1: kind: expected text, got 5"):
+        found = wmrctl.find_runs(tmp_path)
+    assert [r.folder for r in found] == [good]

@@ -190,3 +190,16 @@ def test_folder_names_of_list_overrides_keep_the_values_readable():
 
     assert run_name("gain-tuning", ["controller.k1=[5, 20]", "controller.k3=[5,20]"]) == "gain-tuning-k1=5,20-k3=5,20"
     assert run_name("x", ["a.b=q r"]) == "x-b=q_r"     # words stay apart
+
+
+@pytest.mark.parametrize("option, value, message", [
+    ("--command", "SIMULATE", "error: --command 'SIMULATE': not a command that writes results folders; choose from simulate, compare"),
+    ("--command", "simulat", "error: --command 'simulat': not a command that writes results folders"),
+    ("--outcome", "bogus", "error: --outcome 'bogus': not an outcome; choose from ok, diverged, adaptation_collapsed, lost_tracking, failed"),
+])
+def test_runs_filter_that_matches_nothing_by_its_name_is_an_error(tmp_path, option, value, message):
+    """A filter naming a command or outcome that does not exist is exit 2 (was: exit 0,
+    "0 results folder(s)", as if there were none).  Reliability row 194."""
+    res = invoke("runs", tmp_path, option, value)
+    assert res.exit_code == 2, res.output
+    assert res.output.startswith(message), res.output

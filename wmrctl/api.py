@@ -11,7 +11,8 @@ into the same objects.  See ``docs/api.md``.
 """
 from __future__ import annotations
 
-from collections.abc import Iterable
+import os
+from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Union
 
@@ -25,29 +26,94 @@ ScenarioLike = Union[Scenario, str, Path, dict]
 __all__ = ["load_scenario", "simulate", "compare", "sweep", "open_run", "find_runs", "Result", "Results"]
 
 
+def _shown(value) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _path(name: str, value, optional: bool = False) -> Path | None:
+    """An argument that names a file or folder: a ``str`` or ``os.PathLike``, not empty;
+    ``~`` is the user's home, as on the command line."""
+    if value is None and optional:
+        return None
+    if isinstance(value, bytes) or not isinstance(value, (str, os.PathLike)):
+        raise TypeError(f"{name}: expected a path (str or pathlib.Path){' or None' if optional else ''}, "
+                        f"got {type(value).__name__} {_shown(value)}")
+    if os.fspath(value) == "":
+        raise ValueError(f"{name}: an empty path")
+    return Path(value).expanduser()
+
+
+def _texts(name: str, value, what: str) -> list[str]:
+    """An argument that takes a list of strings (``overrides``, ``axes``, ``controllers``):
+    one string or a mapping is refused, since iterating it would give characters or keys."""
+    if value is None:
+        return []
+    if isinstance(value, (str, bytes)):
+        raise TypeError(f"{name}: expected a list of {what}, got one string {_shown(value)}; write [{value!r}]")
+    if isinstance(value, Mapping):
+        hint = f"; write {[f'{k}={v}' for k, v in value.items()]!r}" if what.startswith("'") else ""
+        raise TypeError(f"{name}: expected a list of {what}, got a {type(value).__name__}{hint}")
+    if not isinstance(value, Iterable):
+        raise TypeError(f"{name}: expected a list of {what}, got {type(value).__name__} {_shown(value)}")
+    items = list(value)
+    for i, x in enumerate(items):
+        if not isinstance(x, str):
+            raise TypeError(f"{name}[{i}]: expected a string, got {type(x).__name__} {_shown(x)}")
+    return items
+
+
+def _flag(name: str, value, optional: bool = False):
+    if value is None and optional:
+        return None
+    if not isinstance(value, bool):   # numpy's bool_ included by name below
+        if type(value).__name__ == "bool_":
+            return bool(value)
+        raise TypeError(f"{name}: expected True or False{' or None' if optional else ''}, got {type(value).__name__} "
+                        f"{_shown(value)}")
+    return value
+
+
+def _jobs(value) -> int:
+    import numbers
+
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise TypeError(f"jobs: expected a whole number of worker processes, got {type(value).__name__} {_shown(value)}")
+    if value < 1:
+        raise ValueError(f"jobs: expected at least 1 worker process, got {value}")
+    return int(value)
+
+
+_OVERRIDES = "'dotted.key=value' strings"
+
+
 def load_scenario(path: str | Path, overrides: Iterable[str] = ()) -> Scenario:
     """Read and validate a scenario file, with ``dotted.key=value`` overrides applied.
 
-    Raises :class:`wmrctl.scenario.loader.ConfigError` naming file, line and field."""
+    Raises :class:`wmrctl.scenario.loader.ConfigError` naming file, line and field; a
+    ``TypeError`` naming the argument given a value of the wrong type."""
     from .scenario.loader import load
 
-    return load(Path(path), Scenario, list(overrides))
+    return load(_path("path", path), Scenario, _texts("overrides", overrides, _OVERRIDES))
 
 
 def _scenario(s: ScenarioLike, overrides: Iterable[str]) -> Scenario:
-    overrides = list(overrides)
+    overrides = _texts("overrides", overrides, _OVERRIDES)
+    if not isinstance(s, (Scenario, Mapping, str, os.PathLike)):
+        raise TypeError(f"scenario: expected a Scenario, a path to a YAML file (str or pathlib.Path) or a mapping "
+                        f"of settings, got {type(s).__name__} {_shown(s)}")
     if isinstance(s, Scenario):
         if not overrides:
             return s
         s = s.model_dump(mode="json")
-    if isinstance(s, dict):
+    if isinstance(s, Mapping):
         from .scenario import loader
 
         data = dict(s)
         for a in overrides:
             loader.set_dotted(data, a)
         return loader.validate(loader.Document(None, data, {}), Scenario)
-    return load_scenario(s, overrides)
+    return load_scenario(_path("scenario", s), overrides)
 
 
 def _outcome(run) -> tuple[str, float]:
@@ -77,7 +143,8 @@ def simulate(scenario: ScenarioLike, overrides: Iterable[str] = (), save_to: str
     save_to : results directory; when given, the run's folder is written there
     plots : draw the figures into the folder (default: the scenario's ``output.plots``)
     """
-    overrides = list(overrides)
+    overrides = _texts("overrides", overrides, _OVERRIDES)
+    save_to, plots = _path("save_to", save_to, optional=True), _flag("plots", plots, optional=True)
     sc = _scenario(scenario, overrides)
     if save_to is not None:
         from .experiments.simulate import simulate_to_folder
@@ -100,9 +167,10 @@ def compare(controllers: Iterable[str] | None = None, config: str | Path | None 
     ``controllers`` defaults to the file's list."""
     from .experiments import compare as C
 
-    overrides = list(overrides)
-    ctrls = list(controllers) if controllers else None
-    path = Path(config) if config is not None else None
+    overrides = _texts("overrides", overrides, _OVERRIDES)
+    ctrls = _texts("controllers", controllers, "controller names ('dsc', 'nndsc', ...)") or None
+    path = _path("config", config, optional=True)
+    save_to, plots = _path("save_to", save_to, optional=True), _flag("plots", plots)
     cfg = C.load(path, overrides, ctrls)
     if save_to is not None:
         folder, runs, _ = C.compare_to_folder(cfg, Path(save_to), None, path, ["wmrctl.compare"], plots,
@@ -122,8 +190,11 @@ def sweep(config: str | Path, axes: Iterable[str] = (), overrides: Iterable[str]
     from .experiments.sweep import summary_header, summary_rows, sweep_to_folder
     from .scenario.sweep import expand, load
 
-    path = Path(config)
-    cfg = load(path, list(axes), list(overrides))
+    path = _path("config", config)
+    axes, overrides = _texts("axes", axes, "'key=values' strings"), _texts("overrides", overrides, _OVERRIDES)
+    jobs, save_to = _jobs(jobs), _path("save_to", save_to, optional=True)
+    plots, save_timeseries = _flag("plots", plots), _flag("save_timeseries", save_timeseries)
+    cfg = load(path, axes, overrides)
     if save_to is not None:
         folder, _, _, _ = sweep_to_folder(cfg, path, Path(save_to), jobs=jobs, plots=plots,
                                           save_timeseries=save_timeseries, command=["wmrctl.sweep"])
@@ -140,10 +211,25 @@ def sweep(config: str | Path, axes: Iterable[str] = (), overrides: Iterable[str]
 def open_run(folder: str | Path) -> Result | Results:
     """A results folder read back: a :class:`Result` for ``simulate``, a
     :class:`Results` for ``compare``, ``sweep`` and ``reproduce``."""
-    return open_folder(Path(folder))
+    return open_folder(_path("folder", folder))
 
 
 def find_runs(results_dir: str | Path = "results", name: str | None = None, since: str | None = None,
               outcome: str | None = None, command: str | None = None) -> list[RunRecord]:
-    """The results folders under ``results_dir`` (what ``wmrctl runs`` lists), filtered."""
-    return select([record(f) for f in find(Path(results_dir))], name, since, outcome, command)
+    """The results folders under ``results_dir`` (what ``wmrctl runs`` lists), filtered.
+    A folder that cannot be read is skipped with a warning naming its file and line."""
+    for arg, v in (("name", name), ("since", since), ("outcome", outcome), ("command", command)):
+        if v is not None and not isinstance(v, str):
+            raise TypeError(f"{arg}: expected a string or None, got {type(v).__name__} {_shown(v)}")
+    import warnings
+
+    from .outputs.catalog import NotARun, check_filters
+
+    check_filters(outcome, command, prefix="")
+    records = []
+    for f in find(_path("results_dir", results_dir)):
+        try:
+            records.append(record(f))
+        except NotARun as exc:   # one damaged folder does not hide the others (as in wmrctl runs)
+            warnings.warn(f"skipped: {exc}", stacklevel=2)
+    return select(records, name, since, outcome, command)

@@ -39,9 +39,10 @@ def runs(
 def _runs(results_dir, name, since, outcome, command, as_json) -> None:
     from rich.table import Table
 
-    from ..outputs.catalog import NotARun, find, record, select
+    from ..outputs.catalog import NotARun, check_filters, find, record, select
 
     try:
+        check_filters(outcome, command)
         recs, skipped = [], []
         for f in find(results_dir):
             try:

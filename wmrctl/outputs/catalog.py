@@ -134,10 +134,25 @@ def _since(text: str) -> datetime:
         raise ValueError(f"--since {text!r}: expected a date or time such as 2026-12-13 or 2026-12-13T10:00") from None
 
 
+def check_filters(outcome: str | None, command: str | None, prefix: str = "--") -> None:
+    """``outcome`` and ``command`` filters name things that exist (checked before any folder
+    is read); the message names them as options (``--outcome``), or with ``prefix=""`` as
+    the API's arguments."""
+    from .outcomes import JOB_OUTCOMES
+
+    outcomes = JOB_OUTCOMES + ("not ok",)   # a tune member's row is ok or not ok
+    if outcome is not None and outcome not in outcomes:
+        raise ValueError(f"{prefix}outcome {outcome!r}: not an outcome; choose from {', '.join(outcomes)}")
+    if command is not None and command not in KINDS:
+        raise ValueError(f"{prefix}command {command!r}: not a command that writes results folders; choose from {', '.join(KINDS)}")
+
+
 def select(records: list[RunRecord], name: str | None = None, since: str | None = None,
            outcome: str | None = None, command: str | None = None) -> list[RunRecord]:
     """Filter records: ``name`` is a substring, ``since`` an ISO date/time, ``outcome`` a
-    name that at least one run of the folder has, ``command`` one of :data:`KINDS`."""
+    name that at least one run of the folder has, ``command`` one of :data:`KINDS`.  An
+    outcome or command that does not exist is a ``ValueError`` (it would match nothing)."""
+    check_filters(outcome, command)
     t0 = _since(since) if since else None
     out = []
     for r in records:
