@@ -121,6 +121,7 @@ WRONG_TYPES = [
     (lambda: wmrctl.compare([5]), TypeError, "controllers[0]: expected a string, got int 5"),
     (lambda: wmrctl.compare({"dsc": 1}), TypeError, "controllers: expected a list of controller names ('dsc', 'nndsc', ...), got a dict"),
     (lambda: wmrctl.compare(config=5), TypeError, "config: expected a path"),
+    (lambda: wmrctl.compare([]), ValueError, "controllers: an empty list; give at least one controller name, or None"),
     (lambda: wmrctl.compare(["dsc"], plots="yes"), TypeError, "plots: expected True or False, got str 'yes'"),
     (lambda: wmrctl.sweep({"axes": {}}), TypeError, "config: expected a path (str or pathlib.Path), got dict"),
     (lambda: wmrctl.sweep(SWEEP, axes="controller.k1=[1]"), TypeError, "axes: expected a list of 'key=values' strings, got one string"),
@@ -160,3 +161,31 @@ def test_find_runs_skips_a_damaged_folder_with_a_warning(tmp_path):
     with pytest.warns(UserWarning, match=r"skipped: .*20000101-000000-bad/manifest\.json:1: kind: expected text, got 5"):
         found = wmrctl.find_runs(tmp_path)
     assert [r.folder for r in found] == [good]
+
+
+@pytest.mark.parametrize("field, value, message", [
+    ("k1", -5, "<input>: controller.k1: Input should be greater than 0 (got -5"),
+    ("k1", "abc", "<input>: controller.k1: Input should be a valid number (got 'abc')"),
+])
+def test_a_loaded_scenario_changed_by_assignment_is_validated_again(field, value, message):
+    """docs/api.md changes a loaded scenario by assigning its fields, which pydantic does
+    not check: ``k1 = -5`` ran (and diverged), ``k1 = 'abc'`` failed inside the packing
+    with ``could not convert string to float``.  Reliability row 195."""
+    from wmrctl.scenario.loader import ConfigError
+
+    sc = wmrctl.load_scenario(DSC)
+    setattr(sc.controller, field, value)
+    with pytest.raises(ConfigError) as info:
+        wmrctl.simulate(sc)
+    assert str(info.value).startswith(message), str(info.value)
+
+
+def test_a_changed_scenario_is_checked_across_fields():
+    from wmrctl.scenario.loader import ConfigError
+
+    sc = wmrctl.load_scenario(DSC)
+    sc.simulation.duration = 1.0                 # before the default steady-state window starts (5 s)
+    with pytest.raises(ConfigError, match=r"metrics\.steady_state_start: 5 must be before the end of the run \(simulation\.duration = 1\)"):
+        wmrctl.simulate(sc)
+    sc.metrics.steady_state_start = 0.5          # the same object, made consistent, runs
+    assert wmrctl.simulate(sc).outcome == "ok"

@@ -103,9 +103,9 @@ def _scenario(s: ScenarioLike, overrides: Iterable[str]) -> Scenario:
         raise TypeError(f"scenario: expected a Scenario, a path to a YAML file (str or pathlib.Path) or a mapping "
                         f"of settings, got {type(s).__name__} {_shown(s)}")
     if isinstance(s, Scenario):
-        if not overrides:
-            return s
-        s = s.model_dump(mode="json")
+        # validated again: the documented way to change a loaded scenario is to assign its
+        # fields (sc.controller.k1 = 8), which pydantic does not check (k1 = -5 ran and diverged)
+        s = s.model_dump(mode="json", warnings=False)
     if isinstance(s, Mapping):
         from .scenario import loader
 
@@ -169,6 +169,8 @@ def compare(controllers: Iterable[str] | None = None, config: str | Path | None 
 
     overrides = _texts("overrides", overrides, _OVERRIDES)
     ctrls = _texts("controllers", controllers, "controller names ('dsc', 'nndsc', ...)") or None
+    if controllers is not None and not ctrls:
+        raise ValueError("controllers: an empty list; give at least one controller name, or None for the file's list")
     path = _path("config", config, optional=True)
     save_to, plots = _path("save_to", save_to, optional=True), _flag("plots", plots)
     cfg = C.load(path, overrides, ctrls)
