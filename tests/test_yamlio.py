@@ -341,3 +341,34 @@ def test_a_bad_value_of_a_union_field_is_one_line(loc, tags):
     mine = [ln for ln in _errors(yaml.safe_dump(data)) if ".".join(loc) in ln]
     assert len(mine) == 1, mine
     assert mine[0].partition(f" {'.'.join(loc)}: ")[2].startswith("'preset'") or " or " in mine[0], mine
+
+
+@pytest.mark.parametrize("text, message", [
+    ("010", "controller.k1: a number is needed, and 010 starts with a 0: YAML 1.1 reads it as octal (8), YAML 1.2 as 10; "
+            "write the number without the leading zero (and without quotes)"),
+    ("-07", "controller.k1: a number is needed, and -07 starts with a 0: YAML 1.1 reads it as octal (-7), YAML 1.2 as -7"),
+    ("09", "controller.k1: a number is needed, and 09 starts with a 0: YAML 1.1 reads it as text, YAML 1.2 as 9"),
+    ("1:20", "controller.k1: a number is needed, and 1:20 is a base-60 number in YAML 1.1 (80) and text in YAML 1.2"),
+])
+def test_a_number_yaml_1_1_and_1_2_read_differently_is_refused_saying_why(runner, tmp_path, text, message):
+    """``k1: 010`` was read as 8 (YAML 1.1's octal; YAML 1.2 and a reader say 10), and the
+    run went ahead with it; now it is text, which the number field refuses, saying why.
+    Reliability row 196."""
+    from wmrctl.cli import app
+
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text(f"controller:\n  type: dsc\n  k1: {text}\nsimulation: {{duration: 1}}\nmetrics: {{steady_state_start: 0.5}}\n")
+    res = runner.invoke(app, ["simulate", str(cfg), "-o", str(tmp_path / "out"), "--no-plots"])
+    assert res.exit_code == 2, res.output
+    assert f"c.yaml:3: {message}" in res.output.replace("\n", " "), res.output
+    assert not (tmp_path / "out").exists() or list((tmp_path / "out").iterdir()) == []
+
+
+@pytest.mark.parametrize("text, value", [("0", 0), ("-0", 0), ("10", 10), ("0x10", 16), ("0.5", 0.5), ("00.5", 0.5)])
+def test_numbers_both_yamls_agree_on_are_still_numbers(text, value):
+    got = yamlio.parse(f"x: {text}\n").data["x"]
+    assert got == value and type(got) is type(value)
+
+
+def test_a_leading_zero_is_kept_as_text_where_text_is_meant():
+    assert yamlio.parse("name: 007\n").data["name"] == "007"       # was the integer 7, refused as a name

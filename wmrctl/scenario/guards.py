@@ -48,10 +48,12 @@ Loader.yaml_implicit_resolvers = {
     k: [(tag, rx) for tag, rx in v if tag not in ("tag:yaml.org,2002:int", "tag:yaml.org,2002:float")]
     for k, v in yaml.SafeLoader.yaml_implicit_resolvers.items()}
 # YAML 1.1's ints and floats without its base-60 forms (``1:20`` is 80 there, a string in
-# YAML 1.2): such a value is then a string, which the strict models refuse by name
+# YAML 1.2) and without its octal with a leading zero (``010`` is 8 there, 10 in YAML 1.2):
+# such a value is then a string, which the strict models refuse by name, saying why
+# (:func:`yaml11_number`)
 Loader.add_implicit_resolver(
     "tag:yaml.org,2002:int",
-    re.compile(r"^(?:[-+]?0b[0-1_]+|[-+]?0[0-7_]+|[-+]?(?:0|[1-9][0-9_]*)|[-+]?0x[0-9a-fA-F_]+)$"),
+    re.compile(r"^(?:[-+]?0b[0-1_]+|[-+]?(?:0|[1-9][0-9_]*)|[-+]?0x[0-9a-fA-F_]+)$"),
     list("-+0123456789"))
 Loader.add_implicit_resolver(
     "tag:yaml.org,2002:float",
@@ -222,6 +224,31 @@ def _duplicates(node) -> None:
                      f"first at line {l0} column {c0}, again at column {c1}")
             raise Refused(f"key {name!r} is given twice in one mapping ({where})", l1)
         first[name] = here
+
+
+_LEADING_ZERO = re.compile(r"^[-+]?0[0-9_]+$")
+_BASE_60 = re.compile(r"^[-+]?[0-9][0-9_]*(?::[0-5]?[0-9])+(?:\.[0-9_]*)?$")
+
+
+def yaml11_number(text: str) -> str | None:
+    """Why a plain value that YAML 1.1 and YAML 1.2 read as different numbers is not read
+    as one (it is kept as text, and the field that needs a number says this), or ``None``."""
+    if _LEADING_ZERO.match(text):
+        digits = text.lstrip("+-").replace("_", "")
+        sign = -1 if text.startswith("-") else 1
+        octal = f" as octal ({sign * int(digits, 8)})" if set(digits) <= set("01234567") else " as text"
+        as_12 = "as text" if "_" in text else f"as {sign * int(digits)}"
+        return (f"a number is needed, and {text} starts with a 0: YAML 1.1 reads it{octal}, YAML 1.2 {as_12}; "
+                f"write the number without the leading zero (and without quotes)")
+    if _BASE_60.match(text):
+        head, *rest = text.lstrip("+-").replace("_", "").split(":")
+        value = float(head)
+        for part in rest:
+            value = value * 60 + float(part)
+        value = -value if text.startswith("-") else value
+        return (f"a number is needed, and {text} is a base-60 number in YAML 1.1 ({value:g}) and text in "
+                f"YAML 1.2; write the number itself")
+    return None
 
 
 def is_number(text: str) -> bool:

@@ -207,6 +207,9 @@ def _errors(exc: ValidationError, data, model) -> list[tuple[dict, tuple]]:
             continue
         quoted = any(e["type"] in ("float_type", "int_type") and isinstance(e.get("input"), str) and guards.is_number(e["input"])
                      for e, _, _ in group)
+        text = group[0][0].get("input")
+        if quoted and isinstance(text, str) and guards.yaml11_number(text):   # 012: not quoted, read as text
+            quoted = guards.yaml11_number(text).split("; ", 1)[0].replace("a number is needed, and ", "")
         what = accepts.accepts(_annotation(model, data, loc))
         merged.append(({"type": "union_plain", "msg": what, "input": group[0][0].get("input"), "quoted": quoted}, loc))
     return merged
@@ -233,6 +236,10 @@ def validation_lines(exc: ValidationError, doc, model: type[BaseModel]) -> list[
             tags = err.get("ctx", {}).get("expected_tags") or _tags_for(loc)
             msg = f"'type' is missing; expected one of {tags}"
         elif err["type"] in ("float_type", "int_type", "bool_type") and isinstance(err.get("input"), str) \
+                and guards.yaml11_number(err["input"]):   # 010, 1:20: read as text (YAML 1.1 and 1.2 differ)
+            found.append((loc, guards.yaml11_number(err["input"])))
+            continue
+        elif err["type"] in ("float_type", "int_type", "bool_type") and isinstance(err.get("input"), str) \
                 and guards.is_number(err["input"]):
             msg = f"a number given as a quoted string; write it without quotes (got {err['input']!r})"
             found.append((loc, msg))
@@ -254,7 +261,9 @@ def validation_lines(exc: ValidationError, doc, model: type[BaseModel]) -> list[
         if "input" in err and not is_key and err["type"] not in ("missing", "extra_forbidden") \
                 and not isinstance(err["input"], (dict, list)):
             msg += f" (got {err['input']!r})"
-        if err.get("quoted"):
+        if isinstance(err.get("quoted"), str):
+            msg += f"; {err['quoted']}: write the number without the leading zero"
+        elif err.get("quoted"):
             msg += "; a number given as a quoted string: write it without quotes"
         found.append((loc, msg))
     return _one_per_path(doc, found)
