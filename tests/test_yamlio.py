@@ -372,3 +372,22 @@ def test_numbers_both_yamls_agree_on_are_still_numbers(text, value):
 
 def test_a_leading_zero_is_kept_as_text_where_text_is_meant():
     assert yamlio.parse("name: 007\n").data["name"] == "007"       # was the integer 7, refused as a name
+
+
+@pytest.mark.parametrize("line, message", [
+    ("name: 2026-12-13", "name: text is needed, and YAML reads this value as a date (2026-12-13); put it in quotes to mean text"),
+    ("name: no", "name: text is needed, and YAML reads this value as a boolean (false: yes, no, on, off, true and false "
+                 "are booleans); put it in quotes to mean text"),
+    ("description: on", "description: text is needed, and YAML reads this value as a boolean (true:"),
+    ("name: 12", "name: text is needed, and YAML reads this value as a number (12); put it in quotes to mean text"),
+    ("controller: {type: dsc, k1: 0o17}", "controller.k1: a number is needed, and 0o17 is octal in YAML 1.2 (15) and text "
+                                          "in YAML 1.1; write the number in decimal (15)"),
+])
+def test_a_value_yaml_types_otherwise_than_meant_says_what_it_was_read_as(line, message):
+    """Three more of row 196's class (YAML's implicit types): a scenario named by a date
+    or ``no``, an octal ``0o17`` (was: ``Input should be a valid string (got
+    datetime.date(2026, 12, 13))``, ``(got False)``, ``Input should be a valid number (got
+    '0o17')``).  Reliability row 197."""
+    with pytest.raises(yamlio.ConfigError) as info:
+        _load_text(line + "\n")
+    assert any(m.endswith(message) or message in m for m in info.value.lines), info.value.lines

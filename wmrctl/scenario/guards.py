@@ -227,6 +227,7 @@ def _duplicates(node) -> None:
 
 
 _LEADING_ZERO = re.compile(r"^[-+]?0[0-9_]+$")
+_OCTAL_12 = re.compile(r"^[-+]?0o[0-7_]+$")
 _BASE_60 = re.compile(r"^[-+]?[0-9][0-9_]*(?::[0-5]?[0-9])+(?:\.[0-9_]*)?$")
 
 
@@ -240,6 +241,10 @@ def yaml11_number(text: str) -> str | None:
         as_12 = "as text" if "_" in text else f"as {sign * int(digits)}"
         return (f"a number is needed, and {text} starts with a 0: YAML 1.1 reads it{octal}, YAML 1.2 {as_12}; "
                 f"write the number without the leading zero (and without quotes)")
+    if _OCTAL_12.match(text):
+        value = int(text.replace("0o", "").replace("_", ""), 8)
+        return (f"a number is needed, and {text} is octal in YAML 1.2 ({value}) and text in YAML 1.1; "
+                f"write the number in decimal ({value})")
     if _BASE_60.match(text):
         head, *rest = text.lstrip("+-").replace("_", "").split(":")
         value = float(head)

@@ -215,6 +215,19 @@ def _errors(exc: ValidationError, data, model) -> list[tuple[dict, tuple]]:
     return merged
 
 
+def _typed_scalar(value) -> str | None:
+    """What a plain YAML value that is not text was read as (``no`` -> a boolean), or ``None``."""
+    import datetime
+
+    if isinstance(value, bool):
+        return f"a boolean ({str(value).lower()}: yes, no, on, off, true and false are booleans)"
+    if isinstance(value, (datetime.date, datetime.datetime)):
+        return f"a date ({value.isoformat()})"
+    if isinstance(value, (int, float)):
+        return f"a number ({value!r})"
+    return None
+
+
 def validation_lines(exc: ValidationError, doc, model: type[BaseModel]) -> list[str]:
     """One line per error: ``file:line: field.path: message``."""
     found: list[tuple[tuple, str]] = []
@@ -235,6 +248,10 @@ def validation_lines(exc: ValidationError, doc, model: type[BaseModel]) -> list[
         elif err["type"] == "union_tag_not_found":
             tags = err.get("ctx", {}).get("expected_tags") or _tags_for(loc)
             msg = f"'type' is missing; expected one of {tags}"
+        elif err["type"] == "string_type" and _typed_scalar(err.get("input")):   # name: no, name: 2026-12-13
+            found.append((loc, f"text is needed, and YAML reads this value as {_typed_scalar(err['input'])}; "
+                               "put it in quotes to mean text"))
+            continue
         elif err["type"] in ("float_type", "int_type", "bool_type") and isinstance(err.get("input"), str) \
                 and guards.yaml11_number(err["input"]):   # 010, 1:20: read as text (YAML 1.1 and 1.2 differ)
             found.append((loc, guards.yaml11_number(err["input"])))
