@@ -263,3 +263,57 @@ def test_width_rule(monkeypatch, stream, columns, want):
     if columns:
         monkeypatch.setenv("COLUMNS", columns)
     assert app_mod._width(stream) == (app_mod.UNLIMITED if want == "unlimited" else None)
+
+
+DSC = str(ROOT / "configs" / "paper" / "nominal-dsc.yaml")
+SHORT_SET = ["--set", "simulation.duration=1", "--set", "metrics.steady_state_start=0.5"]
+
+
+@pytest.mark.parametrize("args, message", [
+    (["simulate", DSC, "-o", ""], "Invalid value for '--results-dir' / '-o' (env var: 'WMRCTL_RESULTS_DIR'): an empty path"),
+    (["simulate", DSC, "--format", ""], "Invalid value for '--format': no format given ('')"),
+    (["simulate", DSC, "--format", ","], "Invalid value for '--format': no format given (',')"),
+    (["compare", "dsc", "--format", " , "], "Invalid value for '--format': no format given"),
+    (["runs", ""], "Invalid value for 'results_dir': an empty path"),
+    (["init", ""], "Invalid value for 'folder': an empty path"),
+    (["check", DSC, "--junit", ""], "Invalid value for '--junit': an empty path"),
+])
+def test_an_empty_path_or_list_option_is_a_usage_error(runner, tmp_path, monkeypatch, args, message):
+    """``-o "$UNSET"`` wrote the results into the current folder, ``--format ""`` drew PNGs
+    (the default) as if nothing had been given.  Reliability row 198."""
+    monkeypatch.chdir(tmp_path)
+    res = runner.invoke(app, args + (SHORT_SET if args[0] == "simulate" else []))
+    assert res.exit_code == 2, res.output
+    assert message in " ".join(res.output.replace("│", " ").split()), res.output
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("how", ["option", "environment"])
+def test_a_tilde_in_a_results_path_is_the_home(runner, tmp_path, monkeypatch, how):
+    """``-o "~/results"`` (quoted) or ``WMRCTL_RESULTS_DIR="~/results"`` made a folder
+    named ``~`` in the current folder.  Reliability row 198."""
+    home, work = tmp_path / "home", tmp_path / "work"
+    home.mkdir()
+    work.mkdir()
+    monkeypatch.setenv("HOME", str(home))
+    monkeypatch.chdir(work)
+    extra = ["-o", "~/results"] if how == "option" else []
+    env = {"WMRCTL_RESULTS_DIR": "~/results"} if how == "environment" else {}
+    res = runner.invoke(app, ["simulate", DSC, *SHORT_SET, "--no-plots", *extra], env=env)
+    assert res.exit_code == 0, res.output
+    assert list(work.iterdir()) == []
+    assert len(_folders(home / "results")) == 1
+
+
+def test_plot_out_onto_a_file_says_what_it_is(runner, tmp_path):
+    res = runner.invoke(app, ["simulate", DSC, *SHORT_SET, "--no-plots", "-o", str(tmp_path / "r")])
+    assert res.exit_code == 0, res.output
+    target = tmp_path / "afile"
+    target.write_text("keep")
+    res = runner.invoke(app, ["plot", str(_folders(tmp_path / "r")[0]), "--out", str(target)])
+    assert res.exit_code == 3, res.output
+    assert f"cannot write folder {target}: it exists and is not a directory" in res.output
+    assert target.read_text() == "keep"
+    res = runner.invoke(app, ["plot", str(_folders(tmp_path / "r")[0]), "--signals", ",", "-o", str(tmp_path / "p")])
+    assert res.exit_code == 2 and "--signals: no signal given (',')" in res.output, res.output
+    assert not (tmp_path / "p").exists()

@@ -235,7 +235,20 @@ def main_callback(
     """wmrctl: scenarios in YAML, results in timestamped folders."""
 
 
-ResultsDir = Annotated[Path, typer.Option("--results-dir", "-o", envvar="WMRCTL_RESULTS_DIR",
+def out_path(text) -> Path:
+    """A path where wmrctl writes (``-o``, ``--out``, ``--junit``, ``init FOLDER``), as the
+    command line gives it: ``~`` is the home, as the shell would have expanded it (quoted,
+    or from ``WMRCTL_RESULTS_DIR="~/results"``, it made a folder named ``~`` here); an
+    empty path is a usage error (``-o "$UNSET"`` wrote into the current folder)."""
+    if isinstance(text, Path):       # the default
+        return text
+    if text == "":
+        raise typer.BadParameter("an empty path (is a variable unset?); give a folder, or . for this one")
+    return Path(os.path.expanduser(text))
+
+
+ResultsDir = Annotated[Path, typer.Option("--results-dir", "-o", envvar="WMRCTL_RESULTS_DIR", parser=out_path,
+                                          metavar="<path>",
                                           help="Where results folders go (environment: WMRCTL_RESULTS_DIR).")]
 JsonOpt = Annotated[bool, typer.Option("--json", help="Print the outcome and metrics as JSON on stdout (for scripts and CI).")]
 SetOpt = Annotated[Optional[list[str]], typer.Option("--set", "-s", help="Override a field: dotted.key=value (repeatable).")]

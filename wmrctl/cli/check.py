@@ -6,7 +6,7 @@ from typing import Annotated, Optional
 
 import typer
 
-from .app import EXIT_CONFIG, EXIT_FAILED, EXIT_OK, EXIT_WRITE, JsonOpt, app, console, err, guarded, print_json, quiet_status
+from .app import EXIT_CONFIG, EXIT_FAILED, EXIT_OK, EXIT_WRITE, JsonOpt, app, console, err, guarded, out_path, print_json, quiet_status
 
 
 @app.command(epilog="Example: wmrctl check configs/   |   wmrctl check configs/paper/nominal-dsc.yaml --update")
@@ -14,7 +14,8 @@ def check(
     paths: Annotated[Optional[list[Path]], typer.Argument(help="Config files or folders (default: configs/).")] = None,
     update: Annotated[bool, typer.Option("--update", help="Rewrite the expect: blocks from a fresh run and show what changed.")] = False,
     verbose: Annotated[bool, typer.Option("--verbose", "-v", help="Show every compared value, not only drift.")] = False,
-    junit: Annotated[Optional[Path], typer.Option("--junit", help="Also write the results as JUnit XML to this file.")] = None,
+    junit: Annotated[Optional[Path], typer.Option("--junit", parser=out_path, metavar="<path>",
+                                                  help="Also write the results as JUnit XML to this file.")] = None,
     as_json: JsonOpt = False,
 ):
     """Run every config that carries expectations; fail on any drift, naming config and metric."""

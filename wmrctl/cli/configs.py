@@ -6,7 +6,7 @@ from typing import Annotated
 
 import typer
 
-from .app import EXIT_CONFIG, EXIT_OK, app, console, err, guarded
+from .app import EXIT_CONFIG, EXIT_OK, app, console, err, guarded, out_path
 
 
 @app.command(epilog="Example: wmrctl validate configs/paper/*.yaml configs/sweeps/*.yaml")
@@ -78,7 +78,8 @@ def schema(
 
 @app.command(epilog="Example: wmrctl init my-configs && wmrctl simulate my-configs/example.yaml")
 def init(
-    folder: Annotated[Path, typer.Argument(help="Folder to copy the configs into (created if needed).")],
+    folder: Annotated[Path, typer.Argument(help="Folder to copy the configs into (created if needed).", parser=out_path,
+                                           metavar="folder")],
 ):
     """Copy the shipped configs (example.yaml, paper/, sweeps/) into FOLDER to edit.
 

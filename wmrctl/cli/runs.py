@@ -7,7 +7,7 @@ from typing import Annotated, Optional
 
 import typer
 
-from .app import EXIT_CONFIG, ResultsDir, app, console, err, guarded, print_json
+from .app import EXIT_CONFIG, ResultsDir, app, console, err, guarded, out_path, print_json
 
 RunArg = Annotated[str, typer.Argument(help="A results folder: its path, or its name (or a unique prefix/suffix) under --results-dir.")]
 
@@ -23,7 +23,8 @@ def _num(x) -> str:
 
 @app.command(epilog="Example: wmrctl runs results --command compare --since 2026-12-01 --json")
 def runs(
-    results_dir: Annotated[Path, typer.Argument(help="Directory of results folders.", envvar="WMRCTL_RESULTS_DIR")] = Path("results"),
+    results_dir: Annotated[Path, typer.Argument(help="Directory of results folders.", envvar="WMRCTL_RESULTS_DIR",
+                                                parser=out_path, metavar="results_dir")] = Path("results"),
     name: Annotated[Optional[str], typer.Option("--name", help="Only folders whose name contains this.")] = None,
     since: Annotated[Optional[str], typer.Option("--since", help="Only runs started at or after this ISO date/time.")] = None,
     outcome: Annotated[Optional[str], typer.Option("--outcome", help="Only folders with at least one run of this outcome.")] = None,
@@ -225,7 +226,8 @@ def plot(
     runs_: Annotated[list[str], typer.Argument(metavar="RUN...", help="Results folders to draw (overlaid).")],
     results_dir: ResultsDir = Path("results"),
     signals: Annotated[Optional[str], typer.Option("--signals", help="Comma-separated signals for an extra overlay figure, e.g. v,phi,k_hat.")] = None,
-    out: Annotated[Optional[Path], typer.Option("--out", help="Write the figures into this folder instead of a new results folder.")] = None,
+    out: Annotated[Optional[Path], typer.Option("--out", parser=out_path, metavar="<path>",
+                                                help="Write the figures into this folder instead of a new results folder.")] = None,
     format_: Annotated[Optional[str], typer.Option("--format", help="Figure formats, comma-separated: png (150 dpi), svg, pdf.")] = None,
 ):
     """Re-draw saved runs from their CSV files, overlaid, without running the engine."""
@@ -237,7 +239,9 @@ def plot(
             folders = [resolve(r, results_dir) for r in runs_]
         except NotARun as exc:
             _fail(str(exc))
-        sig = tuple(s.strip() for s in signals.split(",") if s.strip()) if signals else None
+        sig = tuple(s.strip() for s in signals.split(",") if s.strip()) if signals is not None else None
+        if signals is not None and not sig:
+            _fail(f"--signals: no signal given ({signals!r}); give them comma-separated, e.g. v,phi,k_hat")
         from ..outputs.figures.common import parse_formats
 
         try:

@@ -73,6 +73,12 @@ def plot_folders(folders: list[Path], results_dir: Path, out: Path | None = None
     tm = {"engine_s": 0.0, "read_s": round(t_read, 6)}
     if out is not None:
         out = Path(out)
+        if out.exists() and not out.is_dir():
+            import errno
+
+            from ..outputs.atomic import WriteError
+
+            raise WriteError(out, "it exists and is not a directory", errno.ENOTDIR, "folder")
         out.mkdir(parents=True, exist_ok=True)
         t1 = time.perf_counter()
         n = draw(out)

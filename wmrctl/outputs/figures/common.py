@@ -271,8 +271,10 @@ def save(fig, stem: Path, formats=("png",)) -> list[Path]:
 
 def parse_formats(text: str | None) -> tuple[str, ...]:
     """``"png,svg"`` -> ``("png", "svg")``; an unknown format is a ValueError naming it."""
-    if not text:
+    if text is None:
         return ("png",)
+    if not text.replace(",", "").strip():   # "" or ",": an unset variable, not a choice of the default
+        raise ValueError(f"--format: no format given ({text!r}); choose from {', '.join(FORMATS)}")
     fmts = tuple(dict.fromkeys(f.strip().lower() for f in text.split(",") if f.strip()))
     bad = [f for f in fmts if f not in FORMATS]
     if bad or not fmts:
