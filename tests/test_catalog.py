@@ -203,3 +203,13 @@ def test_runs_filter_that_matches_nothing_by_its_name_is_an_error(tmp_path, opti
     res = invoke("runs", tmp_path, option, value)
     assert res.exit_code == 2, res.output
     assert res.output.startswith(message), res.output
+
+
+@pytest.mark.parametrize("since, count", [("2000-01-01T00:00Z", 5), ("2999-01-01T00:00+02:00", 0), ("2000-01-01", 5)])
+def test_runs_since_a_time_with_a_zone(five, since, count):
+    """A ``--since`` with a zone (``Z``, ``+02:00``) is compared with the manifests' local
+    start times (was: exit 70, "can't compare offset-naive and offset-aware datetimes").
+    Reliability row 200."""
+    res = invoke("runs", five, "--json", "--since", since)
+    assert res.exit_code == 0, res.output
+    assert len(json.loads(res.stdout)) == count

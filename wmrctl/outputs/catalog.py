@@ -134,6 +134,12 @@ def _since(text: str) -> datetime:
         raise ValueError(f"--since {text!r}: expected a date or time such as 2026-12-13 or 2026-12-13T10:00") from None
 
 
+def _aware(t: datetime) -> datetime:
+    """A time with its zone: one written without (a manifest's start, ``--since 2026-12-13``)
+    is local time, so that ``--since 2026-12-13T10:00+02:00`` or ``...Z`` can be compared."""
+    return t if t.tzinfo is not None else t.astimezone()
+
+
 def check_filters(outcome: str | None, command: str | None, prefix: str = "--") -> None:
     """``outcome`` and ``command`` filters name things that exist (checked before any folder
     is read); the message names them as options (``--outcome``), or with ``prefix=""`` as
@@ -164,7 +170,7 @@ def select(records: list[RunRecord], name: str | None = None, since: str | None 
             continue
         if t0 is not None:
             try:
-                if datetime.fromisoformat(r.started) < t0:
+                if _aware(datetime.fromisoformat(r.started)) < _aware(t0):
                     continue
             except ValueError:
                 continue
