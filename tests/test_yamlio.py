@@ -391,3 +391,23 @@ def test_a_value_yaml_types_otherwise_than_meant_says_what_it_was_read_as(line, 
     with pytest.raises(yamlio.ConfigError) as info:
         _load_text(line + "\n")
     assert any(m.endswith(message) or message in m for m in info.value.lines), info.value.lines
+
+
+def test_a_results_folder_given_as_a_config_points_to_its_config(runner, tmp_path):
+    """``wmrctl simulate RESULTS_FOLDER`` (or compare --config, sweep, validate) says
+    where the config it ran is.  Reliability row 201."""
+    from pathlib import Path
+
+    from wmrctl.cli import app
+
+    src = Path(__file__).resolve().parent.parent / "configs" / "paper" / "nominal-dsc.yaml"
+    res = runner.invoke(app, ["simulate", str(src), "--set", "simulation.duration=1", "--set",
+                              "metrics.steady_state_start=0.5", "--no-plots", "-o", str(tmp_path / "r")])
+    assert res.exit_code == 0, res.output
+    folder = next((tmp_path / "r").iterdir())
+    for argv in (["simulate", str(folder)], ["compare", "--config", str(folder)], ["validate", str(folder)]):
+        res = runner.invoke(app, argv + (["-o", str(tmp_path / "r")] if argv[0] != "validate" else []))
+        assert res.exit_code == 2, res.output
+        assert f"is a directory, expected a YAML file (a results folder: the config it ran is {folder / 'config.yaml'})" \\
+            in " ".join(res.output.split()), res.output
+    assert len(list((tmp_path / "r").iterdir())) == 1

@@ -143,7 +143,9 @@ def read_text(path: Path | str) -> str:
     if why is not None:
         raise ConfigError(p, [f"{p}: {why}"])
     if p.is_dir():
-        raise ConfigError(p, [f"{p}: is a directory, expected a YAML file"])
+        hint = (f" (a results folder: the config it ran is {p / 'config.yaml'})"
+                if (p / "manifest.json").exists() and (p / "config.yaml").is_file() else "")
+        raise ConfigError(p, [f"{p}: is a directory, expected a YAML file{hint}"])
     try:
         raw = guards.read_regular(p)
     except guards.Refused as exc:
