@@ -408,6 +408,6 @@ def test_a_results_folder_given_as_a_config_points_to_its_config(runner, tmp_pat
     for argv in (["simulate", str(folder)], ["compare", "--config", str(folder)], ["validate", str(folder)]):
         res = runner.invoke(app, argv + (["-o", str(tmp_path / "r")] if argv[0] != "validate" else []))
         assert res.exit_code == 2, res.output
-        assert f"is a directory, expected a YAML file (a results folder: the config it ran is {folder / 'config.yaml'})" \\
+        assert f"is a directory, expected a YAML file (a results folder: the config it ran is {folder / 'config.yaml'})" \
             in " ".join(res.output.split()), res.output
     assert len(list((tmp_path / "r").iterdir())) == 1
