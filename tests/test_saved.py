@@ -217,3 +217,34 @@ def test_find_runs_names_a_results_directory_that_is_a_link_loop(tmp_path):
     os.symlink("loop", tmp_path / "loop")
     with pytest.raises(NotARun, match=r"loop: a symbolic link loop"):
         wmrctl.find_runs(tmp_path / "loop")
+
+
+@pytest.fixture(scope="module")
+def swept(tmp_path_factory):
+    """A sweep of two jobs with their time series."""
+    d = tmp_path_factory.mktemp("swept")
+    cfg = d / "sw.yaml"
+    cfg.write_text("name: sw\nbase:\n  controller: {type: dsc}\n  simulation: {duration: 1}\n"
+                   "  metrics: {steady_state_start: 0.5}\naxes:\n  grid:\n    controller.k1: [5, 10]\n")
+    res = invoke("sweep", cfg, "-o", d / "r", "--jobs", "1", "--no-plots", "--save-timeseries")
+    assert res.exit_code == 0, res.output
+    return next((d / "r").iterdir())
+
+
+@pytest.mark.parametrize("damage, expected", [
+    (lambda f: (f / "timeseries" / "job-00001.csv").unlink(), r"timeseries/job-00001\.csv: missing \(the results table lists its run\)"),
+    (lambda f: (shutil.rmtree(f / "timeseries"), (f / "timeseries").write_text("x")),
+     r"timeseries: is a file, expected the folder of the jobs' time series"),
+    (lambda f: _line(f / "summary.csv", 1, lambda s: s.replace("job,", "jobs,", 1)), r"summary\.csv:1: no column 'job' in the header"),
+], ids=["a-job-series-missing", "series-folder-a-file", "job-column-renamed"])
+def test_a_damaged_sweep_folder_is_named(swept, tmp_path, damage, expected):
+    """A sweep saved with its time series that lost one, or whose ``timeseries`` is a file,
+    was read with fewer runs (or none) without a word.  Reliability row 202."""
+    folder = _copy(swept, tmp_path)
+    assert len(wmrctl.open_run(folder).runs) == 2
+    damage(folder)
+    with pytest.raises(BadFile, match=expected):
+        wmrctl.open_run(folder)
+    res = invoke("plot", folder, "-o", tmp_path / "out")
+    assert res.exit_code == 2 and re.search(expected, res.output), res.output
+    assert _listing(tmp_path / "out") == []

@@ -77,10 +77,12 @@ def open_folder(folder: Path | str) -> Result | Results:
     if kind == "sweep":
         rows = _rows(folder, kind)
         runs = []
+        ts_dir = folder / "timeseries"                # saved with --save-timeseries only
+        if ts_dir.exists() and not ts_dir.is_dir():
+            raise BadFile(f"{ts_dir}: is a file, expected the folder of the jobs' time series")
         for r in rows:
-            p = folder / "timeseries" / f"{slug(r['job'])}.csv"   # saved with --save-timeseries only
-            if p.exists() or p.is_symlink():
-                runs.append(_result(r["job"], p, r, folder))
+            if ts_dir.is_dir() and r.get("outcome") != "failed":   # a failed job has no trajectory
+                runs.append(_result(r["job"], _series(ts_dir, f"{slug(r['job'])}.csv"), r, folder))
         return Results("sweep", runs, [_typed(r) for r in rows], folder)
     if kind == "reproduce":
         runs, rows = [], []
