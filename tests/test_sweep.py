@@ -347,3 +347,19 @@ def test_a_list_axis_value_is_written_as_json_in_the_summary(tmp_path):
     (folder,) = (tmp_path / "r").iterdir()
     rows = list(csv.DictReader((folder / "summary.csv").open()))
     assert [json.loads(r["disturbances"]) for r in rows] == [[], [{"type": "friction", "Fc": 0.5, "B": 0.2}]]
+
+
+@pytest.mark.parametrize("stem, name", [("my scén", "my_sc_n"), ("üé", "sweep"), ("_x y", "x_y")])
+def test_a_scenario_file_swept_directly_is_named_from_its_file_name_made_valid(runner, tmp_path, stem, name):
+    """A scenario file without ``name:`` swept with ``--axis``: its file name with a space
+    or letters outside ASCII was refused as "name 'my scén' must be letters, digits, ..."
+    (a name the file never gave).  Reliability row 203."""
+    from wmrctl.cli import app
+
+    cfg = tmp_path / f"{stem}.yaml"
+    cfg.write_text("controller: {type: dsc}\nsimulation: {duration: 1}\nmetrics: {steady_state_start: 0.5}\n")
+    res = runner.invoke(app, ["sweep", str(cfg), "--axis", "controller.k1=[5]", "-o", str(tmp_path / "r"),
+                              "--no-plots", "--jobs", "1"])
+    assert res.exit_code == 0, res.output
+    [folder] = list((tmp_path / "r").iterdir())
+    assert folder.name.endswith(f"-{name}-k1=5"), folder.name

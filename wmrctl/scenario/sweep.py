@@ -283,6 +283,16 @@ def expand(cfg: SweepConfig, path: Path | None = None, limit: int | None = None,
     return jobs.validate() if check else jobs
 
 
+def _name_of(path: Path) -> str:
+    """A sweep's name from its file's name, when the scenario file gives none: the file name
+    made a valid name (``my scén.yaml`` -> ``my_sc_n``), so that a name nobody wrote is
+    never the error."""
+    import re
+
+    name = re.sub(r"[^A-Za-z0-9._-]+", "_", path.stem).strip("._-")[:80]
+    return name if name and name[0].isalnum() else "sweep"
+
+
 def load(path: Path, axis_overrides: list[str] | None = None, base_overrides: list[str] | None = None) -> SweepConfig:
     """Read a sweep file; ``--axis key=values`` replaces (or adds) a grid or zip axis, and
     ``--set key=value`` sets a field of the base scenario.  A plain scenario file is swept
@@ -292,7 +302,7 @@ def load(path: Path, axis_overrides: list[str] | None = None, base_overrides: li
     doc = yamlio.read(path)
     yamlio.expect_kind(doc, ("sweep", "scenario"))
     if is_scenario_file(doc.data):
-        name = doc.data.get("name") if isinstance(doc.data.get("name"), str) else Path(path).stem
+        name = doc.data.get("name") if isinstance(doc.data.get("name"), str) else _name_of(Path(path))
         base = {k: v for k, v in doc.data.items() if k != "expect"}
         doc = yamlio.Document(doc.path, {"name": name, "base": base, "axes": {}}, doc.lines, doc.notes, {("base",): ()})
         if not axis_overrides:
