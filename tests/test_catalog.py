@@ -209,7 +209,7 @@ def test_runs_filter_that_matches_nothing_by_its_name_is_an_error(tmp_path, opti
 def test_runs_since_a_time_with_a_zone(five, since, count):
     """A ``--since`` with a zone (``Z``, ``+02:00``) is compared with the manifests' local
     start times (was: exit 70, "can't compare offset-naive and offset-aware datetimes").
-    Reliability row 200."""
+    Reliability row 199."""
     res = invoke("runs", five, "--json", "--since", since)
     assert res.exit_code == 0, res.output
     assert len(json.loads(res.stdout)) == count

@@ -137,25 +137,6 @@ CASES = {
                                  ["--set disturbances: variant 'b' sets disturbances itself"], None),
     "compare-mapping-gives-a-variants-key": (["compare", "-c", "{d}/compare.yaml", "--set", "plant={M: 12, k_scale: 3}"],
                                              ["--set plant: variant 'a' sets plant.k_scale itself", "over the k_scale"], None),
-    # --- a key given twice: the earlier one would be dropped (reliability row 199) -------------
-    "simulate-set-twice": (["simulate", "{d}/good.yaml", "--set", "controller.k1=3", "--set", "controller.k1=5"],
-                           ["--set controller.k1: given twice (--set controller.k1=3, then --set controller.k1=5); "
-                            "the earlier one would be dropped: give each key once"], None),
-    "simulate-positional-then-set": (["simulate", "{d}/good.yaml", "controller.k1=3", "--set", "controller.k1=5"],
-                                     ["--set controller.k1: given twice"], None),
-    "simulate-section-after-its-field": (["simulate", "{d}/good.yaml", "--set", "controller.k1=3", "--set", "controller={type: dsc}"],
-                                         ["--set controller: given after --set controller.k1, which it holds"], None),
-    "sweep-set-twice": (["sweep", "{d}/inline.yaml", "--set", "controller.k2=1", "--set", "controller.k2=2"],
-                        ["--set controller.k2: given twice"], None),
-    "sweep-axis-twice": (["sweep", "{d}/inline.yaml", "--axis", "controller.k2=[1,2]", "--axis", "controller.k2=[3]"],
-                         ["--axis controller.k2: given twice (--axis controller.k2=[1,2], then --axis controller.k2=[3])"], None),
-    "compare-set-twice": (["compare", "-c", "{d}/compare.yaml", "--set", "dsc.k1=3", "--set", "dsc.k1=4"],
-                          ["--set dsc.k1: given twice"], None),
-    "compare-every-after-one": (["compare", "-c", "{d}/compare.yaml", "--set", "dsc.k1=4", "--set", "controller.k1=3"],
-                                ["--set controller.k1: sets k1 of every controller, after --set dsc.k1 set it for dsc, which "
-                                 "would be dropped: give controller.k1 first, then dsc.k1"], None),
-    "tune-set-twice": (["tune", "{d}/tune.yaml", "--set", "base.controller.k2=1", "--set", "base.controller.k2=2"],
-                       ["--set base.controller.k2: given twice"], None),
 }
 
 

@@ -2,7 +2,7 @@
 ``diff``, ``plot``, :func:`wmrctl.open_run` and :func:`wmrctl.find_runs`
 (``wmrctl/outputs/saved.py``): a clear error naming the file, the line and the field or
 column, exit 2, no traceback and no folder made; never a NaN, a made-up label or an
-outcome ``'?'`` where the file was damaged.  Reliability rows 185-190."""
+outcome ``'?'`` where the file was damaged.  Reliability rows 185-192 and 201."""
 import json
 import os
 import re
@@ -239,7 +239,7 @@ def swept(tmp_path_factory):
 ], ids=["a-job-series-missing", "series-folder-a-file", "job-column-renamed"])
 def test_a_damaged_sweep_folder_is_named(swept, tmp_path, damage, expected):
     """A sweep saved with its time series that lost one, or whose ``timeseries`` is a file,
-    was read with fewer runs (or none) without a word.  Reliability row 202."""
+    was read with fewer runs (or none) without a word.  Reliability row 201."""
     folder = _copy(swept, tmp_path)
     assert len(wmrctl.open_run(folder).runs) == 2
     damage(folder)

@@ -353,7 +353,7 @@ def test_a_list_axis_value_is_written_as_json_in_the_summary(tmp_path):
 def test_a_scenario_file_swept_directly_is_named_from_its_file_name_made_valid(runner, tmp_path, stem, name):
     """A scenario file without ``name:`` swept with ``--axis``: its file name with a space
     or letters outside ASCII was refused as "name 'my scén' must be letters, digits, ..."
-    (a name the file never gave).  Reliability row 203."""
+    (a name the file never gave).  Reliability row 202."""
     from wmrctl.cli import app
 
     cfg = tmp_path / f"{stem}.yaml"

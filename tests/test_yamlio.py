@@ -395,7 +395,7 @@ def test_a_value_yaml_types_otherwise_than_meant_says_what_it_was_read_as(line, 
 
 def test_a_results_folder_given_as_a_config_points_to_its_config(runner, tmp_path):
     """``wmrctl simulate RESULTS_FOLDER`` (or compare --config, sweep, validate) says
-    where the config it ran is.  Reliability row 201."""
+    where the config it ran is.  Reliability row 200."""
     from pathlib import Path
 
     from wmrctl.cli import app

@@ -110,7 +110,6 @@ def _scenario(s: ScenarioLike, overrides: Iterable[str]) -> Scenario:
         from .scenario import loader
 
         data = dict(s)
-        loader.refuse_repeats(overrides)
         for a in overrides:
             loader.set_dotted(data, a)
         return loader.validate(loader.Document(None, data, {}), Scenario)

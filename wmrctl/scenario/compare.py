@@ -160,13 +160,11 @@ def apply_overrides(cfg: CompareConfig, overrides: list[str] | None, strict: boo
     A field that the named controller type does not have, and a scenario field that a
     variant sets itself (its ``set:`` would win), are errors in both modes.
     """
-    yamlio.refuse_repeats(overrides)
     scenario = copy.deepcopy(cfg.scenario)
     gains = copy.deepcopy(cfg.gains)
     ctrls = list(cfg.controllers)
     applied: dict[str, list[str]] = {}
     set_by: dict[tuple, str] = {}
-    given: dict[tuple[str, str], str] = {}   # (controller, field) -> the --set that gave it
     for a in overrides or []:
         if misplaced.compare(a):  # a key of the compare file (scenario.K, gains.T.K, variants, ...)
             raise yamlio.ConfigError(None, [misplaced.compare(a)])
@@ -202,7 +200,6 @@ def apply_overrides(cfg: CompareConfig, overrides: list[str] | None, strict: boo
             if targets and misplaced.variant_wins(origin, f"controller.{field}", cfg.variants):
                 raise yamlio.ConfigError(None, [misplaced.variant_wins(origin, f"controller.{field}", cfg.variants)])
             for c in targets:
-                misplaced.given_twice(given, c, field, origin)   # controller.k1 and dsc.k1 both reach dsc
                 block = gains.setdefault(c, {})
                 yamlio.map_key(set_by.setdefault(("gains", c), {}), block, field, (origin,))
                 yamlio.set_path(block, field, copy.deepcopy(value), origin=origin)

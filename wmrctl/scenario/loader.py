@@ -18,7 +18,7 @@ from pydantic import BaseModel, ValidationError
 
 from . import guards, limits, messages, nodes
 from .document import ConfigError, Document
-from .overrides import key_loc, map_key, override, parse_value, refuse_expect, refuse_repeats, set_dotted, set_path  # noqa: F401 (re-exported)
+from .overrides import key_loc, map_key, override, parse_value, refuse_expect, set_dotted, set_path  # noqa: F401 (re-exported)
 
 
 _where = messages.where
@@ -185,7 +185,6 @@ def load(path: Path | str, model: type[BaseModel], overrides: list[str] | None =
     file whose base is read from another file (a search's ``base: other.yaml``) is kept
     for that file's fields (``_base_set``), applied when it is read, so that its own
     errors keep its lines."""
-    refuse_repeats(overrides)
     doc = read(path)
     if model.__name__ in _KIND_OF:
         expect_kind(doc, (_KIND_OF[model.__name__],))

@@ -9,8 +9,6 @@ or None; the key and value are the option's, as given.
 """
 from __future__ import annotations
 
-from .document import ConfigError
-
 # keys of a sweep, compare or search file that are not fields of a scenario (name,
 # description and expect are both)
 SWEEP_KEYS = ("base", "axes", "plot_metrics")
@@ -129,18 +127,3 @@ def type_axis(key: str, raw: str, own: str, missed: list[str]) -> str:
     return (f"--set {key}: the axis controller.type starts {', '.join(missed)} from {'its' if len(missed) == 1 else 'their'} "
             f"own gains (only jobs of the base's type, {own}, keep its controller block), so this --set would reach the "
             f"{own} jobs only; to set it in every job give a one-value axis: --axis {key}=[{raw or 'VALUE'}]")
-
-
-def given_twice(given: dict, c: str, field: str, origin: str) -> None:
-    """A compare's ``--set <type>.F`` followed by ``--set controller.F``: the later one, for
-    every controller, would drop the earlier one, for controller ``c``, without a word, so
-    it is an error (the other order, every controller then one, refines and is kept).
-    ``given`` maps ``(controller, field)`` to the ``--set <type>.F`` that set it, and is
-    updated."""
-    general = origin.startswith("--set controller.")
-    for (c0, f0), o0 in given.items():
-        if general and c0 == c and (f0 == field or f0.startswith(field + ".")):
-            raise ConfigError(None, [f"{origin}: sets {field} of every controller, after {o0} set it for {c}, which "
-                                     f"would be dropped: give {origin.removeprefix('--set ')} first, then {o0.removeprefix('--set ')}"])
-    if not general:
-        given[(c, field)] = origin

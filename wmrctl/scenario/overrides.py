@@ -44,24 +44,6 @@ def set_dotted(data: dict, assignment: str, root: type[BaseModel] | None = None)
     set_path(data, key, value, origin=f"--set {key}", parts=[str(p) for p in key_loc(key, root, data)])
 
 
-def refuse_repeats(assignments, option: str = "--set") -> None:
-    """Each key given once: a later ``KEY=...`` replaces an earlier one of the same key or
-    of a field inside it (``controller.k1=3`` then ``controller.k1=5``, or then
-    ``controller={...}``), which would be dropped without a word.  A later key inside an
-    earlier section (``controller={...}`` then ``controller.k1=3``) changes it and is kept."""
-    seen: list[tuple[str, str]] = []
-    for a in assignments or []:
-        if not isinstance(a, str) or "=" not in a:
-            continue    # reported where it is read
-        key = a.partition("=")[0].strip()
-        for k0, a0 in seen:
-            if k0 == key or k0.startswith(key + "."):
-                what = "given twice" if k0 == key else f"given after {option} {k0}, which it holds"
-                raise ConfigError(None, [f"{option} {key}: {what} ({option} {a0.strip()}, then {option} {a.strip()}); "
-                                         f"the earlier one would be dropped: give each key once"])
-        seen.append((key, a))
-
-
 def refuse_expect(parts, origin: str) -> None:
     """An override or an axis of ``expect`` (or a search's ``base.expect``): what `wmrctl
     check` compares against, read from the file; no run reads it, so setting it would

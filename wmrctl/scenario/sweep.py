@@ -297,8 +297,6 @@ def load(path: Path, axis_overrides: list[str] | None = None, base_overrides: li
     """Read a sweep file; ``--axis key=values`` replaces (or adds) a grid or zip axis, and
     ``--set key=value`` sets a field of the base scenario.  A plain scenario file is swept
     directly, as Hydra's multirun does: it becomes the base, the axes come from ``--axis``."""
-    yamlio.refuse_repeats(base_overrides)
-    yamlio.refuse_repeats(axis_overrides, "--axis")
     doc = yamlio.read(path)
     yamlio.expect_kind(doc, ("sweep", "scenario"))
     if is_scenario_file(doc.data):
