@@ -248,3 +248,14 @@ def test_a_damaged_sweep_folder_is_named(swept, tmp_path, damage, expected):
     res = invoke("plot", folder, "-o", tmp_path / "out")
     assert res.exit_code == 2 and re.search(expected, res.output), res.output
     assert _listing(tmp_path / "out") == []
+
+
+def test_an_older_sweep_with_a_status_column_is_still_read(swept, tmp_path):
+    """Folders of before the outcomes named the column ``status``; they are read as before."""
+    folder = _copy(swept, tmp_path)
+    _line(folder / "summary.csv", 1, lambda s: s.replace(",outcome,", ",status,", 1))
+    got = wmrctl.open_run(folder)
+    assert [r["status"] for r in got.rows] == ["ok", "ok"] and [r.outcome for r in got.runs] == ["ok", "ok"]
+    _line(folder / "summary.csv", 1, lambda s: s.replace(",status,", ",result,", 1))
+    with pytest.raises(BadFile, match=r"summary\.csv:1: no column 'outcome' or 'status' in the header"):
+        wmrctl.open_run(folder)

@@ -55,8 +55,9 @@ def number(text: str | None) -> float:
         return math.nan
 
 
-TABLES = (("metrics.csv", ("run", "outcome")), ("summary.csv", ("job", "outcome")),
-          ("comparison.csv", ("member", "outcome")), ("worst-case/metrics.csv", ("run", "outcome")))
+_OUTCOME = ("outcome", "status")   # status: the column's name in folders of before the outcomes
+TABLES = (("metrics.csv", ("run", _OUTCOME)), ("summary.csv", ("job", _OUTCOME)),
+          ("comparison.csv", ("member", _OUTCOME)), ("worst-case/metrics.csv", ("run", _OUTCOME)))
 
 
 TABLE_OF = {"simulate": "metrics.csv", "compare": "metrics.csv", "sweep": "summary.csv", "tune": "comparison.csv",

@@ -272,15 +272,16 @@ def is_metric_column(name: str) -> bool:
 
 def read_table(path: Path, needs: tuple[str, ...] = ()) -> list[dict[str, str]]:
     """Rows of a results table as dicts of text (empty list if the file does not exist):
-    every metric column (see :data:`TEXT_COLUMNS`) holds numbers or empty cells, and the
-    header has the columns in ``needs``."""
+    every metric column (see :data:`NUMERIC_COLUMNS`) holds numbers or empty cells, and the
+    header has the columns in ``needs`` (a tuple in it: one of those)."""
     path = Path(path)
     if not os.path.lexists(path):
         return []
     header, rows = read_rows(path)
-    missing = [c for c in needs if c not in header]
+    missing = [c for c in needs if not (set(c) & set(header) if isinstance(c, tuple) else c in header)]
     if missing:
-        raise BadFile(f"{path}:1: no column {', '.join(map(repr, missing))} in the header ({', '.join(header)})")
+        names = [" or ".join(map(repr, c)) if isinstance(c, tuple) else repr(c) for c in missing]
+        raise BadFile(f"{path}:1: no column {', '.join(names)} in the header ({', '.join(header)})")
     metric_cols = [j for j, name in enumerate(header) if is_metric_column(name)]
     for line, cells in rows:
         for j in metric_cols:
