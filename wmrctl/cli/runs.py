@@ -7,7 +7,7 @@ from typing import Annotated, Optional
 
 import typer
 
-from .app import EXIT_CONFIG, ResultsDir, app, console, err, guarded, print_json
+from .app import EXIT_CONFIG, ResultsDir, app, console, err, guarded, out_path, print_json
 
 RunArg = Annotated[str, typer.Argument(help="A results folder: its path, or its name (or a unique prefix/suffix) under --results-dir.")]
 
@@ -23,7 +23,8 @@ def _num(x) -> str:
 
 @app.command(epilog="Example: wmrctl runs results --command compare --since 2026-12-01 --json")
 def runs(
-    results_dir: Annotated[Path, typer.Argument(help="Directory of results folders.", envvar="WMRCTL_RESULTS_DIR")] = Path("results"),
+    results_dir: Annotated[Path, typer.Argument(help="Directory of results folders.", envvar="WMRCTL_RESULTS_DIR",
+                                                parser=out_path, metavar="results_dir")] = Path("results"),
     name: Annotated[Optional[str], typer.Option("--name", help="Only folders whose name contains this.")] = None,
     since: Annotated[Optional[str], typer.Option("--since", help="Only runs started at or after this ISO date/time.")] = None,
     outcome: Annotated[Optional[str], typer.Option("--outcome", help="Only folders with at least one run of this outcome.")] = None,
@@ -32,11 +33,17 @@ def runs(
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON for scripts instead of a table.")] = False,
 ):
     """List results folders (read from their manifests; no index to keep in sync)."""
+    with guarded():
+        _runs(results_dir, name, since, outcome, command, as_json)
+
+
+def _runs(results_dir, name, since, outcome, command, as_json) -> None:
     from rich.table import Table
 
-    from ..outputs.catalog import NotARun, find, record, select
+    from ..outputs.catalog import NotARun, check_filters, find, record, select
 
     try:
+        check_filters(outcome, command)
         recs, skipped = [], []
         for f in find(results_dir):
             try:
@@ -83,20 +90,24 @@ def show(
 ):
     """A results folder: its manifest, metrics and resolved config (values that differ from
     the shipped defaults are highlighted)."""
-    import yaml
+    with guarded():
+        _show(run, results_dir, as_json)
+
+
+def _show(run, results_dir, as_json) -> None:
     from rich.table import Table
 
     from ..outputs.catalog import NotARun, command_of, metric_rows, read_manifest, resolve
     from ..outputs.diffing import MISSING, flatten
+    from ..outputs.saved import read_yaml
 
     try:
         folder = resolve(run, results_dir)
         m = read_manifest(folder)
+        rows = metric_rows(folder, command_of(m))
+        cfg = read_yaml(folder / "config.yaml") or {}
     except NotARun as exc:
         _fail(str(exc))
-    rows = metric_rows(folder)
-    cfg_path = folder / "config.yaml"
-    cfg = yaml.safe_load(cfg_path.read_text(encoding="utf-8")) if cfg_path.is_file() else {}
     kind = command_of(m)
     if as_json:
         print_json({"folder": str(folder), "manifest": m, "metrics": rows, "config": cfg})
@@ -148,26 +159,30 @@ def diff(
 ):
     """What differs between two results folders: config as dotted paths with both values,
     then every metric's change per run, absolute and relative."""
-    import yaml
+    with guarded():
+        _diff(run_a, run_b, results_dir, as_json)
+
+
+def _diff(run_a, run_b, results_dir, as_json) -> None:
     from rich.table import Table
 
-    from ..outputs.catalog import NotARun, metric_rows, number, resolve
+    from ..outputs.catalog import NotARun, command_of, metric_rows, number, read_manifest, resolve
     from ..outputs.diffing import MISSING, config_changes, metric_deltas
+    from ..outputs.saved import read_yaml
     from ..scenario.metric_names import METRIC_COLUMNS
 
-    try:
-        fa, fb = resolve(run_a, results_dir), resolve(run_b, results_dir)
-    except NotARun as exc:
-        _fail(str(exc))
-
     def load(f):
-        p = f / "config.yaml"
-        cfg = yaml.safe_load(p.read_text(encoding="utf-8")) if p.is_file() else {}
-        rows = metric_rows(f)
+        kind = command_of(read_manifest(f))
+        cfg = read_yaml(f / "config.yaml")
+        rows = metric_rows(f, kind)
         label = "run" if rows and "run" in rows[0] else "job"
         return cfg or {}, {r.get(label, "?"): {k: number(r.get(k)) for k in METRIC_COLUMNS if k in r} for r in rows}
 
-    (ca, ma), (cb, mb) = load(fa), load(fb)
+    try:
+        fa, fb = resolve(run_a, results_dir), resolve(run_b, results_dir)
+        (ca, ma), (cb, mb) = load(fa), load(fb)
+    except NotARun as exc:
+        _fail(str(exc))
     if len(ma) == 1 and len(mb) == 1 and set(ma) != set(mb):
         # one run on each side (two simulate folders): compare them whatever their names
         (la, va), (lb, vb) = next(iter(ma.items())), next(iter(mb.items()))
@@ -211,7 +226,8 @@ def plot(
     runs_: Annotated[list[str], typer.Argument(metavar="RUN...", help="Results folders to draw (overlaid).")],
     results_dir: ResultsDir = Path("results"),
     signals: Annotated[Optional[str], typer.Option("--signals", help="Comma-separated signals for an extra overlay figure, e.g. v,phi,k_hat.")] = None,
-    out: Annotated[Optional[Path], typer.Option("--out", help="Write the figures into this folder instead of a new results folder.")] = None,
+    out: Annotated[Optional[Path], typer.Option("--out", parser=out_path, metavar="<path>",
+                                                help="Write the figures into this folder instead of a new results folder.")] = None,
     format_: Annotated[Optional[str], typer.Option("--format", help="Figure formats, comma-separated: png (150 dpi), svg, pdf.")] = None,
 ):
     """Re-draw saved runs from their CSV files, overlaid, without running the engine."""
@@ -223,7 +239,9 @@ def plot(
             folders = [resolve(r, results_dir) for r in runs_]
         except NotARun as exc:
             _fail(str(exc))
-        sig = tuple(s.strip() for s in signals.split(",") if s.strip()) if signals else None
+        sig = tuple(s.strip() for s in signals.split(",") if s.strip()) if signals is not None else None
+        if signals is not None and not sig:
+            _fail(f"--signals: no signal given ({signals!r}); give them comma-separated, e.g. v,phi,k_hat")
         from ..outputs.figures.common import parse_formats
 
         try:

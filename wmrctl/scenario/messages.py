@@ -207,9 +207,25 @@ def _errors(exc: ValidationError, data, model) -> list[tuple[dict, tuple]]:
             continue
         quoted = any(e["type"] in ("float_type", "int_type") and isinstance(e.get("input"), str) and guards.is_number(e["input"])
                      for e, _, _ in group)
+        text = group[0][0].get("input")
+        if quoted and isinstance(text, str) and guards.yaml11_number(text):   # 012: not quoted, read as text
+            quoted = guards.yaml11_number(text).split("; ", 1)[0].replace("a number is needed, and ", "")
         what = accepts.accepts(_annotation(model, data, loc))
         merged.append(({"type": "union_plain", "msg": what, "input": group[0][0].get("input"), "quoted": quoted}, loc))
     return merged
+
+
+def _typed_scalar(value) -> str | None:
+    """What a plain YAML value that is not text was read as (``no`` -> a boolean), or ``None``."""
+    import datetime
+
+    if isinstance(value, bool):
+        return f"a boolean ({str(value).lower()}: yes, no, on, off, true and false are booleans)"
+    if isinstance(value, (datetime.date, datetime.datetime)):
+        return f"a date ({value.isoformat()})"
+    if isinstance(value, (int, float)):
+        return f"a number ({value!r})"
+    return None
 
 
 def validation_lines(exc: ValidationError, doc, model: type[BaseModel]) -> list[str]:
@@ -232,6 +248,14 @@ def validation_lines(exc: ValidationError, doc, model: type[BaseModel]) -> list[
         elif err["type"] == "union_tag_not_found":
             tags = err.get("ctx", {}).get("expected_tags") or _tags_for(loc)
             msg = f"'type' is missing; expected one of {tags}"
+        elif err["type"] == "string_type" and _typed_scalar(err.get("input")):   # name: no, name: 2026-12-13
+            found.append((loc, f"text is needed, and YAML reads this value as {_typed_scalar(err['input'])}; "
+                               "put it in quotes to mean text"))
+            continue
+        elif err["type"] in ("float_type", "int_type", "bool_type") and isinstance(err.get("input"), str) \
+                and guards.yaml11_number(err["input"]):   # 010, 1:20: read as text (YAML 1.1 and 1.2 differ)
+            found.append((loc, guards.yaml11_number(err["input"])))
+            continue
         elif err["type"] in ("float_type", "int_type", "bool_type") and isinstance(err.get("input"), str) \
                 and guards.is_number(err["input"]):
             msg = f"a number given as a quoted string; write it without quotes (got {err['input']!r})"
@@ -254,7 +278,9 @@ def validation_lines(exc: ValidationError, doc, model: type[BaseModel]) -> list[
         if "input" in err and not is_key and err["type"] not in ("missing", "extra_forbidden") \
                 and not isinstance(err["input"], (dict, list)):
             msg += f" (got {err['input']!r})"
-        if err.get("quoted"):
+        if isinstance(err.get("quoted"), str):
+            msg += f"; {err['quoted']}: write the number without the leading zero"
+        elif err.get("quoted"):
             msg += "; a number given as a quoted string: write it without quotes"
         found.append((loc, msg))
     return _one_per_path(doc, found)
