@@ -176,7 +176,9 @@ def _option_drift(text: str, options: dict[str, set[str]]) -> list[str]:
     bad = []
     for snip in _code_snippets(text):
         snip = snip.split("#")[0]  # a shell comment is prose
-        for m in re.finditer(r"\bwmrctl\s+([a-z]+)\b", snip):
+        # a command: wmrctl at the start of a line, after a prompt, a pipe, ;, &&, ( or -m, and
+        # variables set before it; not a message quoted in the text ("... text wmrctl wrote")
+        for m in re.finditer(r"(?:^|[;|&($]|-m)\s*(?:[A-Z_][A-Z0-9_]*=\S*\s+)*\bwmrctl\s+([a-z]+)\b", snip, flags=re.M):
             cmd = m.group(1)
             if cmd not in options:
                 bad.append(f"`{snip.strip()}`: no command {cmd!r}")
