@@ -43,7 +43,7 @@ def _freeze_at_exit() -> None:
     permanent generation.  The interpreter's finalization then still runs (modules
     cleared, objects freed by their reference counts, standard streams flushed), but its
     collections no longer walk the ~130,000 objects numpy, numba, pydantic and rich leave:
-    they took 0.09-0.16 s of every command after its work was done (``python
+    they took 0.09-0.17 s of every command after its work was done (``python
     bench/bench_startup.py`` prints it).
     Every results file is closed before this (written through ``outputs.atomic``)."""
     import gc
