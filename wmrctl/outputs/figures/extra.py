@@ -172,6 +172,7 @@ def inputs(runs: list[Series], title: str, subtitle: str = "", ss_start: float =
     u_l_max)`` at the plant input (or None), drawn as lines."""
     fig, axes = figure_for(INPUTS)
     tmax = max(float(np.nanmax(s.ts["t"])) for s in runs)
+    tmax = max(tmax, ss_start + 1.0)      # runs that all ended before the steady window: an empty panel, not a reversed axis
     any_cmd = False
     for r, col in enumerate(("u_r", "u_l")):
         for c, m in enumerate((None, (ss_start, tmax))):

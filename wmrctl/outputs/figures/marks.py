@@ -40,9 +40,14 @@ def mark_outcome(ax, s: Series, y: np.ndarray | None = None, note: bool = True) 
         add_note(ax, s)
 
 
-def add_note(ax, s: Series) -> None:
-    """The note of a run that is not ok, on its own line (placed by :func:`stack_notes`)."""
-    ax.text(0.0, 1.0, note_text(s), transform=ax.transAxes, fontsize=NOTE_SIZE, color=OUTCOME_COLOUR,
+def add_note(ax, s: Series, text: str | None = None) -> None:
+    """The note of a run that is not ok (``text``, by default :func:`note_text`), on its
+    own line (placed by :func:`stack_notes`); a note the panel already carries is not
+    repeated (a panel drawing two curves of one run, such as both weight norms)."""
+    text = note_text(s) if text is None else text
+    if any(t.get_gid() == "outcome-note" and t.get_text() == text for t in ax.texts):
+        return
+    ax.text(0.0, 1.0, text, transform=ax.transAxes, fontsize=NOTE_SIZE, color=OUTCOME_COLOUR,
             gid="outcome-note", zorder=6, bbox=dict(boxstyle="square,pad=0.15", fc="white", ec="none", alpha=0.8))
 
 

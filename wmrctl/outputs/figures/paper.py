@@ -12,7 +12,7 @@ import numpy as np
 from .common import (panel_title, OUTCOME_COLOUR, REF_COLOUR, Series, colour, label, legend_above, robust_ylim,
                      titles)
 from .layouts import figure_for, layout
-from .marks import mark_outcome, stack_notes
+from .marks import add_note, mark_outcome, note_text, stack_notes
 
 STYLES = ("-", "--", "-.", ":")
 
@@ -85,6 +85,9 @@ def _finish(ax, runs, ys, m=None, ylabel="", include=(), xlabel=True, oks=None):
 def _mark(ax, s, y, sel, m):
     if s.ok or s.outcome_t is None:
         return
+    if m is not None and s.outcome_t < m[0] and not np.isfinite(y).any():   # the run never reached this window
+        add_note(ax, s, f"{note_text(s)}: no data after it")
+        return
     if m is not None and not (m[0] <= s.outcome_t <= m[1]):
         return
     full = np.full(len(s.ts["t"]), np.nan)
@@ -128,6 +131,7 @@ def error(runs: list[Series], col: str, ref: str, title: str, subtitle: str = ""
     sym, esym = label(col).split(" (")[0], label(ref).split(" (")[0]
     unit = label(col).split(" (")[1]
     tmax = max(float(np.nanmax(s.ts["t"])) for s in runs)
+    tmax = max(tmax, ss_start + 1.0)      # runs that all ended before the steady window: an empty panel, not a reversed axis
     windows = (("full run", None), (f"transient, {zoom[0]:g}-{zoom[1]:g} s", zoom),
                (f"steady state, t $\\geq$ {ss_start:g} s", (ss_start, tmax)))
     for c, (name, m) in enumerate(windows):

@@ -1,0 +1,85 @@
+"""Scales and notes of figures with a run that is not ok (wmrctl.outputs.figures): the
+part of a run before it blew up stays readable, a window the run never reached says so,
+and a panel carries each run's note once."""
+import numpy as np
+import pytest
+
+from wmrctl.outputs.figures import extra, paper
+from wmrctl.outputs.figures.common import Series
+
+T_OUT = 3.3
+
+
+def _blowup(kind: str, t_end: float = T_OUT, growth: float = 30.0) -> Series:
+    r"""A run that tracks phi_d = sin(t) (error 0.2 e^{-5t}), then blows up as
+    e^{growth (t - 0.9 t_end)} from 90 % of its length until ``t_end`` (``kind``: the
+    outcome), and has no samples after it."""
+    t = np.arange(0.0, t_end + 1e-9, 1e-3)
+    blow = np.where(t > 0.9 * t_end, np.expm1(growth * (t - 0.9 * t_end)), 0.0)
+    phi_ref = np.sin(t)
+    phi = phi_ref + 0.2 * np.exp(-5 * t) + blow
+    v_ref = np.ones_like(t)
+    u = 0.5 * np.sin(t) + blow
+    ts = {"t": t, "phi": phi, "phi_ref": phi_ref, "v": v_ref - 0.8 * np.exp(-8 * t) + blow, "v_ref": v_ref,
+          "u_r": u, "u_l": -u, "k_hat": 2.0 * np.exp(-t) - 1e-3 * blow}
+    return Series(label="blown", controller="nndsc", ts=ts, outcome=kind, outcome_t=t_end)
+
+
+def _full_run_axes(fig):
+    return [ax for ax in fig.axes if ax.get_xlim()[0] <= 0.0 and ax.get_xlim()[1] >= T_OUT * 0.99]
+
+
+@pytest.mark.parametrize("kind", ["diverged", "lost_tracking"])
+@pytest.mark.parametrize("growth", [30.0, 60.0, 12.0])
+def test_a_blow_up_does_not_flatten_what_came_before_it(kind, growth):
+    """Before the blow-up (90 % of the run) phi moves over [-0.2, 1.2] rad and u over
+    +-0.5 V; its tail reaches e^{growth * 0.33} - 1 (> 50).  Tukey's far-out fences of the
+    run's own samples cut the tail, so the full-run panels span at most 10x what came
+    before (it was 2-98 % of the samples: thousands), and still hold all of it."""
+    s = _blowup(kind, growth=growth)
+    pre = s.ts["t"] <= 0.9 * T_OUT
+    figs = [paper.tracking([s], "phi", "phi_ref", "t", error_panel=True), paper.tracking([s], "v", "v_ref", "t"),
+            paper.error([s], "phi", "phi_ref", "t"), extra.inputs([s], "t", ss_start=1.0)]
+    for fig in figs:
+        for ax in _full_run_axes(fig):
+            lo, hi = ax.get_ylim()
+            ys = [ln.get_ydata() for ln in ax.get_lines() if str(ln.get_gid()).startswith("run:")]
+            assert ys, ax.get_ylabel()
+            y = np.asarray(ys[0], float)
+            before = y[: pre.sum()] if y.size == s.ts["t"].size else y
+            span = np.ptp(before)
+            assert hi - lo <= 10 * span, (ax.get_ylabel(), lo, hi, span)
+            assert lo <= before.min() and before.max() <= hi, ax.get_ylabel()
+
+
+def _notes(ax):
+    return [t.get_text() for t in ax.texts if t.get_gid() == "outcome-note"]
+
+
+@pytest.mark.parametrize("draw", ["error", "inputs"])
+def test_a_window_the_run_never_reached_says_why_it_is_empty(draw):
+    """The run ended at 3.3 s: its steady-state panel (t >= 5 s) has no curve, and says the
+    run ended before it instead of showing an empty axis; the axis runs forward."""
+    s = _blowup("diverged")
+    fig = (paper.error([s], "phi", "phi_ref", "t", ss_start=5.0) if draw == "error"
+           else extra.inputs([s], "t", ss_start=5.0))
+    steady = [ax for ax in fig.axes if ax.get_xlim()[0] == 5.0]
+    assert steady
+    for ax in steady:
+        lo, hi = ax.get_xlim()
+        assert hi > lo
+        assert _notes(ax) == ["blown: diverged at t = 3.3 s: no data after it"]
+
+
+def test_a_panel_with_two_curves_of_one_run_notes_it_once():
+    """The weight-norm panel draws both norms of each run: one note per run, not per curve."""
+    s = _blowup("diverged")
+    s.ts["theta1_norm"] = np.linspace(0, 7, s.ts["t"].size)
+    s.ts["theta2_norm"] = np.linspace(0, 3, s.ts["t"].size)
+    fig = extra.k_hat([s], "t")
+    assert [len(_notes(ax)) for ax in fig.axes] == [1, 1]
+    two = _blowup("lost_tracking")
+    two.label = "other"
+    two.ts = dict(s.ts)
+    fig = extra.k_hat([s, two], "t")
+    assert [len(_notes(ax)) for ax in fig.axes] == [2, 2]
