@@ -378,7 +378,7 @@ def test_a_legend_moved_beside_the_panels_keeps_the_gaps_between_them():
         return [(b.x0 - a.x1) * fig.get_figwidth() for a, b in zip(boxes, boxes[1:])]
 
     before, right = gaps(), axes[0, 2].get_position().x1
-    for i in range(7):
+    for i in range(20):              # more rows than the strip above the panels holds
         axes[0, 0].plot([0, 1], [0, i], label=f"a rather long legend entry number {i}")
     legend_above(fig, axes)
     assert axes[0, 2].get_position().x1 < right - 0.1      # the legend went to the right

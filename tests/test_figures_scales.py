@@ -53,7 +53,7 @@ def test_a_blow_up_does_not_flatten_what_came_before_it(kind, growth):
 
 
 def _notes(ax):
-    return [t.get_text() for t in ax.texts if t.get_gid() == "outcome-note"]
+    return [t.get_text().replace("\n", " ") for t in ax.texts if t.get_gid() == "outcome-note"]
 
 
 @pytest.mark.parametrize("draw", ["error", "inputs"])
@@ -83,3 +83,52 @@ def test_a_panel_with_two_curves_of_one_run_notes_it_once():
     two.ts = dict(s.ts)
     fig = extra.k_hat([s, two], "t")
     assert [len(_notes(ax)) for ax in fig.axes] == [2, 2]
+
+
+@pytest.mark.parametrize("n, width, ncol", [(3, 9, 1), (4, 12, None), (6, 12, None), (2, 6, 1), (3, 14, None)])
+def test_a_legend_too_long_for_one_row_takes_rows_above_the_panels_when_they_fit(n, width, ncol):
+    """Entries too long for one row used to send the legend to the side, squeezing the
+    panels to a third of the figure (Monte Carlo ECDFs, Fig. 8).  When their rows fit in
+    the strip under the titles, they go there: the panels keep their width, and the
+    legend overlaps neither the titles nor the panels (drawn extents)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    from wmrctl.outputs.figures.common import legend_above, titles
+    from wmrctl.outputs.figures.layouts import new_figure
+
+    fig, axes = new_figure(width, 4.6, 1, 1, top=0.76, left=0.10, right=0.97)
+    right = axes[0, 0].get_position().x1
+    for i in range(n):
+        axes[0, 0].plot([0, 1], [0, i], label=f"controller {i}: ok 25, adaptation_collapsed 25, diverged 10; ok 25")
+    titles(fig, "a sweep: distribution of a metric", "a second line of notes")
+    legend_above(fig, axes, y=0.855, ncol=ncol)
+    assert axes[0, 0].get_position().x1 == right          # not narrowed: the legend is not at the side
+    FigureCanvasAgg(fig).draw()
+    r = fig.canvas.get_renderer()
+    leg = fig.legends[0].get_window_extent(r)
+    for box in [t.get_window_extent(r) for t in fig.texts] + [axes[0, 0].get_window_extent(r)]:
+        assert leg.y1 <= box.y0 + 0.5 or leg.y0 >= box.y1 - 0.5, (leg, box)
+
+
+@pytest.mark.parametrize("name", ["a run with a rather long name from a falsification worst case",
+                                  "x" * 70, "short"])
+def test_every_note_stays_inside_its_panel_whatever_the_run_name(name):
+    """A note wider than a narrow panel (the steady-state panel, a long run name) is
+    wrapped onto more lines inside it, and stacked notes still do not overlap."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    a, b = _blowup("diverged"), _blowup("lost_tracking", t_end=3.0)
+    a.label, b.label = name, name + " (2)"
+    b.ts = {k: v[: b.ts["t"].size] for k, v in b.ts.items()}
+    fig = extra.inputs([a, b], "t", ss_start=5.0)
+    FigureCanvasAgg(fig).draw()
+    r = fig.canvas.get_renderer()
+    for ax in fig.axes:
+        frame = ax.get_window_extent(r)
+        boxes = [t.get_window_extent(r) for t in ax.texts if t.get_gid() == "outcome-note"]
+        assert len(boxes) == 2
+        for bx in boxes:
+            assert frame.x0 - 0.5 <= bx.x0 and bx.x1 <= frame.x1 + 0.5 and frame.y0 - 0.5 <= bx.y0 <= frame.y1 + 0.5
+            assert bx.y1 <= frame.y1 + 0.5
+        assert min(boxes[0].y1, boxes[1].y1) - max(boxes[0].y0, boxes[1].y0) <= 1 or \
+            min(boxes[0].x1, boxes[1].x1) - max(boxes[0].x0, boxes[1].x0) <= 1

@@ -149,11 +149,30 @@ def _text_width_in(text: str, size: float = 8.0) -> float:
     return 0.55 * size / 72.0 * len(plain)
 
 
+LEGEND_ROW_IN = 12.5 / 72.0   # one legend row at 8 pt (labelspacing 0.5), inches
+PANEL_TITLE_IN = 0.2          # a panel title (9 pt) above its axes, with its gap, inches
+
+
+def _strip(fig, axes, gs) -> tuple[float, float]:
+    """The figure fractions ``(lo, hi)`` free between the top of the panels (and their
+    panel titles) and the bottom of the figure's texts above them (:func:`titles`)."""
+    h_in = fig.get_figheight()
+    titled = any(t.get_position()[1] > 1.0 for ax in np.ravel(axes) for t in ax.texts)
+    lo = gs.top + PANEL_TITLE_IN / h_in * titled
+    hi = 1.0
+    for t in fig.texts:               # the title and its second line, top-aligned
+        y0 = t.get_position()[1]
+        if y0 > lo:
+            hi = min(hi, y0 - (t.get_text().count("\n") + 1) * 1.25 * t.get_fontsize() / 72.0 / h_in)
+    return lo, hi
+
+
 def legend_above(fig, axes, y: float = 0.885, ncol: int | None = None) -> None:
     """One legend for the whole figure, in its own strip above the axes (hides no data).
 
-    When its entries do not fit on one line of that strip (many runs, long labels), the
-    legend goes to the right of the axes instead, in one column (two if it would be
+    When its entries do not fit on one line of that strip (many runs, long labels), they
+    go in as many rows as the strip between the panels and the titles holds; when they
+    do not fit there either, the legend goes to the right of the axes instead, in one column (two if it would be
     taller than the axes), and the axes are narrowed to make room: it never overlaps the
     notes, the panel titles or the data."""
     handles, labels, seen = [], [], set()
@@ -172,6 +191,13 @@ def legend_above(fig, axes, y: float = 0.885, ncol: int | None = None) -> None:
         fig.legend(handles, labels, loc="center", bbox_to_anchor=(0.5, y), ncol=n, fontsize=8, frameon=False)
         return
     gs = np.ravel(axes)[0].get_subplotspec().get_gridspec()
+    lo, hi = _strip(fig, axes, gs)            # the free strip between the panels and the titles
+    cols = max(1, min(n if ncol else len(labels), int(0.96 * w_in // entry)))
+    rows = -(-len(labels) // cols)
+    if rows * LEGEND_ROW_IN + 0.04 <= (hi - lo) * h_in:     # a few rows above the panels still hide nothing
+        fig.legend(handles, labels, loc="center", bbox_to_anchor=(0.5, 0.5 * (lo + hi)), ncol=cols, fontsize=8,
+                   frameon=False)
+        return
     cols = 1 if len(labels) * 0.17 <= (gs.top - gs.bottom) * h_in else 2
     room = (cols * entry + 0.2) / w_in
     right = min(gs.right, 1.0 - room)

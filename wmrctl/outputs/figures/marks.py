@@ -51,6 +51,19 @@ def add_note(ax, s: Series, text: str | None = None) -> None:
             gid="outcome-note", zorder=6, bbox=dict(boxstyle="square,pad=0.15", fc="white", ec="none", alpha=0.8))
 
 
+def _fit(t, width_in: float) -> None:
+    """Wrap the text of note ``t`` into lines no wider than ``width_in`` (at
+    :data:`NOTE_SIZE`), breaking at spaces."""
+    import textwrap
+
+    text = t.get_text().replace("\n", " ")
+    if _text_width_in(text, NOTE_SIZE) <= width_in:
+        return
+    # 0.85: the width per character is an average; wide letters (a name of m or x) take more
+    chars = max(12, int(0.85 * len(text) * width_in / _text_width_in(text, NOTE_SIZE)))
+    t.set_text("\n".join(textwrap.wrap(text, chars)))
+
+
 MARKER_WEIGHT = 10_000   # an outcome cross under a note counts as this many points: never hidden if avoidable
 
 
@@ -81,15 +94,21 @@ def stack_notes(ax) -> str | None:
     pos = ax.get_position()
     w_in, h_in = pos.width * fig.get_figwidth(), pos.height * fig.get_figheight()
     pad_x, pad_y = 0.06 / w_in, 0.06 / h_in
-    bw = min(1.0, max(_text_width_in(t.get_text(), NOTE_SIZE) for t in notes) / w_in + 2 * pad_x)
-    bh = min(1.0, len(notes) * NOTE_LINE / h_in + 2 * pad_y)
+    for t in notes:                  # a note wider than the panel (a long run name) is wrapped inside it
+        _fit(t, w_in - 0.2)
+    lines = [t.get_text().count("\n") + 1 for t in notes]
+    bw = min(1.0, max(_text_width_in(line, NOTE_SIZE) for t in notes for line in t.get_text().split("\n")) / w_in
+             + 2 * pad_x)
+    bh = min(1.0, sum(lines) * NOTE_LINE / h_in + 2 * pad_y)
     boxes = {"upper left": (0, 1 - bh, bw, 1), "upper right": (1 - bw, 1 - bh, 1, 1),
              "lower left": (0, 0, bw, bh), "lower right": (1 - bw, 0, 1, bh)}
     corner = min(CORNERS, key=lambda c: _points_in(ax, boxes[c]))   # min keeps the first of equals
     upper, left = corner.startswith("upper"), corner.endswith("left")
     x = pad_x if left else 1 - pad_x
+    above = np.concatenate([[0], np.cumsum(lines)])      # lines of the notes before each one
     for i, t in enumerate(notes):
-        k = i if upper else len(notes) - 1 - i      # the first run's note on top either way
+        # the first run's note on top either way
+        k = above[i] if upper else above[-1] - above[i + 1]
         y = 1 - pad_y - k * NOTE_LINE / h_in if upper else pad_y + k * NOTE_LINE / h_in
         t.set_position((x, y))
         t.set_horizontalalignment("left" if left else "right")
