@@ -14,6 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .scales import FENCE, before_blow_up, robust_ylim  # noqa: F401 - the figures import them from here
+
 DPI = 150
 FORMATS = ("png", "svg", "pdf")
 
@@ -74,6 +76,8 @@ class Series:
     outcome: str = "ok"
     outcome_t: float | None = None
     note: str = ""
+    slot: int | None = None      # the run's place among the runs of its folder: its colour and line style there
+
 
     @property
     def ok(self) -> bool:
@@ -106,8 +110,20 @@ def series(run, label: str | None = None) -> Series:
                   outcome=name, outcome_t=t)
 
 
+STYLES = ("-", "--", "-.", ":")
+
+
 def colour(s: Series, i: int = 0) -> str:
+    """The run's controller colour; runs that share a controller (variants) take theirs
+    from their :attr:`Series.slot` in the folder, so they keep it in every figure, else
+    from their position ``i`` in the figure."""
+    i = i if s.slot is None else s.slot
     return CONTROLLER_COLOURS.get(s.controller, EXTRA_COLOURS[i % len(EXTRA_COLOURS)])
+
+
+def style(s: Series, i: int = 0) -> str:
+    """The run's line style: from its :attr:`Series.slot` when it has one, else from ``i``."""
+    return STYLES[(i if s.slot is None else s.slot) % len(STYLES)]
 
 
 def panel_title(ax, text: str) -> None:
@@ -211,45 +227,6 @@ def legend_above(fig, axes, y: float = 0.885, ncol: int | None = None) -> None:
             ax.set_position(spec.get_position(fig))
     fig.legend(handles, labels, loc="center left", bbox_to_anchor=(1.0 - room + 0.1 / w_in, 0.5 * (gs.top + gs.bottom)),
                ncol=cols, fontsize=8, frameon=False)
-
-
-FENCE = 3.0   # Tukey's "far out" fences: quartiles -/+ 3 interquartile ranges
-
-
-def before_blow_up(y: np.ndarray) -> np.ndarray:
-    """The samples of a run that is not ok without its blow-up: the last stretch of
-    samples, up to the end, that lie outside Tukey's far-out fences of the run's own
-    samples (quartiles -/+ :data:`FENCE` interquartile ranges) is cut off.  A transient
-    at the start stays (the run came back inside the fences after it)."""
-    q1, q3 = np.percentile(y, [25, 75])
-    inside = (y >= q1 - FENCE * (q3 - q1)) & (y <= q3 + FENCE * (q3 - q1))
-    last = np.flatnonzero(inside)
-    return y[: last[-1] + 1] if last.size else y
-
-
-def robust_ylim(ax, arrays, ok_flags, pad: float = 0.08, include=()) -> None:
-    """y-limits from the ok runs' data; a run that is not ok adds its data before its
-    blow-up (:func:`before_blow_up`), so neither one exploding run flattens the others
-    nor its own blow-up flattens the part of it that came before (the tail leaves the
-    plot; its outcome cross sits on the edge)."""
-    lo, hi = [], []
-    for y, ok in zip(arrays, ok_flags):
-        y = np.asarray(y, float)
-        y = y[np.isfinite(y)]
-        if y.size == 0:
-            continue
-        if not ok:
-            y = before_blow_up(y)
-        a, b = y.min(), y.max()
-        lo.append(a)
-        hi.append(b)
-    lo += list(include)
-    hi += list(include)
-    if not lo:
-        return
-    a, b = min(lo), max(hi)
-    span = (b - a) or (abs(a) or 1.0) * 0.1
-    ax.set_ylim(a - pad * span, b + pad * span)
 
 
 # The mathtext parser of the first Agg renderer of this process, given to every later

@@ -9,12 +9,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from .common import (panel_title, OUTCOME_COLOUR, REF_COLOUR, Series, colour, label, legend_above, robust_ylim,
-                     titles)
+from .common import (panel_title, OUTCOME_COLOUR, REF_COLOUR, STYLES, Series, colour, label, legend_above,
+                     robust_ylim, style, titles)
 from .layouts import figure_for, layout
 from .marks import add_note, mark_outcome, note_text, stack_notes
 
-STYLES = ("-", "--", "-.", ":")
 
 # The fixed layouts of these figures (:func:`~.layouts.layout` keys); LAYOUTS lists those
 # of one simulate folder in drawing order, which a drawing worker builds ahead.
@@ -62,7 +61,7 @@ def _signal_panel(ax, runs, col, m=None, err_of=None):
     for i, s in enumerate(runs):
         sel = slice(None) if m is None else _window(s.ts, *m)
         y = s.ts[col] - s.ts[err_of] if err_of else s.ts[col]
-        ax.plot(s.ts["t"][sel], y[sel], STYLES[i % 4], color=colour(s, i), lw=1.2, label=s.label,
+        ax.plot(s.ts["t"][sel], y[sel], style(s, i), color=colour(s, i), lw=1.2, label=s.label,
                 gid=f"run:{s.label}")
         ys.append(y[sel])
     return ys

@@ -11,7 +11,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from .common import CONTROLLER_COLOURS
-from .sets import standard, variants
+from .sets import baseline_label, slots, standard, variants
 
 EXPERIMENT_TITLE = {"5.1-tracking": "paper 5.1 tracking", "5.2-robustness": "paper 5.2 robustness",
                     "5.3-friction": "paper 5.3 friction"}
@@ -43,9 +43,12 @@ def jobs(done: dict, folder: Path, claims, subtitle: str = "") -> list:
         if "5.1-tracking" in done:
             base = next((r for r in done["5.1-tracking"][3] if r.label == "nndsc"), None)
         marks = [dict(m, shade=False) for m in _marks(claims, "5.2-robustness", "ss_max_abs_error_v", "band")]
-        out += variants(runs, folder / "5.2-robustness", EXPERIMENT_TITLE["5.2-robustness"], subtitle, marks, base)
-        out += [j for j in standard(runs, folder / "5.2-robustness", EXPERIMENT_TITLE["5.2-robustness"], subtitle)
-                if j.kind == "k_hat"]
+        pairs = ([] if base is None else [(baseline_label(base.scenario.controller.type), base)])
+        slot_of = slots(pairs + [(r.label, r) for r in runs])     # Fig. 8 and k_hat colour each variant alike
+        out += variants(runs, folder / "5.2-robustness", EXPERIMENT_TITLE["5.2-robustness"], subtitle, marks, base,
+                        slot_of=slot_of)
+        out += [j for j in standard(runs, folder / "5.2-robustness", EXPERIMENT_TITLE["5.2-robustness"], subtitle,
+                                    slot_of=slot_of) if j.kind == "k_hat"]
     if "5.3-friction" in done:
         runs = done["5.3-friction"][3]
         paper = {"10": _marks(claims, "5.3-friction", "ss_max_abs_error_phi", "band")}

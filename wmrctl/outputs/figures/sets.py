@@ -56,14 +56,34 @@ def u_limits(run) -> tuple[float, float, float, float] | None:
     return None if lim is None else tuple(float(v) for v in lim)
 
 
+def _scale(run) -> tuple:
+    p = getattr(run.scenario, "plant", None)
+    return tuple(float(getattr(p, f, 1.0) or 1.0) for f in ("k_scale", "c_scale"))
+
+
+def slots(pairs) -> dict:
+    r"""One slot (colour and line style) per run label for every figure of a folder whose
+    runs share a controller (plant variants): ``pairs`` of ``(label, run)``, ordered by
+    the plant's (k_scale, c_scale), then as given.  Fig. 8 (with its x1 baseline) and
+    k_hat, inputs, path of the same folder then draw each variant alike."""
+    order = sorted(range(len(pairs)), key=lambda i: (_scale(pairs[i][1]), i))
+    return {pairs[i][0]: n for n, i in enumerate(order)}
+
+
 def standard(runs, folder: Path, experiment: str, subtitle: str = "", paper: dict | None = None,
-             ss_start: float | None = None, path_plot: bool = True) -> list[FigJob]:
-    """Figures 4-7 (or 10 under a disturbance), 9 with an observer, k_hat, inputs, path."""
+             ss_start: float | None = None, path_plot: bool = True, slot_of: dict | None = None) -> list[FigJob]:
+    """Figures 4-7 (or 10 under a disturbance), 9 with an observer, k_hat, inputs, path.
+
+    Runs that share a controller are coloured by their slot (``slot_of``, label -> slot;
+    by default :func:`slots` of ``runs``)."""
     folder = Path(folder)
     paper = paper or {}
     S = [series(r) for r in runs]
-    if len({s.controller for s in S}) < len(S):   # variants share a controller: colour by position
-        for s in S:
+    variant = len({s.controller for s in S}) < len(S)    # variants share a controller: colour by slot
+    slot_of = slot_of or (slots([(r.label, r) for r in runs]) if variant else {s.label: i for i, s in enumerate(S)})
+    for s in S:                                          # one slot each, folder-wide: the same style everywhere
+        s.slot = slot_of.get(s.label)
+        if variant:
             s.controller = "variant"
     ss = runs[0].scenario.metrics.steady_state_start if ss_start is None else ss_start
     dist = any(_has_dist(r) for r in runs)
@@ -121,12 +141,20 @@ def standard(runs, folder: Path, experiment: str, subtitle: str = "", paper: dic
     return jobs
 
 
+def baseline_label(ctype: str) -> str:
+    return f"{ctype} k,c x1 (nominal)"
+
+
 def variants(runs, folder: Path, experiment: str, subtitle: str = "", paper: list | None = None,
-             baseline=None, ss_start: float | None = None) -> list[FigJob]:
+             baseline=None, ss_start: float | None = None, slot_of: dict | None = None) -> list[FigJob]:
     """Figure 8: velocity error of the plant variants, one file per controller, sorted
-    by scale, with a x1 baseline when one is given (``baseline``: a run)."""
+    by scale, with a x1 baseline when one is given (``baseline``: a run).  Each run's
+    colour is its slot (``slot_of``; by default :func:`slots` of the runs and baseline)."""
     jobs = []
     ss = runs[0].scenario.metrics.steady_state_start if ss_start is None else ss_start
+    if slot_of is None:
+        base = [] if baseline is None else [(baseline_label(baseline.scenario.controller.type), baseline)]
+        slot_of = slots(base + [(r.label, r) for r in runs])
     for ctype in dict.fromkeys(r.scenario.controller.type for r in runs):
         sel = [r for r in runs if r.scenario.controller.type == ctype]
         if baseline is not None and baseline.scenario.controller.type == ctype:
@@ -134,15 +162,18 @@ def variants(runs, folder: Path, experiment: str, subtitle: str = "", paper: lis
         sel.sort(key=lambda r: (r.scenario.plant.k_scale, r.scenario.plant.c_scale))
         S = []
         for r in sel:
-            s = series(r, r.label if r is not baseline else f"{ctype} k,c x1 (nominal)")
-            s.controller = "variant"   # colours by position: the variants share a controller
+            s = series(r, r.label if r is not baseline else baseline_label(ctype))
+            s.controller = "variant"   # the variants share a controller: colours by slot
+            s.slot = slot_of.get(s.label)
             S.append(s)
         marks = None
         if paper:
-            idx = {s.label: i for i, s in enumerate(S)}
-            from .common import EXTRA_COLOURS
-            marks = [dict(p, colour=EXTRA_COLOURS[idx[p["run"]] % len(EXTRA_COLOURS)]) for p in paper
-                     if p.get("run") in idx]
+            from .common import colour
+
+            by = {s.label: (i, s) for i, s in enumerate(S)}
+            order = {s.label: i for i, s in enumerate(S)}     # the legend in the curves' order
+            marks = [dict(p, colour=colour(by[p["run"]][1], by[p["run"]][0]))
+                     for p in sorted(paper, key=lambda p: order.get(p.get("run"), len(S))) if p.get("run") in by]
         suffix = "" if len({r.scenario.controller.type for r in runs}) == 1 else "-" + _slug(ctype)
         jobs.append(FigJob("error", Path(folder) / f"fig8_velocity_error_variants{suffix}", dict(
             runs=S, col="v", ref="v_ref", title=f"{experiment}: velocity error of the plant variants, {ctype} (cf. paper Fig. 8)",
@@ -154,10 +185,11 @@ def variants(runs, folder: Path, experiment: str, subtitle: str = "", paper: lis
 
 def compare(runs, folder: Path, name: str, subtitle: str = "", variants_figure: bool = False) -> list[FigJob]:
     """A compare folder: the standard figures over all runs, and Figure 8 with variants."""
-    jobs = standard(runs, folder, name, subtitle)
+    slot_of = slots([(r.label, r) for r in runs])
+    jobs = standard(runs, folder, name, subtitle, slot_of=slot_of)
     labels = {r.label for r in runs}
     if variants_figure or len(labels) > len({r.scenario.controller.type for r in runs}):
-        jobs += variants(runs, folder, name, subtitle)
+        jobs += variants(runs, folder, name, subtitle, slot_of=slot_of)
     return jobs
 
 

@@ -1,0 +1,86 @@
+"""A run keeps its colour and line style in every figure of its folder
+(wmrctl.outputs.figures.sets): plant variants share a controller, so their colours come
+from one slot per run for the whole folder, not from their place in each figure (Fig. 8
+sorts them by scale and adds the x1 baseline; k_hat, inputs and path did not)."""
+from pathlib import Path
+
+import pytest
+
+from wmrctl.engine.runner import run_scenarios
+from wmrctl.experiments.compare import load as load_compare
+from wmrctl.experiments.compare import scenarios as compare_scenarios
+from wmrctl.experiments.simulate import measure
+from wmrctl.outputs import figures as F
+from wmrctl.outputs.figures import reproduce_set
+
+PAPER = Path(__file__).resolve().parent.parent / "configs" / "paper"
+
+
+def _runs(name, extra=()):
+    path = PAPER / f"{name}.yaml"
+    cfg = load_compare(path, ["simulation.duration=2", "metrics.steady_state_start=1", *extra])
+    scs, labels = compare_scenarios(cfg, path)
+    runs = run_scenarios(scs, labels)
+    measure(runs)
+    return runs
+
+
+@pytest.fixture(scope="module")
+def robustness():
+    return _runs("5.2-robustness")
+
+
+@pytest.fixture(scope="module")
+def tracking():
+    return _runs("5.1-tracking")
+
+
+def _styles(jobs):
+    """label -> {(colour, linestyle) of its run lines} over every figure; and per figure,
+    the labels drawn."""
+    seen, per_fig = {}, []
+    for job in jobs:
+        fig = F.figure_of(job)
+        drawn = {}
+        for ax in fig.axes:
+            for ln in ax.get_lines():
+                gid = ln.get_gid() or ""
+                if gid.startswith("run:"):
+                    drawn[gid[4:]] = (ln.get_color(), ln.get_linestyle())
+        for lab, st in drawn.items():
+            seen.setdefault(lab, set()).add(st)
+        per_fig.append((job.stem.name, drawn))
+    return seen, per_fig
+
+
+def _check(jobs, expect_labels):
+    seen, per_fig = _styles(jobs)
+    assert expect_labels <= set(seen)
+    for lab, st in seen.items():
+        assert len(st) == 1, (lab, st)            # one colour and style in every figure
+    for name, drawn in per_fig:                   # and within a figure, runs told apart
+        assert len({c for c, _ in drawn.values()}) == len(drawn), name
+
+
+def test_reproduce_5_2_fig8_and_k_hat_draw_each_variant_alike(robustness, tracking, tmp_path):
+    done = {"5.1-tracking": (None, None, None, tracking), "5.2-robustness": (None, None, None, robustness)}
+    jobs = [j for j in reproduce_set.jobs(done, tmp_path, []) if "5.2" in str(j.stem)]
+    assert {j.kind for j in jobs} == {"error", "k_hat"}
+    _check(jobs, {r.label for r in robustness} | {"nndsc k,c x1 (nominal)"})
+
+
+@pytest.mark.parametrize("order", ["as given", "reversed"])
+def test_compare_of_variants_draws_each_variant_alike_in_every_figure(robustness, order, tmp_path):
+    runs = list(robustness) if order == "as given" else list(reversed(robustness))
+    jobs = F.compare(runs, tmp_path, "variants")
+    assert any(j.kind == "error" and "fig8" in j.stem.name for j in jobs)
+    _check(jobs, {r.label for r in runs})
+
+
+def test_controllers_keep_their_own_colours(tracking, tmp_path):
+    from wmrctl.outputs.figures.common import CONTROLLER_COLOURS
+
+    seen, _ = _styles(F.compare(tracking, tmp_path, "t"))
+    for r in tracking:
+        ((c, _),) = seen[r.label]
+        assert c == CONTROLLER_COLOURS[r.scenario.controller.type]
