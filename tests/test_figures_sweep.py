@@ -182,3 +182,44 @@ def test_a_text_axis_has_no_line_or_band_between_its_names():
     (segs,) = [c.lines[2][0].get_segments() for c in bars if c.lines[2][0].get_color()[0].tolist()
                == list(to_rgba(CONTROLLER_COLOURS["dsc"]))]
     np.testing.assert_allclose([seg[:, 1] for seg in segs], [[0.04 * (i + 1), 0.08 * (i + 1)] for i in range(3)])
+
+
+@pytest.mark.parametrize("sweep, overrides", [
+    ("gain-tuning.yaml", ["simulation.duration=6"]),
+    ("monte-carlo-physical.yaml", ["simulation.duration=8", "plant.preset=pioneer-3dx"]),
+    ("check-robustness-small.yaml", ["controller.type=[dsc,nndsc]", "simulation.duration=6",
+                                     "disturbances.0.Fc=2.5", "metrics.steady_state_start=2"]),
+])
+def test_every_sweep_figure_names_the_overrides_it_ran_with(sweep, overrides, tmp_path):
+    """Sweep figures were titled by the file's name only: a figure of a sweep shortened
+    or changed with --set/--axis read as the shipped one.  Each carries the overrides,
+    every one of them, on its second title line, inside the figure."""
+    from pathlib import Path
+
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    from wmrctl.experiments.sweep import plot_jobs
+    from wmrctl.outputs.figures import figure_of
+    from wmrctl.scenario.sweep import expand
+    from wmrctl.scenario.sweep import load as load_sweep
+
+    path = Path(__file__).resolve().parent.parent / "configs" / "sweeps" / sweep
+    cfg = load_sweep(path, [])
+    jobs = expand(cfg, path, check=False)
+    js = [jobs.job(i) for i in range(min(len(jobs), 120))]
+
+    class Out:
+        def __init__(self, i):
+            self.metrics = {m: 1.0 + i for m in cfg.plot_metrics}
+            self.outcome = "ok"
+
+    figs = plot_jobs(cfg, js, [Out(i) for i in range(len(js))], tmp_path, overrides)
+    assert {f.kind for f in figs} >= {"metric_vs_axis"}
+    for kind in {f.kind for f in figs}:
+        fig = figure_of(next(f for f in figs if f.kind == kind))
+        text = " ".join(t.get_text().replace("\n", " ") for t in fig.texts)
+        assert "overrides: " + ", ".join(overrides) in text, (kind, text)
+        FigureCanvasAgg(fig).draw()
+        for t in fig.texts:                          # inside the figure, not cut at its edge
+            b = t.get_window_extent(fig.canvas.get_renderer())
+            assert b.x1 <= fig.bbox.x1 + 0.5 and b.y0 >= 0, (kind, t.get_text())

@@ -63,11 +63,14 @@ def resolved(cfg: SweepConfig, path: Path | None) -> dict:
     return data
 
 
-def plot_jobs(cfg: SweepConfig, jobs, outcomes, folder: Path) -> list:
+def plot_jobs(cfg: SweepConfig, jobs, outcomes, folder: Path, overrides=()) -> list:
     """The sweep's figures as jobs: each metric against each axis, a heatmap per metric
     for a two-axis grid (controllers side by side, one colour scale), and with random
-    axes the distribution of each metric per controller."""
+    axes the distribution of each metric per controller.  Each figure's second title
+    line names the command line's ``overrides`` (``--axis``, ``--set``)."""
     from ..outputs.figures import FigJob, outcome_of
+
+    sub = {"subtitle": "overrides: " + ", ".join(overrides)} if overrides else {}
 
     table = [dict(values=j.values, controller=j.controller_type, metrics=o.metrics,
                   outcome=outcome_of(o)[0]) for j, o in zip(jobs, outcomes)]
@@ -76,7 +79,7 @@ def plot_jobs(cfg: SweepConfig, jobs, outcomes, folder: Path) -> list:
     for metric in cfg.plot_metrics:
         for axis in axes:
             out.append(FigJob("metric_vs_axis", folder / f"{metric}-vs-{axis}",
-                              dict(table=table, axis=axis, metric=metric, title=cfg.name,
+                              dict(table=table, axis=axis, metric=metric, title=cfg.name, **sub,
                                    random=cfg.axes.random is not None and axis in cfg.axes.random.params)))
     grid = [k for k in cfg.axes.grid if k != "controller.type"]
     if len(grid) == 2:
@@ -93,20 +96,21 @@ def plot_jobs(cfg: SweepConfig, jobs, outcomes, folder: Path) -> list:
             for metric in cfg.plot_metrics:
                 suffix = "" if not others else "-" + "-".join(slug(str(v)) for v in key)
                 out.append(FigJob("heatmap", folder / f"heatmap-{metric}{suffix}",
-                                  dict(table=rows, ax_x=grid[0], ax_y=grid[1], metric=metric,
+                                  dict(table=rows, ax_x=grid[0], ax_y=grid[1], metric=metric, **sub,
                                        title=cfg.name + (f" ({what})" if what else ""))))
     if cfg.axes.random is not None:
         for metric in cfg.plot_metrics:
             out.append(FigJob("distribution", folder / f"ecdf-{metric}",
-                              dict(table=table, metric=metric, title=cfg.name)))
+                              dict(table=table, metric=metric, title=cfg.name, **sub)))
     return out
 
 
-def write_plots(cfg: SweepConfig, jobs, outcomes, folder: Path, formats=("png",), workers: int = 2) -> int:
+def write_plots(cfg: SweepConfig, jobs, outcomes, folder: Path, formats=("png",), workers: int = 2,
+                overrides=()) -> int:
     """Draw the sweep's figures in up to ``workers`` processes; return how many."""
     from ..outputs.figures import Drawer
 
-    fj = plot_jobs(cfg, jobs, outcomes, folder)
+    fj = plot_jobs(cfg, jobs, outcomes, folder, overrides)
     with Drawer(min(workers, len(fj)) if len(fj) > 1 else 0, formats) as d:
         d.draw(fj)
     return len(fj)
@@ -167,7 +171,7 @@ def sweep_to_folder(cfg: SweepConfig, path: Path | None, results_dir: Path, jobs
         t_plot = 0.0
         if plots:
             t0 = time.perf_counter()
-            write_plots(cfg, job_list, outcomes, tmp, formats, min(jobs, 2))
+            write_plots(cfg, job_list, outcomes, tmp, formats, min(jobs, 2), overrides)
             t_plot = time.perf_counter() - t0
         n_steps = totals["n_steps"]
         timings = dict(

@@ -9,7 +9,7 @@ from .layouts import new_figure
 from .sweep import _colour, _controllers, _counts, _title
 
 
-def distribution(table: list[dict], metric: str, title: str = ""):
+def distribution(table: list[dict], metric: str, title: str = "", subtitle: str = ""):
     """Empirical CDF of a metric per controller over its jobs that ended ok: a curve ends
     at the fraction of its jobs that are ok and have a value (dotted line).  A job that is
     not ok never counts toward a curve; its value, when it has one, is a red mark on the
@@ -37,7 +37,7 @@ def distribution(table: list[dict], metric: str, title: str = ""):
     ax.set_ylim(-0.03 * (len(ctrls) + 1), 1.02)
     ax.set(xlabel=label(metric), ylabel="fraction of jobs ok with value $\\leq$ x")
     titles(fig, _title(title, f"distribution of {label(metric)} per controller"),
-           "curves: jobs that ended ok, up to the fraction that did (dotted); red marks below 0: "
+           (subtitle + "; " if subtitle else "") + "curves: jobs that ended ok, up to the fraction that did (dotted); red marks below 0: "
            "values of jobs that are not ok")
     legend_above(fig, axes, y=0.855, ncol=1)
     return fig

@@ -69,7 +69,7 @@ def _counts(table, c) -> str:
 
 
 def metric_vs_axis(table: list[dict], axis: str, metric: str, title: str = "", max_levels: int = 60,
-                   random: bool = False):
+                   random: bool = False, subtitle: str = ""):
     """A metric against one swept axis, one colour per controller.
 
     Few levels (grid or zip): median over the other axes, band from min to max (names, such
@@ -148,7 +148,7 @@ def metric_vs_axis(table: list[dict], axis: str, metric: str, title: str = "", m
         ax.plot([], [], "x", ms=7, mew=1.6, color=OUTCOME_COLOUR, label="level with jobs not ok (in its median)")
     ax.set(xlabel=label(axis), ylabel=label(metric))
     titles(fig, _title(title, f"{label(metric)} against {label(axis)}"),
-           "; ".join(notes + ([("line" if numeric else "marker") + ": median over the other axes, "
+           "; ".join(([subtitle] if subtitle else []) + notes + ([("line" if numeric else "marker") + ": median over the other axes, "
                                + ("band" if numeric else "bar") + ": min-max"] if not scatter else
                               ["one point per job; x on the top edge: job not ok"])))
     legend_above(fig, axes, y=0.86, ncol=3)
@@ -214,7 +214,7 @@ def _hatch_cell(ax, ex, ey, j, i, hatch, colour, gid, halo=False):
     ax.add_patch(Rectangle(*box, fill=False, hatch=hatch, edgecolor=colour, lw=0, hatch_linewidth=1.2, gid=gid))
 
 
-def heatmap(table: list[dict], ax_x: str, ax_y: str, metric: str, title: str = ""):
+def heatmap(table: list[dict], ax_x: str, ax_y: str, metric: str, title: str = "", subtitle: str = ""):
     """A metric over a two-axis grid, one panel per controller, one shared colour scale.
 
     A cell whose job (or any of its jobs, when several share it) is not ok carries a red
@@ -313,5 +313,6 @@ def heatmap(table: list[dict], ax_x: str, ax_y: str, metric: str, title: str = "
         note += "; a crossed cell keeps the colour of its value, but its run did not do its job"
     if njobs > 1:
         note += f"; several jobs per cell (up to {njobs}): colour = their median"
-    titles(fig, _title(title, f"{label(metric)} over {label(ax_x)} and {label(ax_y)}"), note)
+    titles(fig, _title(title, f"{label(metric)} over {label(ax_x)} and {label(ax_y)}"),
+           (subtitle + "; " if subtitle else "") + note)
     return fig
