@@ -198,7 +198,7 @@ def test_convergence_draws_a_base_score_but_never_a_penalty(reference, drawn):
     lines = [ln for ln in ax.get_lines() if ln.get_linestyle() == "--"]
     assert bool(lines) is drawn
     assert ax.get_ylim()[1] < (reference if drawn else 1.0) * 10
-    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    labels = [t.get_text() for t in fig.legends[0].get_texts()]     # one legend for the figure, above the axes
     assert any("infeasible" in t for t in labels) is (not drawn)
 
 
@@ -216,3 +216,32 @@ def test_validate_checks_a_search_files_members_and_fields_as_tune_does(tmp_path
     assert r.exit_code == 2 and says in r.output, r.output
     t = runner.invoke(app, ["tune", str(f), "-o", str(tmp_path / "r")])
     assert t.exit_code == 2 and not (tmp_path / "r").exists()
+
+
+@pytest.mark.parametrize("gens, feasible", [
+    ([dict(generation=0, best=4e9, best_so_far=4e9, median=None)], False),
+    ([dict(generation=i, best=4e9 * (1 + i), best_so_far=4e9, median=5e9) for i in range(4)], False),
+    ([dict(generation=i, best=-1.8 - 0.01 * i, best_so_far=-1.8 - 0.01 * i, median=-1.7) for i in range(4)], True),
+])
+def test_a_search_figure_without_a_feasible_score_says_so_on_a_fixed_layout(gens, feasible):
+    """A tune whose every candidate missed the constraints drew empty axes (x from -0.04
+    to 0.04) and said nothing; generations got ticks at 0.5.  Now the figure says there
+    is nothing to draw and why, generations tick at whole numbers, and the layout is the
+    figures' fixed one (no layout engine) with the overrides on the second title line."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    from wmrctl.outputs.search_figures import convergence_figure
+
+    fig = convergence_figure(gens, "objective", "tune t: convergence", reference=4e9, log=True,
+                             subtitle="overrides: search.generations=3")
+    assert fig.get_layout_engine() is None
+    ax = fig.axes[0]
+    said = [t for t in ax.texts if t.get_gid() == "nothing-drawn"]
+    assert bool(said) is not feasible
+    if said:
+        assert "no feasible candidate" in said[0].get_text()
+    FigureCanvasAgg(fig).draw()
+    ticks = ax.get_xticks()
+    shown = ticks[(ticks >= ax.get_xlim()[0]) & (ticks <= ax.get_xlim()[1])]
+    assert len(shown) and all(float(t).is_integer() for t in shown)
+    assert any(t.get_text() == "overrides: search.generations=3" for t in fig.texts)

@@ -10,11 +10,12 @@ from typing import Annotated, Optional
 import typer
 
 from .app import EXIT_CONFIG, EXIT_FAILED, ResultsDir, SetOpt, app, console, err, guarded
+from .run import FormatOpt
 
 Jobs = Annotated[Optional[int], typer.Option("--jobs", "-j", min=1, help="Worker processes (default: all cores).")]
 Executor = Annotated[str, typer.Option("--executor", help="local (processes) or dask.", autocompletion=lambda: ["local", "dask"])]
 Scheduler = Annotated[Optional[str], typer.Option("--scheduler", help="Dask scheduler address (default: a local cluster on loopback).")]
-NoPlots = Annotated[bool, typer.Option("--no-plots", help="Skip the PNG figures.")]
+NoPlots = Annotated[bool, typer.Option("--no-plots", help="Skip the figures.")]
 
 
 def _progress(title: str, total: int):
@@ -58,6 +59,7 @@ def tune(
     scheduler: Scheduler = None,
     results_dir: ResultsDir = Path("results"),
     no_plots: NoPlots = False,
+    format_: FormatOpt = None,
 ):
     """Find the gains that minimise an objective over a scenario set, within constraints
     (differential evolution, one batched engine call per generation)."""
@@ -70,7 +72,8 @@ def tune(
         cfg = load(config, set_)
         workers, prog, step = _start("tune", cfg, config, jobs, executor)
         with prog:
-            folder, res = tune_to_folder(cfg, config, results_dir, workers, executor, scheduler, sys.argv, step, not no_plots)
+            folder, res = tune_to_folder(cfg, config, results_dir, workers, executor, scheduler, sys.argv, step, not no_plots,
+                                         format_ or ("png",))
         keys = list(dict.fromkeys(list(cfg.objective.terms) + [t.metric for t in cfg.objective.targets] +
                                   [b.metric for b in cfg.constraints.bounds]))
         table = Table(title="base values against the best found, on every member", header_style="bold")
@@ -114,6 +117,7 @@ def falsify(
     scheduler: Scheduler = None,
     results_dir: ResultsDir = Path("results"),
     no_plots: NoPlots = False,
+    format_: FormatOpt = None,
 ):
     """Search the uncertain fields for the run that most violates a requirement; exit 1 if
     one violates it (the worst case is written as a scenario file)."""
@@ -124,7 +128,8 @@ def falsify(
         cfg = load(config, set_)
         workers, prog, step = _start("falsify", cfg, config, jobs, executor)
         with prog:
-            folder, res = falsify_to_folder(cfg, config, results_dir, workers, executor, scheduler, sys.argv, step, not no_plots)
+            folder, res = falsify_to_folder(cfg, config, results_dir, workers, executor, scheduler, sys.argv, step,
+                                            not no_plots, format_ or ("png",))
         style = "[bold red]" if res.violated else "[green]"
         console.print(f"{style}{verdict(res)}[/]", soft_wrap=True)
         console.print(f"{res.evaluations:,} runs in {res.wall_s:.1f} s; worst case: {folder / 'worst-case.yaml'}", markup=False,

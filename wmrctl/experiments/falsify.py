@@ -110,7 +110,8 @@ def verdict(res: FalsifyResult) -> str:
 
 
 def falsify_to_folder(cfg: FalsifyConfig, path: Path | None, results_dir: Path, jobs: int = 1, executor: str = "local",
-                      scheduler: str | None = None, command: list[str] | None = None, progress=None, plots: bool = True):
+                      scheduler: str | None = None, command: list[str] | None = None, progress=None, plots: bool = True,
+                      formats=("png",)):
     """Run the search and write its folder; return ``(folder, FalsifyResult)``."""
     from ..scenario.schema import Scenario
     from .simulate import METRICS_HEADER, measure, metrics_rows, run_scenarios
@@ -143,9 +144,12 @@ def falsify_to_folder(cfg: FalsifyConfig, path: Path | None, results_dir: Path, 
             from ..outputs import figures as P
             from ..outputs.search_figures import convergence
 
-            convergence(res.trace.generations, r"robustness $\rho$ (negative: violated)", f"falsify {cfg.name}",
-                        tmp / "robustness.png", threshold=0.0)
-            P.draw(P.standard([run], sub, sc.name, "worst case found by falsify"), ("png",))
+            overrides = P.overrides_text(command or sys.argv)
+            convergence(res.trace.generations, r"robustness $\rho$ (negative: violated)",
+                        f"falsify {cfg.name}: robustness per generation", tmp / "robustness.png", threshold=0.0,
+                        subtitle=overrides, formats=formats)
+            P.draw(P.standard([run], sub, sc.name, "; ".join(t for t in ("worst case found by falsify", overrides) if t)),
+                   formats)
             t_plot = time.perf_counter() - t1
         timings = {"total_s": round(res.wall_s + t_plot, 6), "search_s": round(res.wall_s, 6), "plot_s": round(t_plot, 6),
                    "evaluations": res.evaluations, "evaluations_per_s": round(res.evaluations / res.wall_s, 1),

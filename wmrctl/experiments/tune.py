@@ -119,7 +119,7 @@ def best_scenario(cfg: TuneConfig, path: Path | None, best: dict) -> dict:
 
 def tune_to_folder(cfg: TuneConfig, path: Path | None, results_dir: Path, jobs: int = 1, executor: str = "local",
                    scheduler: str | None = None, command: list[str] | None = None, progress=None,
-                   plots: bool = True):
+                   plots: bool = True, formats=("png",)):
     """Run the search and write its folder; return ``(folder, TuneResult)``."""
     started = datetime.now()
     res = tune(cfg, path, jobs, executor, scheduler, progress)
@@ -146,9 +146,11 @@ def tune_to_folder(cfg: TuneConfig, path: Path | None, results_dir: Path, jobs: 
             t1 = time.perf_counter()
             from ..outputs.search_figures import convergence
 
+            from ..outputs.figures.sets import overrides_text
+
             convergence(res.trace.generations, "objective (lower is better)", f"tune {cfg.name}: convergence",
                         tmp / "convergence.png", reference=res.reference_score if math.isfinite(res.reference_score) else None,
-                        log=True)
+                        log=True, subtitle=overrides_text(command or sys.argv), formats=formats)
             t_plot = time.perf_counter() - t1
         timings = {"total_s": round(res.wall_s + t_plot, 6), "search_s": round(res.wall_s, 6), "plot_s": round(t_plot, 6),
                    "evaluations": res.evaluations, "evaluations_per_s": round(res.evaluations / res.wall_s, 1),
