@@ -84,3 +84,48 @@ def test_controllers_keep_their_own_colours(tracking, tmp_path):
     for r in tracking:
         ((c, _),) = seen[r.label]
         assert c == CONTROLLER_COLOURS[r.scenario.controller.type]
+
+
+@pytest.mark.parametrize("which", ["tracking", "robustness"])
+def test_the_overlay_of_plot_draws_each_run_as_the_other_figures_do(which, request, tmp_path):
+    """``wmrctl plot --signals`` drew its overlay in matplotlib's default cycle (blue,
+    orange, green, red: the controllers' and the outcome's colours) while the figures
+    beside it used the project's: now one slot per run for both."""
+    from wmrctl.outputs.figures.sets import overlay
+
+    runs = request.getfixturevalue(which)
+    jobs = F.compare(runs, tmp_path, "x")
+    jobs = [j for j in jobs if j.stem.name in ("fig4_velocity", "k_hat")] + [overlay(runs, tmp_path, ["v", "k_hat"], "x")]
+    _check(jobs, {r.label for r in runs})
+    fig = F.figure_of(jobs[-1])
+    assert [ax.get_ylabel() for ax in fig.axes] == [r"$v$ (m/s)", r"$\hat k$ (N m/V)"]
+
+
+def test_an_overlay_marks_a_run_that_is_not_ok(tmp_path):
+    from wmrctl.outputs.figures.sets import overlay
+
+    runs = _runs("5.1-tracking")
+    runs[1].outcome = "lost_tracking"
+    runs[1].outcome_t = 1.5
+    fig = F.figure_of(overlay(runs, tmp_path, ["v", "k_hat"], "x"))
+    for ax in fig.axes:
+        assert "outcome-marker" in [a.get_gid() for a in ax.get_children()]
+        assert [t.get_text() for t in ax.texts if t.get_gid() == "outcome-note"] == [
+            f"{runs[1].label}: lost tracking at t = 1.5 s"]
+
+
+def test_plot_writes_the_overlay_in_every_format_asked(tmp_path):
+    from typer.testing import CliRunner
+
+    from wmrctl.cli import app
+
+    r = CliRunner()
+    ex = str(PAPER.parent / "example.yaml")
+    for k in ("1", "2"):
+        res = r.invoke(app, ["simulate", ex, "simulation.duration=2", "metrics.steady_state_start=1",
+                             f"plant.k_scale={k}", "-o", str(tmp_path / "runs"), "--no-plots"])
+        assert res.exit_code == 0, res.output
+    folders = sorted(str(p) for p in (tmp_path / "runs").iterdir())
+    res = r.invoke(app, ["plot", *folders, "--signals", "v,k_hat", "--out", str(tmp_path / "o"), "--format", "png,svg"])
+    assert res.exit_code == 0, res.output
+    assert (tmp_path / "o" / "overlay-v-k_hat.svg").is_file() and (tmp_path / "o" / "overlay-v-k_hat.png").is_file()

@@ -13,7 +13,7 @@ from pathlib import Path
 from ..outputs import folders as results
 from ..outputs.catalog import read_manifest
 from ..outputs.reopen import open_folder
-from ..outputs.result import Result, plot_runs
+from ..outputs.result import Result
 from .simulate import manifest_extra
 
 
@@ -59,16 +59,14 @@ def plot_folders(folders: list[Path], results_dir: Path, out: Path | None = None
     def draw(target: Path) -> int:
         from ..outputs import figures as P
 
+        from ..outputs.figures.sets import overlay
+
         runs_ = [_as_run(label, r) for label, r in runs.items()]
         jobs = P.standard(runs_, target, "overlay of saved runs", "")
+        if signals:            # in every format, each run in its colour of the other figures
+            jobs.append(overlay(runs_, target, signals, "overlay of saved runs"))
         P.draw(jobs, formats, None)
-        n = len(jobs)
-        if signals:
-            fig = plot_runs(list(_relabel(runs)), signals)
-            p = target / f"overlay-{'-'.join(signals)}.png"
-            fig.savefig(p, dpi=150, metadata={"Software": None})
-            n += 1
-        return n
+        return len(jobs)
 
     tm = {"engine_s": 0.0, "read_s": round(t_read, 6)}
     if out is not None:
@@ -94,11 +92,6 @@ def plot_folders(folders: list[Path], results_dir: Path, out: Path | None = None
         extra["sources"] = [str(f) for f in folders]
         results.write_json(tmp / "manifest.json", results.manifest(command or sys.argv, started, tm, extra=extra))
     return holder["path"], n, tm
-
-
-def _relabel(runs: dict[str, Result]):
-    for label, r in runs.items():
-        yield Result(label=label, t=r.t, signals=r.signals, metrics=r.metrics, outcome=r.outcome)
 
 
 def _as_run(label: str, r: Result):

@@ -70,6 +70,31 @@ def slots(pairs) -> dict:
     return {pairs[i][0]: n for n, i in enumerate(order)}
 
 
+def folder_series(runs, slot_of: dict | None = None) -> list[Series]:
+    """The runs' :class:`Series` for the figures of one folder: each with its slot
+    (``slot_of``, label -> slot; by default :func:`slots` when the runs share a
+    controller, else their order), so a run looks the same in every figure."""
+    S = [series(r) for r in runs]
+    variant = len({s.controller for s in S}) < len(S)    # variants share a controller: colour by slot
+    slot_of = slot_of or (slots([(r.label, r) for r in runs]) if variant else {s.label: i for i, s in enumerate(S)})
+    for s in S:
+        s.slot = slot_of.get(s.label)
+        if variant:
+            s.controller = "variant"
+    return S
+
+
+def overlay(runs, folder: Path, signals, experiment: str, subtitle: str = "") -> FigJob:
+    """The overlay of ``signals`` of ``runs`` (``wmrctl plot --signals``), each run as in
+    the folder's other figures."""
+    from .common import SYMBOL
+
+    names = ", ".join(SYMBOL.get(s, (s,))[0] for s in signals)
+    return FigJob("overlay", Path(folder) / f"overlay-{'-'.join(signals)}", dict(
+        runs=folder_series(runs), signals=list(signals), title=f"{experiment}: {names} against time",
+        subtitle=subtitle), "", "The chosen signals of every run, overlaid.")
+
+
 def standard(runs, folder: Path, experiment: str, subtitle: str = "", paper: dict | None = None,
              ss_start: float | None = None, path_plot: bool = True, slot_of: dict | None = None) -> list[FigJob]:
     """Figures 4-7 (or 10 under a disturbance), 9 with an observer, k_hat, inputs, path.
@@ -78,13 +103,7 @@ def standard(runs, folder: Path, experiment: str, subtitle: str = "", paper: dic
     by default :func:`slots` of ``runs``)."""
     folder = Path(folder)
     paper = paper or {}
-    S = [series(r) for r in runs]
-    variant = len({s.controller for s in S}) < len(S)    # variants share a controller: colour by slot
-    slot_of = slot_of or (slots([(r.label, r) for r in runs]) if variant else {s.label: i for i, s in enumerate(S)})
-    for s in S:                                          # one slot each, folder-wide: the same style everywhere
-        s.slot = slot_of.get(s.label)
-        if variant:
-            s.controller = "variant"
+    S = folder_series(runs, slot_of)
     ss = runs[0].scenario.metrics.steady_state_start if ss_start is None else ss_start
     dist = any(_has_dist(r) for r in runs)
     head = f"{experiment}: " if experiment else ""

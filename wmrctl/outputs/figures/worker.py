@@ -12,7 +12,7 @@ DRAW = {
     "tracking": ("paper", "tracking"), "error": ("paper", "error"), "disturbance": ("paper", "disturbance"),
     "k_hat": ("extra", "k_hat"), "inputs": ("extra", "inputs"), "path": ("extra", "path"),
     "metric_vs_axis": ("sweep", "metric_vs_axis"), "heatmap": ("sweep", "heatmap"),
-    "distribution": ("ecdf", "distribution"),
+    "distribution": ("ecdf", "distribution"), "overlay": ("overlay", "overlay"),
 }
 
 
@@ -22,7 +22,7 @@ def cost(job) -> int:
     costs about 40 ms plus 30 ms per panel."""
     k = job.kwargs
     panels = {"tracking": 4 if k.get("error_panel") else 2, "error": 3, "disturbance": 4, "k_hat": 2,
-              "inputs": 4, "path": 1, "heatmap": len({r.get("controller") for r in k.get("table", ())}) or 1}
+              "inputs": 4, "path": 1, "overlay": len(k.get("signals", ())) or 1, "heatmap": len({r.get("controller") for r in k.get("table", ())}) or 1}
     return panels.get(job.kind, 1) + 1
 
 
