@@ -155,7 +155,7 @@ def test_axes_carry_mathtext_symbols_and_units(friction, tmp_path):
             if ax.yaxis.get_tick_params()["labelleft"]:
                 assert ax.get_ylabel().endswith(("(s)", "(m/s)", "(rad)", "(V)", "(m)", "(rad/s$^2$)", "(N m/V)",
                                                  "(-)")), (job.stem.name, ax.get_ylabel())
-        assert any(t.get_text().startswith("overrides: x=1") for t in fig.texts) or job.kind == "disturbance"
+        assert any(t.get_text().startswith("overrides: x=1") for t in fig.texts), job.stem.name   # Fig. 9 too
 
 
 def test_diverged_run_carries_a_marker_and_note(tmp_path):

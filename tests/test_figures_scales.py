@@ -132,3 +132,31 @@ def test_every_note_stays_inside_its_panel_whatever_the_run_name(name):
             assert bx.y1 <= frame.y1 + 0.5
         assert min(boxes[0].y1, boxes[1].y1) - max(boxes[0].y0, boxes[1].y0) <= 1 or \
             min(boxes[0].x1, boxes[1].x1) - max(boxes[0].x0, boxes[1].x0) <= 1
+
+
+@pytest.mark.parametrize("n_sets", [0, 3, 6, 12])
+def test_the_legend_never_covers_a_second_title_line_however_long(n_sets):
+    """Several --set overrides make the second title line two or three lines long: the
+    one-row legend at its fixed height covered them (Fig. 9, k_hat).  It moves into what
+    is free between the titles and the panels, or aside when nothing is."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    s = _blowup("ok")
+    s.outcome, s.outcome_t = "ok", None
+    s.ts["d"] = np.sin(s.ts["t"])
+    s.ts["d_hat"] = 0.9 * s.ts["d"]
+    sub = "overrides: " + ", ".join(f"controller.gain_number_{i}={i * 1.5}" for i in range(n_sets))
+    figs = [paper.disturbance(s, "t: real and observed disturbance", sub if n_sets else ""),
+            paper.tracking([s], "v", "v_ref", "t: velocity", sub if n_sets else ""),
+            paper.error([s], "phi", "phi_ref", "t: heading error", sub if n_sets else "", ss_start=1.0)]
+    for fig in figs:
+        if n_sets:
+            assert any(t.get_text().replace("\n", " ").startswith(sub[:60]) for t in fig.texts)
+        FigureCanvasAgg(fig).draw()
+        r = fig.canvas.get_renderer()
+        leg = fig.legends[0].get_window_extent(r)
+        others = [t.get_window_extent(r) for t in fig.texts] + [ax.get_window_extent(r) for ax in fig.axes]
+        others += [t.get_window_extent(r) for ax in fig.axes for t in ax.texts]      # panel titles
+        for b in others:
+            apart = leg.y1 <= b.y0 + 0.5 or leg.y0 >= b.y1 - 0.5 or leg.x1 <= b.x0 + 0.5 or leg.x0 >= b.x1 - 0.5
+            assert apart, (leg, b)

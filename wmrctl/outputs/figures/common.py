@@ -203,14 +203,18 @@ def legend_above(fig, axes, y: float = 0.885, ncol: int | None = None) -> None:
     w_in, h_in = fig.get_figwidth(), fig.get_figheight()
     entry = max(_text_width_in(lab) for lab in labels) + 0.55     # handle, gap, text
     n = ncol or min(len(labels), 5)
-    if len(labels) <= n and n * entry <= 0.96 * w_in:
-        fig.legend(handles, labels, loc="center", bbox_to_anchor=(0.5, y), ncol=n, fontsize=8, frameon=False)
-        return
     gs = np.ravel(axes)[0].get_subplotspec().get_gridspec()
     lo, hi = _strip(fig, axes, gs)            # the free strip between the panels and the titles
+    room = (hi - lo) * h_in
+    if len(labels) <= n and n * entry <= 0.96 * w_in and room >= LEGEND_ROW_IN + 0.04:
+        # one row; at ``y`` unless the titles' lines reach down to it: then in the middle of what is free
+        half = (LEGEND_ROW_IN / 2 + 0.02) / h_in
+        yc = y if lo + half <= y <= hi - half else 0.5 * (lo + hi)
+        fig.legend(handles, labels, loc="center", bbox_to_anchor=(0.5, yc), ncol=n, fontsize=8, frameon=False)
+        return
     cols = max(1, min(n if ncol else len(labels), int(0.96 * w_in // entry)))
     rows = -(-len(labels) // cols)
-    if rows * LEGEND_ROW_IN + 0.04 <= (hi - lo) * h_in:     # a few rows above the panels still hide nothing
+    if rows * LEGEND_ROW_IN + 0.04 <= room:     # a few rows above the panels still hide nothing
         fig.legend(handles, labels, loc="center", bbox_to_anchor=(0.5, 0.5 * (lo + hi)), ncol=cols, fontsize=8,
                    frameon=False)
         return

@@ -173,6 +173,7 @@ def disturbance(obs: Series, title: str, subtitle: str = "", zoom=(0.0, 2.0)):
         ax2.plot(ts["t"][sel], e, color=OUTCOME_COLOUR if not obs.ok else "#444444", lw=1.0,
                  label=r"observer error $d - \hat d$", gid=f"d_err:{obs.label}")
         _finish(ax2, [obs], [e], m, r"$d - \hat d$ (rad/s$^2$)")
-    titles(fig, title, subtitle or r"$d$ and $\hat d$ from the same run; the paper's Fig. 9 plots the friction $F = -d$")
+    note = r"$d$ and $\hat d$ from the same run; the paper's Fig. 9 plots the friction $F = -d$"
+    titles(fig, title, "; ".join(t for t in (subtitle, note) if t))
     legend_above(fig, axes, y=0.895, ncol=3)
     return fig

@@ -137,7 +137,7 @@ def standard(runs, folder: Path, experiment: str, subtitle: str = "", paper: dic
         suffix = "" if len(obs) == 1 else "-" + _slug(s.label)
         who = "" if s.label == experiment else f", {s.label}"    # a single run is the experiment
         jobs.append(FigJob("disturbance", folder / f"fig9_disturbance_observer{suffix}", dict(
-            obs=s, title=f"{head}real and observed disturbance{who} (cf. paper Fig. 9)", subtitle="", zoom=ZOOM),
+            obs=s, title=f"{head}real and observed disturbance{who} (cf. paper Fig. 9)", subtitle=subtitle, zoom=ZOOM),
             "9", "d and d\u0302 of the observer run, and the observer error d \u2212 d\u0302 (lower row); d = \u2212F, "
             "the paper plots F."))
     nn = [s for s, r in zip(S, runs) if _is_nn(r)]
