@@ -160,3 +160,27 @@ def test_the_legend_never_covers_a_second_title_line_however_long(n_sets):
         for b in others:
             apart = leg.y1 <= b.y0 + 0.5 or leg.y0 >= b.y1 - 0.5 or leg.x1 <= b.x0 + 0.5 or leg.x0 >= b.x1 - 0.5
             assert apart, (leg, b)
+
+
+@pytest.mark.parametrize("n_runs", [1, 3, 4])
+def test_every_paper_layout_keeps_its_legend_above_with_one_line_of_overrides(n_runs):
+    """Each fixed layout leaves room above its panels for a one-row legend under a
+    one-line second title (Fig. 4's 3.9-in layout did not: its legend went aside)."""
+    base = _blowup("ok")
+    runs = []
+    for c in ["dsc", "nndsc", "nndsc-obs", "dsc-obs"][:n_runs]:
+        s = Series(label=c, controller=c, ts=dict(base.ts, d=np.sin(base.ts["t"]), d_hat=np.sin(base.ts["t"]),
+                                                         x=base.ts["t"], y=np.sin(base.ts["t"]),
+                                                         theta1_norm=base.ts["t"], theta2_norm=base.ts["t"]))
+        runs.append(s)
+    sub = "overrides: simulation.duration=10"
+    figs = [paper.tracking(runs, "v", "v_ref", "c: velocity", sub), paper.tracking(runs, "phi", "phi_ref", "c", sub,
+                                                                                    error_panel=True),
+            paper.error(runs, "v", "v_ref", "c", sub, ss_start=1.0), paper.disturbance(runs[-1], "c", sub),
+            extra.k_hat(runs, "c", sub, k_nominal=2.0), extra.inputs(runs, "c", sub, ss_start=1.0), extra.path(runs, "c", sub)]
+    for fig in figs:
+        gs = fig.axes[0].get_subplotspec().get_gridspec()
+        assert fig.axes[0].get_position().x0 == pytest.approx(gs.left)
+        assert max(ax.get_position().x1 for ax in fig.axes) == pytest.approx(gs.right)   # no legend aside
+        (leg,) = fig.legends
+        assert leg.get_bbox_to_anchor().transformed(fig.transFigure.inverted()).y0 > gs.top

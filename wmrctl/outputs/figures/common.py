@@ -165,8 +165,11 @@ def _text_width_in(text: str, size: float = 8.0) -> float:
     return 0.55 * size / 72.0 * len(plain)
 
 
-LEGEND_ROW_IN = 12.5 / 72.0   # one legend row at 8 pt (labelspacing 0.5), inches
-PANEL_TITLE_IN = 0.2          # a panel title (9 pt) above its axes, with its gap, inches
+# measured on the Agg renderer at 8 pt, frameon=False: a legend of n rows is at most
+# LEGEND_PAD_IN + n LEGEND_ROW_IN high (0.033 in of pad with plain labels, 0.073 with
+# mathtext such as $\hat d$); a panel title's top is PANEL_TITLE_IN above its axes
+LEGEND_ROW_IN, LEGEND_PAD_IN = 0.169, 0.073
+PANEL_TITLE_IN = 0.17
 
 
 def _strip(fig, axes, gs) -> tuple[float, float]:
@@ -179,7 +182,11 @@ def _strip(fig, axes, gs) -> tuple[float, float]:
     for t in fig.texts:               # the title and its second line, top-aligned
         y0 = t.get_position()[1]
         if y0 > lo:
-            hi = min(hi, y0 - (t.get_text().count("\n") + 1) * 1.25 * t.get_fontsize() / 72.0 / h_in)
+            # measured: the first line reaches 1.02 em below its top, each further one 1.2 em more;
+            # with mathtext in it ($\hat d$, $\varphi_d$) 1.45 em and 1.4 em
+            lines, math = t.get_text().count("\n") + 1, "$" in t.get_text()
+            depth = (1.45 + 1.4 * (lines - 1)) if math else (1.02 + 1.2 * (lines - 1))
+            hi = min(hi, y0 - depth * t.get_fontsize() / 72.0 / h_in)
     return lo, hi
 
 
@@ -206,15 +213,15 @@ def legend_above(fig, axes, y: float = 0.885, ncol: int | None = None) -> None:
     gs = np.ravel(axes)[0].get_subplotspec().get_gridspec()
     lo, hi = _strip(fig, axes, gs)            # the free strip between the panels and the titles
     room = (hi - lo) * h_in
-    if len(labels) <= n and n * entry <= 0.96 * w_in and room >= LEGEND_ROW_IN + 0.04:
+    if len(labels) <= n and n * entry <= 0.96 * w_in and room >= LEGEND_PAD_IN + LEGEND_ROW_IN + 0.005:
         # one row; at ``y`` unless the titles' lines reach down to it: then in the middle of what is free
-        half = (LEGEND_ROW_IN / 2 + 0.02) / h_in
+        half = ((LEGEND_PAD_IN + LEGEND_ROW_IN) / 2 + 0.0025) / h_in
         yc = y if lo + half <= y <= hi - half else 0.5 * (lo + hi)
         fig.legend(handles, labels, loc="center", bbox_to_anchor=(0.5, yc), ncol=n, fontsize=8, frameon=False)
         return
     cols = max(1, min(n if ncol else len(labels), int(0.96 * w_in // entry)))
     rows = -(-len(labels) // cols)
-    if rows * LEGEND_ROW_IN + 0.04 <= room:     # a few rows above the panels still hide nothing
+    if LEGEND_PAD_IN + rows * LEGEND_ROW_IN + 0.005 <= room:     # a few rows above the panels still hide nothing
         fig.legend(handles, labels, loc="center", bbox_to_anchor=(0.5, 0.5 * (lo + hi)), ncol=cols, fontsize=8,
                    frameon=False)
         return

@@ -10,7 +10,7 @@ from .marks import add_note, stack_notes
 from .paper import _finish, _window
 
 # The fixed layouts of these figures (see paper.LAYOUTS)
-K_HAT = {norms: layout(10, 3.9 + (2.2 if norms else 0), 2 if norms else 1, 1, top=0.82 if norms else 0.80,
+K_HAT = {norms: layout(10, 3.9 + (2.2 if norms else 0), 2 if norms else 1, 1, top=0.80,
                        bottom=0.08 if norms else 0.12, sharex_cols=True, left=0.08) for norms in (False, True)}
 INPUTS = layout(10, 5.6, 2, 2, width_ratios=[1.6, 1], top=0.83, bottom=0.09, sharex_cols=True)
 PATH = layout(8, 5.2, 1, 1, top=0.80, left=0.11, right=0.97)

@@ -17,7 +17,7 @@ from .marks import add_note, mark_outcome, note_text, stack_notes
 
 # The fixed layouts of these figures (:func:`~.layouts.layout` keys); LAYOUTS lists those
 # of one simulate folder in drawing order, which a drawing worker builds ahead.
-TRACKING = {rows: layout(10, 3.9 + 2.2 * (rows - 1), rows, 2, width_ratios=[2.2, 1], top=0.80 if rows == 1 else 0.84,
+TRACKING = {rows: layout(10, 3.9 + 2.2 * (rows - 1), rows, 2, width_ratios=[2.2, 1], top=0.78 if rows == 1 else 0.84,
                          bottom=0.12 if rows == 1 else 0.08, sharex_cols=True) for rows in (1, 2)}
 ERROR = layout(12, 4.0, 1, 3, width_ratios=[1.6, 1, 1], top=0.78, wspace=0.32, left=0.07)
 DISTURBANCE = layout(10, 6.0, 2, 2, width_ratios=[2.2, 1], top=0.82, bottom=0.08, sharex_cols=True)
