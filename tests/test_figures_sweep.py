@@ -223,3 +223,20 @@ def test_every_sweep_figure_names_the_overrides_it_ran_with(sweep, overrides, tm
         for t in fig.texts:                          # inside the figure, not cut at its edge
             b = t.get_window_extent(fig.canvas.get_renderer())
             assert b.x1 <= fig.bbox.x1 + 0.5 and b.y0 >= 0, (kind, t.get_text())
+
+
+@pytest.mark.parametrize("n_ctrl", [2, 3, 4])
+def test_a_monte_carlo_distribution_keeps_its_legend_above_with_overrides(n_ctrl):
+    """The ECDF's legend (one long line per controller, every outcome counted) went to
+    the side once an overrides line made the second title two lines, leaving the curves
+    a third of the figure's width."""
+    from wmrctl.outputs.figures.ecdf import distribution
+
+    rng = np.random.default_rng(1)
+    names = ["dsc", "nndsc", "nndsc-obs", "dsc-obs"][:n_ctrl]
+    outs = ["ok"] * 5 + ["adaptation_collapsed"] * 3 + ["diverged"] * 2
+    table = [dict(values={"plant.M": float(i)}, controller=c, metrics={"ss_max_abs_error_phi": float(rng.uniform(1e-3, 1))},
+                  outcome=outs[i % len(outs)]) for c in names for i in range(30)]
+    fig = distribution(table, "ss_max_abs_error_phi", "monte-carlo-physical",
+                       "overrides: simulation.duration=8, plant.preset=pioneer-3dx")
+    assert fig.axes[0].get_position().x1 == pytest.approx(0.97)      # the layout's right: the legend is above

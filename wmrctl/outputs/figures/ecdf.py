@@ -14,7 +14,7 @@ def distribution(table: list[dict], metric: str, title: str = "", subtitle: str 
     at the fraction of its jobs that are ok and have a value (dotted line).  A job that is
     not ok never counts toward a curve; its value, when it has one, is a red mark on the
     controller's rug below 0.  The legend counts every outcome."""
-    fig, axes = new_figure(9, 4.6, 1, 1, top=0.76, left=0.10, right=0.97)
+    fig, axes = new_figure(9, 4.6, 1, 1, top=0.70, left=0.10, right=0.97)   # room for a row per controller above
     ax = axes[0, 0]
     allv, ctrls = [], _controllers(table)
     for i, c in enumerate(ctrls):
