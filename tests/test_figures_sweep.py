@@ -240,3 +240,29 @@ def test_a_monte_carlo_distribution_keeps_its_legend_above_with_overrides(n_ctrl
     fig = distribution(table, "ss_max_abs_error_phi", "monte-carlo-physical",
                        "overrides: simulation.duration=8, plant.preset=pioneer-3dx")
     assert fig.axes[0].get_position().x1 == pytest.approx(0.97)      # the layout's right: the legend is above
+
+
+@pytest.mark.parametrize("xs", [list(np.linspace(0.5, 3.0, 8)), [2, 3.5, 5, 10, 15, 20, 40, 60],
+                                list(np.geomspace(1e-5, 3.3e-3, 6)), list(np.linspace(0.1, 0.2, 26))])
+def test_heatmap_tick_labels_are_short_distinct_and_the_axis_label_fits(xs):
+    """linspace grids printed 0.857143, 2.64286 rotated, and pushed the x axis label out
+    of the figure: ticks now carry the fewest digits that tell the levels apart, and the
+    room under the panels follows the longest one."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    ys = [1.0, 2.0, 3.0]
+    table = [dict(values={"controller.k1": x, "controller.k3": y}, controller=c,
+                  metrics={"ss_max_abs_error_phi": (1e-3 if c == "nndsc" else 3e-2) * (1 + i + j)}, outcome="ok")
+             for c in ("dsc", "nndsc") for i, x in enumerate(xs) for j, y in enumerate(ys)]
+    fig = heatmap(table, "controller.k1", "controller.k3", "ss_max_abs_error_phi", "t")
+    FigureCanvasAgg(fig).draw()
+    r = fig.canvas.get_renderer()
+    for ax in fig.axes[:2]:
+        texts = [t.get_text() for t in ax.get_xticklabels()]
+        assert len(set(texts)) == len(texts) and max(len(t) for t in texts) <= 8, texts
+        for t in [ax.xaxis.label] + ax.get_xticklabels():
+            assert t.get_window_extent(r).y0 >= 0, t.get_text()          # inside the figure
+    # dsc's errors are 30x nndsc's: a linear scale painted nndsc one colour; over a decade, log
+    from matplotlib.colors import LogNorm
+
+    assert isinstance(fig.axes[0].collections[0].norm, LogNorm)

@@ -51,12 +51,25 @@ def log_spaced(levels) -> bool:
     return bool(v.max() / v.min() >= 4 and spread(dl) < 0.5 * spread(d))
 
 
-def _grid_ticks(ax, levels, which="x"):
+def tick_texts(levels) -> list[str]:
+    """The grid values as tick labels with the fewest significant digits (3 to 6) that
+    keep them apart: linspace(0.5, 3, 8) reads 0.5, 0.857, 1.21, ... (not 0.857143)."""
+    for d in range(3, 7):
+        out = [f"{v:.{d}g}" for v in levels]
+        if len(set(out)) == len(out):
+            return out
+    return [f"{v:g}" for v in levels]
+
+
+def _shown_levels(levels) -> list:
     levels = sorted(levels)
-    step = max(1, int(np.ceil(len(levels) / 10)))
-    shown = levels[::step]
+    return levels[::max(1, int(np.ceil(len(levels) / 10)))]
+
+
+def _grid_ticks(ax, levels, which="x"):
+    shown = _shown_levels(levels)
     setter = ax.set_xticks if which == "x" else ax.set_yticks
-    setter(shown, [f"{v:g}" for v in shown])
+    setter(shown, tick_texts(shown))
     (ax.xaxis if which == "x" else ax.yaxis).set_minor_locator(__import__("matplotlib").ticker.NullLocator())
 
 
@@ -228,15 +241,20 @@ def heatmap(table: list[dict], ax_x: str, ax_y: str, metric: str, title: str = "
     table = _plain(table)
     ctrls = _controllers(table)
     n = len(ctrls)
-    width = max(6.5, 3.6 * n + 2.4)  # room for the y label and the colour bar's numbers and label
-    fig, axes = new_figure(width, 4.4, 1, n, top=0.76, bottom=0.14, left=0.95 / width, right=1 - 1.75 / width,
-                           wspace=0.30)
     xs, ys = _axis_levels(table, ax_x), _axis_levels(table, ax_y)
+    width = max(6.5, 3.6 * n + 2.4)  # room for the y label and the colour bar's numbers and label
+    # room under the panels for the x tick labels (numbers rotated 60 degrees: 7 pt, about
+    # 0.06 in a character) and the axis label: the longest label sets it
+    texts = tick_texts(_shown_levels(xs)) if _numeric(xs) else [str(v) for v in xs]
+    drop = 0.052 * max((len(t) for t in texts), default=1) if _numeric(xs) else 0.12
+    bottom = max(0.14, (0.12 + drop + 0.30) / 4.4)
+    fig, axes = new_figure(width, 4.4, 1, n, top=0.76, bottom=bottom, left=0.95 / width, right=1 - 1.75 / width,
+                           wspace=0.30)
     ix, iy = {v: i for i, v in enumerate(xs)}, {v: i for i, v in enumerate(ys)}
     cell = lambda r: (iy[r["values"][ax_y]], ix[r["values"][ax_x]])  # noqa: E731
     grids = {c: _cells([r for r in table if r["controller"] == c], cell, (len(ys), len(xs)), metric) for c in ctrls}
     finite = np.concatenate([g[0][np.isfinite(g[0])] for g in grids.values()]) if grids else np.array([])
-    if finite.size and finite.min() > 0 and finite.max() / finite.min() > 100:
+    if finite.size and finite.min() > 0 and finite.max() / finite.min() > 10:   # over a decade: log colours
         norm = LogNorm(finite.min(), finite.max())
     elif finite.size:
         norm = Normalize(finite.min(), finite.max())
@@ -288,7 +306,7 @@ def heatmap(table: list[dict], ax_x: str, ax_y: str, metric: str, title: str = "
         ax.set_xlabel(label(ax_x))
         if k == 0:
             ax.set_ylabel(label(ax_y))
-    cax = fig.add_axes([1 - 1.5 / width, 0.14, 0.14 / width, 0.62])
+    cax = fig.add_axes([1 - 1.5 / width, bottom, 0.14 / width, 0.76 - bottom])
     cb = fig.colorbar(im, cax=cax, label=label(metric))
     if not isinstance(norm, LogNorm):  # 3 significant digits, not the "0.0" of a small range
         from matplotlib.ticker import FuncFormatter
