@@ -1,4 +1,4 @@
-"""The ``wmrctl`` console script: take over SIGINT and SIGTERM, start the figure-drawing
+"""The ``wmrctl`` console script: take over SIGINT, SIGTERM and SIGHUP, start the figure-drawing
 workers (when the command draws) before importing the command line, then run it.
 
 Until a command's :func:`~wmrctl.cli.app.guarded` block takes over (and again after it),
@@ -19,7 +19,7 @@ def _raise(signum, frame):  # pragma: no cover - exercised in subprocess tests
     from ._process import SIGNALS, Interrupted, Terminated
 
     SIGNALS.append(signum)
-    raise Terminated() if signum == signal.SIGTERM else Interrupted()
+    raise Interrupted() if signum == signal.SIGINT else Terminated()
 
 
 def _leave(code: int, what: str) -> None:
@@ -72,12 +72,12 @@ def _one_blas_thread() -> None:
 def main() -> None:
     import atexit
 
-    from ._process import SIGNALS, Interrupted, Terminated
+    from ._process import SIGNALS, STOP_SIGNALS, Interrupted, Terminated, stop_of
 
     atexit.register(_freeze_at_exit)
     _one_blas_thread()
 
-    for s in (signal.SIGINT, signal.SIGTERM):
+    for s in STOP_SIGNALS:
         signal.signal(s, _raise)
     try:
         from ._process import reopen_closed_fds
@@ -94,9 +94,9 @@ def main() -> None:
         cli_main()
     except (KeyboardInterrupt, Interrupted):
         _leave(130, "interrupted")
-    except Terminated:
-        _leave(143, "terminated")
+    except Terminated:               # SIGTERM or SIGHUP: the last signal seen says which
+        _leave(*stop_of(SIGNALS[-1] if SIGNALS else signal.SIGTERM))
     except BaseException:
         if SIGNALS:                  # the signal's exception was replaced by another one
-            _leave(143, "terminated") if SIGNALS[-1] == signal.SIGTERM else _leave(130, "interrupted")
+            _leave(*stop_of(SIGNALS[-1]))
         raise

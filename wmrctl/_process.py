@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import os
+import signal
 
 
 def die_with_parent(parent: int) -> None:
@@ -34,14 +35,29 @@ def reopen_closed_fds() -> None:
                 os.close(nfd)
 
 
-# Every SIGINT / SIGTERM the handlers have seen, in order: a library that catches the
+# The signals a command turns into a clean stop (temporary folder removed, one line, the
+# exit code 128 + the signal's number): Ctrl-C, a kill, and a closed terminal (SIGHUP,
+# whose default action killed the process without a word, its temporary folder left).
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
+_STOPPED = {signal.SIGINT: (130, "interrupted"), signal.SIGTERM: (143, "terminated"),
+            signal.SIGHUP: (129, "hung up")}
+
+
+def stop_of(signum: int) -> tuple[int, str]:
+    """The exit code and the word for a stop by ``signum``: SIGINT 130 ``interrupted``,
+    SIGTERM 143 ``terminated``, SIGHUP 129 ``hung up``."""
+    return _STOPPED.get(signum, (143, "terminated"))
+
+
+# Every SIGINT / SIGTERM / SIGHUP the handlers have seen, in order: a library that catches the
 # handler's exception and raises another one (numpy's import turns it into an ImportError)
 # must not turn an interrupted run into a crash report.
 SIGNALS: list[int] = []
 
 
 class Terminated(BaseException):
-    """Raised from the SIGTERM handler so that clean-up runs as for Ctrl-C."""
+    """Raised from the SIGTERM (and SIGHUP) handler so that clean-up runs as for Ctrl-C;
+    which signal it was is the last one in :data:`SIGNALS`."""
 
 
 class Interrupted(BaseException):

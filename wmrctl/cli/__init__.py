@@ -10,7 +10,7 @@ import os
 import sys
 
 from . import run, sweep, search, check, runs, configs  # noqa: F401 - registers the commands, in this order
-from .app import EXIT_INT, EXIT_TERM, app
+from .app import EXIT_HUP, EXIT_INT, EXIT_TERM, app
 
 __all__ = ["app", "main"]
 
@@ -25,7 +25,7 @@ def main():  # console-script entry point and `python -m wmrctl`
     try:
         app()
     except SystemExit as exc:
-        if exc.code in (EXIT_INT, EXIT_TERM):
+        if exc.code in (EXIT_INT, EXIT_TERM, EXIT_HUP):
             # Interrupted: the results folder is already cleaned up and the workers are
             # killed.  Leave now, without the interpreter's exit handlers, which would
             # wait on the stopped worker pool (and could be interrupted in turn).

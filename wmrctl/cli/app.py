@@ -10,7 +10,8 @@ Exit codes, one rule for every command:
 - 2: usage or configuration error (nothing run, no folder).
 - 3: results could not be written.
 - 70: an internal error, a bug in wmrctl (one line; the traceback with ``WMRCTL_DEBUG=1``).
-- 130: interrupted (Ctrl-C); 143: terminated (SIGTERM).
+- 130: interrupted (Ctrl-C); 143: terminated (SIGTERM); 129: hung up (SIGHUP, the terminal
+  was closed).  Each cleans up as the others do: nothing unfinished is kept.
 
 Nothing heavy is imported here: numba, scipy and matplotlib load inside the commands.
 """
@@ -27,10 +28,11 @@ from typing import Annotated, Optional
 import typer
 from rich.console import Console
 
-from .._process import SIGNALS, Interrupted, Terminated  # raised (and recorded) by the signal handlers
+from .._process import SIGNALS, STOP_SIGNALS, Interrupted, Terminated, stop_of  # raised (and recorded) by the signal handlers
 from .._version import __version__
 
 EXIT_OK, EXIT_FAILED, EXIT_CONFIG, EXIT_WRITE, EXIT_INT, EXIT_TERM = 0, 1, 2, 3, 130, 143
+EXIT_HUP = 129  # hung up (SIGHUP): 128 + its number, as a shell reports it
 EXIT_BUG = 70   # sysexits' EX_SOFTWARE: an internal error, a bug in wmrctl (never 1, which means a run that is not ok)
 
 app = typer.Typer(
@@ -76,7 +78,7 @@ err = Console(stderr=True, highlight=False, soft_wrap=True, width=_width(sys.std
 
 def _on_signal(signum, frame):  # pragma: no cover - exercised in subprocess tests
     SIGNALS.append(signum)
-    raise Terminated() if signum == signal.SIGTERM else KeyboardInterrupt()
+    raise KeyboardInterrupt() if signum == signal.SIGINT else Terminated()
 
 
 _on_term = _on_signal  # the former name
@@ -97,7 +99,7 @@ def _unraisable(hook):
 
             # from another thread, a moment later: sent from here, the handler would run
             # (and its exception be lost again) inside this very hook
-            signum = signal.SIGTERM if isinstance(u.exc_value, Terminated) else signal.SIGINT
+            signum = (SIGNALS[-1] if SIGNALS else signal.SIGTERM) if isinstance(u.exc_value, Terminated) else signal.SIGINT
             threading.Timer(0.01, os.kill, (os.getpid(), signum)).start()
         else:
             hook(u)
@@ -168,7 +170,7 @@ def guarded():
     mark = _published_count()
     seen = len(SIGNALS)
     old = {}
-    for s in (signal.SIGINT, signal.SIGTERM):
+    for s in STOP_SIGNALS:
         try:
             old[s] = signal.signal(s, _on_signal)
         except (ValueError, TypeError):  # not the main thread
@@ -185,14 +187,15 @@ def guarded():
     except (KeyboardInterrupt, Interrupted):
         _stopped("interrupted", mark)
         raise typer.Exit(EXIT_INT)
-    except Terminated:
-        _stopped("terminated", mark)
-        raise typer.Exit(EXIT_TERM)
+    except Terminated:               # SIGTERM or SIGHUP: the last signal seen says which
+        code, word = stop_of(SIGNALS[-1] if len(SIGNALS) > seen else signal.SIGTERM)
+        _stopped(word, mark)
+        raise typer.Exit(code)
     except Exception as exc:
         if len(SIGNALS) > seen:      # the signal's exception was caught and replaced (an import, a library)
-            terminated = SIGNALS[-1] == signal.SIGTERM
-            _stopped("terminated" if terminated else "interrupted", mark)
-            raise typer.Exit(EXIT_TERM if terminated else EXIT_INT)
+            code, word = stop_of(SIGNALS[-1])
+            _stopped(word, mark)
+            raise typer.Exit(code)
         if isinstance(exc, (typer.Exit, typer.Abort)) or any(   # the command's own exit and usage errors
                 c.__name__ in ("ClickException", "TyperException") for c in type(exc).__mro__):
             raise

@@ -152,14 +152,17 @@ def _new_pool(jobs: int):
     current = os.environ.get("PYTHONWARNINGS", "")
     if quiet not in current:
         os.environ["PYTHONWARNINGS"] = f"{current},{quiet}" if current else quiet
-    held = {signal.SIGINT, signal.SIGTERM}
+    held = {signal.SIGINT, signal.SIGTERM, signal.SIGHUP}
     old = signal.pthread_sigmask(signal.SIG_BLOCK, held)
     # A Ctrl-C of the terminal goes to the whole process group, workers included.  A
     # worker started with SIGINT ignored keeps ignoring it (an ignored signal stays
     # ignored across exec, and Python then installs no KeyboardInterrupt handler), so a
     # Ctrl-C while it is still importing numba prints no traceback of its own; this
     # process stops the workers itself.
+    # The same for SIGHUP (a closed terminal hangs up the whole group): this process
+    # stops, and the workers die with it.
     old_int = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    old_hup = signal.signal(signal.SIGHUP, signal.SIG_IGN)
     try:
         pool = ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context("spawn"),
                                    initializer=_die_with_parent, initargs=(os.getpid(),))
@@ -167,6 +170,7 @@ def _new_pool(jobs: int):
             pool.submit(warm_up)
     finally:
         signal.signal(signal.SIGINT, old_int)
+        signal.signal(signal.SIGHUP, old_hup)
         signal.pthread_sigmask(signal.SIG_SETMASK, old)
     return pool
 
@@ -269,7 +273,7 @@ def _run_local(tasks: list[dict], take, jobs: int, pool=None) -> None:
         pool = _new_pool(jobs)
     pending: dict = {}
     try:
-        held = {signal.SIGINT, signal.SIGTERM}
+        held = {signal.SIGINT, signal.SIGTERM, signal.SIGHUP}
         source = iter(tasks)
 
         def refill():

@@ -271,12 +271,12 @@ def staging(results_dir: Path, name: str, stamp: datetime | None = None):
         os.close(fd)
 
 
-_HELD = (signal.SIGINT, signal.SIGTERM)
+_HELD = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
 
 
 @contextmanager
 def _signals_deferred():
-    """SIGINT and SIGTERM received inside the block are acted on at its end.
+    """SIGINT, SIGTERM and SIGHUP received inside the block are acted on at its end.
 
     Blocking the signals (``pthread_sigmask``) is not enough in Python: a signal sent to
     the process can be caught by any other thread (rich's spinner, numba's pool) and the

@@ -43,13 +43,15 @@ def draw_one(job, formats=("png",)):
 
 
 def _init(parent: int) -> None:
-    """A drawing worker leaves Ctrl-C to its parent, which shuts it down, and dies with
+    """A drawing worker leaves Ctrl-C and a hang-up (SIGHUP, sent to the whole group when
+    the terminal closes) to its parent, which shuts it down, and dies with
     its parent however the parent ends (no orphan holds the terminal's pipes)."""
     import signal
 
     from ..._process import die_with_parent
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGHUP, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     die_with_parent(parent)
 
