@@ -75,3 +75,120 @@ def test_sighup_to_the_whole_group_while_sweep_workers_run(tmp_path):
         subprocess.run(["sleep", "0.05"])
     assert _session_left(sid) == []
 
+
+# ---------------------------------------------------------------- 77. the results directory moved under a run
+MOVER = r"""
+import os, shutil, sys
+
+def install(mode, d):
+    import wmrctl.outputs.folders as F
+    orig = F.write_columns
+
+    def wrapped(*a, **k):      # the first time series is written: the directory goes away now
+        if mode == "mv":
+            os.rename(d, d + ".moved")
+        else:
+            shutil.rmtree(d)
+            if mode == "file":
+                open(d, "w").write("precious\n")
+            elif mode == "new":
+                os.mkdir(d)
+        F.write_columns = orig
+        return orig(*a, **k)
+    F.write_columns = wrapped
+
+if __name__ == "__main__":
+    mode, d = sys.argv[1], sys.argv[2]
+    del sys.argv[1:3]
+    install(mode, d)
+    from wmrctl.cli import main
+    main()
+"""
+
+
+@pytest.mark.parametrize("mode", ["mv", "rm", "file", "new"])
+@pytest.mark.parametrize("command", ["simulate", "sweep"])
+def test_results_dir_moved_or_removed_while_a_run_writes(tmp_path, command, mode):
+    out = tmp_path / "r"
+    out.mkdir()
+    drv = tmp_path / "mover.py"
+    drv.write_text(MOVER)
+    args = [command, short_cfg(tmp_path), "-o", out, "--no-plots"]
+    if command == "sweep":
+        args += ["--axis", "controller.k1=[5,6]", "--jobs", "1", "--save-timeseries"]
+    p = subprocess.run([sys.executable, str(drv), mode, str(out), *map(str, args)], capture_output=True, text=True,
+                       timeout=120, env=env())
+    assert p.returncode == 3, (p.stdout, p.stderr)
+    no_traceback(p.stdout, p.stderr)
+    assert first_line(p.stderr) == (f"error: cannot write results directory {out}: it was removed, renamed or replaced "
+                                    "while the run was writing into it; nothing was kept")
+    if mode == "mv":          # the unfinished folder went with the directory: removed there too (was: left in it)
+        assert listing(tmp_path / "r.moved") == []
+    elif mode == "file":
+        assert out.read_text() == "precious\n"
+    elif mode == "new":
+        assert listing(out) == []
+
+
+# ---------------------------------------------------------------- 78. a part of the results path at fault
+@pytest.mark.parametrize("kind", ["dangling", "loop", "file"])
+@pytest.mark.parametrize("command", ["simulate", "plot", "init"])
+def test_a_parent_of_the_results_path_that_cannot_hold_a_folder(tmp_path, runner, command, kind):
+    from wmrctl.cli import app
+
+    bad = tmp_path / "p"
+    if kind == "dangling":
+        bad.symlink_to(tmp_path / "nowhere")
+        why = f"{bad} is a symbolic link to {tmp_path / 'nowhere'}, which does not exist (create the target or remove the link)"
+    elif kind == "loop":
+        bad.symlink_to(tmp_path / "q")
+        (tmp_path / "q").symlink_to(bad)
+        why = f"{bad} is a symbolic link loop ({bad} -> {tmp_path / 'q'} -> {bad}); replace it by a folder or by a link to one"
+    else:
+        bad.write_text("x\n")
+        why = f"{bad} exists and is not a directory"
+    target = bad / "a" / "b"
+    if command == "simulate":
+        args, head = ["simulate", str(short_cfg(tmp_path)), "--no-plots", "-o", str(target)], f"results directory {target}"
+    elif command == "plot":
+        res = runner.invoke(app, ["simulate", str(short_cfg(tmp_path)), "--no-plots", "-o", str(tmp_path / "r")])
+        assert res.exit_code == 0, res.output
+        (run,) = (tmp_path / "r").iterdir()
+        args, head = ["plot", str(run), "--out", str(target)], f"folder {target}"
+    else:
+        # init makes the folders one by one: it names the one it could not make
+        args, head = ["init", str(target)], str(bad if kind != "file" else bad / "a")
+    before = sorted(os.listdir(tmp_path))
+    res = runner.invoke(app, args)
+    assert res.exit_code == 3, res.output
+    assert first_line(res.output) == f"error: cannot write {head}: {why}"   # was: "File exists", "Not a directory"
+    assert sorted(os.listdir(tmp_path)) == before
+
+
+def test_a_relative_results_path_after_the_current_folder_was_removed(tmp_path):
+    gone = tmp_path / "gone"
+    gone.mkdir()
+    cfg = short_cfg(tmp_path)
+    p = subprocess.run(f"cd {gone} && rmdir {gone} && exec {sys.executable} -m wmrctl simulate {cfg} --no-plots -o rel",
+                       shell=True, capture_output=True, text=True, timeout=120, env=env())
+    assert p.returncode == 3, (p.stdout, p.stderr)
+    assert first_line(p.stderr) == ("error: cannot write results directory rel: the current folder was removed (a "
+                                    "relative path is read from it); cd to a folder that exists, or give an absolute path")
+
+
+@pytest.mark.parametrize("kind", ["dangling", "file"])
+def test_a_file_written_under_a_parent_that_cannot_hold_it(tmp_path, kind):
+    """Any file wmrctl writes (``check --junit``, a report) names the part at fault."""
+    from wmrctl.outputs import atomic
+
+    bad = tmp_path / "p"
+    if kind == "dangling":
+        bad.symlink_to(tmp_path / "nowhere")
+        why = f"{bad} is a symbolic link to {tmp_path / 'nowhere'}, which does not exist (create the target or remove the link)"
+    else:
+        bad.write_text("x\n")
+        why = f"{bad} exists and is not a directory"
+    with pytest.raises(atomic.WriteError) as exc:
+        atomic.atomic_write_text(bad / "j.xml", "<x/>")
+    assert str(exc.value) == f"cannot write {bad / 'j.xml'}: {why}"   # was: "No such file or directory", "Not a directory"
+    assert sorted(os.listdir(tmp_path)) == ["p"]

@@ -79,7 +79,13 @@ def plot_folders(folders: list[Path], results_dir: Path, out: Path | None = None
             from ..outputs.atomic import WriteError
 
             raise WriteError(out, "it exists and is not a directory", errno.ENOTDIR, "folder")
-        out.mkdir(parents=True, exist_ok=True)
+        try:
+            out.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:       # the part of the path at fault, named (a dangling link said "File exists")
+            from ..outputs.atomic import WriteError
+            from ..outputs.resultsdir import blocked_by
+
+            raise WriteError(out, blocked_by(out) or exc.strerror or str(exc), exc.errno, "folder") from None
         t1 = time.perf_counter()
         n = draw(out)
         tm["plot_s"] = round(time.perf_counter() - t1, 6)

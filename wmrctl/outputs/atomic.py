@@ -67,7 +67,7 @@ def fsync_dir(d: Path | str) -> None:
 def _refuse_read_only(target: Path) -> os.stat_result | None:
     try:
         st = os.stat(target)
-    except FileNotFoundError:
+    except (FileNotFoundError, NotADirectoryError):   # a new file (a parent at fault is named when it is opened)
         return None
     if stat.S_ISDIR(st.st_mode):
         raise WriteError(target, "is a directory", errno.EISDIR)
@@ -106,7 +106,12 @@ def atomic_write_bytes(path: Path | str, data: bytes, *, durable: bool = True) -
     try:
         fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_CLOEXEC", 0), 0o666)
     except OSError as exc:
-        raise WriteError(path, _reason(exc), exc.errno) from None
+        why = None
+        if exc.errno in (errno.ENOENT, errno.ENOTDIR, errno.ELOOP):   # name the part of the path at fault
+            from ..scenario.guards import blocked_by
+
+            why = blocked_by(Path(path))
+        raise WriteError(path, why or _reason(exc), exc.errno) from None
     try:
         try:
             view = memoryview(data)

@@ -45,6 +45,7 @@ from .._version import __version__
 from .atomic import WriteError, atomic_write_text, fsync_dir, rename_noreplace, sync_tree
 from .saved import RESULTS_FORMAT
 from ..scenario import guards
+from .resultsdir import Anchor, blocked_by
 
 TMP_PREFIX = ".tmp-"
 LOCK_NAME = ".lock"  # inside every temporary folder; flock-ed by its run while it lives
@@ -165,8 +166,8 @@ def check_writable(results_dir: Path) -> Path:
         raise WriteError(results_dir, "it exists and is not a directory", errno.ENOTDIR, _RD)
     try:
         results_dir.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise WriteError(results_dir, exc.strerror or str(exc), exc.errno, _RD) from None
+    except OSError as exc:   # a parent at fault is named (mkdir -p said "File exists" of a dangling link)
+        raise WriteError(results_dir, blocked_by(results_dir) or exc.strerror or str(exc), exc.errno, _RD) from None
     if not os.access(results_dir, os.W_OK | os.X_OK):
         raise WriteError(results_dir, "not writable", errno.EACCES, _RD)
     return results_dir
@@ -259,16 +260,21 @@ def staging(results_dir: Path, name: str, stamp: datetime | None = None):
     results_dir = check_writable(Path(results_dir))
     clean_stale(results_dir)
     tmp, fd = _new_tmp(results_dir, name)
+    anchor = Anchor(results_dir)     # the directory itself, wherever it goes meanwhile
     holder: dict = {}
     try:
         try:
             yield tmp, holder
             holder["path"] = finalize(tmp, results_dir, name, stamp or datetime.now())
-        except BaseException:
-            shutil.rmtree(tmp, ignore_errors=True)  # a no-op once the folder is published
+        except BaseException as exc:
+            anchor.remove(tmp.name)  # a no-op once the folder is published
+            if isinstance(exc, OSError) and anchor.moved():
+                raise WriteError(results_dir, "it was removed, renamed or replaced while the run was writing into "
+                                 "it; nothing was kept", exc.errno, _RD) from None
             raise
     finally:
         os.close(fd)
+        anchor.close()
 
 
 _HELD = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)

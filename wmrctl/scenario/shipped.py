@@ -66,7 +66,12 @@ def init_configs(dest: Path) -> list[Path]:
             target = dest / r
             for parent in reversed(target.parents):
                 if not parent.exists():
-                    parent.mkdir()
+                    try:
+                        parent.mkdir()
+                    except OSError as exc:   # name the part at fault (a dangling link said "File exists")
+                        from .guards import blocked_by
+
+                        raise OSError(exc.errno, blocked_by(parent) or exc.strerror, str(parent)) from None
                     made_dirs.append(parent)
             tmp = target.with_name(f".{target.name}.{uuid.uuid4().hex[:8]}.tmp")
             try:
