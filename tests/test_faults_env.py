@@ -192,3 +192,58 @@ def test_a_file_written_under_a_parent_that_cannot_hold_it(tmp_path, kind):
         atomic.atomic_write_text(bad / "j.xml", "<x/>")
     assert str(exc.value) == f"cannot write {bad / 'j.xml'}: {why}"   # was: "No such file or directory", "Not a directory"
     assert sorted(os.listdir(tmp_path)) == ["p"]
+
+
+# ---------------------------------------------------------------- 80. out of memory
+STARVED = r"""
+import shutil, sys
+
+def install(mode):
+    import wmrctl.outputs.folders as F
+
+    def starved(*a, **k):
+        raise MemoryError()
+    F.write_columns = starved                   # the run's first time series finds no memory
+    if mode == "cleanup":                       # nor does the clean-up, the first time
+        orig, calls = shutil.rmtree, []
+
+        def rmtree(*a, **k):
+            if not calls:
+                calls.append(1)
+                raise MemoryError()
+            return orig(*a, **k)
+        shutil.rmtree = rmtree
+    elif mode == "escape":                      # nor does the first line of the message: it escapes the guard
+        import importlib
+        A = importlib.import_module("wmrctl.cli.app")   # (wmrctl.cli.app is also the Typer object's name)
+        orig_exit = A.out_of_memory_exit
+
+        def exit_(exc, mark):
+            A.out_of_memory_exit = orig_exit
+            raise MemoryError()
+        A.out_of_memory_exit = exit_
+
+if __name__ == "__main__":
+    mode = sys.argv[1]
+    del sys.argv[1]
+    install(mode)
+    from wmrctl.cli import main
+    main()
+"""
+
+
+@pytest.mark.parametrize("mode", ["run", "cleanup", "escape"])
+def test_out_of_memory_is_one_line_exit_3_and_leaves_nothing(tmp_path, mode):
+    out = tmp_path / "r"
+    drv = tmp_path / "starved.py"
+    drv.write_text(STARVED)
+    p = subprocess.run([sys.executable, str(drv), mode, "simulate", str(short_cfg(tmp_path)), "--no-plots", "-o", str(out)],
+                       capture_output=True, text=True, timeout=120, env=env())
+    # was: exit 70 "internal error, a bug in wmrctl: MemoryError", or a traceback and exit 1, and under
+    # `ulimit -v` a .tmp-* folder left while the message said nothing was kept
+    assert p.returncode == 3, (p.stdout, p.stderr)
+    no_traceback(p.stdout, p.stderr)
+    assert first_line(p.stderr).startswith("error: cannot write results: out of memory"), p.stderr
+    assert len([ln for ln in p.stderr.splitlines() if ln.strip()]) <= 2, p.stderr
+    assert "nothing was kept" in p.stderr
+    assert listing(out) == []

@@ -72,7 +72,8 @@ def _one_blas_thread() -> None:
 def main() -> None:
     import atexit
 
-    from ._process import SIGNALS, STOP_SIGNALS, Interrupted, Terminated, stop_of
+    from ._process import (SIGNALS, STOP_SIGNALS, Interrupted, Terminated, free_frames, memory_limit,
+                           out_of_memory, stop_of)
 
     atexit.register(_freeze_at_exit)
     _one_blas_thread()
@@ -96,7 +97,10 @@ def main() -> None:
         _leave(130, "interrupted")
     except Terminated:               # SIGTERM or SIGHUP: the last signal seen says which
         _leave(*stop_of(SIGNALS[-1] if SIGNALS else signal.SIGTERM))
-    except BaseException:
+    except BaseException as exc:
         if SIGNALS:                  # the signal's exception was replaced by another one
             _leave(*stop_of(SIGNALS[-1]))
+        if out_of_memory(exc) and not isinstance(exc, SystemExit):   # out of memory before the command line loaded
+            free_frames(exc)
+            _leave(3, "error: cannot write results: out of memory" + memory_limit() + "; stopped by it")
         raise

@@ -76,3 +76,39 @@ def draws(argv: list[str]) -> bool:
     if not words or words[0] not in DRAWING_COMMANDS:
         return False
     return not any(a in ("--no-plots", "-h", "--help", "--version") for a in argv)
+
+
+def memory_limit() -> str:
+    """`` (the address-space limit, ulimit -v, is N MiB)`` when one is set, else ``""``."""
+    try:
+        import resource
+
+        soft = resource.getrlimit(resource.RLIMIT_AS)[0]
+    except (ImportError, OSError, ValueError):
+        return ""
+    return "" if soft == resource.RLIM_INFINITY else f" (the address-space limit, ulimit -v, is {soft // 2**20} MiB)"
+
+
+def out_of_memory(exc: BaseException | None) -> bool:
+    """Whether ``exc``, or an exception it was raised while handling, is a MemoryError."""
+    seen = 0
+    while exc is not None and seen < 20:
+        if isinstance(exc, MemoryError):
+            return True
+        exc, seen = exc.__context__, seen + 1
+    return False
+
+
+def free_frames(exc: BaseException | None) -> None:
+    """Drop the local variables of the finished frames of ``exc``'s traceback (and of the
+    exceptions it was raised while handling): after a MemoryError they hold the run's
+    arrays, and nothing (not even the clean-up, nor one line of message) could be
+    allocated while they live."""
+    import gc
+    import traceback
+
+    seen = 0
+    while exc is not None and seen < 20:
+        traceback.clear_frames(exc.__traceback__)
+        exc, seen = exc.__context__, seen + 1
+    gc.collect()

@@ -33,3 +33,21 @@ def main():  # console-script entry point and `python -m wmrctl`
             sys.stderr.flush()
             os._exit(exc.code)
         raise
+    except Exception as exc:
+        from .._process import free_frames, memory_limit, out_of_memory
+
+        if not out_of_memory(exc):
+            raise
+        # out of memory where the command's guard could not say so (its own message found
+        # no memory): free what the run held, one line, exit 3
+        free_frames(exc)
+        from .app import EXIT_WRITE, _remove_left, _stopped
+
+        try:
+            _remove_left()
+            sys.stderr.write(f"error: cannot write results: out of memory{memory_limit()}\n")
+            _stopped("stopped by it", 0)
+            sys.stderr.flush()
+        except BaseException:  # noqa: BLE001, S110 - still no memory, or a closed stderr: the exit code says it
+            pass
+        os._exit(EXIT_WRITE)

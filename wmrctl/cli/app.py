@@ -28,7 +28,7 @@ from typing import Annotated, Optional
 import typer
 from rich.console import Console
 
-from .._process import SIGNALS, STOP_SIGNALS, Interrupted, Terminated, stop_of  # raised (and recorded) by the signal handlers
+from .._process import SIGNALS, STOP_SIGNALS, Interrupted, Terminated, free_frames, memory_limit, stop_of  # raised (and recorded) by the signal handlers
 from .._version import __version__
 
 EXIT_OK, EXIT_FAILED, EXIT_CONFIG, EXIT_WRITE, EXIT_INT, EXIT_TERM = 0, 1, 2, 3, 130, 143
@@ -128,7 +128,12 @@ def _kept_since(mark: int) -> list:
 
 def _stopped(what: str, mark: int) -> None:
     kept = _kept_since(mark)
-    if kept:
+    mod = sys.modules.get("wmrctl.outputs.folders")
+    left = [p for p in (mod.LEFT if mod is not None else []) if os.path.lexists(p)]
+    if left and not kept:
+        err.print(f"{what}: nothing was kept; the unfinished folder {left[-1]} could not be removed (the next "
+                  "run in that directory removes it)", markup=False)
+    elif kept:
         err.print(f"{what} after the results were written: kept {', '.join(map(str, kept))}",
                   markup=False)
     else:
@@ -152,6 +157,24 @@ def _internal(exc: BaseException, mark: int) -> None:
         err.print("".join(traceback.format_exception(exc)), markup=False)
     else:
         err.print("set WMRCTL_DEBUG=1 to see the traceback (please include it in a bug report)", markup=False)
+
+
+def _remove_left() -> None:
+    mod = sys.modules.get("wmrctl.outputs.folders")
+    if mod is not None and mod.LEFT:
+        from ..outputs.resultsdir import remove_left
+
+        remove_left(mod.LEFT)
+
+
+def out_of_memory_exit(exc: BaseException, mark: int):
+    """Out of memory: free what the failed run held, say so in one line, exit 3."""
+    free_frames(exc)
+    _remove_left()
+    err.print("[bold red]error:[/] ", end="")
+    err.print(f"cannot write results: out of memory{memory_limit()}", markup=False)
+    _stopped("stopped by it", mark)
+    raise typer.Exit(EXIT_WRITE)
 
 
 @contextmanager
@@ -191,6 +214,8 @@ def guarded():
         code, word = stop_of(SIGNALS[-1] if len(SIGNALS) > seen else signal.SIGTERM)
         _stopped(word, mark)
         raise typer.Exit(code)
+    except MemoryError as exc:
+        out_of_memory_exit(exc, mark)
     except Exception as exc:
         if len(SIGNALS) > seen:      # the signal's exception was caught and replaced (an import, a library)
             code, word = stop_of(SIGNALS[-1])
@@ -212,6 +237,8 @@ def guarded():
             msg = f"cannot write results: too many open files ({_fd_limit()}){f' when opening {exc.filename}' if exc.filename else ''}"
         elif exc.filename:
             msg = f"cannot write {exc.filename}: {exc.strerror or exc}"
+        elif exc.errno is None:          # a library that could not load (dlopen fails alike when memory is short)
+            msg = f"cannot write results: {exc}{memory_limit()}"
         else:
             msg = f"cannot write results: {exc}"
         err.print("[bold red]error:[/] ", end="")

@@ -53,6 +53,8 @@ LOCK_NAME = ".lock"  # inside every temporary folder; flock-ed by its run while 
 # Folders published by this process, in order: lets the CLI say what was kept when a
 # signal arrives after a folder was made final.
 PUBLISHED: list[Path] = []
+# Temporary folders a failed run could not remove (the next run in the directory does).
+LEFT: list[Path] = []
 
 
 def _staged(path: Path) -> bool:
@@ -267,7 +269,8 @@ def staging(results_dir: Path, name: str, stamp: datetime | None = None):
             yield tmp, holder
             holder["path"] = finalize(tmp, results_dir, name, stamp or datetime.now())
         except BaseException as exc:
-            anchor.remove(tmp.name)  # a no-op once the folder is published
+            if not anchor.discard(tmp.name, exc):  # a no-op once the folder is published
+                LEFT.append(tmp)
             if isinstance(exc, OSError) and anchor.moved():
                 raise WriteError(results_dir, "it was removed, renamed or replaced while the run was writing into "
                                  "it; nothing was kept", exc.errno, _RD) from None

@@ -43,6 +43,23 @@ class Anchor:
         except OSError:
             shutil.rmtree(name, ignore_errors=True, dir_fd=self.fd)
 
+    def discard(self, name: str, exc: BaseException) -> bool:
+        """Remove the folder ``name`` after ``exc`` ended its run; whether it is gone.
+
+        After a MemoryError the clean-up itself may find no memory: the frames of the
+        traceback, which hold the run's arrays, are then freed and it is tried again."""
+        try:
+            self.remove(name)
+        except MemoryError:
+            from .._process import free_frames
+
+            free_frames(exc)
+            try:
+                self.remove(name)
+            except MemoryError:
+                pass
+        return not self.holds(name)
+
     def holds(self, name: str) -> bool:
         try:
             os.lstat(name, dir_fd=self.fd)
@@ -52,3 +69,12 @@ class Anchor:
 
     def close(self) -> None:
         os.close(self.fd)
+
+
+def remove_left(left: list) -> None:
+    """Try again to remove the temporary folders a failed run could not remove (out of
+    memory: called once the run's frames are gone); keep in ``left`` those still there."""
+    for tmp in list(left):
+        shutil.rmtree(tmp, ignore_errors=True)
+        if not os.path.lexists(tmp):
+            left.remove(tmp)
