@@ -247,3 +247,21 @@ def test_out_of_memory_is_one_line_exit_3_and_leaves_nothing(tmp_path, mode):
     assert len([ln for ln in p.stderr.splitlines() if ln.strip()]) <= 2, p.stderr
     assert "nothing was kept" in p.stderr
     assert listing(out) == []
+
+
+# ---------------------------------------------------------------- 81. matplotlib's folder not writable
+@pytest.mark.parametrize("var", ["MPLCONFIGDIR", "XDG_CONFIG_HOME"])
+def test_matplotlib_folder_that_cannot_be_written_is_one_note(tmp_path, var):
+    blocker = tmp_path / "a-file"
+    blocker.write_text("x\n")
+    out = tmp_path / "r"
+    extra = {"MPLCONFIGDIR": None, var: str(blocker)}
+    p = subprocess.run([sys.executable, "-m", "wmrctl", "simulate", str(short_cfg(tmp_path)), "-o", str(out)],
+                       capture_output=True, text=True, timeout=120, env=env(**extra))
+    assert p.returncode == 0, p.stderr
+    lines = [ln for ln in p.stderr.splitlines() if ln.strip()]
+    # was: matplotlib's two lines ("mkdir -p failed for path ...", "Matplotlib created a temporary cache directory ...")
+    assert len(lines) == 1 and lines[0].startswith(f"wmrctl: note: matplotlib's folder {blocker}"), lines
+    (run,) = out.iterdir()
+    assert any(f.suffix == ".png" for f in run.iterdir())
+    assert blocker.read_text() == "x\n"

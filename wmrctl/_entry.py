@@ -84,6 +84,11 @@ def main() -> None:
         from ._process import reopen_closed_fds
 
         reopen_closed_fds()          # before any pipe is opened: a closed fd 1 must not become one
+        from ._process import sane_mplconfigdir
+
+        note = sane_mplconfigdir()   # before the drawing workers import matplotlib
+        if note:
+            sys.stderr.write(note + "\n")
         from ._process import draws
 
         if draws(sys.argv[1:]):          # other commands do not import the drawing code (numpy)

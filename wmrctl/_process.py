@@ -112,3 +112,55 @@ def free_frames(exc: BaseException | None) -> None:
         traceback.clear_frames(exc.__traceback__)
         exc, seen = exc.__context__, seen + 1
     gc.collect()
+
+
+def _writable_dir(d: str) -> str | None:
+    """None if ``d`` is (or can be made) a folder this process can create files in; else why not."""
+    import tempfile
+
+    try:
+        os.makedirs(d, exist_ok=True)
+        fd, probe = tempfile.mkstemp(dir=d, prefix=".probe-")
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        return exc.strerror or str(exc)
+    return None
+
+
+def sane_mplconfigdir() -> str | None:
+    """Where matplotlib keeps its font cache: ``MPLCONFIGDIR``, else
+    ``$XDG_CONFIG_HOME/matplotlib`` or ``~/.config/matplotlib``.  When that folder cannot be
+    written, matplotlib prints two long lines (the failed ``mkdir`` and advice) in every
+    process that imports it; instead ``MPLCONFIGDIR`` is pointed at a private temporary
+    folder, ``<tmp>/wmrctl-<uid>/matplotlib`` (mode 0700, owned by this user, writable by
+    nobody else; inherited by the drawing workers), and one line says so.  Returns that
+    line, or None when nothing was changed."""
+    import stat
+    import tempfile
+
+    given = os.environ.get("MPLCONFIGDIR")
+    if given:
+        wanted = given
+    else:
+        try:
+            base = os.environ.get("XDG_CONFIG_HOME") or os.path.join(os.path.expanduser("~"), ".config")
+        except (KeyError, RuntimeError):
+            return None                    # no home at all: matplotlib makes its own temporary folder
+        wanted = os.path.join(base, "matplotlib")
+    why = _writable_dir(wanted)
+    if why is None:
+        return None
+    root = os.path.join(tempfile.gettempdir(), f"wmrctl-{os.geteuid()}")
+    try:
+        os.makedirs(root, mode=0o700, exist_ok=True)
+        st = os.lstat(root)
+    except OSError:
+        return None
+    if not stat.S_ISDIR(st.st_mode) or st.st_uid != os.geteuid() or st.st_mode & 0o022:
+        return None                        # not ours alone: leave matplotlib to its own fallback
+    private = os.path.join(root, "matplotlib")
+    if _writable_dir(private) is not None:
+        return None
+    os.environ["MPLCONFIGDIR"] = private
+    return f"wmrctl: note: matplotlib's folder {wanted} is not writable ({why}); using {private}"

@@ -18,10 +18,12 @@ __all__ = ["app", "main"]
 def main():  # console-script entry point and `python -m wmrctl`
     from .streams import protect_streams, sane_mplbackend
 
+    from .._process import sane_mplconfigdir
+
     protect_streams()
-    note = sane_mplbackend()
-    if note:
-        sys.stderr.write(note + "\n")
+    for note in (sane_mplbackend(), sane_mplconfigdir()):   # (the console script has checked the folder already)
+        if note:
+            sys.stderr.write(note + "\n")
     try:
         app()
     except SystemExit as exc:
