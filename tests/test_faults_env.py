@@ -16,7 +16,8 @@ from pathlib import Path
 
 import pytest
 
-from test_faults_io import DRIVER, env, first_line, folder_of, listing, no_traceback, short_cfg
+from test_faults_io import DRIVER, env, fill, first_line, folder_of, listing, no_traceback, short_cfg
+from test_faults_io import small_fs  # noqa: F401 - a fixture (a 64 KiB tmpfs)
 
 GONE = ": nothing was kept (the unfinished results folder was removed)"
 
@@ -265,3 +266,71 @@ def test_matplotlib_folder_that_cannot_be_written_is_one_note(tmp_path, var):
     (run,) = out.iterdir()
     assert any(f.suffix == ".png" for f in run.iterdir())
     assert blocker.read_text() == "x\n"
+
+
+# ---------------------------------------------------------------- 82. a second Ctrl-C while stopping
+TWICE = r"""
+import os, signal, sys
+
+def install(when):
+    import importlib
+    import wmrctl.outputs.folders as F
+    from wmrctl.outputs import resultsdir as R
+    A = importlib.import_module("wmrctl.cli.app")
+    orig_write, orig_remove, orig_stopped = F.write_columns, R.Anchor.remove, A._stopped
+
+    def write(*a, **k):                     # the first Ctrl-C: at the first time series
+        F.write_columns = orig_write
+        os.kill(os.getpid(), signal.SIGINT)
+        return orig_write(*a, **k)
+
+    def remove(self, name):                 # the second: as the clean-up starts
+        os.kill(os.getpid(), signal.SIGINT)
+        return orig_remove(self, name)
+
+    def stopped(*a, **k):                   # or: as the line is printed
+        os.kill(os.getpid(), signal.SIGINT)
+        return orig_stopped(*a, **k)
+    F.write_columns = write
+    if when == "cleanup":
+        R.Anchor.remove = remove
+    else:
+        A._stopped = stopped
+
+if __name__ == "__main__":
+    when = sys.argv[1]
+    del sys.argv[1]
+    install(when)
+    from wmrctl.cli import main
+    main()
+"""
+
+
+@pytest.mark.parametrize("when", ["cleanup", "message"])
+def test_a_second_ctrl_c_while_stopping_is_ignored(tmp_path, when):
+    out = tmp_path / "r"
+    drv = tmp_path / "twice.py"
+    drv.write_text(TWICE)
+    p = subprocess.run([sys.executable, str(drv), when, "simulate", str(short_cfg(tmp_path)), "--no-plots", "-o", str(out)],
+                       capture_output=True, text=True, timeout=120, env=env())
+    assert p.returncode == 130, (p.stdout, p.stderr)
+    no_traceback(p.stdout, p.stderr)
+    # was: the clean-up cut short (a .tmp-* folder left) or no line at all
+    assert [ln for ln in p.stderr.splitlines() if ln.strip()] == [f"interrupted{GONE}"]
+    assert listing(out) == []
+
+
+# ---------------------------------------------------------------- 83. the kernel cache on a full disk
+def test_kernel_cache_on_a_full_disk_costs_only_the_cache(tmp_path, small_fs):
+    fill(small_fs)     # making the cache folders and a probe file still works; saving a kernel does not
+    out = tmp_path / "r"
+    p = subprocess.run([sys.executable, "-m", "wmrctl", "simulate", str(short_cfg(tmp_path)), "--no-plots",
+                        "-o", str(out)], capture_output=True, text=True, timeout=300,
+                       env=env(XDG_CACHE_HOME=str(small_fs), NUMBA_CACHE_DIR=None, WMRCTL_CACHE_DIR=None))
+    # was: exit 3, "error: cannot write results: [Errno 28] No space left on device", nothing written
+    assert p.returncode == 0, p.stderr
+    notes = [ln for ln in p.stderr.splitlines() if ln.strip()]
+    assert len(notes) == 1 and notes[0].startswith(f"wmrctl: note: kernel cache: cannot save into {small_fs}"), notes
+    assert "No space left on device" in notes[0]
+    assert listing(out) == folder_of(out)
+    assert [f for f in small_fs.rglob("*") if ".tmp." in f.name] == []   # numba's temporary cache files

@@ -25,6 +25,9 @@ def _raise(signum, frame):  # pragma: no cover - exercised in subprocess tests
 def _leave(code: int, what: str) -> None:
     """Say what was kept (a results folder published before the signal) and leave now;
     the drawing workers die with this process."""
+    from ._process import leaving
+
+    leaving()                        # a second Ctrl-C must not cut the line short
     try:
         app = sys.modules.get("wmrctl.cli.app")
         if app is not None:

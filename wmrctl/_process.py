@@ -164,3 +164,14 @@ def sane_mplconfigdir() -> str | None:
         return None
     os.environ["MPLCONFIGDIR"] = private
     return f"wmrctl: note: matplotlib's folder {wanted} is not writable ({why}); using {private}"
+
+
+def leaving() -> None:
+    """The process is stopping (a first Ctrl-C, SIGTERM or SIGHUP is being handled): a
+    second one, pressed while it cleans up and says what was kept, is ignored; it would
+    else cut the clean-up or the one line short (SIGKILL still ends it)."""
+    for s in STOP_SIGNALS:
+        try:
+            signal.signal(s, signal.SIG_IGN)
+        except (ValueError, OSError):   # not the main thread
+            pass

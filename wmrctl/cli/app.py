@@ -28,7 +28,7 @@ from typing import Annotated, Optional
 import typer
 from rich.console import Console
 
-from .._process import SIGNALS, STOP_SIGNALS, Interrupted, Terminated, free_frames, memory_limit, stop_of  # raised (and recorded) by the signal handlers
+from .._process import SIGNALS, STOP_SIGNALS, Interrupted, Terminated, free_frames, leaving, memory_limit, stop_of  # raised (and recorded) by the signal handlers
 from .._version import __version__
 
 EXIT_OK, EXIT_FAILED, EXIT_CONFIG, EXIT_WRITE, EXIT_INT, EXIT_TERM = 0, 1, 2, 3, 130, 143
@@ -208,9 +208,11 @@ def guarded():
             err.print(f"  - {line}", markup=False)
         raise typer.Exit(EXIT_CONFIG)
     except (KeyboardInterrupt, Interrupted):
+        leaving()                    # a second Ctrl-C while the line is printed is ignored
         _stopped("interrupted", mark)
         raise typer.Exit(EXIT_INT)
     except Terminated:               # SIGTERM or SIGHUP: the last signal seen says which
+        leaving()
         code, word = stop_of(SIGNALS[-1] if len(SIGNALS) > seen else signal.SIGTERM)
         _stopped(word, mark)
         raise typer.Exit(code)

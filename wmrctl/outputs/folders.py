@@ -45,6 +45,7 @@ from .._version import __version__
 from .atomic import WriteError, atomic_write_text, fsync_dir, rename_noreplace, sync_tree
 from .saved import RESULTS_FORMAT
 from ..scenario import guards
+from .._process import Terminated
 from .resultsdir import Anchor, blocked_by
 
 TMP_PREFIX = ".tmp-"
@@ -269,7 +270,10 @@ def staging(results_dir: Path, name: str, stamp: datetime | None = None):
             yield tmp, holder
             holder["path"] = finalize(tmp, results_dir, name, stamp or datetime.now())
         except BaseException as exc:
-            if not anchor.discard(tmp.name, exc):  # a no-op once the folder is published
+            # stopping already: a second Ctrl-C must not cut the clean-up short (dropped)
+            with _signals_deferred(drop=isinstance(exc, (KeyboardInterrupt, Terminated))):
+                gone = anchor.discard(tmp.name, exc)  # a no-op once the folder is published
+            if not gone:
                 LEFT.append(tmp)
             if isinstance(exc, OSError) and anchor.moved():
                 raise WriteError(results_dir, "it was removed, renamed or replaced while the run was writing into "
@@ -284,7 +288,7 @@ _HELD = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
 
 
 @contextmanager
-def _signals_deferred():
+def _signals_deferred(drop: bool = False):
     """SIGINT, SIGTERM and SIGHUP received inside the block are acted on at its end.
 
     Blocking the signals (``pthread_sigmask``) is not enough in Python: a signal sent to
@@ -306,7 +310,7 @@ def _signals_deferred():
     finally:
         for s, h in old.items():
             signal.signal(s, h)
-        for n in got:
+        for n in ([] if drop else got):     # drop: the process is stopping for one already
             signal.raise_signal(n)
 
 

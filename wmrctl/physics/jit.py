@@ -9,7 +9,8 @@ overrides the location; ``WMRCTL_NO_CACHE=1`` compiles in memory for each proces
 A hostile environment never stops a run: when the cache folder cannot be written
 (``HOME`` unset, a read-only home, a user without a home), the kernels are cached in a
 private temporary folder (``<tmp>/wmrctl-<uid>``, mode 0700) or, failing that, compiled
-without a cache; one line on stderr says which.
+without a cache; one line on stderr says which.  A cache folder that fills up while a
+kernel is saved (a full disk) costs only the saved copy, with one line.
 """
 from __future__ import annotations
 
@@ -124,6 +125,32 @@ if _OURS is not None:
     # numba reads NUMBA_CACHE_DIR once, at its own import; if something imported it
     # before wmrctl, set the location directly (it is read when each cache is created)
     numba.config.CACHE_DIR = str(_OURS)
+
+from numba.core import caching as _caching  # noqa: E402
+
+_save_overload = _caching.Cache.save_overload
+_UNSAVED: list[str] = []
+
+
+def _save_or_say(self, sig, data):
+    """numba's ``Cache.save_overload``, for which a cache folder that accepts no more data
+    (a full disk, a quota: creating the folder and a probe file still worked) is not an
+    error of the run: the kernel is compiled and used, only its copy on disk is lost (numba
+    writes each cache file under a temporary name and removes it on failure).  One line
+    says so, once per process."""
+    try:
+        _save_overload(self, sig, data)
+    except OSError as exc:
+        if not _UNSAVED:
+            _UNSAVED.append(str(exc))
+            try:
+                sys.stderr.write(f"wmrctl: note: kernel cache: cannot save into {self._cache_path} "
+                                 f"({exc.strerror or exc}); the kernels are compiled for this run only\n")
+            except (OSError, ValueError, AttributeError):
+                pass
+
+
+_caching.Cache.save_overload = _save_or_say
 
 import llvmlite.binding as _llvm  # noqa: E402
 
