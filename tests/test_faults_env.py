@@ -12,12 +12,10 @@ import os
 import signal
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 
-from test_faults_io import DRIVER, env, fill, first_line, folder_of, listing, no_traceback, short_cfg
-from test_faults_io import small_fs  # noqa: F401 - a fixture (a 64 KiB tmpfs)
+from test_faults_io import DRIVER, env, fill, first_line, folder_of, listing, mount_tmpfs, no_traceback, short_cfg, umount
 
 GONE = ": nothing was kept (the unfinished results folder was removed)"
 
@@ -321,7 +319,17 @@ def test_a_second_ctrl_c_while_stopping_is_ignored(tmp_path, when):
 
 
 # ---------------------------------------------------------------- 83. the kernel cache on a full disk
-def test_kernel_cache_on_a_full_disk_costs_only_the_cache(tmp_path, small_fs):
+@pytest.fixture
+def cache_fs(tmp_path):
+    """A 64 KiB tmpfs (root only: skipped otherwise), for the kernel cache."""
+    d = tmp_path / "small"
+    mount_tmpfs(d)
+    yield d
+    umount(d)
+
+
+def test_kernel_cache_on_a_full_disk_costs_only_the_cache(tmp_path, cache_fs):
+    small_fs = cache_fs
     fill(small_fs)     # making the cache folders and a probe file still works; saving a kernel does not
     out = tmp_path / "r"
     p = subprocess.run([sys.executable, "-m", "wmrctl", "simulate", str(short_cfg(tmp_path)), "--no-plots",
