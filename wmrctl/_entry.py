@@ -1,4 +1,4 @@
-"""The ``wmrctl`` console script: take over SIGINT and SIGTERM, start the figure-drawing
+"""The ``wmrctl`` console script: take over SIGINT, SIGTERM and SIGHUP, start the figure-drawing
 workers (when the command draws) before importing the command line, then run it.
 
 Until a command's :func:`~wmrctl.cli.app.guarded` block takes over (and again after it),
@@ -19,12 +19,15 @@ def _raise(signum, frame):  # pragma: no cover - exercised in subprocess tests
     from ._process import SIGNALS, Interrupted, Terminated
 
     SIGNALS.append(signum)
-    raise Terminated() if signum == signal.SIGTERM else Interrupted()
+    raise Interrupted() if signum == signal.SIGINT else Terminated()
 
 
 def _leave(code: int, what: str) -> None:
     """Say what was kept (a results folder published before the signal) and leave now;
     the drawing workers die with this process."""
+    from ._process import leaving
+
+    leaving()                        # a second Ctrl-C must not cut the line short
     try:
         app = sys.modules.get("wmrctl.cli.app")
         if app is not None:
@@ -72,17 +75,23 @@ def _one_blas_thread() -> None:
 def main() -> None:
     import atexit
 
-    from ._process import SIGNALS, Interrupted, Terminated
+    from ._process import (SIGNALS, STOP_SIGNALS, Interrupted, Terminated, free_frames, memory_limit,
+                           out_of_memory, stop_of)
 
     atexit.register(_freeze_at_exit)
     _one_blas_thread()
 
-    for s in (signal.SIGINT, signal.SIGTERM):
+    for s in STOP_SIGNALS:
         signal.signal(s, _raise)
     try:
         from ._process import reopen_closed_fds
 
         reopen_closed_fds()          # before any pipe is opened: a closed fd 1 must not become one
+        from ._process import sane_mplconfigdir
+
+        note = sane_mplconfigdir()   # before the drawing workers import matplotlib
+        if note:
+            sys.stderr.write(note + "\n")
         from ._process import draws
 
         if draws(sys.argv[1:]):          # other commands do not import the drawing code (numpy)
@@ -94,9 +103,12 @@ def main() -> None:
         cli_main()
     except (KeyboardInterrupt, Interrupted):
         _leave(130, "interrupted")
-    except Terminated:
-        _leave(143, "terminated")
-    except BaseException:
+    except Terminated:               # SIGTERM or SIGHUP: the last signal seen says which
+        _leave(*stop_of(SIGNALS[-1] if SIGNALS else signal.SIGTERM))
+    except BaseException as exc:
         if SIGNALS:                  # the signal's exception was replaced by another one
-            _leave(143, "terminated") if SIGNALS[-1] == signal.SIGTERM else _leave(130, "interrupted")
+            _leave(*stop_of(SIGNALS[-1]))
+        if out_of_memory(exc) and not isinstance(exc, SystemExit):   # out of memory before the command line loaded
+            free_frames(exc)
+            _leave(3, "error: cannot write results: out of memory" + memory_limit() + "; stopped by it")
         raise

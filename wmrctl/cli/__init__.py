@@ -10,7 +10,7 @@ import os
 import sys
 
 from . import run, sweep, search, check, runs, configs  # noqa: F401 - registers the commands, in this order
-from .app import EXIT_INT, EXIT_TERM, app
+from .app import EXIT_HUP, EXIT_INT, EXIT_TERM, app
 
 __all__ = ["app", "main"]
 
@@ -18,14 +18,16 @@ __all__ = ["app", "main"]
 def main():  # console-script entry point and `python -m wmrctl`
     from .streams import protect_streams, sane_mplbackend
 
+    from .._process import sane_mplconfigdir
+
     protect_streams()
-    note = sane_mplbackend()
-    if note:
-        sys.stderr.write(note + "\n")
+    for note in (sane_mplbackend(), sane_mplconfigdir()):   # (the console script has checked the folder already)
+        if note:
+            sys.stderr.write(note + "\n")
     try:
         app()
     except SystemExit as exc:
-        if exc.code in (EXIT_INT, EXIT_TERM):
+        if exc.code in (EXIT_INT, EXIT_TERM, EXIT_HUP):
             # Interrupted: the results folder is already cleaned up and the workers are
             # killed.  Leave now, without the interpreter's exit handlers, which would
             # wait on the stopped worker pool (and could be interrupted in turn).
@@ -33,3 +35,21 @@ def main():  # console-script entry point and `python -m wmrctl`
             sys.stderr.flush()
             os._exit(exc.code)
         raise
+    except Exception as exc:
+        from .._process import free_frames, memory_limit, out_of_memory
+
+        if not out_of_memory(exc):
+            raise
+        # out of memory where the command's guard could not say so (its own message found
+        # no memory): free what the run held, one line, exit 3
+        free_frames(exc)
+        from .app import EXIT_WRITE, _remove_left, _stopped
+
+        try:
+            _remove_left()
+            sys.stderr.write(f"error: cannot write results: out of memory{memory_limit()}\n")
+            _stopped("stopped by it", 0)
+            sys.stderr.flush()
+        except BaseException:  # noqa: BLE001, S110 - still no memory, or a closed stderr: the exit code says it
+            pass
+        os._exit(EXIT_WRITE)

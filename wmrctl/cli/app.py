@@ -10,7 +10,8 @@ Exit codes, one rule for every command:
 - 2: usage or configuration error (nothing run, no folder).
 - 3: results could not be written.
 - 70: an internal error, a bug in wmrctl (one line; the traceback with ``WMRCTL_DEBUG=1``).
-- 130: interrupted (Ctrl-C); 143: terminated (SIGTERM).
+- 130: interrupted (Ctrl-C); 143: terminated (SIGTERM); 129: hung up (SIGHUP, the terminal
+  was closed).  Each cleans up as the others do: nothing unfinished is kept.
 
 Nothing heavy is imported here: numba, scipy and matplotlib load inside the commands.
 """
@@ -27,10 +28,11 @@ from typing import Annotated, Optional
 import typer
 from rich.console import Console
 
-from .._process import SIGNALS, Interrupted, Terminated  # raised (and recorded) by the signal handlers
+from .._process import SIGNALS, STOP_SIGNALS, Interrupted, Terminated, free_frames, leaving, memory_limit, stop_of  # raised (and recorded) by the signal handlers
 from .._version import __version__
 
 EXIT_OK, EXIT_FAILED, EXIT_CONFIG, EXIT_WRITE, EXIT_INT, EXIT_TERM = 0, 1, 2, 3, 130, 143
+EXIT_HUP = 129  # hung up (SIGHUP): 128 + its number, as a shell reports it
 EXIT_BUG = 70   # sysexits' EX_SOFTWARE: an internal error, a bug in wmrctl (never 1, which means a run that is not ok)
 
 app = typer.Typer(
@@ -76,7 +78,7 @@ err = Console(stderr=True, highlight=False, soft_wrap=True, width=_width(sys.std
 
 def _on_signal(signum, frame):  # pragma: no cover - exercised in subprocess tests
     SIGNALS.append(signum)
-    raise Terminated() if signum == signal.SIGTERM else KeyboardInterrupt()
+    raise KeyboardInterrupt() if signum == signal.SIGINT else Terminated()
 
 
 _on_term = _on_signal  # the former name
@@ -97,7 +99,7 @@ def _unraisable(hook):
 
             # from another thread, a moment later: sent from here, the handler would run
             # (and its exception be lost again) inside this very hook
-            signum = signal.SIGTERM if isinstance(u.exc_value, Terminated) else signal.SIGINT
+            signum = (SIGNALS[-1] if SIGNALS else signal.SIGTERM) if isinstance(u.exc_value, Terminated) else signal.SIGINT
             threading.Timer(0.01, os.kill, (os.getpid(), signum)).start()
         else:
             hook(u)
@@ -126,7 +128,12 @@ def _kept_since(mark: int) -> list:
 
 def _stopped(what: str, mark: int) -> None:
     kept = _kept_since(mark)
-    if kept:
+    mod = sys.modules.get("wmrctl.outputs.folders")
+    left = [p for p in (mod.LEFT if mod is not None else []) if os.path.lexists(p)]
+    if left and not kept:
+        err.print(f"{what}: nothing was kept; the unfinished folder {left[-1]} could not be removed (the next "
+                  "run in that directory removes it)", markup=False)
+    elif kept:
         err.print(f"{what} after the results were written: kept {', '.join(map(str, kept))}",
                   markup=False)
     else:
@@ -152,6 +159,24 @@ def _internal(exc: BaseException, mark: int) -> None:
         err.print("set WMRCTL_DEBUG=1 to see the traceback (please include it in a bug report)", markup=False)
 
 
+def _remove_left() -> None:
+    mod = sys.modules.get("wmrctl.outputs.folders")
+    if mod is not None and mod.LEFT:
+        from ..outputs.resultsdir import remove_left
+
+        remove_left(mod.LEFT)
+
+
+def out_of_memory_exit(exc: BaseException, mark: int):
+    """Out of memory: free what the failed run held, say so in one line, exit 3."""
+    free_frames(exc)
+    _remove_left()
+    err.print("[bold red]error:[/] ", end="")
+    err.print(f"cannot write results: out of memory{memory_limit()}", markup=False)
+    _stopped("stopped by it", mark)
+    raise typer.Exit(EXIT_WRITE)
+
+
 @contextmanager
 def guarded():
     """Map errors to one clear message and an exit code; never a traceback.
@@ -168,7 +193,7 @@ def guarded():
     mark = _published_count()
     seen = len(SIGNALS)
     old = {}
-    for s in (signal.SIGINT, signal.SIGTERM):
+    for s in STOP_SIGNALS:
         try:
             old[s] = signal.signal(s, _on_signal)
         except (ValueError, TypeError):  # not the main thread
@@ -183,16 +208,21 @@ def guarded():
             err.print(f"  - {line}", markup=False)
         raise typer.Exit(EXIT_CONFIG)
     except (KeyboardInterrupt, Interrupted):
+        leaving()                    # a second Ctrl-C while the line is printed is ignored
         _stopped("interrupted", mark)
         raise typer.Exit(EXIT_INT)
-    except Terminated:
-        _stopped("terminated", mark)
-        raise typer.Exit(EXIT_TERM)
+    except Terminated:               # SIGTERM or SIGHUP: the last signal seen says which
+        leaving()
+        code, word = stop_of(SIGNALS[-1] if len(SIGNALS) > seen else signal.SIGTERM)
+        _stopped(word, mark)
+        raise typer.Exit(code)
+    except MemoryError as exc:
+        out_of_memory_exit(exc, mark)
     except Exception as exc:
         if len(SIGNALS) > seen:      # the signal's exception was caught and replaced (an import, a library)
-            terminated = SIGNALS[-1] == signal.SIGTERM
-            _stopped("terminated" if terminated else "interrupted", mark)
-            raise typer.Exit(EXIT_TERM if terminated else EXIT_INT)
+            code, word = stop_of(SIGNALS[-1])
+            _stopped(word, mark)
+            raise typer.Exit(code)
         if isinstance(exc, (typer.Exit, typer.Abort)) or any(   # the command's own exit and usage errors
                 c.__name__ in ("ClickException", "TyperException") for c in type(exc).__mro__):
             raise
@@ -209,6 +239,8 @@ def guarded():
             msg = f"cannot write results: too many open files ({_fd_limit()}){f' when opening {exc.filename}' if exc.filename else ''}"
         elif exc.filename:
             msg = f"cannot write {exc.filename}: {exc.strerror or exc}"
+        elif exc.errno is None:          # a library that could not load (dlopen fails alike when memory is short)
+            msg = f"cannot write results: {exc}{memory_limit()}"
         else:
             msg = f"cannot write results: {exc}"
         err.print("[bold red]error:[/] ", end="")

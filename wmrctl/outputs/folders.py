@@ -45,6 +45,8 @@ from .._version import __version__
 from .atomic import WriteError, atomic_write_text, fsync_dir, rename_noreplace, sync_tree
 from .saved import RESULTS_FORMAT
 from ..scenario import guards
+from .._process import Terminated
+from .resultsdir import Anchor, blocked_by
 
 TMP_PREFIX = ".tmp-"
 LOCK_NAME = ".lock"  # inside every temporary folder; flock-ed by its run while it lives
@@ -52,6 +54,8 @@ LOCK_NAME = ".lock"  # inside every temporary folder; flock-ed by its run while 
 # Folders published by this process, in order: lets the CLI say what was kept when a
 # signal arrives after a folder was made final.
 PUBLISHED: list[Path] = []
+# Temporary folders a failed run could not remove (the next run in the directory does).
+LEFT: list[Path] = []
 
 
 def _staged(path: Path) -> bool:
@@ -165,8 +169,8 @@ def check_writable(results_dir: Path) -> Path:
         raise WriteError(results_dir, "it exists and is not a directory", errno.ENOTDIR, _RD)
     try:
         results_dir.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise WriteError(results_dir, exc.strerror or str(exc), exc.errno, _RD) from None
+    except OSError as exc:   # a parent at fault is named (mkdir -p said "File exists" of a dangling link)
+        raise WriteError(results_dir, blocked_by(results_dir) or exc.strerror or str(exc), exc.errno, _RD) from None
     if not os.access(results_dir, os.W_OK | os.X_OK):
         raise WriteError(results_dir, "not writable", errno.EACCES, _RD)
     return results_dir
@@ -259,24 +263,33 @@ def staging(results_dir: Path, name: str, stamp: datetime | None = None):
     results_dir = check_writable(Path(results_dir))
     clean_stale(results_dir)
     tmp, fd = _new_tmp(results_dir, name)
+    anchor = Anchor(results_dir)     # the directory itself, wherever it goes meanwhile
     holder: dict = {}
     try:
         try:
             yield tmp, holder
             holder["path"] = finalize(tmp, results_dir, name, stamp or datetime.now())
-        except BaseException:
-            shutil.rmtree(tmp, ignore_errors=True)  # a no-op once the folder is published
+        except BaseException as exc:
+            # stopping already: a second Ctrl-C must not cut the clean-up short (dropped)
+            with _signals_deferred(drop=isinstance(exc, (KeyboardInterrupt, Terminated))):
+                gone = anchor.discard(tmp.name, exc)  # a no-op once the folder is published
+            if not gone:
+                LEFT.append(tmp)
+            if isinstance(exc, OSError) and anchor.moved():
+                raise WriteError(results_dir, "it was removed, renamed or replaced while the run was writing into "
+                                 "it; nothing was kept", exc.errno, _RD) from None
             raise
     finally:
         os.close(fd)
+        anchor.close()
 
 
-_HELD = (signal.SIGINT, signal.SIGTERM)
+_HELD = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
 
 
 @contextmanager
-def _signals_deferred():
-    """SIGINT and SIGTERM received inside the block are acted on at its end.
+def _signals_deferred(drop: bool = False):
+    """SIGINT, SIGTERM and SIGHUP received inside the block are acted on at its end.
 
     Blocking the signals (``pthread_sigmask``) is not enough in Python: a signal sent to
     the process can be caught by any other thread (rich's spinner, numba's pool) and the
@@ -297,7 +310,7 @@ def _signals_deferred():
     finally:
         for s, h in old.items():
             signal.signal(s, h)
-        for n in got:
+        for n in ([] if drop else got):     # drop: the process is stopping for one already
             signal.raise_signal(n)
 
 
