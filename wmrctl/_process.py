@@ -114,8 +114,9 @@ def free_frames(exc: BaseException | None) -> None:
     gc.collect()
 
 
-def _writable_dir(d: str) -> str | None:
-    """None if ``d`` is (or can be made) a folder this process can create files in; else why not."""
+def writable_dir(d) -> str | None:
+    """None if ``d`` (a path) is, or can be made, a folder this process can create files in;
+    else why not (matplotlib's folder here, numba's kernel cache in :mod:`wmrctl.physics.jit`)."""
     import tempfile
 
     try:
@@ -148,7 +149,7 @@ def sane_mplconfigdir() -> str | None:
         except (KeyError, RuntimeError):
             return None                    # no home at all: matplotlib makes its own temporary folder
         wanted = os.path.join(base, "matplotlib")
-    why = _writable_dir(wanted)
+    why = writable_dir(wanted)
     if why is None:
         return None
     root = os.path.join(tempfile.gettempdir(), f"wmrctl-{os.geteuid()}")
@@ -160,7 +161,7 @@ def sane_mplconfigdir() -> str | None:
     if not stat.S_ISDIR(st.st_mode) or st.st_uid != os.geteuid() or st.st_mode & 0o022:
         return None                        # not ours alone: leave matplotlib to its own fallback
     private = os.path.join(root, "matplotlib")
-    if _writable_dir(private) is not None:
+    if writable_dir(private) is not None:
         return None
     os.environ["MPLCONFIGDIR"] = private
     return f"wmrctl: note: matplotlib's folder {wanted} is not writable ({why}); using {private}"

@@ -21,6 +21,8 @@ import sys
 import tempfile
 from pathlib import Path
 
+from .._process import writable_dir
+
 _PKG = Path(__file__).resolve().parent.parent  # the wmrctl package
 
 
@@ -61,18 +63,6 @@ def cache_dir() -> Path:
     return Path(xdg) / "wmrctl" / f"numba-{source_hash()}"
 
 
-def _usable(d: Path) -> str | None:
-    """None if ``d`` exists (or can be made) and a file can be created in it; else why not."""
-    try:
-        d.mkdir(parents=True, exist_ok=True)
-        fd, probe = tempfile.mkstemp(dir=d, prefix=".probe-")
-        os.close(fd)
-        os.unlink(probe)
-    except OSError as exc:
-        return exc.strerror or str(exc)
-    return None
-
-
 def _private_tmp() -> Path | None:
     """``<tmp>/wmrctl-<uid>``, made with mode 0700 and used only if it is a real directory
     owned by this user that nobody else can write (numba's cache holds pickles: a folder
@@ -96,14 +86,14 @@ def _choose_cache() -> tuple[Path | None, str | None]:
     given = os.environ.get("NUMBA_CACHE_DIR")
     try:
         wanted = Path(given) if given else cache_dir()
-        why = _usable(wanted)
+        why = writable_dir(wanted)
     except (OSError, RuntimeError, KeyError) as exc:  # no home directory at all
         wanted, why = None, f"no home directory ({exc})"
     if why is None:
         return wanted, None
     where = f"{wanted} is not writable ({why})" if wanted is not None else why
     fallback = _private_tmp()
-    if fallback is not None and _usable(fallback) is None:
+    if fallback is not None and writable_dir(fallback) is None:
         return fallback, f"note: kernel cache: {where}; using {fallback}"
     os.environ["WMRCTL_NO_CACHE"] = "1"  # worker processes: same choice, no second note
     return None, f"note: kernel cache: {where}, nor is a private temporary folder; compiling without a cache"
