@@ -100,7 +100,8 @@ def floor(cfg: str, base: float, plots: float) -> None:
     from wmrctl.engine.runner import run_scenarios
     from wmrctl.experiments.simulate import measure
     from wmrctl.outputs import figures as F
-    from wmrctl.outputs.figures import extra, layouts, paper
+    from wmrctl.outputs.figures import extra, layouts, mathcache, paper
+    from wmrctl.outputs.figures.worker import _warm
     from wmrctl.outputs.figures.common import label, save
     from wmrctl.scenario.loader import load
     from wmrctl.scenario.schema import Scenario
@@ -115,9 +116,12 @@ def floor(cfg: str, base: float, plots: float) -> None:
         ahead = _cpu(lambda: (layouts.prebuild(keys), layouts._STOCK.clear()))
 
         def after():
-            """As a sibling worker draws: forked after the blank figures are built, so it
-            starts with matplotlib's font cache and the shared mathtext parser dropped
-            (both are per process); the CPU time comes back through a pipe."""
+            """As a sibling worker draws: forked after the leader's warm-up (which parses the
+            time label only) and the blank figures, so it starts with matplotlib's font
+            cache dropped and the parse cache of that warm-up (mathcache: adopted with
+            fonts of its own); the CPU time comes back through a pipe."""
+            mathcache._SHARED.clear()
+            _warm()
             layouts.prebuild(keys)
             r, w = os.pipe()
             pid = os.fork()

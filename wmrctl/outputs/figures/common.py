@@ -8,7 +8,6 @@ figures does not load it.
 """
 from __future__ import annotations
 
-import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -240,24 +239,12 @@ def legend_above(fig, axes, y: float = 0.885, ncol: int | None = None) -> None:
                ncol=cols, fontsize=8, frameon=False)
 
 
-# The mathtext parser of the first Agg renderer of this process, given to every later
-# one: matplotlib caches parsed labels per parser (each renderer, so each figure, makes its
-# own), so without this every figure parses "time $t$ (s)" again.  The cache key holds
-# everything the result depends on (text, dpi, font, antialiasing, hinting).  A forked
-# child starts without it: parsed labels hold the parent's font objects, whose file
-# offset the two processes would share (matplotlib drops its own font cache at a fork).
-_MATH = []
-if hasattr(os, "register_at_fork"):
-    os.register_at_fork(after_in_child=_MATH.clear)
-
-
 def share_mathtext(canvas) -> None:
-    """Give ``canvas``'s Agg renderer the parser (and parse cache) of this process's first."""
-    renderer = canvas.get_renderer()
-    if _MATH:
-        renderer.mathtext_parser = _MATH[0]
-    else:
-        _MATH.append(renderer.mathtext_parser)
+    """Give ``canvas``'s Agg renderer this process's one mathtext parse cache
+    (:mod:`.mathcache`, kept across a fork with the child's own fonts)."""
+    from .mathcache import share
+
+    share(canvas.get_renderer())
 
 
 def _write_png(canvas, path: Path) -> None:

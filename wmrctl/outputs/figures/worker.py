@@ -59,8 +59,8 @@ def _init(parent: int) -> None:
 def _warm() -> None:
     """Import matplotlib and the drawing modules, and draw one small figure with the time
     label most figures carry (loads the fonts and builds the mathtext grammar, cached per
-    process; the parsed label stays in the parser this process's figures share,
-    :func:`~.common.share_mathtext`, which a forked sibling does not inherit).  The worker draws
+    process; the parsed label stays in the parse cache this process's figures share,
+    :mod:`.mathcache`, which a forked sibling inherits with fonts of its own).  The worker draws
     with Agg whatever ``MPLBACKEND`` says (an unknown name would make the import fail)."""
     os.environ["MPLBACKEND"] = "Agg"
     import matplotlib

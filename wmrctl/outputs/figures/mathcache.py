@@ -1,0 +1,81 @@
+r"""One mathtext parse cache per drawing process, kept across a ``fork``.
+
+matplotlib's Agg renderer parses each mathtext label (``time $t$ (s)``, ``$\hat k$``) with
+its own :class:`matplotlib.mathtext.MathTextParser`, and each figure makes a new renderer,
+so every figure parsed the same labels again (pyparsing: about 4 ms a label).  Every
+renderer of this process is given one :class:`SharedParser` instead (:func:`share`).
+
+A parsed label (a ``VectorParse``) holds the ``FT2Font`` objects of its glyphs.  Those must
+not cross a ``fork``: an ``FT2Font`` reads its file through a descriptor whose offset the
+parent and the child share, so two processes drawing at once could read each other's
+glyphs (matplotlib drops its own font cache in a forked child for that reason).  A forked
+child therefore keeps the parsed layout (boxes, glyph indices, offsets: plain numbers) and
+swaps each glyph's font for its own ``get_font`` of the same file, opened in the child, on
+first use.  The glyphs are drawn from the same file at the same size, so the pixels are
+the same bytes (``tests/test_figures_fork.py``).
+"""
+from __future__ import annotations
+
+import os
+
+_SHARED: list = []          # the process's SharedParser, made on first use
+
+
+class SharedParser:
+    """A stand-in for the renderer's ``MathTextParser("path")`` with one cache for all."""
+
+    def __init__(self):
+        from matplotlib.mathtext import MathTextParser
+
+        self._parser = MathTextParser("path")
+        self._cache: dict = {}
+        self._pid = os.getpid()
+
+    def parse(self, s, dpi=72, prop=None, *, antialiased=None):
+        """As :meth:`matplotlib.mathtext.MathTextParser.parse` (same arguments, same
+        result), cached by everything the result depends on: the text, the dpi, a copy of
+        the font properties, antialiasing and the hinting flag of the moment."""
+        from matplotlib import rcParams
+        from matplotlib.backends.backend_agg import get_hinting_flag
+
+        if self._pid != os.getpid():
+            self._adopt()
+        aa = rcParams["text.antialiased"] if antialiased is None else antialiased
+        key = (s, dpi, prop.copy() if prop is not None else None, aa, get_hinting_flag())
+        hit = self._cache.get(key)
+        if hit is None:
+            hit = self._cache[key] = self._parser.parse(s, dpi, prop, antialiased=antialiased)
+        return hit
+
+    def _adopt(self) -> None:
+        """In a forked child: its own parser (matplotlib's cache of the parent's would hand
+        back the parent's fonts) and the cached layouts with the child's own fonts; an entry
+        whose fonts cannot be swapped is dropped (parsed again when asked for)."""
+        from matplotlib.font_manager import get_font
+        from matplotlib.mathtext import MathTextParser
+
+        self._parser = MathTextParser("path")
+        self._pid = os.getpid()
+        fonts: dict = {}
+
+        def own(font):
+            name = font.fname
+            if name not in fonts:
+                fonts[name] = get_font(name)
+            return fonts[name]
+
+        kept = {}
+        for key, parsed in self._cache.items():
+            try:
+                glyphs = [(own(font), *rest) for font, *rest in parsed.glyphs]
+                kept[key] = parsed._replace(glyphs=glyphs)
+            except (AttributeError, TypeError, ValueError, OSError):
+                continue
+        self._cache = kept
+
+
+def share(renderer) -> None:
+    """Give ``renderer`` (an Agg renderer) this process's :class:`SharedParser`."""
+    if not _SHARED:
+        _SHARED.append(SharedParser())
+    renderer.mathtext_parser = _SHARED[0]
