@@ -184,3 +184,73 @@ def test_every_paper_layout_keeps_its_legend_above_with_one_line_of_overrides(n_
         assert gs.right == pytest.approx(0.98 if fig.get_figwidth() != 8 else 0.97)      # no legend aside
         (leg,) = fig.legends
         assert leg.get_bbox_to_anchor().transformed(fig.transFigure.inverted()).y0 > gs.top
+
+
+def _oscillating(t0: float, growth: float, omega: float, t_end: float) -> Series:
+    r"""A run that tracks phi_d = sin(t) (error 0.2 e^{-5t}) until ``t0``, then blows up
+    oscillating: (e^{growth (t - t0)} - 1) sin(omega t), which changes sign on every swing
+    and comes back through zero (inside any fences) until ``t_end``, its outcome."""
+    t = np.arange(0.0, t_end + 1e-9, 1e-3)
+    blow = np.where(t > t0, np.expm1(growth * (t - t0)) * np.sin(omega * t), 0.0)
+    phi_ref = np.sin(t)
+    ts = {"t": t, "phi": phi_ref + 0.2 * np.exp(-5 * t) + blow, "phi_ref": phi_ref,
+          "v": 1.0 - 0.8 * np.exp(-8 * t) + blow, "v_ref": np.ones_like(t), "u_r": 0.5 * np.sin(t) + blow,
+          "u_l": -0.5 * np.sin(t) - blow, "k_hat": 2.0 * np.exp(-t) + 1e-3 * blow}
+    return Series(label="swinging", controller="nndsc", ts=ts, outcome="diverged", outcome_t=t_end)
+
+
+# (t0, growth, omega, t_end): e^t sin(20 t) after 8 s (amplitude e^2 - 1 = 6.4 at the end:
+# just past the fences), faster growth, and runs that end at a zero crossing of the swing
+# (20 t_end a multiple of pi: the last sample is back at the bounded part's level)
+OSCILLATING = [(8.0, 1.0, 20.0, 12.0), (8.0, 3.0, 20.0, 10.0), (6.0, 4.0, 20.0, 9.5 * np.pi / 3.0),
+               (5.0, 2.0, 35.0, 8.0 * np.pi / 3.5 + 1e-3)]
+
+
+@pytest.mark.parametrize("t0, growth, omega, t_end", OSCILLATING)
+def test_an_oscillating_blow_up_does_not_widen_the_scale_and_is_marked_off_scale(t0, growth, omega, t_end):
+    r"""A blow-up that changes sign on every swing comes back inside Tukey's fences at
+    each zero crossing, so cutting only the last stretch outside them kept all of it (a
+    +-200 rad scale for +-1 rad of tracking).  The full-run panels now span at most 10x
+    what came before the blow-up (as a monotone one), hold all of it, and the run's note
+    says from when its curve is off scale (after t0, before the outcome)."""
+    s = _oscillating(t0, growth, omega, t_end)
+    pre = s.ts["t"] <= t0
+    assert np.abs(s.ts["phi"][~pre]).max() > 15 * np.ptp(s.ts["phi"][pre])     # it would flatten them
+    figs = [paper.tracking([s], "phi", "phi_ref", "t", error_panel=True), paper.tracking([s], "v", "v_ref", "t"),
+            paper.error([s], "phi", "phi_ref", "t"), extra.inputs([s], "t", ss_start=1.0), extra.k_hat([s], "t")]
+    for fig in figs:
+        for ax in [ax for ax in fig.axes if ax.get_xlim()[0] <= 0.0 and ax.get_xlim()[1] >= t_end * 0.99]:
+            lo, hi = ax.get_ylim()
+            (line,) = [ln for ln in ax.get_lines() if str(ln.get_gid()).startswith("run:")]
+            y = np.asarray(line.get_ydata(), float)
+            before = y[: pre.sum()]
+            assert hi - lo <= 10 * np.ptp(before), (ax.get_ylabel(), lo, hi, np.ptp(before))
+            assert lo <= before.min() and before.max() <= hi, ax.get_ylabel()
+            if y.min() < lo or y.max() > hi:          # what leaves the plot is said to
+                (note,) = _notes(ax)
+                t_first = s.ts["t"][np.flatnonzero((y < lo) | (y > hi))[0]]     # the first sample off the plot
+                assert t0 < t_first <= t_end and note.endswith(f"; off scale from t = {t_first:.3g} s"), note
+
+
+@pytest.mark.parametrize("case", ["transient", "ringing", "monotone"])
+def test_what_is_not_an_oscillating_blow_up_keeps_its_scale(case):
+    r"""The oscillating rule cuts only swings that grow to the end: a start-up transient
+    the run came back from (a swinging one), and a ringing that dies down but is still
+    outside the fences at the end, keep their whole range; a monotone blow-up is cut
+    where it leaves the upper fence, as it was."""
+    from wmrctl.outputs.figures.scales import before_blow_up, blow_up_start
+
+    t = np.arange(0.0, 10.0, 1e-3)
+    if case == "transient":       # e^{-2t} sin(20t) x 30 around a bounded sin(t)
+        y = np.sin(t) + 30 * np.exp(-2 * t) * np.sin(20 * t)
+        assert blow_up_start(y) == t.size
+    elif case == "ringing":       # bounded, then a ring of amplitude 30 dying down as e^{-(t - 8)/2}, still
+        # outside the fences at the end (11 > 4.9); each swing e^{pi/40} = 1.08 times the next
+        y = np.sin(t) + np.where(t > 8, 30 * np.exp(-0.5 * (t - 8)) * np.sin(20 * (t - 8)), 0.0)
+        kept = before_blow_up(y)
+        assert kept.min() == y.min() and kept.max() == y.max()
+    else:
+        y = np.sin(t) + np.where(t > 9, np.expm1(8 * (t - 9)), 0.0)
+        k = blow_up_start(y)
+        q1, q3 = np.percentile(y, [25, 75])
+        assert 9.0 < t[k] < 9.5 and y[k - 1] <= q3 + 3 * (q3 - q1) < y[k] and np.all(np.diff(y[k:]) > 0)

@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from .common import OUTCOME_COLOUR, Series, _text_width_in
+from .scales import off_scale_time
 
 NOTE_SIZE = 7.0                       # points
 NOTE_LINE = 1.3 * NOTE_SIZE / 72.0    # inches from one note's baseline to the next
@@ -37,18 +38,34 @@ def mark_outcome(ax, s: Series, y: np.ndarray | None = None, note: bool = True) 
             ax.plot([tt[k]], [yy], "X", color=OUTCOME_COLOUR, ms=8, zorder=5, gid="outcome-marker",
                     label=f"_{s.label} {s.outcome}")
     if note:
-        add_note(ax, s)
+        off = None if y is None else off_scale_time(s.ts["t"], np.where(np.asarray(s.ts["t"]) <= t, y, np.nan),
+                                                     ax.get_ylim())
+        add_note(ax, s, off_scale=off)
 
 
-def add_note(ax, s: Series, text: str | None = None) -> None:
+def add_note(ax, s: Series, text: str | None = None, off_scale: float | None = None) -> None:
     """The note of a run that is not ok (``text``, by default :func:`note_text`), on its
-    own line (placed by :func:`stack_notes`); a note the panel already carries is not
-    repeated (a panel drawing two curves of one run, such as both weight norms)."""
+    own line (placed by :func:`stack_notes`), with the time from which its curve leaves
+    the panel's scale (``off_scale``: a blow-up, monotone or oscillating, cut off by
+    :func:`~.scales.robust_ylim`); a note the panel already carries is not repeated (a
+    panel drawing two curves of one run, such as both weight norms: the earlier
+    off-scale time is kept)."""
     text = note_text(s) if text is None else text
-    if any(t.get_gid() == "outcome-note" and t.get_text() == text for t in ax.texts):
-        return
-    ax.text(0.0, 1.0, text, transform=ax.transAxes, fontsize=NOTE_SIZE, color=OUTCOME_COLOUR,
-            gid="outcome-note", zorder=6, bbox=dict(boxstyle="square,pad=0.15", fc="white", ec="none", alpha=0.8))
+    for t in ax.texts:
+        if t.get_gid() == "outcome-note" and getattr(t, "wmrctl_note", None) == text:
+            prev = getattr(t, "wmrctl_off", None)
+            if off_scale is not None and (prev is None or off_scale < prev):
+                t.set_text(_with_off_scale(text, off_scale))
+                t.wmrctl_off = off_scale
+            return
+    note = ax.text(0.0, 1.0, _with_off_scale(text, off_scale), transform=ax.transAxes, fontsize=NOTE_SIZE,
+                   color=OUTCOME_COLOUR, gid="outcome-note", zorder=6,
+                   bbox=dict(boxstyle="square,pad=0.15", fc="white", ec="none", alpha=0.8))
+    note.wmrctl_note, note.wmrctl_off = text, off_scale
+
+
+def _with_off_scale(text: str, off: float | None) -> str:
+    return text if off is None else f"{text}; off scale from t = {off:.3g} s"
 
 
 def _fit(t, width_in: float) -> None:
