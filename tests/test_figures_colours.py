@@ -69,6 +69,30 @@ def test_reproduce_5_2_fig8_and_k_hat_draw_each_variant_alike(robustness, tracki
     _check(jobs, {r.label for r in robustness} | {"nndsc k,c x1 (nominal)"})
 
 
+def test_reproduce_5_2_k_hat_has_the_x1_baseline_of_fig8(robustness, tracking, tmp_path):
+    """Fig. 8 of 5.2 carries the x1 (nominal plant) curve, 5.1's NNDSC run; its k_hat
+    figure did not.  Now it does: the baseline's own k_hat, in Fig. 8's colour and line
+    style for it, with the variants in the same order by scale (x0.5, x1, x2, x3)."""
+    import numpy as np
+
+    done = {"5.1-tracking": (None, None, None, tracking), "5.2-robustness": (None, None, None, robustness)}
+    jobs = [j for j in reproduce_set.jobs(done, tmp_path, []) if "5.2" in str(j.stem)]
+    base = next(r for r in tracking if r.label == "nndsc")
+    x1 = "nndsc k,c x1 (nominal)"
+    (fig8,) = [F.figure_of(j) for j in jobs if j.paper_fig == "8"]
+    (kfig,) = [F.figure_of(j) for j in jobs if j.kind == "k_hat"]
+
+    def runs_of(ax):
+        return {ln.get_gid()[4:]: ln for ln in ax.get_lines() if (ln.get_gid() or "").startswith("run:")}
+
+    in8, ink = runs_of(fig8.axes[0]), runs_of(kfig.axes[0])
+    assert x1 in in8 and x1 in ink
+    assert (ink[x1].get_color(), ink[x1].get_linestyle()) == (in8[x1].get_color(), in8[x1].get_linestyle())
+    np.testing.assert_array_equal(ink[x1].get_ydata(), base.ts["k_hat"])
+    np.testing.assert_array_equal(ink[x1].get_xdata(), base.ts["t"])
+    assert list(ink) == list(in8) == ["nndsc k,c x0.5", x1, "nndsc k,c x2", "nndsc k,c x3"]
+
+
 @pytest.mark.parametrize("order", ["as given", "reversed"])
 def test_compare_of_variants_draws_each_variant_alike_in_every_figure(robustness, order, tmp_path):
     runs = list(robustness) if order == "as given" else list(reversed(robustness))

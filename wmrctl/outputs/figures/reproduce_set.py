@@ -4,14 +4,15 @@ experiment it belongs to, with the paper's reported values drawn in.
 ``done`` maps an experiment name to ``(cfg, scenarios, labels, runs)``; ``claims`` are
 objects with ``experiment``, ``run``, ``metric``, ``paper``, ``unit`` (the paper's
 numbers).  Fig. 8's x1 baseline is 5.1's NNDSC run: same plant preset, references, gains
-and time grid, with the nominal k and c.
+and time grid, with the nominal k and c; the k_hat figure of 5.2 carries it too, in the
+same colour and line style.
 """
 from __future__ import annotations
 
 from pathlib import Path
 
 from .common import CONTROLLER_COLOURS
-from .sets import baseline_label, slots, standard, variants
+from .sets import baseline_label, slots, standard, variants, variants_k_hat
 
 EXPERIMENT_TITLE = {"5.1-tracking": "paper 5.1 tracking", "5.2-robustness": "paper 5.2 robustness",
                     "5.3-friction": "paper 5.3 friction"}
@@ -47,8 +48,8 @@ def jobs(done: dict, folder: Path, claims, subtitle: str = "") -> list:
         slot_of = slots(pairs + [(r.label, r) for r in runs])     # Fig. 8 and k_hat colour each variant alike
         out += variants(runs, folder / "5.2-robustness", EXPERIMENT_TITLE["5.2-robustness"], subtitle, marks, base,
                         slot_of=slot_of)
-        out += [j for j in standard(runs, folder / "5.2-robustness", EXPERIMENT_TITLE["5.2-robustness"], subtitle,
-                                    slot_of=slot_of) if j.kind == "k_hat"]
+        out += variants_k_hat(runs, folder / "5.2-robustness", EXPERIMENT_TITLE["5.2-robustness"], subtitle, base,
+                              slot_of=slot_of)       # with the x1 baseline, as Fig. 8
     if "5.3-friction" in done:
         runs = done["5.3-friction"][3]
         paper = {"10": _marks(claims, "5.3-friction", "ss_max_abs_error_phi", "band")}

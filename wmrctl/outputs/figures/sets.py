@@ -140,14 +140,9 @@ def standard(runs, folder: Path, experiment: str, subtitle: str = "", paper: dic
             obs=s, title=f"{head}real and observed disturbance{who} (cf. paper Fig. 9)", subtitle=subtitle, zoom=ZOOM),
             "9", "d and d\u0302 of the observer run, and the observer error d \u2212 d\u0302 (lower row); d = \u2212F, "
             "the paper plots F."))
-    nn = [s for s, r in zip(S, runs) if _is_nn(r)]
-    if nn:
-        k0 = next((_k_nominal(r) for r in runs if _is_nn(r)), None)
-        jobs.append(FigJob("k_hat", folder / "k_hat", dict(
-            runs=nn, title=f"{head}adaptive gain " + r"$\hat k$ (26)/(33)", subtitle=subtitle, k_nominal=k0,
-            k_bounds={s.label: k_bounds(r) for s, r in zip(S, runs) if _is_nn(r)}), "",
-            "The NN controllers' estimate k\u0302 against the nominal k (and the safeguard's k_min, k_max where "
-            "it is on), and the norms of the RBF weights; a drift of k\u0302 toward 0 is the paper's weakness."))
+    job = k_hat_job(S, runs, folder, head, subtitle)
+    if job is not None:
+        jobs.append(job)
     jobs.append(FigJob("inputs", folder / "inputs", dict(
         runs=S, title=f"{head}wheel inputs (4)", subtitle=subtitle, ss_start=ss,
         **({"u_limits": {s.label: u_limits(r) for s, r in zip(S, runs)}} if any(u_limits(r) for r in runs) else {})),
@@ -158,6 +153,47 @@ def standard(runs, folder: Path, experiment: str, subtitle: str = "", paper: dic
             runs=S, title=f"{head}path in the plane", subtitle=subtitle, reference=reference_path(runs[0].ts)), "",
             "Path of each run against the reference path integrated from v_d and phi_d."))
     return jobs
+
+
+def k_hat_job(S: list[Series], runs, folder: Path, head: str, subtitle: str = "") -> FigJob | None:
+    """The k_hat figure of the NN runs among ``runs`` (``S``: their series, in the same
+    order), None without one."""
+    nn = [(s, r) for s, r in zip(S, runs) if _is_nn(r)]
+    if not nn:
+        return None
+    return FigJob("k_hat", Path(folder) / "k_hat", dict(
+        runs=[s for s, _ in nn], title=f"{head}adaptive gain " + r"$\hat k$ (26)/(33)", subtitle=subtitle,
+        k_nominal=_k_nominal(nn[0][1]), k_bounds={s.label: k_bounds(r) for s, r in nn}), "",
+        "The NN controllers' estimate k\u0302 against the nominal k (and the safeguard's k_min, k_max where "
+        "it is on), and the norms of the RBF weights; a drift of k\u0302 toward 0 is the paper's weakness.")
+
+
+def variant_series(runs, baseline=None, slot_of: dict | None = None) -> list[tuple[Series, object]]:
+    """``(series, run)`` of plant variants sharing a controller, with the x1 ``baseline``
+    run (labelled :func:`baseline_label`) among them when given, sorted by the plant's
+    (k_scale, c_scale); each coloured by its slot (``slot_of``; by default :func:`slots`
+    of the baseline and the runs), so Fig. 8 and k_hat draw each variant alike."""
+    base = [] if baseline is None else [(baseline_label(baseline.scenario.controller.type), baseline)]
+    pairs = base + [(r.label, r) for r in runs]
+    slot_of = slot_of or slots(pairs)
+    pairs.sort(key=lambda p: (_scale(p[1]), 0))
+    out = []
+    for lab, r in pairs:
+        s = series(r, lab)
+        s.controller = "variant"   # the variants share a controller: colours by slot
+        s.slot = slot_of.get(lab)
+        out.append((s, r))
+    return out
+
+
+def variants_k_hat(runs, folder: Path, experiment: str, subtitle: str = "", baseline=None,
+                   slot_of: dict | None = None) -> list[FigJob]:
+    """The k_hat figure of plant variants, with the x1 ``baseline`` run when given, each
+    variant in its colour and line style of Fig. 8 (:func:`variant_series`)."""
+    pairs = variant_series(runs, baseline, slot_of)
+    job = k_hat_job([s for s, _ in pairs], [r for _, r in pairs], folder, f"{experiment}: " if experiment else "",
+                    subtitle)
+    return [] if job is None else [job]
 
 
 def baseline_label(ctype: str) -> str:
@@ -176,15 +212,8 @@ def variants(runs, folder: Path, experiment: str, subtitle: str = "", paper: lis
         slot_of = slots(base + [(r.label, r) for r in runs])
     for ctype in dict.fromkeys(r.scenario.controller.type for r in runs):
         sel = [r for r in runs if r.scenario.controller.type == ctype]
-        if baseline is not None and baseline.scenario.controller.type == ctype:
-            sel = [baseline] + sel
-        sel.sort(key=lambda r: (r.scenario.plant.k_scale, r.scenario.plant.c_scale))
-        S = []
-        for r in sel:
-            s = series(r, r.label if r is not baseline else baseline_label(ctype))
-            s.controller = "variant"   # the variants share a controller: colours by slot
-            s.slot = slot_of.get(s.label)
-            S.append(s)
+        base = baseline if baseline is not None and baseline.scenario.controller.type == ctype else None
+        S = [s for s, _ in variant_series(sel, base, slot_of)]
         marks = None
         if paper:
             from .common import colour
