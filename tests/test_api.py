@@ -78,15 +78,109 @@ def test_to_pandas_has_the_time_series_columns():
     assert list(df.columns) == list(OUT_COLUMNS)
 
 
+def _run_lines(ax):
+    return {ln.get_gid()[4:]: ln for ln in ax.get_lines() if (ln.get_gid() or "").startswith("run:")}
+
+
 def test_plot_returns_a_figure_with_the_runs_own_data():
     r = wmrctl.simulate(ROOT / "configs" / "example.yaml", overrides=SHORT)
     fig = r.plot(("v", "k_hat"))
     ax_v, ax_k = fig.axes[:2]
-    v_line = [ln for ln in ax_v.get_lines() if ln.get_label() == r.label][0]
-    np.testing.assert_array_equal(v_line.get_ydata(), r.signals["v"])
-    ref = [ln for ln in ax_v.get_lines() if ln.get_label() == "reference"][0]
+    np.testing.assert_array_equal(_run_lines(ax_v)[r.label].get_ydata(), r.signals["v"])
+    (ref,) = [ln for ln in ax_v.get_lines() if (ln.get_gid() or "").startswith("ref:")]
     np.testing.assert_array_equal(ref.get_ydata(), r.signals["v_ref"])
-    np.testing.assert_array_equal(ax_k.get_lines()[0].get_ydata(), r.signals["k_hat"])
+    np.testing.assert_array_equal(_run_lines(ax_k)[r.label].get_ydata(), r.signals["k_hat"])
+    assert [ax.get_ylabel() for ax in (ax_v, ax_k)] == ["$v$ (m/s)", r"$\hat k$ (N m/V)"]
+
+
+def _figure_of_the_cli(monkeypatch, argv):
+    """The :class:`Figure` objects ``wmrctl plot`` draws (the PNG writer intercepted), by
+    file stem."""
+    from typer.testing import CliRunner
+
+    from wmrctl.cli import app
+    from wmrctl.outputs.figures import common
+
+    drawn, save = {}, common.save
+
+    def keep(fig, stem, formats=("png",)):
+        drawn[Path(stem).name] = fig
+        return save(fig, stem, formats)
+
+    monkeypatch.setattr(common, "save", keep)
+    res = CliRunner().invoke(app, argv)
+    assert res.exit_code == 0, res.output
+    return drawn
+
+
+def _describe(fig, labels):
+    """Everything a reader sees of an overlay but its title and run names (``labels``
+    maps each run name to a neutral one): axes boxes, axis labels, every line's data,
+    colour and style, legend entries, notes."""
+    rename = lambda text: labels.get(text, text)  # noqa: E731
+    out = [tuple(np.round(fig.get_size_inches(), 9))]
+    for ax in fig.axes:
+        lines = [(rename(str(ln.get_gid()).split(":", 1)[-1]), str(ln.get_gid()).split(":", 1)[0], ln.get_color(),
+                  ln.get_linestyle(), ln.get_linewidth(), tuple(np.asarray(ln.get_ydata(), float).round(12)))
+                 for ln in ax.get_lines()]
+        notes = [t.get_text() for t in ax.texts if t.get_gid() == "outcome-note"]
+        out.append((tuple(np.round(ax.get_position().bounds, 9)), ax.get_ylabel(), ax.get_xlabel(),
+                    tuple(np.round(ax.get_ylim(), 9)), lines, notes))
+    out.append([rename(t.get_text()) for lg in fig.legends for t in lg.get_texts()])
+    return out
+
+
+@pytest.mark.parametrize("signals", [("v", "phi"), ("u_r", "k_hat", "d_hat")])
+def test_result_plot_is_the_figure_wmrctl_plot_draws(tmp_path, monkeypatch, signals):
+    """The notebook and the command line draw one figure: Result.plot() used matplotlib's
+    constrained layout and default colour cycle (blue for a run of the observer
+    controller, whose colour is green everywhere else), with no run marks.  Now both go
+    through the same overlay: axes, labels, lines, colours, styles, limits and legend
+    are the same; only the title's first part and the run's name differ (the command
+    names a folder's runs by scenario and overrides)."""
+    saved = wmrctl.simulate(ROOT / "configs" / "example.yaml", overrides=SHORT, save_to=tmp_path / "r", plots=False)
+    drawn = _figure_of_the_cli(monkeypatch, ["plot", str(saved.folder), "--signals", ",".join(signals),
+                                             "--out", str(tmp_path / "o")])
+    cli = drawn["overlay-" + "-".join(signals)]
+    (cli_label,) = _run_lines(cli.axes[0])
+    lib = wmrctl.open_run(saved.folder).plot(signals)
+    assert _describe(lib, {saved.label: "run"}) == _describe(cli, {cli_label: "run"})
+    assert _run_lines(lib.axes[0])[saved.label].get_color() == "#2ca02c"       # nndsc-obs, as in every figure
+    assert lib.get_layout_engine() is None                                      # the fixed layout, no solver
+    assert lib.texts[0].get_text() == f"{saved.label}: " + cli.texts[0].get_text().split(": ", 1)[1]
+
+
+def test_results_plot_marks_a_run_that_is_not_ok_and_keeps_each_runs_colour():
+    """A compare's runs in their controllers' colours, and a run that is not ok with its
+    cross and its note, as in the folder's figures (the old plot drew neither)."""
+    from wmrctl.outputs.figures.common import CONTROLLER_COLOURS
+    from wmrctl.outputs.result import Result, Results
+
+    t = np.arange(0.0, 4.0 + 1e-9, 0.01)
+    ok = Result("dsc", t, {"v": 1 - np.exp(-4 * t), "v_ref": np.ones_like(t)}, scenario={"controller": {"type": "dsc"}})
+    lost = Result("nndsc", t, {"v": 1 + 0.1 * np.exp(t), "v_ref": np.ones_like(t)}, outcome="lost_tracking",
+                  outcome_time=3.0, scenario={"controller": {"type": "nndsc"}})
+    fig = Results("compare", [ok, lost], []).plot("v")
+    (ax,) = fig.axes
+    runs = _run_lines(ax)
+    assert [runs[n].get_color() for n in ("dsc", "nndsc")] == [CONTROLLER_COLOURS["dsc"], CONTROLLER_COLOURS["nndsc"]]
+    crosses = [ln for ln in ax.get_lines() if ln.get_gid() == "outcome-marker" and ln.get_marker() == "X"]
+    assert len(crosses) == 1 and crosses[0].get_xdata()[0] == pytest.approx(3.0)
+    assert [t.get_text() for t in ax.texts if t.get_gid() == "outcome-note"][0].startswith(
+        "nndsc: lost tracking at t = 3 s")
+
+
+def test_plot_draws_into_a_figure_given_and_names_an_unknown_signal():
+    from matplotlib.figure import Figure
+
+    r = wmrctl.simulate(ROOT / "configs" / "example.yaml", overrides=SHORT)
+    given = Figure(figsize=(6.0, 5.0), dpi=100)
+    fig = r.plot("v,phi", fig=given)
+    assert fig is given and len(fig.axes) == 2 and tuple(fig.get_size_inches()) == (6.0, 5.0)
+    np.testing.assert_array_equal(_run_lines(fig.axes[1])[r.label].get_ydata(), r.signals["phi"])
+    assert all(0 < ax.get_position().y0 and ax.get_position().y1 < 1 for ax in fig.axes)
+    with pytest.raises(ValueError, match=r"signals: vv not in these runs; they have .*\bv\b"):
+        r.plot(("v", "vv"))
 
 
 def test_sweep_without_a_folder_returns_rows(tmp_path, monkeypatch):

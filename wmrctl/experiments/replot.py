@@ -13,7 +13,7 @@ from pathlib import Path
 from ..outputs import folders as results
 from ..outputs.catalog import read_manifest
 from ..outputs.reopen import open_folder
-from ..outputs.result import Result
+from ..outputs.result import Result, check_signals, figure_run
 from .simulate import manifest_extra
 
 
@@ -50,10 +50,7 @@ def plot_folders(folders: list[Path], results_dir: Path, out: Path | None = None
     if not runs:
         raise ValueError("none of these folders holds a time series (sweeps need --save-timeseries)")
     if signals:
-        unknown = [s for s in signals if not any(s in r.signals for r in runs.values())]
-        if unknown:
-            names = sorted({k for r in runs.values() for k in r.signals})
-            raise ValueError(f"--signals: {', '.join(unknown)} not in these runs; they have {', '.join(names)}")
+        signals = check_signals(list(runs.values()), signals, "--signals")
     t_read = time.perf_counter() - t0
 
     def draw(target: Path) -> int:
@@ -61,9 +58,9 @@ def plot_folders(folders: list[Path], results_dir: Path, out: Path | None = None
 
         from ..outputs.figures.sets import overlay
 
-        runs_ = [_as_run(label, r) for label, r in runs.items()]
+        runs_ = [figure_run(r, label) for label, r in runs.items()]
         jobs = P.standard(runs_, target, "overlay of saved runs", "")
-        if signals:            # in every format, each run in its colour of the other figures
+        if signals:            # the figure of Result.plot(), each run in its colour of the other figures
             jobs.append(overlay(runs_, target, signals, "overlay of saved runs"))
         P.draw(jobs, formats, None)
         return len(jobs)
@@ -99,23 +96,3 @@ def plot_folders(folders: list[Path], results_dir: Path, out: Path | None = None
         results.write_json(tmp / "manifest.json", results.manifest(command or sys.argv, started, tm, extra=extra))
     return holder["path"], n, tm
 
-
-def _as_run(label: str, r: Result):
-    """What the figure code reads of a run (label, columns, scenario, outcome), from a
-    saved one; a scenario that no longer validates falls back to the defaults of its
-    controller type (the figures then lose only what depends on it)."""
-    from types import SimpleNamespace
-
-    from ..scenario.schema import Scenario
-
-    sc = None
-    if isinstance(r.scenario, dict):
-        try:
-            sc = Scenario.model_validate(r.scenario)
-        except Exception:  # noqa: BLE001 - an older folder: fall back below
-            sc = None
-    if sc is None:
-        ctype = (r.scenario or {}).get("controller", {}).get("type", "nndsc") if isinstance(r.scenario, dict) else "nndsc"
-        sc = Scenario.model_validate({"controller": {"type": ctype}})
-    return SimpleNamespace(label=label, ts=r.columns(), scenario=sc, outcome=r.outcome, outcome_t=r.outcome_time,
-                           t_end=float(r.t[-1]), metrics=r.metrics)

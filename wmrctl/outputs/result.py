@@ -4,7 +4,8 @@ r"""Results as data objects, the same whether a run was just made or read back f
 its sampled ``signals`` (name -> array, as in ``timeseries.csv``), its ``metrics``,
 its ``outcome`` and the scenario it ran.  :class:`Results` holds the runs of a compare,
 sweep or reproduction with a ``summary`` table.  ``to_pandas()`` imports pandas only when
-called (``pip install pandas``); ``plot()`` draws with matplotlib's object API.
+called (``pip install pandas``); ``plot()`` draws with matplotlib's object API the figure
+``wmrctl plot --signals`` draws (one implementation: :mod:`wmrctl.outputs.figures.overlay`).
 """
 from __future__ import annotations
 
@@ -14,6 +15,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+
+DEFAULT_SIGNALS = ("v", "phi", "u_r", "u_l")
 
 
 def _pandas():
@@ -70,10 +74,11 @@ class Result:
         """The time series as a DataFrame: one column per signal, ``t`` first."""
         return _pandas().DataFrame(self.columns())
 
-    def plot(self, signals: tuple[str, ...] = ("v", "phi", "u_r", "u_l"), fig=None):
-        """Each signal against time, with its reference where one exists; returns the
+    def plot(self, signals=DEFAULT_SIGNALS, fig=None, title: str | None = None):
+        """Each signal against time, with its reference where one exists, drawn as
+        ``wmrctl plot --signals`` draws it (:func:`plot_runs`); returns the
         :class:`matplotlib.figure.Figure` (no pyplot state is touched)."""
-        return plot_runs([self], signals, fig=fig)
+        return plot_runs([self], signals, fig=fig, title=title)
 
     def __repr__(self) -> str:
         return (f"Result({self.label!r}, {self.t.size} samples to t = {self.t[-1]:g} s, "
@@ -114,39 +119,73 @@ class Results:
         frames = [r.to_pandas().assign(run=r.label) for r in self.runs]
         return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
 
-    def plot(self, signals: tuple[str, ...] = ("v", "phi", "u_r", "u_l"), fig=None):
-        """The runs' signals overlaid, one axis per signal."""
-        return plot_runs(self.runs, signals, fig=fig)
+    def plot(self, signals=DEFAULT_SIGNALS, fig=None, title: str | None = None):
+        """The runs' signals overlaid, one panel per signal, each run in its colour of the
+        folder's figures (:func:`plot_runs`); titled by the folder's name or the command."""
+        return plot_runs(self.runs, signals, fig=fig, title=title or (self.folder.name if self.folder else self.command))
 
     def __repr__(self) -> str:
         return f"Results({self.command!r}, {len(self.runs)} runs, {len(self.rows)} rows)"
 
 
-REFERENCE = {"v": "v_ref", "phi": "phi_ref"}
-UNITS = {"v": "m/s", "phi": "rad", "omega": "rad/s", "u1": "V", "u2": "V", "u_r": "V", "u_l": "V",
-         "d": "rad/s$^2$", "d_hat": "rad/s$^2$", "k_hat": "N m/V", "x": "m", "y": "m", "alpha_f": "rad/s"}
-SYMBOLS = {"v": "$v$", "phi": r"$\varphi$", "omega": r"$\dot\varphi$", "u_r": "$u_r$", "u_l": "$u_l$",
-           "d": "$d$", "d_hat": r"$\hat d$", "k_hat": r"$\hat k$", "alpha_f": r"$\alpha_f$"}
+def check_signals(runs, signals, option: str = "signals") -> tuple[str, ...]:
+    """``signals`` as a tuple of names (a string is comma-separated: ``"v,phi"``), each
+    a column of at least one of ``runs``; else a ValueError naming ``option``, the
+    unknown names and the signals the runs have."""
+    if isinstance(signals, str):
+        signals = signals.split(",")
+    sig = tuple(dict.fromkeys(str(s).strip() for s in signals if str(s).strip()))
+    if not sig:
+        raise ValueError(f"{option}: no signal given ({signals!r}); give them comma-separated, e.g. v,phi,k_hat")
+    unknown = [s for s in sig if not any(s in r.signals for r in runs)]
+    if unknown:
+        names = sorted({k for r in runs for k in r.signals})
+        raise ValueError(f"{option}: {', '.join(unknown)} not in these runs; they have {', '.join(names)}")
+    return sig
 
 
-def plot_runs(runs: list[Result], signals, fig=None):
-    """Overlay of ``signals`` of ``runs`` against time; one axis per signal."""
-    from matplotlib.figure import Figure
+def figure_run(r: Result, label: str | None = None):
+    """What the figure code reads of a run (label, columns, scenario, outcome); a scenario
+    kept as plain data (a folder read back) is validated, and one that no longer
+    validates, or none, falls back to the defaults of its controller type (the figures
+    then lose only what depends on it)."""
+    from types import SimpleNamespace
 
-    signals = [s for s in signals if any(s in r.signals for r in runs)]
-    if not signals:
-        raise ValueError("none of the asked signals is in these runs")
-    fig = fig or Figure(figsize=(7.5, 2.1 * len(signals) + 0.6), layout="constrained")
-    axes = fig.subplots(len(signals), 1, sharex=True, squeeze=False)[:, 0]
-    for ax, s in zip(axes, signals):
-        ref = REFERENCE.get(s)
-        if ref and runs and ref in runs[0].signals:
-            ax.plot(runs[0].t, runs[0].signals[ref], color="k", lw=0.9, label="reference")
-        for r in runs:
-            if s in r.signals:
-                ax.plot(r.t, r.signals[s], lw=1.1, label=r.label)
-        ax.set_ylabel(f"{SYMBOLS.get(s, s)} ({UNITS.get(s, '-')})")
-        ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
-    axes[-1].set_xlabel("time $t$ (s)")
-    return fig
+    from ..scenario.schema import Scenario
+
+    sc = r.scenario if isinstance(r.scenario, Scenario) else None
+    if isinstance(r.scenario, dict):
+        try:
+            sc = Scenario.model_validate(r.scenario)
+        except Exception:  # noqa: BLE001 - an older folder: fall back below
+            sc = None
+    if sc is None:
+        ctype = (r.scenario or {}).get("controller", {}).get("type", "nndsc") if isinstance(r.scenario, dict) else "nndsc"
+        sc = Scenario.model_validate({"controller": {"type": ctype}})
+    return SimpleNamespace(label=label or r.label, ts=r.columns(), scenario=sc, outcome=r.outcome,
+                           outcome_t=r.outcome_time, t_end=float(r.t[-1]), metrics=r.metrics)
+
+
+def plot_runs(runs: list[Result], signals=DEFAULT_SIGNALS, fig=None, title: str | None = None):
+    r"""Overlay of ``signals`` of ``runs`` against time, one panel per signal: the figure
+    ``wmrctl plot --signals`` draws (:func:`wmrctl.outputs.figures.overlay.overlay`),
+    each run in its colour and line style of the folder's figures, mathtext labels with
+    units, references, and the marks and notes of runs that are not ok.
+
+    ``signals``: names of time-series columns (a string is comma-separated); a name no
+    run has is a ValueError naming the ones they have.  ``fig``: a
+    :class:`matplotlib.figure.Figure` to draw into (``plt.figure(figsize=...)`` in a
+    notebook), at its own size; by default a new one (no pyplot state).  ``title``:
+    the first part of the figure's title (``"<title>: v, phi against time"``); by
+    default the run's label, or ``"<n> runs"``."""
+    from .figures.overlay import overlay
+    from .figures.sets import overlay as overlay_job
+
+    runs = list(runs)
+    if not runs:
+        raise ValueError("plot_runs: no runs to draw")
+    sig = check_signals(runs, signals)
+    if title is None:
+        title = runs[0].label if len(runs) == 1 else f"{len(runs)} runs"
+    job = overlay_job([figure_run(r) for r in runs], Path("."), sig, title)
+    return overlay(**job.kwargs, fig=fig)

@@ -41,13 +41,21 @@ def figure_for(key: tuple):
     return _build(key)
 
 
-def _build(key: tuple):
+def grid_in(fig, rows: int, cols: int, **kw):
+    """The grid of :func:`new_figure` drawn into a figure the caller made (a notebook's
+    ``plt.figure()``), at that figure's size and resolution; returns ``axes``."""
+    w, h = fig.get_size_inches()
+    return _build(layout(float(w), float(h), rows, cols, **kw), fig)[1]
+
+
+def _build(key: tuple, fig=None):
     from matplotlib.figure import Figure
 
     from .ticks import InViewLocator
 
     width, height, rows, cols, left, right, bottom, top, wspace, hspace, width_ratios, sharex_cols = key
-    fig = Figure(figsize=(width, height), dpi=DPI)
+    if fig is None:
+        fig = Figure(figsize=(width, height), dpi=DPI)
     if hspace is None:                 # rows sharing a time axis need no room for its tick labels
         hspace = 0.12 if sharex_cols else 0.35
     gs = fig.add_gridspec(rows, cols, left=left, right=right, bottom=bottom, top=top,

@@ -1,22 +1,30 @@
 r"""The overlay of chosen signals of saved runs (``wmrctl plot --signals``): one panel per
 signal against time, each run in the colour and line style it has in the folder's other
-figures, references where the runs carry them, and the marks of runs that are not ok."""
+figures, references where the runs carry them, and the marks of runs that are not ok.
+``Result.plot()`` and ``plot_runs`` of the Python API draw this same figure
+(:func:`wmrctl.outputs.result.plot_runs`)."""
 from __future__ import annotations
 
 from .common import Series, colour, label, legend_above, style, titles
-from .layouts import new_figure
+from .layouts import grid_in, new_figure
 from .paper import _finish, _reference
 
 REFERENCE = {"v": "v_ref", "phi": "phi_ref"}
 
 
-def overlay(runs: list[Series], signals, title: str, subtitle: str = ""):
+def overlay(runs: list[Series], signals, title: str, subtitle: str = "", fig=None):
     """One panel per signal in ``signals`` (a column of the runs' time series), shared
-    time axis; a run without that column is left out of its panel."""
+    time axis; a run without that column is left out of its panel.  The figure is new
+    (10 in wide, 2.1 in per panel), or ``fig`` (a :class:`matplotlib.figure.Figure` the
+    caller made), drawn with the same margins at its own size."""
     rows = len(signals)
-    h = 1.3 + 2.1 * rows
-    fig, axes = new_figure(10, h, rows, 1, top=1 - 1.25 / h, bottom=0.6 / h, left=0.08, right=0.97,
-                           sharex_cols=True)
+    if fig is None:
+        h = 1.3 + 2.1 * rows
+        fig, axes = new_figure(10, h, rows, 1, top=1 - 1.25 / h, bottom=0.6 / h, left=0.08, right=0.97,
+                               sharex_cols=True)
+    else:
+        h = float(fig.get_size_inches()[1])
+        axes = grid_in(fig, rows, 1, top=1 - 1.25 / h, bottom=0.6 / h, left=0.08, right=0.97, sharex_cols=True)
     for r, sig in enumerate(signals):
         ax = axes[r, 0]
         have = [s for s in runs if sig in s.ts]
