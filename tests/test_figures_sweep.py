@@ -266,3 +266,35 @@ def test_heatmap_tick_labels_are_short_distinct_and_the_axis_label_fits(xs):
     from matplotlib.colors import LogNorm
 
     assert isinstance(fig.axes[0].collections[0].norm, LogNorm)
+
+
+@pytest.mark.parametrize("ctrls", [("nndsc",), ("dsc", "nndsc"), ("dsc", "nndsc", "nndsc-obs")])
+@pytest.mark.parametrize("title", ["robustness-kc", "a sweep with a rather long name (plant.preset = turtlebot3-burger)"])
+def test_a_heatmap_is_laid_out_for_its_controllers_and_its_title_fits(ctrls, title):
+    r"""One panel per controller present, and everything a reader needs inside the figure:
+    a one-controller heatmap is 6.5 in wide, and its title with mathtext ($|v - v_d|$,
+    $k$, $c$) was never wrapped (mathtext was not), so it ran off the right edge.  Now the
+    title takes as many lines as it needs, no text leaves the figure, none overlaps
+    another, the legend or a panel, and the note on a shared colour scale is there only
+    when there are controllers to share it."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    rows = [dict(values={"plant.k_scale": k, "plant.c_scale": c}, controller=ctrl,
+                 metrics={"ss_max_abs_error_v": 0.01 * (i + 1) * k * c}, outcome="lost_tracking" if k == c == 2 else "ok")
+            for i, ctrl in enumerate(ctrls) for k in (0.5, 1.0, 2.0) for c in (0.5, 1.0, 2.0)]
+    fig = heatmap(rows, "plant.k_scale", "plant.c_scale", "ss_max_abs_error_v", title,
+                  "overrides: controller.type=[nndsc], plant.k_scale=[0.5,1,2], plant.c_scale=[0.5,1,2]")
+    assert list(_panels(fig)) == list(ctrls)
+    FigureCanvasAgg(fig).draw()
+    r = fig.canvas.get_renderer()
+    W, H = fig.bbox.width, fig.bbox.height
+    texts = [t for t in fig.texts if t.get_text()]
+    boxes = [t.get_window_extent(r) for t in texts] + [lg.get_window_extent(r) for lg in fig.legends]
+    for b in boxes:
+        assert 0 <= b.x0 and b.x1 <= W + 0.5 and 0 <= b.y0 and b.y1 <= H + 0.5, (b, W, H)
+    panels = [ax.get_window_extent(r) for ax in fig.axes]
+    for i, a in enumerate(boxes):
+        for b in boxes[i + 1:] + panels:
+            assert a.y1 <= b.y0 + 0.5 or b.y1 <= a.y0 + 0.5 or a.x1 <= b.x0 + 0.5 or b.x1 <= a.x0 + 0.5, (a, b)
+    shared = any("one colour scale for all controllers" in t.get_text() for t in texts)
+    assert shared == (len(ctrls) > 1)

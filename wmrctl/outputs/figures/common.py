@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from .scales import FENCE, before_blow_up, robust_ylim  # noqa: F401 - the figures import them from here
+from .texts import _wrap, title_text, titles  # noqa: F401 - as above
 
 DPI = 150
 FORMATS = ("png", "svg", "pdf")
@@ -129,31 +130,6 @@ def style(s: Series, i: int = 0) -> str:
 def panel_title(ax, text: str) -> None:
     """A panel's title as plain text above it (``set_title`` re-measures the axes on every draw)."""
     ax.text(0.5, 1.015, text, transform=ax.transAxes, ha="center", va="bottom", fontsize=9)
-
-
-def titles(fig, title: str, subtitle: str = "") -> None:
-    """Figure title (what and which experiment) and a second line (overrides, notes)."""
-    import textwrap
-
-    width = max(40, int(fig.get_figwidth() * 10.5))  # characters that fit at 11 pt bold
-    if len(title) > width and "$" not in title:  # mathtext would be cut in the middle of a formula
-        title = "\n".join(textwrap.wrap(title, width))
-    fig.suptitle(title, x=0.01, y=0.995, ha="left", va="top", fontsize=11, fontweight="bold")
-    if subtitle:
-        fig.text(0.01, 0.935, _wrap(subtitle, int(fig.get_figwidth() * 16)), ha="left", va="top", fontsize=8,
-                 color="0.3")
-
-
-def _wrap(text: str, width: int) -> str:
-    """``text`` in lines of at most ``width`` characters (8 pt), never broken inside a
-    ``$...$`` formula."""
-    import textwrap
-
-    if len(text) <= width:
-        return text
-    parts = text.split("$")
-    keep = "$".join(p.replace(" ", "\0") if k % 2 else p for k, p in enumerate(parts))   # no break in a formula
-    return "\n".join(textwrap.wrap(keep, width)).replace("\0", " ")
 
 
 def _text_width_in(text: str, size: float = 8.0) -> float:

@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from .common import panel_title, CONTROLLER_COLOURS, EXTRA_COLOURS, OUTCOME_COLOUR, label, legend_above, titles
+from .texts import SUB_LINE_IN, TITLE_LINE_IN, _wrap, title_text
 from .layouts import new_figure
 
 MARKERS = ("o", "s", "^", "D", "v", "P")
@@ -247,12 +248,26 @@ def heatmap(table: list[dict], ax_x: str, ax_y: str, metric: str, title: str = "
     # 0.06 in a character) and the axis label: the longest label sets it
     texts = tick_texts(_shown_levels(xs)) if _numeric(xs) else [str(v) for v in xs]
     drop = 0.052 * max((len(t) for t in texts), default=1) if _numeric(xs) else 0.12
-    bottom = max(0.14, (0.12 + drop + 0.30) / 4.4)
-    fig, axes = new_figure(width, 4.4, 1, n, top=0.76, bottom=bottom, left=0.95 / width, right=1 - 1.75 / width,
-                           wspace=0.30)
     ix, iy = {v: i for i, v in enumerate(xs)}, {v: i for i, v in enumerate(ys)}
     cell = lambda r: (iy[r["values"][ax_y]], ix[r["values"][ax_x]])  # noqa: E731
     grids = {c: _cells([r for r in table if r["controller"] == c], cell, (len(ys), len(xs)), metric) for c in ctrls}
+    njobs = max((int(g[1].max()) for g in grids.values() if g[1].size), default=1)
+    note = "one colour scale for all controllers" if n > 1 else ""     # nothing to share with one controller
+    if any(((g[2] > 0) & np.isfinite(g[0])).any() for g in grids.values()):
+        note += "; a crossed cell keeps the colour of its value, but its run did not do its job"
+    if njobs > 1:
+        note += f"; several jobs per cell (up to {njobs}): colour = their median"
+    head = _title(title, f"{label(metric)} over {label(ax_x)} and {label(ax_y)}")
+    sub = "; ".join(t for t in (subtitle, note.lstrip("; ")) if t)
+    # a title or a second line too long for the figure's width takes more lines: the figure grows
+    # by them above the panels (the panels, the legend and the colour bar keep their size and places)
+    extra = (title_text(width, head).count("\n") * TITLE_LINE_IN
+             + (_wrap(sub, int(width * 16)).count("\n") if sub else 0) * SUB_LINE_IN)
+    height = 4.4 + extra
+    bottom = max(0.14, (0.12 + drop + 0.30) / 4.4) * 4.4 / height
+    top = 0.76 * 4.4 / height
+    fig, axes = new_figure(width, height, 1, n, top=top, bottom=bottom, left=0.95 / width, right=1 - 1.75 / width,
+                           wspace=0.30)
     finite = np.concatenate([g[0][np.isfinite(g[0])] for g in grids.values()]) if grids else np.array([])
     if finite.size and finite.min() > 0 and finite.max() / finite.min() > 10:   # over a decade: log colours
         norm = LogNorm(finite.min(), finite.max())
@@ -306,7 +321,7 @@ def heatmap(table: list[dict], ax_x: str, ax_y: str, metric: str, title: str = "
         ax.set_xlabel(label(ax_x))
         if k == 0:
             ax.set_ylabel(label(ax_y))
-    cax = fig.add_axes([1 - 1.5 / width, bottom, 0.14 / width, 0.76 - bottom])
+    cax = fig.add_axes([1 - 1.5 / width, bottom, 0.14 / width, top - bottom])
     cb = fig.colorbar(im, cax=cax, label=label(metric))
     if not isinstance(norm, LogNorm):  # 3 significant digits, not the "0.0" of a small range
         from matplotlib.ticker import FuncFormatter
@@ -323,14 +338,7 @@ def heatmap(table: list[dict], ax_x: str, ax_y: str, metric: str, title: str = "
     handles += [Patch(facecolor="white", edgecolor="0.45", hatch="////" if r == NEVER_SETTLED else "..", label=r)
                 for r in sorted(reasons)]
     if handles:
-        fig.legend(handles=handles, loc="center", bbox_to_anchor=(0.5, 0.855), ncol=len(handles), fontsize=8,
-                   frameon=False)
-    njobs = max((int(g[1].max()) for g in grids.values() if g[1].size), default=1)
-    note = "one colour scale for all controllers"
-    if bad_outcomes and valued_bad:
-        note += "; a crossed cell keeps the colour of its value, but its run did not do its job"
-    if njobs > 1:
-        note += f"; several jobs per cell (up to {njobs}): colour = their median"
-    titles(fig, _title(title, f"{label(metric)} over {label(ax_x)} and {label(ax_y)}"),
-           (subtitle + "; " if subtitle else "") + note)
+        fig.legend(handles=handles, loc="center", bbox_to_anchor=(0.5, 0.855 * 4.4 / height), ncol=len(handles),
+                   fontsize=8, frameon=False)
+    titles(fig, head, sub)
     return fig
