@@ -254,3 +254,24 @@ def test_what_is_not_an_oscillating_blow_up_keeps_its_scale(case):
         k = blow_up_start(y)
         q1, q3 = np.percentile(y, [25, 75])
         assert 9.0 < t[k] < 9.5 and y[k - 1] <= q3 + 3 * (q3 - q1) < y[k] and np.all(np.diff(y[k:]) > 0)
+
+
+def test_a_blow_up_longer_than_a_quarter_of_the_run_is_cut_too():
+    r"""A sampled-data run (zero-order hold, 10 Hz) that tracks within +-50 V for 0.5 s,
+    then swings x(-5) per hold until it diverges at 1.07 s: more than half of its
+    samples are the blow-up, whose swings move the quartiles to about -2,100 / +600 V
+    and so the fences to -10,000 / +8,700 V, which held the swings of -4,200 and +700 V.
+    Applied again to what it kept, the rule finds them: the scale is the tracking part's."""
+    t = np.round(np.arange(0.0, 1.07, 0.01), 2)
+    hold = np.floor(t * 10 + 1e-9)                         # sample-and-hold index, 0.1 s each
+    track = 45.0 * np.sin(2.0 * hold + 1.0)                # +-45 V while it tracks
+    u = np.where(t < 0.5, track, 576.0 * (-5.0) ** np.maximum(hold - 5, 0))
+    s = Series(label="held", controller="dsc", outcome="diverged", outcome_t=1.069,
+               ts={"t": t, "u_r": u, "u_l": -u, "v": np.ones_like(t), "v_ref": np.ones_like(t)})
+    q1, q3 = np.percentile(u, [25, 75])
+    assert q3 + 3 * (q3 - q1) > 576.0 and q1 - 3 * (q3 - q1) < -2880.0     # the first swings are inside the fences
+    fig = extra.inputs([s], "t", ss_start=5.0)
+    ax = [a for a in fig.axes if a.get_xlim()[0] <= 0.0][0]
+    lo, hi = ax.get_ylim()
+    before = u[t < 0.5]
+    assert lo <= before.min() and before.max() <= hi and hi - lo <= 2 * np.ptp(before), (lo, hi)

@@ -60,12 +60,27 @@ def blow_up_start(y: np.ndarray) -> int:
     return int(starts[k])
 
 
+ROUNDS = 8   # at most this many cuts (each on the samples the one before kept)
+
+
 def before_blow_up(y: np.ndarray) -> np.ndarray:
     """The samples of a run that is not ok without its blow-up (:func:`blow_up_start`),
     monotone or oscillating; a transient at the start stays (the run came back inside
-    the fences after it)."""
+    the fences after it).
+
+    A blow-up that takes a large part of the run (more than a quarter of its samples)
+    moves the quartiles themselves, and the fences then hold its first swings (a
+    sampled-data run at 10 Hz swung to -4,000 V within +-10,000 V fences, after +-50 V
+    of tracking): the rule is applied again to what it kept, until it cuts nothing
+    (at most :data:`ROUNDS` times)."""
     y = np.asarray(y)
-    return y[: blow_up_start(y)] if y.size else y
+    n = y.size
+    for _ in range(ROUNDS):
+        k = blow_up_start(y[:n]) if n else n
+        if k >= n or k == 0:
+            break
+        n = k
+    return y[:n]
 
 
 def robust_ylim(ax, arrays, ok_flags, pad: float = 0.08, include=()) -> None:
