@@ -4,6 +4,7 @@ engine is deterministic), and carries no stale ``expect:`` block."""
 import csv
 from pathlib import Path
 
+import pytest
 import yaml
 
 from wmrctl.cli import app
@@ -99,3 +100,40 @@ def test_reproduce_folder_reruns(runner, tmp_path):
     assert (a / "metrics.csv").read_bytes() == (b / "metrics.csv").read_bytes()
     for name in ("5.1-tracking", "5.2-robustness", "5.3-friction"):
         assert (a / name / "metrics.csv").read_bytes() == (b / name / "metrics.csv").read_bytes()
+
+
+@pytest.mark.parametrize("kind, extra", [
+    ("tune", {"objective": {"terms": {"ss_max_abs_error_phi": 1.0}}}),
+    ("falsify", {"requirement": {"bounds": [{"metric": "ss_max_abs_error_phi", "le": 0.02}]}}),
+])
+def test_search_folder_reruns_with_its_dithering_pair(runner, tmp_path, kind, extra):
+    """A tune or falsify folder's config.yaml writes search.mutation as a YAML list (YAML
+    has no tuple); the strict schema refused that list, so no search folder could be rerun,
+    and no search file could set mutation at all."""
+    src = tmp_path / "s.yaml"
+    src.write_text(yaml.safe_dump({
+        "kind": kind, "name": "rerun-search",
+        "base": {"controller": {"type": "nndsc"}, "simulation": {"duration": 4.0}, "metrics": {"steady_state_start": 2.0}},
+        "params": {"controller.k1": {"low": 5, "high": 40, "scale": "log"}},
+        "search": {"seed": 3, "generations": 1, "population": 5, "mutation": [0.4, 0.9]}, **extra}))
+    res = runner.invoke(app, [kind, str(src), "-o", str(tmp_path / "a"), "--no-plots", "-j", "1"])
+    assert res.exit_code in (0, 1), res.output
+    a = _only_folder(tmp_path / "a")
+    assert yaml.safe_load((a / "config.yaml").read_text())["search"]["mutation"] == [0.4, 0.9]
+    again = runner.invoke(app, [kind, str(a / "config.yaml"), "-o", str(tmp_path / "b"), "--no-plots", "-j", "1"])
+    assert again.exit_code == res.exit_code, again.output
+    b = _only_folder(tmp_path / "b")
+    assert (a / "history.csv").read_bytes() == (b / "history.csv").read_bytes()
+
+
+@pytest.mark.parametrize("value, says", [
+    ("0.7", "a pair [min, max] is needed"),
+    ("[0.4]", "a pair [min, max] is needed"),
+    ("[0.4, 2.5]", "0 <= min <= max < 2"),
+    ("[0.9, 0.4]", "0 <= min <= max < 2"),
+])
+def test_a_bad_dithering_pair_is_a_config_error(runner, tmp_path, value, says):
+    res = runner.invoke(app, ["tune", str(ROOT / "configs" / "search" / "tune-nndsc-obs-friction.yaml"),
+                              "--set", f"search.mutation={value}", "-o", str(tmp_path / "r")])
+    assert res.exit_code == 2 and says in res.output and "--set search.mutation" in res.output, res.output
+    assert not (tmp_path / "r").exists()

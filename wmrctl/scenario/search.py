@@ -16,7 +16,7 @@ from pathlib import Path
 from types import SimpleNamespace
 from typing import Any, ClassVar, Literal, Optional, Union
 
-from pydantic import Field, PrivateAttr, model_validator
+from pydantic import Field, PrivateAttr, field_validator, model_validator
 
 from .base import NAME_RE, Strict
 from .metric_names import METRIC_COLUMNS
@@ -120,8 +120,27 @@ class Search(Strict):
     seed: int = Field(0, ge=0, description="Seed of the optimiser: the same seed gives the same result with any workers or executor.")
     generations: int = Field(30, ge=1, le=10_000, description="Generations (maxiter of differential_evolution).")
     population: int = Field(64, ge=5, le=100_000, description="Candidates per generation (rounded up to a multiple of the number of fields).")
-    mutation: tuple[float, float] = Field((0.5, 1.0), description="Differential weight range (dithering).")
+    mutation: tuple[float, float] = Field((0.5, 1.0), description="Differential weight range [min, max] (dithering: each generation "
+                                                                   "draws it from U[min, max)); both in [0, 2), as scipy requires.")
     recombination: float = Field(0.7, ge=0, le=1, description="Crossover probability.")
+
+    @field_validator("mutation", mode="before")
+    @classmethod
+    def _pair(cls, v):
+        """YAML has no tuple: a two-item list ``[0.5, 1.0]`` (as a results folder's config.yaml writes it) is the pair."""
+        if isinstance(v, list) and len(v) == 2:
+            return tuple(v)
+        if not isinstance(v, tuple):
+            raise ValueError("a pair [min, max] is needed, such as [0.5, 1.0] (for a fixed weight F: [F, F])")
+        return v
+
+    @field_validator("mutation")
+    @classmethod
+    def _range(cls, v):
+        lo, hi = v
+        if not (0 <= lo <= hi < 2):
+            raise ValueError(f"needs 0 <= min <= max < 2 (scipy's differential evolution), got [{lo:g}, {hi:g}]")
+        return v
 
 
 class _SearchFile(Strict):
