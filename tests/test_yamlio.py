@@ -193,6 +193,26 @@ def test_unknown_key_suggestions_come_from_its_section(text, expected):
     assert _errors(text) == [expected]
 
 
+@pytest.mark.parametrize("text,expected", [
+    # a single value where a section belongs: pydantic said "Input should be a valid dictionary
+    # or object to extract fields from", which tells a user of YAML nothing
+    ("references: {v: 0.8}\n", "<input>:1: references.v: a section of fields is needed here (key: value lines, or "
+     "{key: value, ...}), not a single value; its 'type' is one of 'constant', 'step', 'ramp', 'sine', for example "
+     "{type: constant, value: 0.8} (got 0.8)"),
+    ("controller: nndsc\n", "<input>:1: controller: a section of fields is needed here (key: value lines, or "
+     "{key: value, ...}), not a single value; its 'type' is one of 'dsc', 'dsc-obs', 'nndsc', 'nndsc-obs', for example "
+     "{type: nndsc} (got 'nndsc')"),
+    ("plant: 3\n", "<input>:1: plant: a section of fields is needed here (key: value lines, or {key: value, ...}), "
+     "not a single value (got 3)"),
+    ("controller: {type: nndsc, rbf: 5}\n", "<input>:1: controller.rbf: a section of fields is needed here (key: value "
+     "lines, or {key: value, ...}), not a single value (got 5)"),
+    ("disturbances: friction\n", "<input>:1: disturbances: a list is needed here (lines starting with '- ', or "
+     "[a, b, ...]); for example [{type: friction, Fc: 1.5, B: 0.8}] (got 'friction')"),
+])
+def test_a_single_value_where_a_section_or_list_belongs_says_what_to_write(text, expected):
+    assert _errors(text) == [expected]
+
+
 def test_a_field_of_another_section_is_named_where_it_lives():
     """Any field name of the schema put in a section that does not have it, where another
     section (found here by walking the schema's sections, independently of the message

@@ -96,6 +96,20 @@ def _tags_for(loc: tuple) -> str:
     return "'constant', 'step', 'ramp', 'sine'"
 
 
+def _shape_needed(kind: str, loc: tuple, value) -> str:
+    """A single value where a section (or a list) belongs, and what to write instead."""
+    names = [p for p in loc if isinstance(p, str)][-2:]
+    if kind == "list_type":
+        eg = "; for example [{type: friction, Fc: 1.5, B: 0.8}]" if names[-1:] == ["disturbances"] else ""
+        return "a list is needed here (lines starting with '- ', or [a, b, ...])" + eg
+    msg = "a section of fields is needed here (key: value lines, or {key: value, ...}), not a single value"
+    if names[-1:] in (["controller"], ["disturbances"]) or names[-2:-1] == ["references"]:
+        eg = (f"{{type: constant, value: {value!r}}}" if names[-2:-1] == ["references"] and type(value) in (int, float)
+              else f"{{type: {value}}}" if isinstance(value, str) and _is_tag(value) else "")
+        msg += f"; its 'type' is one of {_tags_for(loc)}" + (f", for example {eg}" if eg else "")
+    return msg
+
+
 def _is_tag(part: str) -> bool:
     from .schema import CONTROLLER_TYPES
 
@@ -245,6 +259,9 @@ def validation_lines(exc: ValidationError, doc, model: type[BaseModel]) -> list[
             loc = loc + ("type",)
             ctx = err.get("ctx", {})
             msg = f"unknown type {ctx.get('tag')!r}; expected one of {ctx.get('expected_tags')}"
+        elif err["type"] in ("model_type", "model_attributes_type", "dict_type", "list_type") and not \
+                isinstance(err.get("input"), list if err["type"] == "list_type" else (dict, list)):  # controller: nndsc
+            msg = _shape_needed(err["type"], loc, err.get("input"))
         elif err["type"] == "union_tag_not_found":
             tags = err.get("ctx", {}).get("expected_tags") or _tags_for(loc)
             msg = f"'type' is missing; expected one of {tags}"
