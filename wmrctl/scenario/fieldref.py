@@ -64,6 +64,8 @@ def _type(tp) -> str:
         return " or ".join(_type(a) for a in args)
     if origin in (list, dict):
         return f"{origin.__name__}[{', '.join(_type(a) for a in typing.get_args(tp))}]"
+    if origin is tuple:  # YAML has no tuple: a list of that many items
+        return f"[{', '.join(_type(a) for a in typing.get_args(tp))}]"
     return getattr(tp, "__name__", str(tp))
 
 
@@ -82,11 +84,14 @@ def _default(f, model=None, name=None) -> str:
         return f"`{v!r}`"
     if f.default is PydanticUndefined:
         return "required"
+    if isinstance(f.default, tuple):  # as YAML writes it
+        return f"`{list(f.default)!r}`"
     return f"`{f.default!r}`"
 
 
 def _section(model: type[BaseModel], title: str) -> list[str]:
-    out = [f"### `{title}` ({model.__name__})", "", (model.__doc__ or "").strip().split("\n")[0], "",
+    lead = " ".join((model.__doc__ or "").strip().split("\n\n")[0].split())  # the first paragraph, not its first line
+    out = [f"### `{title}` ({model.__name__})", "", lead, "",
            "| field | type | default | meaning |", "|---|---|---|---|"]
     for name, f in model.model_fields.items():
         desc = (f.description or "").replace("|", "\\|")
