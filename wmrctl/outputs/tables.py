@@ -20,8 +20,8 @@ SHOWN = (
     ("iae_phi", "IAE phi (rad*s)"),
     ("max_abs_u_r", "max |u_r| (V)"),
     ("max_abs_u_l", "max |u_l| (V)"),
-    ("control_energy", "energy int(u_r^2+u_l^2)"),
-    ("rms_error_d", "ss rms d - d_hat"),
+    ("control_energy", "energy int(u_r^2+u_l^2) (V^2*s)"),
+    ("rms_error_d", "ss rms d - d_hat (rad/s^2)"),
 )
 
 
