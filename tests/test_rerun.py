@@ -100,6 +100,10 @@ def test_reproduce_folder_reruns(runner, tmp_path):
     assert (a / "metrics.csv").read_bytes() == (b / "metrics.csv").read_bytes()
     for name in ("5.1-tracking", "5.2-robustness", "5.3-friction"):
         assert (a / name / "metrics.csv").read_bytes() == (b / name / "metrics.csv").read_bytes()
+    # the report says what it measured: it said "on the configs in configs/paper/" whatever ran
+    head_a, head_b = ((f / "report.md").read_text().splitlines()[2] for f in (a, b))
+    assert "`--set simulation.duration=6`, `--set dsc.k2=5`" in head_a and "not the shipped experiments' numbers" in head_a
+    assert f"the experiment files in `{a}`" in head_b and "--set" not in head_b
 
 
 @pytest.mark.parametrize("kind, extra", [

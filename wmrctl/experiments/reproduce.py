@@ -117,11 +117,22 @@ def _window_section(done) -> list[str]:
     return lines
 
 
-def write_report(folder: Path, done) -> Path:
+def provenance(config_dir: Path | None = None, overrides: list[str] | None = None) -> tuple[str, str]:
+    """Which files the numbers were measured on, and a sentence naming the ``--set``
+    overrides on top of them (empty without)."""
+    given = config_dir is not None and Path(config_dir).resolve() != default_config_dir().resolve()
+    where = f"the experiment files in `{config_dir}`" if given else "the configs in `configs/paper/`"
+    note = ("Measured with the overrides " + ", ".join(f"`--set {o}`" for o in overrides)
+            + " on top of them: not the shipped experiments' numbers. ") if overrides else ""
+    return where, note
+
+
+def write_report(folder: Path, done, config_dir: Path | None = None, overrides: list[str] | None = None) -> Path:
+    where, note = provenance(config_dir, overrides)
     lines = ["# Reproduction of Luo, Wu, Liu, Guan (2014), Section 5", "",
-             "Each number below is measured by `wmrctl` on the configs in `configs/paper/` "
+             f"Each number below is measured by `wmrctl` on {where} "
              "(physical values: preset `lab-10kg`, which the paper does not give; see docs/controllers.md and "
-             "docs/paper.md). Ratio = measured / paper. A ratio outside [1/3, 3] is explained in "
+             f"docs/paper.md). {note}Ratio = measured / paper. A ratio outside [1/3, 3] is explained in "
              "docs/paper.md.", "", "## Headline numbers", "",
              "| section | claim | paper | measured | ratio | within x3 | how measured |",
              "|---|---|---|---|---|---|---|"]
@@ -160,7 +171,7 @@ def write_report(folder: Path, done) -> Path:
     return path
 
 
-def _figures_and_html(folder: Path, done, formats, drawer, command, tm) -> None:
+def _figures_and_html(folder: Path, done, formats, drawer, command, tm, where: tuple[str, str]) -> None:
     """The paper's Figures 4-10 with its values drawn in, and ``report.html``."""
     from ..outputs import figures as P
     from ..outputs.figures.reproduce_set import jobs as figure_jobs
@@ -171,7 +182,7 @@ def _figures_and_html(folder: Path, done, formats, drawer, command, tm) -> None:
     P.draw(figs, formats, drawer)
     notes = [f"{what}: {'holds' if ok else 'does not hold'} ({ev})." for what, ok, ev in orderings(done)]
     write_html(folder, "Reproduction of Luo, Wu, Liu, Guan (2014), Section 5", figs, claims_table(done), notes,
-               command or sys.argv, intro="Every number is measured by wmrctl on configs/paper/; ratio = ours / paper. "
+               command or sys.argv, intro=f"Every number is measured by wmrctl on {where[0]}. {where[1]}".replace("`", "") + "Ratio = ours / paper. "
                "Dashed lines and shaded bands in the figures are the paper's reported values.")
     tm.plot_s += time.perf_counter() - t0
 
@@ -199,8 +210,8 @@ def reproduce_to_folder(config_dir: Path, results_dir: Path, overrides: list[str
         results.write_csv(tmp / "metrics.csv", ["experiment"] + METRICS_HEADER, rows)
         results.write_csv(tmp / "claims.csv", CLAIMS_CSV, claims_csv_rows(done))
         if plots:
-            _figures_and_html(tmp, done, formats, drawer, command, tm)
-        write_report(tmp, done)
+            _figures_and_html(tmp, done, formats, drawer, command, tm, provenance(config_dir, overrides))
+        write_report(tmp, done, config_dir, overrides)
         tm.total_s = time.perf_counter() - t_start
         results.write_json(tmp / "manifest.json", results.manifest(command or sys.argv, started, tm.as_dict(),
                            extra=manifest_extra("reproduce", "paper-reproduction", overrides or [])))
