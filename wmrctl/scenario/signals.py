@@ -56,10 +56,10 @@ class Friction(Strict):
 
     type: Literal["friction"] = "friction"
     Fc: float = Field(1.5, ge=0, le=1e6, description=(
-        "Coulomb friction Fc (the paper: 1.5), not negative: friction opposes the motion, a negative Fc would "
-        "feed energy in.  For the other sign of d see `enters_as`.  At most 1e6."))
+        "Coulomb friction Fc (the paper: 1.5 'N'; used as it is in the x3 equation of (3), so in rad/s^2), "
+        "not negative: friction opposes the motion, a negative Fc would feed energy in.  For the other sign of d see `enters_as`.  At most 1e6."))
     B: float = Field(0.8, ge=0, le=1e6, description=(
-        "Viscous friction coefficient B (the paper: 0.8), not negative for the same reason as Fc.  At most 1e6."))
+        "Viscous friction coefficient B (the paper: 0.8; rad/s^2 per unit of w), not negative for the same reason as Fc.  At most 1e6."))
     velocity: Literal["heading_rate", "linear"] = Field(
         "heading_rate", description="Velocity w the friction acts on: heading rate x3 (default; d lives in the heading channel, Remark 1) or linear velocity x1.")
     start: NonNeg = Field(0.0, description="Time the disturbance starts (s).")
