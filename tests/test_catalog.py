@@ -173,6 +173,14 @@ def test_positional_override_without_equals_is_a_config_error(tmp_path):
     assert not any(tmp_path.iterdir())
 
 
+def test_a_value_given_to_a_flag_says_flags_take_none(tmp_path):
+    """The help shows flags as ``--no-plots <bool>``, so ``--no-plots true`` is a natural try."""
+    res = invoke("simulate", EX, "--no-plots", "true", "-o", tmp_path)
+    assert res.exit_code == 2 and "a flag such as --no-plots or --json takes no value" in res.output, res.output
+    assert "takes no value" not in invoke("simulate", EX, "controller.k1", "-o", tmp_path).output
+    assert not any(tmp_path.iterdir())
+
+
 def test_compare_metrics_carry_the_varied_fields_as_columns(tmp_path):
     res = invoke("compare", "--config", ROOT / "configs/paper/5.2-robustness.yaml", "-o", tmp_path, "--no-plots",
                  "--set", "simulation.duration=2", "--set", "metrics.steady_state_start=1")

@@ -320,7 +320,8 @@ def positional_overrides(words) -> list[str]:
     out = []
     for w in words or []:
         if "=" not in w:
-            raise ConfigError(None, [f"{w!r}: expected an override KEY=VALUE after the config file"])
+            flag = "; a flag such as --no-plots or --json takes no value" if w.lower() in ("true", "false", "yes", "no") else ""
+            raise ConfigError(None, [f"{w!r}: expected an override KEY=VALUE after the config file{flag}"])
         out.append(w)
     return out
 
