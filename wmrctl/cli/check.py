@@ -35,6 +35,10 @@ def check(
     reports = []
     seconds = {}
     with guarded():
+        if junit is not None:   # before the runs: an unwritable file is known now, not after them
+            from ..outputs.folders import verify_destination
+
+            verify_destination(junit, file=True)
         for f in files:
             with quiet_status(as_json, f"checking {f}"):
                 t0 = time.perf_counter()

@@ -37,13 +37,16 @@ def _check_executor(executor: str) -> None:
         raise typer.Exit(EXIT_CONFIG)
 
 
-def _start(kind: str, cfg, config: Path, jobs, executor: str):
+def _start(kind: str, cfg, config: Path, jobs, executor: str, results_dir: Path):
     """What tune and falsify do before searching: check the scenario set and the searched
-    fields (a config error before anything starts), pick the workers, make the progress
-    bar.  Returns ``(workers, progress, step)``."""
+    fields (a config error before anything starts), then the results directory (exit 3
+    before anything starts), pick the workers, make the progress bar.  Returns
+    ``(workers, progress, step)``."""
     from ..experiments.search import members
+    from ..outputs.folders import verify_destination
 
     members(cfg, config)
+    verify_destination(results_dir)
     workers = jobs or (os.cpu_count() or 1)
     prog, step = _progress(f"{kind} {cfg.name} ({executor}, {workers} worker{'s' if workers > 1 else ''})",
                            cfg.search.generations + 1)
@@ -70,7 +73,7 @@ def tune(
         from ..experiments.tune import fit_conclusion, load, target_rows, tune_to_folder
 
         cfg = load(config, set_)
-        workers, prog, step = _start("tune", cfg, config, jobs, executor)
+        workers, prog, step = _start("tune", cfg, config, jobs, executor, results_dir)
         with prog:
             folder, res = tune_to_folder(cfg, config, results_dir, workers, executor, scheduler, sys.argv, step, not no_plots,
                                          format_ or ("png",))
@@ -126,7 +129,7 @@ def falsify(
         from ..experiments.falsify import falsify_to_folder, load, verdict
 
         cfg = load(config, set_)
-        workers, prog, step = _start("falsify", cfg, config, jobs, executor)
+        workers, prog, step = _start("falsify", cfg, config, jobs, executor, results_dir)
         with prog:
             folder, res = falsify_to_folder(cfg, config, results_dir, workers, executor, scheduler, sys.argv, step,
                                             not no_plots, format_ or ("png",))

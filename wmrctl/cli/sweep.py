@@ -128,8 +128,10 @@ def _run_sweep(cfg, config, n, workers, executor, scheduler, fail_fast, save_ts,
     from ..engine import executor as ex
     from ..experiments.sweep import outcome_counts, sweep_to_folder
     from ..outputs.tables import print_sweep
+    from ..outputs.folders import verify_destination
     from ..scenario.sweep import expand
 
+    verify_destination(results_dir)   # before the workers start and the jobs are checked: not after they ran
     # local workers start (and load the kernels) while the jobs are expanded
     pool_cm = ex.local_pool(workers) if (executor == "local" and workers > 1) else nullcontext()
     with pool_cm as pool:

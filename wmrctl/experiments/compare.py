@@ -47,9 +47,9 @@ def write_compare(folder: Path, cfg: CompareConfig, controllers, scs, labels, ru
 
     t0 = time.perf_counter()
     cfg = _with_controllers(cfg, controllers)
-    (folder / "config.yaml").write_text(yamlio.dump(resolved_compare(cfg)), encoding="utf-8")
+    results.write_text(folder / "config.yaml", yamlio.dump(resolved_compare(cfg)))
     for lab, s in zip(labels, scs):
-        (folder / f"scenario-{_slug(lab)}.yaml").write_text(yamlio.dump(resolved(s)), encoding="utf-8")
+        results.write_text(folder / f"scenario-{_slug(lab)}.yaml", yamlio.dump(resolved(s)))
     for r in runs:
         results.write_columns(folder / f"timeseries-{_slug(r.label)}.csv", r.ts)
     varied = list(dict.fromkeys(k for v in cfg.variants for k in v.set))

@@ -117,24 +117,24 @@ def falsify_to_folder(cfg: FalsifyConfig, path: Path | None, results_dir: Path, 
     from .simulate import METRICS_HEADER, measure, metrics_rows, run_scenarios
 
     started = datetime.now()
+    results.verify_destination(results_dir)   # before the search: an unusable folder is known now, not after it
     res = falsify(cfg, path, jobs, executor, scheduler, progress)
     with results.staging(Path(results_dir), cfg.name, started) as (tmp, holder):
         resolved = cfg.model_dump(mode="json")
         resolved["base"], _ = resolve_base(cfg, path)
-        (tmp / "config.yaml").write_text(loader.dump(resolved), encoding="utf-8")
+        results.write_text(tmp / "config.yaml", loader.dump(resolved))
         results.write_csv(tmp / "history.csv", history_header(res.trace, EXTRA), history_rows(res.trace, EXTRA))
         t_plot = 0.0
         data = counterexample(cfg, path, res)
-        (tmp / "worst-case.yaml").write_text(
-            "# Worst case of `wmrctl falsify`; rerun with `wmrctl simulate worst-case.yaml`.\n" + loader.dump(data),
-            encoding="utf-8")
+        results.write_text(tmp / "worst-case.yaml",
+            "# Worst case of `wmrctl falsify`; rerun with `wmrctl simulate worst-case.yaml`.\n" + loader.dump(data))
         sc = Scenario.model_validate(data)
         run = run_scenarios([sc])[0]
         measure([run])
         if res.violated and cfg.requirement.outcome_ok and run.outcome != "ok":
             # the rerun of the worst case names its outcome (the search only knew "not ok")
             res.detail = f"the run is {run.outcome} at t = {run.outcome_t:.4g} s ({run.reason})"
-        (tmp / "verdict.txt").write_text(verdict(res) + "\n", encoding="utf-8")
+        results.write_text(tmp / "verdict.txt", verdict(res) + "\n")
         sub = tmp / "worst-case"
         sub.mkdir()
         results.write_columns(sub / "timeseries.csv", run.ts)

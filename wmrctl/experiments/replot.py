@@ -55,6 +55,8 @@ def plot_folders(folders: list[Path], results_dir: Path, out: Path | None = None
             names = sorted({k for r in runs.values() for k in r.signals})
             raise ValueError(f"--signals: {', '.join(unknown)} not in these runs; they have {', '.join(names)}")
     t_read = time.perf_counter() - t0
+    if out is None:    # before any figure is drawn (--out is checked, and made, below)
+        results.verify_destination(results_dir)
 
     def draw(target: Path) -> int:
         from ..outputs import figures as P
@@ -70,20 +72,7 @@ def plot_folders(folders: list[Path], results_dir: Path, out: Path | None = None
 
     tm = {"engine_s": 0.0, "read_s": round(t_read, 6)}
     if out is not None:
-        out = Path(out)
-        if out.exists() and not out.is_dir():
-            import errno
-
-            from ..outputs.atomic import WriteError
-
-            raise WriteError(out, "it exists and is not a directory", errno.ENOTDIR, "folder")
-        try:
-            out.mkdir(parents=True, exist_ok=True)
-        except OSError as exc:       # the part of the path at fault, named (a dangling link said "File exists")
-            from ..outputs.atomic import WriteError
-            from ..outputs.resultsdir import blocked_by
-
-            raise WriteError(out, blocked_by(out) or exc.strerror or str(exc), exc.errno, "folder") from None
+        out = results.check_writable(Path(out), "folder")
         t1 = time.perf_counter()
         n = draw(out)
         tm["plot_s"] = round(time.perf_counter() - t1, 6)

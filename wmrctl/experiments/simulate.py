@@ -89,7 +89,7 @@ def simulate_to_folder(scenario: Scenario, results_dir: Path, command: list[str]
             ticket = d.submit(P.standard([run], tmp, scenario.name, P.overrides_text(command or sys.argv)), formats)
             tm.plot_s += time.perf_counter() - t0
         t0 = time.perf_counter()
-        (tmp / "config.yaml").write_text(yamlio.dump(resolved(scenario)), encoding="utf-8")
+        results.write_text(tmp / "config.yaml", yamlio.dump(resolved(scenario)))
         write_timeseries(tmp / "timeseries.csv", run)
         results.write_csv(tmp / "metrics.csv", METRICS_HEADER, metrics_rows([run]))
         tm.write_s += time.perf_counter() - t0

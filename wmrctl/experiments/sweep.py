@@ -165,7 +165,7 @@ def sweep_to_folder(cfg: SweepConfig, path: Path | None, results_dir: Path, jobs
         t_pack = totals["pack_s"]
         t_run = time.perf_counter() - t0 - t_pack
         t0 = time.perf_counter()
-        (tmp / "config.yaml").write_text(yamlio.dump(resolved(cfg, path)), encoding="utf-8")
+        results.write_text(tmp / "config.yaml", yamlio.dump(resolved(cfg, path)))
         results.write_csv(tmp / "summary.csv", summary_header(cfg), summary_rows(cfg, job_list, outcomes))
         t_write = time.perf_counter() - t0
         t_plot = 0.0

@@ -122,16 +122,17 @@ def tune_to_folder(cfg: TuneConfig, path: Path | None, results_dir: Path, jobs: 
                    plots: bool = True, formats=("png",)):
     """Run the search and write its folder; return ``(folder, TuneResult)``."""
     started = datetime.now()
+    results.verify_destination(results_dir)   # before the search: an unusable folder is known now, not after it
     res = tune(cfg, path, jobs, executor, scheduler, progress)
     metric_keys = list(dict.fromkeys(list(cfg.objective.terms) + [t.metric for t in cfg.objective.targets] +
                                      [b.metric for b in cfg.constraints.bounds]))
     with results.staging(Path(results_dir), cfg.name, started) as (tmp, holder):
         resolved = cfg.model_dump(mode="json")
         resolved["base"], _ = resolve_base(cfg, path)
-        (tmp / "config.yaml").write_text(loader.dump(resolved), encoding="utf-8")
-        (tmp / "best-scenario.yaml").write_text(
+        results.write_text(tmp / "config.yaml", loader.dump(resolved))
+        results.write_text(tmp / "best-scenario.yaml",
             "# Best gains of `wmrctl tune`; rerun with `wmrctl simulate best-scenario.yaml`.\n" +
-            loader.dump(best_scenario(cfg, path, res.best)), encoding="utf-8")
+            loader.dump(best_scenario(cfg, path, res.best)))
         results.write_csv(tmp / "history.csv", history_header(res.trace, EXTRA), history_rows(res.trace, EXTRA))
         head = ["member", "gains", "outcome", "t_end"] + metric_keys
         results.write_csv(tmp / "comparison.csv", head,
@@ -140,7 +141,7 @@ def tune_to_folder(cfg: TuneConfig, path: Path | None, results_dir: Path, jobs: 
         trows = target_rows(cfg, res)
         if trows:
             results.write_csv(tmp / "targets.csv", list(trows[0]), [list(r.values()) for r in trows])
-            (tmp / "conclusion.txt").write_text(fit_conclusion(trows) + "\n", encoding="utf-8")
+            results.write_text(tmp / "conclusion.txt", fit_conclusion(trows) + "\n")
         t_plot = 0.0
         if plots:
             t1 = time.perf_counter()

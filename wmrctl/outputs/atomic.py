@@ -64,7 +64,7 @@ def fsync_dir(d: Path | str) -> None:
         os.close(fd)
 
 
-def _refuse_read_only(target: Path) -> os.stat_result | None:
+def refuse_read_only(target: Path) -> os.stat_result | None:
     try:
         st = os.stat(target)
     except (FileNotFoundError, NotADirectoryError):   # a new file (a parent at fault is named when it is opened)
@@ -101,7 +101,7 @@ def atomic_write_bytes(path: Path | str, data: bytes, *, durable: bool = True) -
         the target is untouched and no temporary file is left.
     """
     target = Path(os.path.realpath(path))  # a symlink stays a link: rewrite what it points to
-    old = _refuse_read_only(target)
+    old = refuse_read_only(target)
     tmp = target.parent / f".{target.name}.{uuid.uuid4().hex[:12]}{PART_SUFFIX}"
     try:
         fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | getattr(os, "O_CLOEXEC", 0), 0o666)

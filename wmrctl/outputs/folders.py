@@ -30,10 +30,8 @@ import math
 import os
 import platform
 import shutil
-import signal
 import subprocess
 import sys
-import threading
 import uuid
 from contextlib import contextmanager
 from datetime import datetime
@@ -44,9 +42,8 @@ import numpy as np
 from .._version import __version__
 from .atomic import WriteError, atomic_write_text, fsync_dir, rename_noreplace, sync_tree
 from .saved import RESULTS_FORMAT
-from ..scenario import guards
 from .._process import Terminated
-from .resultsdir import Anchor, blocked_by
+from .resultsdir import _RD, Anchor, _signals_deferred, check_writable, verify_destination  # noqa: F401 - re-exported
 
 TMP_PREFIX = ".tmp-"
 LOCK_NAME = ".lock"  # inside every temporary folder; flock-ed by its run while it lives
@@ -151,29 +148,6 @@ def manifest(command: list[str], started: datetime, timings: dict, extra: dict |
 
 def write_json(path: Path, data) -> None:
     write_text(path, json.dumps(data, indent=2, sort_keys=False, default=str) + "\n")
-
-
-_RD = "results directory"
-
-
-def check_writable(results_dir: Path) -> Path:
-    """Create ``results_dir`` if needed and make sure a folder can be made in it."""
-    results_dir = Path(results_dir)
-    why = guards.missing(results_dir) if results_dir.is_symlink() else None
-    if why is not None and why.startswith("a symbolic link loop"):
-        raise WriteError(results_dir, f"it is {why}; replace the link by a folder or by a link to one", errno.ELOOP, _RD)
-    if why is not None:
-        raise WriteError(results_dir, f"it is a symbolic link to {os.readlink(results_dir)}, which does not "
-                                      "exist (create the target or remove the link)", errno.ENOENT, _RD)
-    if results_dir.exists() and not results_dir.is_dir():
-        raise WriteError(results_dir, "it exists and is not a directory", errno.ENOTDIR, _RD)
-    try:
-        results_dir.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:   # a parent at fault is named (mkdir -p said "File exists" of a dangling link)
-        raise WriteError(results_dir, blocked_by(results_dir) or exc.strerror or str(exc), exc.errno, _RD) from None
-    if not os.access(results_dir, os.W_OK | os.X_OK):
-        raise WriteError(results_dir, "not writable", errno.EACCES, _RD)
-    return results_dir
 
 
 def _same_file(fd: int, path: Path) -> bool:
@@ -282,36 +256,6 @@ def staging(results_dir: Path, name: str, stamp: datetime | None = None):
     finally:
         os.close(fd)
         anchor.close()
-
-
-_HELD = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
-
-
-@contextmanager
-def _signals_deferred(drop: bool = False):
-    """SIGINT, SIGTERM and SIGHUP received inside the block are acted on at its end.
-
-    Blocking the signals (``pthread_sigmask``) is not enough in Python: a signal sent to
-    the process can be caught by any other thread (rich's spinner, numba's pool) and the
-    Python handler then still runs in the main thread.  So the handlers themselves are
-    replaced by ones that only record the signal; at the end the old handlers are put
-    back and each recorded signal is raised again for them."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    got: list[int] = []
-    old = {}
-    for s in _HELD:
-        h = signal.getsignal(s)
-        if h is not None:  # None: a handler set outside Python, left alone
-            old[s] = signal.signal(s, lambda n, _f: got.append(n))
-    try:
-        yield
-    finally:
-        for s, h in old.items():
-            signal.signal(s, h)
-        for n in ([] if drop else got):     # drop: the process is stopping for one already
-            signal.raise_signal(n)
 
 
 def finalize(tmp: Path, results_dir: Path, name: str, stamp: datetime) -> Path:

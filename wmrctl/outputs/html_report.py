@@ -123,5 +123,7 @@ def write_html(folder: Path, title: str, figures, claims=None, notes=(), command
     parts.append("<p>" + ", ".join(f"{html.escape(k)} {html.escape(val)}" for k, val in v.items()) + "</p>")
     parts.append("</body></html>\n")
     path = folder / name
-    path.write_text("".join(parts), encoding="utf-8")
+    from .folders import write_text
+
+    write_text(path, "".join(parts))   # atomic, and a failure names the file
     return path
