@@ -145,3 +145,70 @@ def test_the_check_at_the_end_still_runs(tmp_path, runner, monkeypatch):
     assert res.output.splitlines()[-1] == f"error: cannot write results directory {d}: it exists and is not a directory"
     assert d.read_text() == "precious\n"
 
+
+# ---------------------------------------------------------------- 85. manifest times with their UTC offset
+@pytest.fixture
+def zone(monkeypatch):
+    """``zone(name)`` makes ``name`` the local time zone of this process (``TZ`` and
+    ``time.tzset``); the original zone is put back afterwards."""
+    import time
+
+    def set_zone(name: str) -> None:
+        monkeypatch.setenv("TZ", name)
+        time.tzset()
+
+    yield set_zone
+    monkeypatch.undo()
+    time.tzset()
+
+
+def _manifest(folder: Path) -> dict:
+    import json
+
+    return json.loads((folder / "manifest.json").read_text(encoding="utf-8"))
+
+
+def test_manifest_start_carries_its_offset_and_runs_orders_by_instant(tmp_path, runner, zone):
+    """Tokyo (UTC+9, no summer time) runs first, New York (UTC-5 in December) second: by
+    their folder names (local times) New York's comes first; by their start instants,
+    which the offsets make comparable, Tokyo's.  ``runs`` lists them in the order they ran."""
+    import json
+    from datetime import datetime, timedelta
+
+    from wmrctl.cli import app
+
+    cfg, out = str(short_cfg(tmp_path)), tmp_path / "r"
+    zone("Asia/Tokyo")
+    assert runner.invoke(app, ["simulate", cfg, "--no-plots", "-o", str(out)]).exit_code == 0
+    zone("America/New_York")
+    assert runner.invoke(app, ["simulate", cfg, "--no-plots", "-o", str(out)]).exit_code == 0
+    starts = {}
+    for f in out.iterdir():
+        t = datetime.fromisoformat(_manifest(f)["started"])
+        assert t.tzinfo is not None, f                      # was: a naive local time
+        starts[t.utcoffset()] = (t, f.name)
+    tokyo, new_york = starts[timedelta(hours=9)], starts[timedelta(hours=-5)]   # each zone's own offset
+    assert tokyo[0] <= new_york[0] and new_york[1] < tokyo[1]   # ran first, but its local name sorts last
+    res = runner.invoke(app, ["runs", str(out), "--json"])
+    assert res.exit_code == 0, res.output
+    assert [Path(r["folder"]).name for r in json.loads(res.output)] == [tokyo[1], new_york[1]]
+
+
+@pytest.mark.parametrize("tz, kept", [("UTC", True), ("Asia/Tokyo", False)])
+def test_a_start_without_offset_is_local_time(tmp_path, runner, zone, tz, kept):
+    """A format 1 manifest written before the offset (``"started": "2026-12-13T10:00:00"``)
+    is read as local time: 10:00 in UTC is after 09:30Z, 10:00 in Tokyo (01:00Z) is not."""
+    import json
+
+    from wmrctl.cli import app
+
+    out = tmp_path / "r"
+    assert runner.invoke(app, ["simulate", str(short_cfg(tmp_path)), "--no-plots", "-o", str(out)]).exit_code == 0
+    (f,) = out.iterdir()
+    m = _manifest(f)
+    m["started"] = "2026-12-13T10:00:00"
+    (f / "manifest.json").write_text(json.dumps(m, indent=2) + "\n", encoding="utf-8")
+    zone(tz)
+    res = runner.invoke(app, ["runs", str(out), "--since", "2026-12-13T09:30+00:00", "--json"])
+    assert res.exit_code == 0, res.output
+    assert len(json.loads(res.output)) == (1 if kept else 0)

@@ -110,7 +110,7 @@ def record(folder: Path) -> RunRecord:
 
 
 def find(results_dir: Path) -> list[Path]:
-    """Results folders directly under ``results_dir``, oldest first (by start time, then name)."""
+    """Results folders directly under ``results_dir``, by name (:func:`select` orders their records by start time)."""
     d = Path(results_dir)
     try:
         check_folder(d)
@@ -176,7 +176,18 @@ def select(records: list[RunRecord], name: str | None = None, since: str | None 
             except ValueError:
                 continue
         out.append(r)
-    return out
+    return sorted(out, key=_instant)
+
+
+def _instant(r: RunRecord) -> tuple:
+    """Sort key of a record: its start as an instant (a start written without an offset,
+    by a wmrctl before the offset was recorded, is local time), so that folders from two
+    time zones, or from both sides of a change to or from summer time, come in the order
+    they ran; a start that cannot be read comes last, in the order of the names."""
+    try:
+        return (0, _aware(datetime.fromisoformat(r.started)).timestamp())
+    except ValueError:
+        return (1, 0.0)
 
 
 def resolve(spec: str | Path, results_dir: Path) -> Path:

@@ -130,6 +130,11 @@ def package_versions() -> dict[str, str]:
     return out
 
 
+def aware(t: datetime) -> datetime:
+    """``t`` with its UTC offset: a naive time (``datetime.now()``) is local time."""
+    return t if t.tzinfo is not None else t.astimezone()
+
+
 def manifest(command: list[str], started: datetime, timings: dict, extra: dict | None = None) -> dict:
     m = {
         "format": RESULTS_FORMAT,   # the folder's layout: readers refuse a format newer than theirs
@@ -139,7 +144,7 @@ def manifest(command: list[str], started: datetime, timings: dict, extra: dict |
         "platform": platform.platform(),
         "packages": package_versions(),
         "command": command,
-        "started": started.isoformat(timespec="seconds"),
+        "started": aware(started).isoformat(timespec="seconds"),   # with its UTC offset: "...T10:00:00+01:00"
         "timings": timings,
     }
     m.update(extra or {})
