@@ -173,6 +173,7 @@ def test_manifest_start_carries_its_offset_and_runs_orders_by_instant(tmp_path, 
     their folder names (local times) New York's comes first; by their start instants,
     which the offsets make comparable, Tokyo's.  ``runs`` lists them in the order they ran."""
     import json
+    import time
     from datetime import datetime, timedelta
 
     from wmrctl.cli import app
@@ -180,6 +181,7 @@ def test_manifest_start_carries_its_offset_and_runs_orders_by_instant(tmp_path, 
     cfg, out = str(short_cfg(tmp_path)), tmp_path / "r"
     zone("Asia/Tokyo")
     assert runner.invoke(app, ["simulate", cfg, "--no-plots", "-o", str(out)]).exit_code == 0
+    time.sleep(1.1)                                         # a later second: the two starts are not equal
     zone("America/New_York")
     assert runner.invoke(app, ["simulate", cfg, "--no-plots", "-o", str(out)]).exit_code == 0
     starts = {}
@@ -188,10 +190,26 @@ def test_manifest_start_carries_its_offset_and_runs_orders_by_instant(tmp_path, 
         assert t.tzinfo is not None, f                      # was: a naive local time
         starts[t.utcoffset()] = (t, f.name)
     tokyo, new_york = starts[timedelta(hours=9)], starts[timedelta(hours=-5)]   # each zone's own offset
-    assert tokyo[0] <= new_york[0] and new_york[1] < tokyo[1]   # ran first, but its local name sorts last
+    assert tokyo[0] < new_york[0] and new_york[1] < tokyo[1]   # ran first, but its local name sorts last
     res = runner.invoke(app, ["runs", str(out), "--json"])
     assert res.exit_code == 0, res.output
     assert [Path(r["folder"]).name for r in json.loads(res.output)] == [tokyo[1], new_york[1]]
+
+
+def test_the_repeated_hour_at_the_end_of_summer_time_gets_both_offsets(zone):
+    """New York, 1 November 2026: 01:30 happens twice, at 05:30Z (EDT, -04:00) and at
+    06:30Z (EST, -05:00).  The two starts have the same local time and folder stamp;
+    their offsets tell them apart and put them in order."""
+    from datetime import datetime, timezone
+
+    from wmrctl.outputs.folders import manifest
+
+    zone("America/New_York")
+    first, second = (datetime(2026, 11, 1, h, 30, tzinfo=timezone.utc).timestamp() for h in (5, 6))
+    starts = [manifest([], datetime.fromtimestamp(ts), {})["started"] for ts in (first, second)]  # naive, as now() gives
+    assert starts == ["2026-11-01T01:30:00-04:00", "2026-11-01T01:30:00-05:00"]
+    a, b = (datetime.fromisoformat(s) for s in starts)
+    assert (b - a).total_seconds() == 3600
 
 
 @pytest.mark.parametrize("tz, kept", [("UTC", True), ("Asia/Tokyo", False)])
@@ -212,3 +230,120 @@ def test_a_start_without_offset_is_local_time(tmp_path, runner, zone, tz, kept):
     res = runner.invoke(app, ["runs", str(out), "--since", "2026-12-13T09:30+00:00", "--json"])
     assert res.exit_code == 0, res.output
     assert len(json.loads(res.output)) == (1 if kept else 0)
+
+
+# ---------------------------------------------------------------- 86. file names that are not UTF-8
+def _bytes_named(tmp_path: Path) -> tuple[str, str, str]:
+    """A folder ``d<0xfe>`` holding a scenario ``c<0xff>.yaml`` and the paper's configs,
+    and a results path ``out<0xff>``: real names whose bytes are not UTF-8, as Python gives
+    them (a lone surrogate for each such byte)."""
+    import shutil
+
+    raw = os.fsencode(tmp_path) + b"/d\xfe"
+    os.mkdir(raw)
+    with open(raw + b"/c\xff.yaml", "w", encoding="utf-8") as f:
+        f.write((ROOT / "tests" / "test_faults_io.py").read_text(encoding="utf-8").split('SHORT = (')[1].split(')')[0]
+                .replace('"\n         "', "").strip().strip('"').encode().decode("unicode_escape"))
+    os.mkdir(raw + b"/paper")
+    for p in (ROOT / "configs" / "paper").glob("*.yaml"):
+        shutil.copy(p, raw + b"/paper/" + os.fsencode(p.name))
+    return os.fsdecode(raw), os.fsdecode(raw + b"/c\xff.yaml"), os.fsdecode(os.fsencode(tmp_path) + b"/out\xff")
+
+
+def _strict(b: bytes):
+    """What a strict reader of another language does: UTF-8 or fail, and for JSON no
+    string that is not Unicode text (a lone surrogate, even escaped)."""
+    import json
+
+    text = b.decode("utf-8")            # raises on a byte that is not UTF-8
+    assert "\\udc" not in text.lower(), "an escaped lone surrogate"
+    return text, json.loads
+
+
+def _written(root: Path):
+    for dirpath, _dirs, files in os.walk(os.fsencode(root)):
+        for f in files:
+            if not f.endswith((b".png", b".pdf")):
+                yield os.path.join(dirpath, f)
+
+
+def _wmrctl(*args) -> subprocess.CompletedProcess:
+    """The console script on a UTF-8 terminal that takes only Unicode text (``strict``):
+    what a desktop terminal is; under ``LANG=C`` Python would pass the bytes through."""
+    return subprocess.run([sys.executable, "-m", "wmrctl", *args], capture_output=True, timeout=300,
+                          env=env(PYTHONIOENCODING="utf-8:strict", COLUMNS="200"))
+
+
+def test_names_that_are_not_utf8_are_written_as_valid_utf8_and_recoverable(tmp_path):
+    import json
+    import shutil
+    from urllib.parse import unquote_to_bytes
+
+    from wmrctl.outputs.saved import read_manifest
+
+    d, cfg, out = _bytes_named(tmp_path)
+    runs = [["simulate", cfg, "--no-plots", "-o", out],
+            ["compare", "dsc", "nndsc", "--config", cfg, "--no-plots", "-o", out],
+            ["sweep", cfg, "--axis", "controller.k1=[5,10]", "--jobs", "1", "--no-plots", "-o", out],
+            ["reproduce", "--configs", d + "/paper", "--set", "simulation.duration=6", "-o", out],
+            ["check", d + "/paper/nominal-dsc.yaml", "--junit", d + "/j.xml"]]
+    for args in runs:                   # was: reproduce and check --junit exit 70 (UnicodeEncodeError)
+        p = _wmrctl(*args)
+        assert p.returncode in (0, 1), (args[0], p.stderr)
+        assert b"Traceback" not in p.stderr
+        if args[0] != "check":          # the last line names the folder, each odd byte as \xNN (was: lost)
+            assert p.stdout.decode("utf-8").splitlines()[-1].startswith(out.replace("\udcff", "\\xff")), p.stdout
+    sim = next(p for p in Path(out).iterdir() if read_manifest(p)["kind"] == "simulate")
+    p = _wmrctl("plot", str(sim), "-o", out)
+    assert p.returncode == 0, p.stderr
+    texts = 0
+    for f in [*_written(Path(out)), os.fsencode(d) + b"/j.xml"]:
+        with open(f, "rb") as fh:
+            text, _ = _strict(fh.read())   # every file: UTF-8, no escaped surrogate (was: every manifest)
+        texts += 1
+        if f.endswith(b"manifest.json"):
+            m = json.loads(text)
+            assert m.get("undecodable"), f   # every command line names a path with those bytes
+            for ptr in m["undecodable"]:  # each pointer names a string shown with U+FFFD
+                node = m
+                for step in ptr.split("/")[1:]:
+                    node = node[int(step)] if isinstance(node, list) else node[step]
+                assert "\ufffd" in node
+            if m["kind"] == "simulate":
+                assert unquote_to_bytes(m["undecodable"]["/command/2"]) == os.fsencode(cfg)
+                assert m["command"][2].endswith("/d\ufffd/c\ufffd.yaml")
+    assert texts > 20
+    assert read_manifest(sim)["command"][2] == cfg           # the strict reader gives back the exact name
+    if shutil.which("jq"):                                   # a strict reader of another language
+        q = subprocess.run(["jq", "-r", '.undecodable["/command/2"]', os.fsencode(sim) + b"/manifest.json"],
+                           capture_output=True)
+        assert q.returncode == 0 and q.stdout.strip() == os.fsencode(cfg).replace(b"\xfe", b"%FE").replace(b"\xff", b"%FF")
+    # the readers: runs (and its JSON), show, diff, plot (above), open_run
+    p = _wmrctl("runs", out, "--json")
+    assert p.returncode == 0, p.stderr
+    listed = json.loads(p.stdout.decode("utf-8"))
+    assert len(listed) == 5 and all(unquote_to_bytes(r["undecodable"]["/folder"]).startswith(os.fsencode(out))
+                                    for r in listed)
+    for args in (["runs", out], ["show", str(sim)], ["diff", str(sim), str(sim)]):
+        p = _wmrctl(*args)
+        assert p.returncode == 0 and b"Traceback" not in p.stderr, (args, p.stderr)
+    import wmrctl
+
+    assert wmrctl.open_run(sim).outcome == "ok"
+    blocked = os.fsdecode(os.fsencode(tmp_path) + b"/file\xff")   # a message on stderr: the byte as \xff too
+    Path(blocked).write_text("x\n")
+    p = _wmrctl("simulate", cfg, "--no-plots", "-o", blocked)
+    assert (p.returncode, p.stderr.decode("utf-8").splitlines()[0]) == (
+        3, f"error: cannot write results directory {tmp_path}/file\\xff: it exists and is not a directory")
+
+
+def test_restore_is_the_inverse_of_json_ready():
+    from wmrctl.outputs.names import json_ready, restore
+
+    data = {"command": ["wmrctl", os.fsdecode(b"/a\xff/b%c.yaml"), "plain"], "a/b~c": os.fsdecode(b"\x80"),
+            "nested": [{"x": os.fsdecode(b"\xfe\xff")}]}
+    ready = json_ready(data)
+    assert ready["command"] == ["wmrctl", "/a\ufffd/b%c.yaml", "plain"]
+    assert ready["undecodable"] == {"/command/1": "/a%FF/b%25c.yaml", "/a~1b~0c": "%80", "/nested/0/x": "%FE%FF"}
+    assert restore(ready) == data
+    assert json_ready({"k": "fine"}) == {"k": "fine"}

@@ -310,7 +310,9 @@ def print_json(data) -> None:
             return [clean(v) for v in o]
         return o
 
-    typer.echo(json.dumps(clean(data), indent=2, default=str))
+    from ..outputs.names import json_ready   # a file name that is not UTF-8: readable, and exact under "undecodable"
+
+    typer.echo(json.dumps(json_ready(clean(data)), indent=2, default=str))
 
 
 def positional_overrides(words) -> list[str]:

@@ -7,6 +7,7 @@ results go to files; the terminal output is for a human, who may have gone away.
 from __future__ import annotations
 
 import os
+import re
 import sys
 
 from .._process import reopen_closed_fds
@@ -19,8 +20,15 @@ _MPL_BACKENDS = {
 }
 
 
+_LONE = re.compile("[\ud800-\udfff]")   # a lone surrogate: a byte of a name that is not UTF-8
+
+
 class SafeStream:
-    """A text stream that stops writing, quietly, once its reader has gone.
+    """A text stream that stops writing, quietly, once its reader has gone, and that
+    shows a byte of a file name that is not UTF-8 as ``\\xNN``, on stdout and stderr
+    alike, unless the stream passes such bytes through (``LANG=C``: ``surrogateescape``);
+    on stdout such a name killed the stream, as if its reader had gone, on stderr it
+    was ``\\udcff``.
 
     A closed pipe (``wmrctl ... | head -1``), a full device (``> /dev/full``) or a
     closed file raise on write or flush.  The first such error turns the stream into a
@@ -47,10 +55,17 @@ class SafeStream:
 
     def write(self, text: str) -> int:
         if not self.dead and self._s is not None:
+            if _LONE.search(text) and getattr(self._s, "errors", None) != "surrogateescape":
+                from ..outputs.names import shown   # a file name that is not UTF-8: its bytes as \xNN
+
+                n, text = len(text), shown(text)
+            else:
+                n = len(text)
             try:
-                return self._s.write(text)
+                self._s.write(text)
             except (OSError, ValueError):
                 self._die()
+            return n
         return len(text)
 
     def flush(self) -> None:

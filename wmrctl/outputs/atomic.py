@@ -148,8 +148,12 @@ def atomic_write_bytes(path: Path | str, data: bytes, *, durable: bool = True) -
 
 
 def atomic_write_text(path: Path | str, text: str, *, encoding: str = "utf-8", durable: bool = True) -> Path:
-    """:func:`atomic_write_bytes` of ``text`` encoded (UTF-8 by default)."""
-    return atomic_write_bytes(path, text.encode(encoding), durable=durable)
+    """:func:`atomic_write_bytes` of ``text`` encoded (UTF-8 by default); a byte of a
+    file name that is not UTF-8 (a lone surrogate) is written as U+FFFD, so that the file
+    is valid UTF-8 (:mod:`wmrctl.outputs.names`)."""
+    from .names import readable
+
+    return atomic_write_bytes(path, readable(text).encode(encoding), durable=durable)
 
 
 def sync_tree(root: Path) -> None:

@@ -152,7 +152,11 @@ def manifest(command: list[str], started: datetime, timings: dict, extra: dict |
 
 
 def write_json(path: Path, data) -> None:
-    write_text(path, json.dumps(data, indent=2, sort_keys=False, default=str) + "\n")
+    """JSON of ``data``; a string that is not UTF-8 (a file name) is written readable and
+    recorded exactly under ``"undecodable"`` (:func:`wmrctl.outputs.names.json_ready`)."""
+    from .names import json_ready
+
+    write_text(path, json.dumps(json_ready(data), indent=2, sort_keys=False, default=str) + "\n")
 
 
 def _same_file(fd: int, path: Path) -> bool:

@@ -10,7 +10,9 @@ module.  What is checked:
 
 - the path: a folder (not a file, not a symbolic link loop, not missing);
 - ``manifest.json``: JSON text (UTF-8), an object, its known keys of the type wmrctl
-  writes (``kind``, ``command``, ``name``, ``started``, ``timings``, ``overrides``, ...),
+  writes (``kind``, ``command``, ``name``, ``started``, ``timings``, ``overrides``,
+  ``undecodable``, ...; the strings ``undecodable`` names are given back exactly, see
+  :mod:`wmrctl.outputs.names`),
   a ``kind`` this wmrctl knows and a results ``format`` it can read (a folder of a newer
   wmrctl is refused, naming both versions; a folder from before the format number was
   recorded is read as format 1);
@@ -140,6 +142,9 @@ MANIFEST_TYPES = {
     "overrides": (_is_strings, "a list of text"),
     "timings": (lambda v: isinstance(v, dict), "an object"),
     "timings.total_s": (_is_number, "a number (seconds)"),
+    "undecodable": (lambda v: isinstance(v, dict) and all(isinstance(x, str) and x.startswith("/") and isinstance(y, str)
+                                                          for x, y in v.items()),
+                    "an object of JSON pointers (\"/command/2\") to percent-encoded bytes"),
 }
 """The manifest keys readers use, and the type each must have when present."""
 
@@ -206,7 +211,9 @@ def read_manifest(folder: Path) -> dict:
         raise BadFile(f"{p}{f':{line}' if line else ''}: kind: {kind!r} is not a "
                       f"command this wmrctl ({__version__}) writes ({', '.join(KINDS)}); the folder was written by wmrctl "
                       f"{data.get('wmrctl_version', '?')}")
-    return data
+    from .names import restore
+
+    return restore(data)   # a file name that was not UTF-8: its exact text again, as the run had it
 
 
 def command_of(manifest: dict) -> str:
