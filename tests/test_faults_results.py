@@ -75,13 +75,26 @@ def _destination(tmp_path: Path, kind: str) -> tuple[Path, str, Path]:
         p.symlink_to(tmp_path / "nowhere")
         return (p / "a" / "b", f"{p} is a symbolic link to {tmp_path / 'nowhere'}, which does not exist "
                                "(create the target or remove the link)", tmp_path)
+    if kind == "device":                       # found after the fix, as the next two: a character device
+        return Path("/dev/null"), "it exists and is not a directory", tmp_path
+    if kind == "no-inodes":                    # blocks free, but no inode for a new file or folder
+        d = tmp_path / "small"
+        mount_tmpfs(d, "1m,nr_inodes=3")
+        n = 0
+        while True:
+            try:
+                (d / f"f{n}").touch()
+                n += 1
+            except OSError:
+                break
+        return d, "No space left on device", d
     d = tmp_path / "small"                     # full: a 64 KiB tmpfs filled up
     mount_tmpfs(d)
     fill(d)
     return d, "No space left on device", d
 
 
-@pytest.mark.parametrize("kind", ["read-only", "file", "dangling-parent", "full"])
+@pytest.mark.parametrize("kind", ["read-only", "file", "dangling-parent", "full", "device", "no-inodes"])
 @pytest.mark.parametrize("command", list(COMMANDS))
 def test_an_unusable_destination_is_found_before_any_work(tmp_path, runner, work, command, kind):
     from wmrctl.cli import app
@@ -99,11 +112,11 @@ def test_an_unusable_destination_is_found_before_any_work(tmp_path, runner, work
         res = runner.invoke(app, COMMANDS[command](cfg, str(d)))
         after = listing(watched)
     finally:
-        if kind in ("read-only", "full") and os.geteuid() == 0:
+        if kind in ("read-only", "full", "no-inodes") and os.geteuid() == 0:
             umount(d)
     if command == "check":                      # a file: the reason of the file's own write
         why = {"read-only": "Read-only file system" if os.geteuid() == 0 else "Permission denied",
-               "file": f"{d} exists and is not a directory"}.get(kind, why)
+               "file": f"{d} exists and is not a directory", "device": f"{d} exists and is not a directory"}.get(kind, why)
     head = f"{d}/j.xml" if command == "check" else f"results directory {d}"
     lines = [ln for ln in res.output.splitlines() if ln.strip() and not ln.startswith("experiments from ")]
     assert (res.exit_code, lines[:1]) == (3, [f"error: cannot write {head}: {why}"]), res.output
@@ -111,6 +124,39 @@ def test_an_unusable_destination_is_found_before_any_work(tmp_path, runner, work
     assert len(lines) == 1, res.output          # the one line: no progress bar, no job line before it
     no_traceback(res.output)
     assert after == before                      # nothing made, nothing left (the probe file removed)
+
+
+def test_a_dry_run_checks_no_destination(tmp_path, runner):
+    """A dry run writes nothing: an unusable results directory does not stop it."""
+    from wmrctl.cli import app
+
+    res = runner.invoke(app, ["sweep", str(short_cfg(tmp_path)), "--axis", "controller.k1=[5,10]", "--dry-run",
+                              "-o", "/dev/null"])
+    assert res.exit_code == 0, res.output
+
+
+def test_a_start_in_utc_written_with_z_is_read_on_every_python(tmp_path, monkeypatch):
+    """A start edited by hand to ``...Z`` is UTC for ``--since`` and for the order, also
+    on Python 3.10 (the oldest supported), whose ``fromisoformat`` refuses the ``Z``: its
+    behaviour is put in place here, so the case is tested on any Python."""
+    from datetime import datetime
+
+    from wmrctl.outputs import catalog
+
+    class Py310(datetime):
+        @classmethod
+        def fromisoformat(cls, text):
+            if text.endswith("Z"):
+                raise ValueError(f"Invalid isoformat string: {text!r}")
+            return datetime.fromisoformat(text)
+
+    monkeypatch.setattr(catalog, "datetime", Py310)
+
+    rec = lambda t: catalog.RunRecord(folder=tmp_path, command="simulate", name="x", controllers=[], outcomes={},
+                                      metrics={}, started=t, wall_s=0.0, overrides=[])
+    z, later = rec("2026-12-13T10:00:00Z"), rec("2026-12-13T10:30:00+00:00")
+    assert catalog.select([later, z], since="2026-12-13T09:59+00:00") == [z, later]
+    assert catalog.select([z], since="2026-12-13T10:01+00:00") == []
 
 
 def test_the_check_leaves_no_probe_and_makes_no_folder(tmp_path):

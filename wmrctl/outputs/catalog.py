@@ -128,9 +128,14 @@ def find(results_dir: Path) -> list[Path]:
     return out
 
 
+def _iso(text: str) -> datetime:
+    """An ISO date and time; a final ``Z`` (UTC), which Python 3.10 does not read, too."""
+    return datetime.fromisoformat(text[:-1] + "+00:00" if text.endswith(("Z", "z")) else text)
+
+
 def _since(text: str) -> datetime:
     try:
-        return datetime.fromisoformat(text)
+        return _iso(text)
     except ValueError:
         raise ValueError(f"--since {text!r}: expected a date or time such as 2026-12-13 or 2026-12-13T10:00") from None
 
@@ -171,7 +176,7 @@ def select(records: list[RunRecord], name: str | None = None, since: str | None 
             continue
         if t0 is not None:
             try:
-                if _aware(datetime.fromisoformat(r.started)) < _aware(t0):
+                if _aware(_iso(r.started)) < _aware(t0):
                     continue
             except ValueError:
                 continue
@@ -185,7 +190,7 @@ def _instant(r: RunRecord) -> tuple:
     time zones, or from both sides of a change to or from summer time, come in the order
     they ran; a start that cannot be read comes last, in the order of the names."""
     try:
-        return (0, _aware(datetime.fromisoformat(r.started)).timestamp())
+        return (0, _aware(_iso(r.started)).timestamp())
     except ValueError:
         return (1, 0.0)
 
