@@ -13,25 +13,72 @@ BYTES_PER_CELL = 23          # repr(float) (at most 24 characters) plus the comm
 MAX_OUTPUT_BYTES = 1 << 30   # 1 GiB
 
 
-def rates(sc: Scenario) -> dict[str, float]:
-    """The fastest rates (1/s) of the closed loop, by the field that sets each."""
+def loop_gain(sc: Scenario) -> float:
+    r"""The factor :math:`\kappa` by which the plant's true drive gain multiplies the loops
+    the laws design.  DSC divides by the nominal :math:`k` ((34), (35)), so
+    :math:`\kappa = k_{true}/k` = ``plant.k_scale``; NNDSC multiplies by
+    :math:`\hat k/(\hat k^2+\varepsilon)` ((25), (32)), so
+    :math:`\kappa = k_{true}\,\hat k(0)/(\hat k(0)^2+\varepsilon)` at the start (about
+    ``k_scale`` for the paper's :math:`\varepsilon`; :math:`\hat k` then moves, which no
+    check before the run can follow).  The velocity loop's rate is then
+    :math:`\kappa k_1` and the heading-rate loop's :math:`\kappa k_3`."""
+    pl, ct = sc.plant, sc.controller
+    k_true = pl.k_nominal * pl.k_scale
+    if not isinstance(ct, NNDSC):
+        return k_true / pl.k_nominal
+    k0 = pl.k_nominal if ct.k_hat0 is None else ct.k_hat0
+    if ct.k_projection.enabled:           # (P2) the state starts inside [k_min, k_max], as the engine packs it
+        lo, hi = sc.k_bounds
+        k0 = min(max(k0, lo), hi)
+    return k_true * k0 / (k0 * k0 + ct.eps)
+
+
+def _via(sc: Scenario) -> str:
     pl = sc.plant
-    co = coefficients(pl.M, pl.r, pl.Iw, pl.Iv, pl.L)
-    c_true = pl.c * pl.c_scale
+    return "" if pl.k_scale == 1.0 else f", through the true drive gain: plant.k_scale = {pl.k_scale:g}"
+
+
+def controller_rates(sc: Scenario) -> dict[str, float]:
+    r"""The rates (1/s) the controller's own gains set: the filter (29), the velocity and
+    heading-rate loops :math:`\kappa k_1`, :math:`\kappa k_3` (:func:`loop_gain`), the
+    virtual control :math:`k_2`, the observer (19) and the network's update."""
     ct = sc.controller
+    kappa = loop_gain(sc)
     out = {
         "1/controller.tau (filter (29))": 1.0 / ct.tau,
-        "controller.k1": ct.k1,
+        f"controller.k1 (velocity loop{_via(sc)})": kappa * ct.k1,
         "controller.k2": ct.k2,
-        "controller.k3": ct.k3,
-        "|a1*c| of the plant (3)": abs(co.a1 * c_true),
-        "|a2*c| of the plant (3)": abs(co.a2 * c_true),
+        f"controller.k3 (heading-rate loop{_via(sc)})": kappa * ct.k3,
     }
     obs = getattr(ct, "observer", None)
     if obs is not None:
         out["controller.observer.c2 (observer (19))"] = obs.c2
     if isinstance(ct, NNDSC):
         out["controller.eta1*(1+m1)"] = ct.eta1 * (1 + ct.m1)
+    return out
+
+
+def rates(sc: Scenario) -> dict[str, float]:
+    r"""The fastest rates (1/s) of the continuous closed loop, by the field that sets each.
+
+    The velocity and heading-rate loops run through the plant's true drive gain and
+    damping.  With :math:`a_i c` nominal and :math:`a_i c_{true}` true ((2),
+    :math:`a_i < 0`), DSC's (34) and (35) cancel the nominal term:
+    :math:`\lambda_1 = \kappa(k_1 + a_1 c) - a_1 c_{true}`,
+    :math:`\lambda_3 = \kappa(k_3 + a_2 c) - a_2 c_{true}` (:math:`k_1`, :math:`k_3` on the
+    nominal plant); NNDSC's (25) and (32) leave the plant's term to the network:
+    :math:`\lambda_1 = \kappa k_1 - a_1 c_{true}`, :math:`\lambda_3 = \kappa k_3 - a_2 c_{true}`
+    (the network's own slope left out)."""
+    pl = sc.plant
+    co = coefficients(pl.M, pl.r, pl.Iw, pl.Iv, pl.L)
+    c_true = pl.c * pl.c_scale
+    kappa = loop_gain(sc)
+    cancel1, cancel2 = (0.0, 0.0) if isinstance(sc.controller, NNDSC) else (co.a1 * pl.c, co.a2 * pl.c)
+    out = controller_rates(sc)
+    out[f"controller.k1 (velocity loop{_via(sc)})"] = kappa * (sc.controller.k1 + cancel1) - co.a1 * c_true
+    out[f"controller.k3 (heading-rate loop{_via(sc)})"] = kappa * (sc.controller.k3 + cancel2) - co.a2 * c_true
+    out["|a1*c| of the plant (3)"] = abs(co.a1 * c_true)
+    out["|a2*c| of the plant (3)"] = abs(co.a2 * c_true)
     return out
 
 
@@ -55,12 +102,13 @@ def sampling_warnings(sc: Scenario) -> list[str]:
     """Sampled-data control (project's addition): a warning if the controller period T is
     long for a rate of the controller's own laws, which run by forward Euler at T and act
     through a zero-order hold ((D1) in engine/sampled.py; a rate lambda with lambda T
-    near 2 makes the Euler step unstable).  The filter (29) is discretised exactly and
+    near 2 makes the Euler step unstable; the loops' rates are kappa k1 and kappa k3, the
+    plant's own damping being integrated exactly between samples).  The filter (29) is discretised exactly and
     the plant stays RK4 at dt, so neither is judged here."""
     if sc.rate_hz is None:
         return []
     T = 1.0 / sc.rate_hz
-    ctrl = {k: v for k, v in rates(sc).items() if k.startswith("controller.")}
+    ctrl = {k: v for k, v in controller_rates(sc).items() if k.startswith("controller.")}   # not the filter (29)
     name, lam = max(ctrl.items(), key=lambda kv: kv[1])
     if lam * T <= SAMPLED_ACCURACY:
         return []
@@ -89,6 +137,18 @@ def gain_warnings(sc: Scenario) -> list[str]:
             f"{k * k / 4:.3g} lifts the cap (docs/robots.md, 'A design for the Burger')"]
 
 
+SCALE_AS_PERCENT = 10.0   # a k_scale or c_scale this large reads like the paper's per cent
+
+
+def scale_warnings(sc: Scenario) -> list[str]:
+    """A warning when ``plant.k_scale`` or ``plant.c_scale`` is 10 or more: the paper's 5.2
+    gives its variants in per cent (200 %), which is a scale of 2, not 200."""
+    pl = sc.plant
+    return [f"plant.{f} = {v:g} makes the true {sym} of '{sc.name}' {v:g} times the nominal one; the paper's 5.2 "
+            f"gives its variants in per cent (200 % is plant.{f}: 2)"
+            for f, sym, v in (("k_scale", "k", pl.k_scale), ("c_scale", "c", pl.c_scale)) if v >= SCALE_AS_PERCENT]
+
+
 def timeseries_bytes(sc: Scenario) -> int:
     rows = sc.simulation.n_steps // sc.sample_every + 1
     return rows * N_OUT * BYTES_PER_CELL
@@ -112,7 +172,7 @@ def advise(scenarios: list[Scenario], path, ts_copies: int = 1) -> list[str]:
 
     seen, out = set(), []
     for sc in scenarios:
-        for w in step_warnings(sc) + sampling_warnings(sc) + gain_warnings(sc):
+        for w in scale_warnings(sc) + step_warnings(sc) + sampling_warnings(sc) + gain_warnings(sc):
             key = w.split(" of '")[0] + w.split("':")[-1]
             if key not in seen:
                 seen.add(key)
