@@ -133,19 +133,56 @@ def wmrctl(args, timeout=90, **popen):
 # plot (first figure), rename (inside the held-back publication), published (right
 # after the rename), print (the metrics table, after publication), wait (a sweep's
 # parent waiting for its workers), summary (a sweep's summary.csv).
+#
+# compile-callback: the signal lands inside a ctypes callback from LLVM, where its exception
+# cannot propagate; wmrctl sends it again from another thread a moment later.  On a loaded
+# machine that thread may run late, after the run went on past the compile: the driver holds
+# the main thread at the end of the compile (in plain Python, where the exception does
+# propagate) until the signal has stopped the run, up to 30 s; a signal never sent again
+# lets the run go on after that and exit 0.  compile-callback-slow-hook: besides, the main
+# thread lingers 0.2 s in sys.unraisablehook after the hook ran, as a main thread not
+# scheduled in time does, so that the signal sent again lands inside the hook (its
+# exception was dropped there: "Exception ignored in sys.unraisablehook", exit 0).
 DRIVER = r"""
-import os, sys
+import os, sys, time
 
 
-def before(obj, name, sig, fired=[]):
+def before(obj, name, sig, fired=[], pre=None):
     orig = getattr(obj, name)
 
     def wrapped(*a, **k):
         if not fired:
             fired.append(1)
+            if pre is not None:
+                pre()
             os.kill(os.getpid(), sig)
         return orig(*a, **k)
     setattr(obj, name, wrapped)
+
+
+def held_after(obj, name, fired, held=[]):
+    orig = getattr(obj, name)
+
+    def wrapped(*a, **k):
+        r = orig(*a, **k)
+        if fired and not held:
+            held.append(1)
+            deadline = time.monotonic() + 30
+            while time.monotonic() < deadline:
+                time.sleep(0.01)
+        return r
+    setattr(obj, name, wrapped)
+
+
+def linger_in_unraisable_hook():
+    hook = sys.unraisablehook
+
+    def slow(u):
+        hook(u)
+        t = time.monotonic()
+        while time.monotonic() - t < 0.2:
+            pass
+    sys.unraisablehook = slow
 
 
 def install(phase, sig):
@@ -153,11 +190,14 @@ def install(phase, sig):
     if phase == "compile":
         from numba.core.dispatcher import Dispatcher
         before(Dispatcher, "_compile_for_args", sig)
-    elif phase == "compile-callback":  # inside a ctypes callback from LLVM's code
+    elif phase.startswith("compile-callback"):  # inside a ctypes callback from LLVM's code
         from numba.core.codegen import JITCodeLibrary
+        from numba.core.dispatcher import Dispatcher
         holder = type("Holder", (), {"hook": staticmethod(JITCodeLibrary._object_compiled_hook)})
-        before(holder, "hook", sig)
+        fired = []
+        before(holder, "hook", sig, fired, linger_in_unraisable_hook if phase.endswith("slow-hook") else None)
         JITCodeLibrary._object_compiled_hook = classmethod(lambda cls, m, b: holder.hook(m, b))
+        held_after(Dispatcher, "_compile_for_args", fired)
     elif phase == "write":
         before(F, "write_columns", sig)
     elif phase == "summary":
@@ -513,7 +553,7 @@ GONE = ": nothing was kept (the unfinished results folder was removed)"
 
 @pytest.mark.parametrize("phase,sig,kept", [
     ("compile", signal.SIGTERM, False), ("compile", signal.SIGINT, False),
-    ("compile-callback", signal.SIGTERM, False),
+    ("compile-callback", signal.SIGTERM, False), ("compile-callback-slow-hook", signal.SIGTERM, False),
     ("write", signal.SIGTERM, False), ("write", signal.SIGINT, False),
     ("plot", signal.SIGTERM, False),
     ("rename", signal.SIGTERM, True), ("rename", signal.SIGINT, True),
