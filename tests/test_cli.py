@@ -208,8 +208,10 @@ def _sweep_through_a_pipe(tmp_path, **env):
     import sys
 
     e = {k: v for k, v in os.environ.items() if k not in ("COLUMNS", "LINES")}
+    # one worker: the tables and the progress line are the parent's, whatever the workers
+    # (two would cost each of the two tests below two more Pythons importing numba)
     cmd = [sys.executable, "-m", "wmrctl", "sweep", str(ROOT / "configs" / "sweeps" / "check-robustness-small.yaml"),
-           "-o", str(tmp_path), "--no-plots"]
+           "-o", str(tmp_path), "--no-plots", "--jobs", "1"]
     res = subprocess.run(cmd, capture_output=True, text=True, env={**e, **env}, cwd=ROOT, timeout=300)
     assert res.returncode == 0, res.stderr
     return res.stdout.splitlines()

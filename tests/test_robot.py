@@ -41,12 +41,16 @@ def test_projected_k_hat_state_never_leaves_its_interval(rate):
 @pytest.mark.parametrize("ctl", ["nndsc", "nndsc-obs"])
 def test_projected_k_hat_stays_in_its_interval_under_solve_ivp_too(ctl):
     """The solve_ivp cross-check had (P1) but not (P2): its adaptive steps left the
-    recorded k_hat at 0.099989 < k_min = 0.1 on the same run."""
+    recorded k_hat at 0.099989 < k_min = 0.1 on the same run.
+
+    One second is enough: friction drives k_hat onto k_min at t = 0.257 s and holds it
+    there, and the unclipped steps already undershoot (0.0999889) before t = 1 s; the 20 s
+    of the other test cost over a minute under solve_ivp (its steps shrink after 1 s)."""
     from wmrctl.engine.runner import run_scenarios
 
     sc = scenario(plant={"preset": "pioneer-3dx"}, disturbances=[{"type": "friction"}],
                   controller={"type": ctl, "k_projection": {"enabled": True, "k_min": 0.1}},
-                  simulation={"duration": 20.0, "integrator": "solve_ivp"}, output={"sample_interval": 0.001})
+                  simulation={"duration": 1.0, "integrator": "solve_ivp"}, output={"sample_interval": 0.001})
     (run,) = run_scenarios([sc])
     k_hat = run.ts["k_hat"]
     assert np.nanmin(k_hat) >= 0.1 and np.nanmax(k_hat) <= 100.0

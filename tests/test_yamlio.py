@@ -129,6 +129,18 @@ def _errors(text, model=Scenario):
     return e.value.lines
 
 
+_SEEN: dict[str, list[str]] = {}
+
+
+def _errors_once(text):
+    """``_errors(text)``, computed once per text for this module: the two walks over the
+    whole schema below load the same ~2,900 documents (the loader is a pure function of
+    the text; each load is about 10 ms)."""
+    if text not in _SEEN:
+        _SEEN[text] = _errors(text)
+    return list(_SEEN[text])
+
+
 @pytest.mark.parametrize("ctype", list(CONTROLLER_MODELS))
 def test_a_field_of_another_controller_type_is_named_as_such(ctype):
     """Every field that some controller type has and ``ctype`` has not: the message names
@@ -170,7 +182,7 @@ def test_unknown_keys_are_never_suggested_as_themselves():
             for path, tag in tags:
                 yamlio.set_path(data, ".".join(path), tag)
             yamlio.set_path(data, ".".join(loc + (name,)), 1)
-            lines = _errors(yaml.safe_dump(data))
+            lines = _errors_once(yaml.safe_dump(data))
             mine = [ln for ln in lines if f" {'.'.join(loc)}.{name}:" in ln]
             assert mine, (loc, name, lines)
             for ln in mine:
@@ -210,7 +222,7 @@ def test_a_field_of_another_section_is_named_where_it_lives():
             for path, tag in tags:
                 yamlio.set_path(data, ".".join(path), tag)
             yamlio.set_path(data, ".".join(loc + (name,)), 1)
-            mine = [ln for ln in _errors(yaml.safe_dump(data)) if f" {'.'.join(loc + (name,))}:" in ln]
+            mine = [ln for ln in _errors_once(yaml.safe_dump(data)) if f" {'.'.join(loc + (name,))}:" in ln]
             assert mine, (loc, name)
             said = mine[0].partition(": ")[2]
             if "it (choose one of them as type" in said:
