@@ -33,7 +33,7 @@ def five(tmp_path_factory):
         ["simulate", EX, *SHORT, "controller.k1=8"],
         ["simulate", ROOT / "configs/paper/nominal-dsc.yaml", *SHORT],
         ["compare", "dsc", "nndsc", *SHORT],
-        ["sweep", ROOT / "configs/sweeps/check-robustness-small.yaml"],
+        ["sweep", ROOT / "configs/sweeps/check-robustness-small.yaml", "--jobs", "1"],  # the folder is the same with workers
     ]
     for c in cmds:
         res = invoke(*c, "-o", d, "--no-plots")

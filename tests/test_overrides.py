@@ -169,7 +169,8 @@ def test_an_override_that_is_fine_runs(runner, tmp_path):
     d = tmp_path / "in"
     d.mkdir()
     _files(d)
-    res = runner.invoke(app, ["sweep", str(d / "onfile.yaml"), "--set", "controller.k2=7", "-o", str(tmp_path / "r"), "--no-plots"])
+    res = runner.invoke(app, ["sweep", str(d / "onfile.yaml"), "--set", "controller.k2=7", "-o", str(tmp_path / "r"), "--no-plots",
+                              "--jobs", "1"])  # the override is resolved in the parent: no worker needed
     assert res.exit_code == 0, res.output
     (folder,) = (tmp_path / "r").iterdir()
     assert yaml.safe_load((folder / "config.yaml").read_text())["base"]["controller"]["k2"] == 7
