@@ -108,14 +108,25 @@ def write_columns(path: Path, columns: dict[str, np.ndarray]) -> None:
     write_text(path, buf.getvalue())
 
 
-def git_commit() -> str | None:
-    here = Path(__file__).resolve().parent.parent
+def git_state(here: Path | None = None) -> tuple[str | None, bool | None]:
+    """``(commit, dirty)`` of the git checkout this package runs from: the commit, and
+    whether the package's source (``wmrctl/``, untracked files in it included) differs
+    from it.  ``(None, None)`` when the package is not the checkout's own (an install in
+    ``site-packages``, even inside someone's repository) or git cannot tell."""
+    here = Path(here) if here is not None else Path(__file__).resolve().parents[2]   # the folder holding wmrctl/
+
+    def git(*args):
+        return subprocess.run(["git", "-C", str(here), *args], capture_output=True, text=True, timeout=5)
+
     try:
-        out = subprocess.run(["git", "-C", str(here), "rev-parse", "HEAD"], capture_output=True,
-                             text=True, timeout=5)
-    except (OSError, subprocess.SubprocessError):
-        return None
-    return out.stdout.strip() or None if out.returncode == 0 else None
+        out = git("rev-parse", "--show-toplevel", "HEAD")
+        lines = out.stdout.splitlines()
+        if out.returncode != 0 or len(lines) != 2 or Path(lines[0]).resolve() != here.resolve():
+            return None, None
+        status = git("status", "--porcelain", "--", "wmrctl")
+    except (OSError, subprocess.SubprocessError, ValueError):
+        return None, None
+    return lines[1].strip() or None, (bool(status.stdout.strip()) if status.returncode == 0 else None)
 
 
 def package_versions() -> dict[str, str]:
@@ -136,10 +147,12 @@ def aware(t: datetime) -> datetime:
 
 
 def manifest(command: list[str], started: datetime, timings: dict, extra: dict | None = None) -> dict:
+    commit, dirty = git_state()
     m = {
         "format": RESULTS_FORMAT,   # the folder's layout: readers refuse a format newer than theirs
         "wmrctl_version": __version__,
-        "git_commit": git_commit(),
+        "git_commit": commit,
+        "git_dirty": dirty,         # wmrctl/ differs from that commit (None: not run from a git checkout)
         "python": sys.version.split()[0],
         "platform": platform.platform(),
         "packages": package_versions(),
