@@ -93,6 +93,33 @@ def test_reproduce_5_2_k_hat_has_the_x1_baseline_of_fig8(robustness, tracking, t
     assert list(ink) == list(in8) == ["nndsc k,c x0.5", x1, "nndsc k,c x2", "nndsc k,c x3"]
 
 
+def _on_segments(line) -> int:
+    """Dashes drawn per cycle of a line's pattern (solid: 1)."""
+    _offset, seq = line._unscaled_dash_pattern        # matplotlib keeps no public getter for it
+    return 1 if not seq else len(seq) // 2
+
+
+def test_the_papers_values_are_never_drawn_like_a_run(robustness, tracking, tmp_path):
+    """The paper's bands and lines were dotted, in the colour of the run they belong to; a
+    variant in the fourth slot is dotted too (':'), so in Fig. 8 'nndsc k,c x3' and
+    'paper nndsc k,c x3' looked the same, in the plot and in the legend.  Every run style
+    draws at most two dashes per cycle ('-.'); the paper's marks draw three."""
+    from wmrctl.experiments.paper_claims import CLAIMS
+
+    done = {"5.1-tracking": (None, None, None, tracking), "5.2-robustness": (None, None, None, robustness)}
+    n_marks = 0
+    for job in reproduce_set.jobs(done, tmp_path, CLAIMS):
+        for ax in F.figure_of(job).axes:
+            for ln in ax.get_lines():
+                gid = ln.get_gid() or ""
+                if gid.startswith("run:"):
+                    assert _on_segments(ln) <= 2, (job.stem.name, gid)
+                elif gid.startswith("paper-"):
+                    n_marks += 1
+                    assert _on_segments(ln) == 3, (job.stem.name, gid)
+    assert n_marks >= 6          # Fig. 8's three bands (two lines each) at least
+
+
 @pytest.mark.parametrize("order", ["as given", "reversed"])
 def test_compare_of_variants_draws_each_variant_alike_in_every_figure(robustness, order, tmp_path):
     runs = list(robustness) if order == "as given" else list(reversed(robustness))

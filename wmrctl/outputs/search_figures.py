@@ -37,7 +37,7 @@ def convergence_figure(generations: list[dict], ylabel: str, title: str, referen
     fig, axes = new_figure(9, 4.6, 1, 1, top=0.76, left=0.10, right=0.97, bottom=0.12)
     ax = axes[0, 0]
     med = [shown(r.get("median")) for r in generations]
-    ax.plot(g, [r["best"] for r in generations], "o", ms=3, color="C0", label="best of the generation")
+    ax.plot(g, [r["best"] for r in generations], "o", ms=3, color="C0", label="best trial of the generation")
     if any(math.isfinite(m) for m in med):
         ax.plot(g, med, "-", lw=1.0, color="C1", label="median of the generation")
     ax.step(g, [r["best_so_far"] for r in generations], where="post", color="k", lw=1.4, label="best so far")

@@ -40,6 +40,11 @@ def _reference(ax, runs: list[Series], ref: str, sym: str, m=None):
                 label=f"reference {sym}" + ("" if same else f" ({s.label})"), gid=f"ref:{s.label}")
 
 
+# The paper's values: dash-dot-dot, a pattern no run line has (runs: "-", "--", "-.", ":"),
+# so that a band in a variant's colour is not read as that variant's dotted run.
+PAPER_DASHES = (0, (5, 1.5, 1, 1.5, 1, 1.5))
+
+
 def _paper_marks(ax, paper, horizontal=True):
     """The paper's reported values: +-value bands, lines at a value, or vertical times."""
     for p in paper or ():
@@ -48,12 +53,12 @@ def _paper_marks(ax, paper, horizontal=True):
             if p.get("shade", True):
                 ax.axhspan(-p["value"], p["value"], color=c, alpha=0.08, lw=0, gid="paper-band")
             for s in (-1, 1):
-                ax.axhline(s * p["value"], color=c, lw=1.0, ls=(0, (1, 1.5)), gid="paper-band",
+                ax.axhline(s * p["value"], color=c, lw=1.0, ls=PAPER_DASHES, gid="paper-band",
                            label=p["label"] if s == 1 else "_")
         elif p["kind"] == "hline":
-            ax.axhline(p["value"], color=c, lw=1.0, ls=(0, (1, 1.5)), label=p["label"], gid="paper-line")
+            ax.axhline(p["value"], color=c, lw=1.0, ls=PAPER_DASHES, label=p["label"], gid="paper-line")
         elif p["kind"] == "vline":
-            ax.axvline(p["value"], color=c, lw=1.0, ls=(0, (1, 1.5)), label=p["label"], gid="paper-line")
+            ax.axvline(p["value"], color=c, lw=1.0, ls=PAPER_DASHES, label=p["label"], gid="paper-line")
 
 
 def _signal_panel(ax, runs, col, m=None, err_of=None):
