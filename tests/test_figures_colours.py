@@ -93,31 +93,34 @@ def test_reproduce_5_2_k_hat_has_the_x1_baseline_of_fig8(robustness, tracking, t
     assert list(ink) == list(in8) == ["nndsc k,c x0.5", x1, "nndsc k,c x2", "nndsc k,c x3"]
 
 
-def _on_segments(line) -> int:
-    """Dashes drawn per cycle of a line's pattern (solid: 1)."""
+def _dashes(line) -> list:
+    """The on-lengths of a line's dash pattern, in line widths ([] for a solid line)."""
     _offset, seq = line._unscaled_dash_pattern        # matplotlib keeps no public getter for it
-    return 1 if not seq else len(seq) // 2
+    return list(seq or ())[0::2]
 
 
 def test_the_papers_values_are_never_drawn_like_a_run(robustness, tracking, tmp_path):
-    """The paper's bands and lines were dotted, in the colour of the run they belong to; a
-    variant in the fourth slot is dotted too (':'), so in Fig. 8 'nndsc k,c x3' and
-    'paper nndsc k,c x3' looked the same, in the plot and in the legend.  Every run style
-    draws at most two dashes per cycle ('-.'); the paper's marks draw three."""
+    """The paper's bands and lines are dotted, in the colour of the run they belong to; a
+    variant in the fourth slot was dotted too (':'), so in Fig. 8 'nndsc k,c x3' and
+    'paper nndsc k,c x3' looked the same, in the plot and in the legend (and a
+    dash-dot-dot paper mark would look like the third controller's dash-dot run).  Every
+    run line is solid or has a dash (an on-length of 3 widths or more); every paper mark
+    is dots only."""
     from wmrctl.experiments.paper_claims import CLAIMS
 
     done = {"5.1-tracking": (None, None, None, tracking), "5.2-robustness": (None, None, None, robustness)}
-    n_marks = 0
+    n_marks = n_runs = 0
     for job in reproduce_set.jobs(done, tmp_path, CLAIMS):
         for ax in F.figure_of(job).axes:
             for ln in ax.get_lines():
-                gid = ln.get_gid() or ""
+                gid, on = ln.get_gid() or "", _dashes(ln)
                 if gid.startswith("run:"):
-                    assert _on_segments(ln) <= 2, (job.stem.name, gid)
+                    n_runs += 1
+                    assert not on or max(on) >= 3, (job.stem.name, gid, on)
                 elif gid.startswith("paper-"):
                     n_marks += 1
-                    assert _on_segments(ln) == 3, (job.stem.name, gid)
-    assert n_marks >= 6          # Fig. 8's three bands (two lines each) at least
+                    assert on and max(on) <= 1.5, (job.stem.name, gid, on)
+    assert n_marks >= 6 and n_runs >= 4          # Fig. 8's three bands (two lines each), its four runs
 
 
 @pytest.mark.parametrize("order", ["as given", "reversed"])

@@ -110,7 +110,7 @@ def series(run, label: str | None = None) -> Series:
                   outcome=name, outcome_t=t)
 
 
-STYLES = ("-", "--", "-.", ":")
+STYLES = ("-", "--", "-.", (0, (5, 1.5, 1, 1.5, 1, 1.5)))   # solid, dashed, dash-dot, dash-dot-dot: none dotted like the paper's values
 
 
 def colour(s: Series, i: int = 0) -> str:
@@ -121,7 +121,7 @@ def colour(s: Series, i: int = 0) -> str:
     return CONTROLLER_COLOURS.get(s.controller, EXTRA_COLOURS[i % len(EXTRA_COLOURS)])
 
 
-def style(s: Series, i: int = 0) -> str:
+def style(s: Series, i: int = 0):
     """The run's line style: from its :attr:`Series.slot` when it has one, else from ``i``."""
     return STYLES[(i if s.slot is None else s.slot) % len(STYLES)]
 

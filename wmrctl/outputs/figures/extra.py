@@ -94,7 +94,7 @@ def k_hat(runs: list[Series], title: str, subtitle: str = "", k_nominal: float |
         ax.axhline(0.0, color="0.5", lw=0.6)
     ys = []
     for i, s in enumerate(runs):
-        ax.plot(s.ts["t"], s.ts["k_hat"], style(s, i), color=colour(s, i), lw=1.2, label=s.label, gid=f"run:{s.label}")
+        ax.plot(s.ts["t"], s.ts["k_hat"], ls=style(s, i), color=colour(s, i), lw=1.2, label=s.label, gid=f"run:{s.label}")
         ys.append(s.ts["k_hat"])
     include = (0.0,) + ((k_nominal,) if k_nominal else ())
     if k_bounds:
@@ -180,7 +180,7 @@ def inputs(runs: list[Series], title: str, subtitle: str = "", ss_start: float =
             ys = []
             for i, s in enumerate(runs):
                 sel = slice(None) if m is None else _window(s.ts, *m)
-                ax.plot(s.ts["t"][sel], s.ts[col][sel], style(s, i), color=colour(s, i), lw=1.0,
+                ax.plot(s.ts["t"][sel], s.ts[col][sel], ls=style(s, i), color=colour(s, i), lw=1.0,
                         label=s.label, gid=f"run:{s.label}")
                 ys.append(s.ts[col][sel])
             shown, oks = list(runs), [s.ok for s in runs]
@@ -219,7 +219,7 @@ def path(runs: list[Series], title: str, subtitle: str = "", reference=None):
         ys.append(reference[1])
     for i, s in enumerate(runs):
         x, y = s.ts["x"], s.ts["y"]
-        ax.plot(x, y, style(s, i), color=colour(s, i), lw=1.2, label=s.label, gid=f"run:{s.label}")
+        ax.plot(x, y, ls=style(s, i), color=colour(s, i), lw=1.2, label=s.label, gid=f"run:{s.label}")
         good = np.flatnonzero(np.isfinite(x) & np.isfinite(y))
         if good.size:
             ax.plot(x[good[0]], y[good[0]], "o", color=colour(s, i), ms=6, mfc="white", label="_start")

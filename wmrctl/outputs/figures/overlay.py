@@ -36,7 +36,7 @@ def overlay(runs: list[Series], signals, title: str, subtitle: str = "", fig=Non
         ys = []
         for s in have:
             i = runs.index(s)
-            ax.plot(s.ts["t"], s.ts[sig], style(s, i), color=colour(s, i), lw=1.1, label=s.label, gid=f"run:{s.label}")
+            ax.plot(s.ts["t"], s.ts[sig], ls=style(s, i), color=colour(s, i), lw=1.1, label=s.label, gid=f"run:{s.label}")
             ys.append(s.ts[sig])
         _finish(ax, have, ys, None, label(sig), include=include, xlabel=r == rows - 1)
     titles(fig, title, subtitle)

@@ -40,9 +40,9 @@ def _reference(ax, runs: list[Series], ref: str, sym: str, m=None):
                 label=f"reference {sym}" + ("" if same else f" ({s.label})"), gid=f"ref:{s.label}")
 
 
-# The paper's values: dash-dot-dot, a pattern no run line has (runs: "-", "--", "-.", ":"),
-# so that a band in a variant's colour is not read as that variant's dotted run.
-PAPER_DASHES = (0, (5, 1.5, 1, 1.5, 1, 1.5))
+# The paper's values: dotted, a pattern no run has (runs: common.STYLES, each solid or
+# with a dash), so that a band in a run's colour is not read as that run.
+PAPER_DASHES = (0, (1, 1.5))
 
 
 def _paper_marks(ax, paper, horizontal=True):
@@ -66,7 +66,7 @@ def _signal_panel(ax, runs, col, m=None, err_of=None):
     for i, s in enumerate(runs):
         sel = slice(None) if m is None else _window(s.ts, *m)
         y = s.ts[col] - s.ts[err_of] if err_of else s.ts[col]
-        ax.plot(s.ts["t"][sel], y[sel], style(s, i), color=colour(s, i), lw=1.2, label=s.label,
+        ax.plot(s.ts["t"][sel], y[sel], ls=style(s, i), color=colour(s, i), lw=1.2, label=s.label,
                 gid=f"run:{s.label}")
         ys.append(y[sel])
     return ys
