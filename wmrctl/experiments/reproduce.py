@@ -183,7 +183,7 @@ def _figures_and_html(folder: Path, done, formats, drawer, command, tm, where: t
     notes = [f"{what}: {'holds' if ok else 'does not hold'} ({ev})." for what, ok, ev in orderings(done)]
     write_html(folder, "Reproduction of Luo, Wu, Liu, Guan (2014), Section 5", figs, claims_table(done), notes,
                command or sys.argv, intro=f"Every number is measured by wmrctl on {where[0]}. {where[1]}".replace("`", "") + "Ratio = ours / paper. "
-               "Dashed lines and shaded bands in the figures are the paper's reported values.")
+               "Dotted lines and shaded bands in the figures are the paper's reported values (runs are solid or dashed).")
     tm.plot_s += time.perf_counter() - t0
 
 
