@@ -203,6 +203,25 @@ def test_paper_values_are_drawn_in_reproduce_figures(tracking, friction, tmp_pat
     assert xs == {1.2, 2.2}
 
 
+def test_fig10_steady_panel_shows_the_nn_controllers_on_a_symmetric_log_scale(friction, tracking, tmp_path):
+    """Under friction DSC's steady heading error is about ten times NNDSC's and forty
+    times NNDSC-obs's: on DSC's linear scale the two NN curves were one flat line.  The
+    steady-state panel of Fig. 10 is symmetric-log, its linear part no wider than the
+    smallest run's swing; Fig. 7 (errors within a decade) stays linear."""
+    cfg, runs = friction
+    fig = F.figure_of(_job(F.compare(runs, tmp_path, cfg.name), "fig10_heading_error_friction"))
+    steady = fig.axes[2]
+    assert steady.get_yscale() == "symlog"
+    amps = {r.label: float(np.nanmax(np.abs((r.ts["phi"] - r.ts["phi_ref"])[r.ts["t"] >= r.scenario.metrics.steady_state_start])))
+            for r in runs}
+    assert amps["dsc"] > 10 * amps["nndsc-obs"]                       # what makes the log scale needed
+    assert steady.yaxis.get_transform().linthresh <= min(amps.values())
+    assert all(ax.get_yscale() == "linear" for ax in fig.axes[:2])
+    cfg7, runs7 = tracking
+    fig7 = F.figure_of(_job(F.compare(runs7, tmp_path / "t", cfg7.name), "fig7_heading_error"))
+    assert all(ax.get_yscale() == "linear" for ax in fig7.axes)
+
+
 def _table(xs, ys, ctrls=("dsc", "nndsc")):
     rows = []
     for c_i, c in enumerate(ctrls):

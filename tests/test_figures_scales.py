@@ -275,3 +275,22 @@ def test_a_blow_up_longer_than_a_quarter_of_the_run_is_cut_too():
     lo, hi = ax.get_ylim()
     before = u[t < 0.5]
     assert lo <= before.min() and before.max() <= hi and hi - lo <= 2 * np.ptp(before), (lo, hi)
+
+
+@pytest.mark.parametrize("amps, oks, expect", [
+    ([0.047, 0.0042, 0.0012], [True] * 3, 1e-3),       # Fig. 10 under friction: DSC, NNDSC, NNDSC-obs
+    ([0.0024, 0.0011], [True] * 2, None),              # Fig. 7: within a decade, linear
+    ([0.008, 0.008, 1e-9], [True] * 3, None),          # Fig. 6: DSC's exact cancellation is the 0 it is
+    ([500.0, 0.004, 0.0012], [False, True, True], None),   # a run that is not ok sets no scale
+    ([0.01], [True], None),                             # one run
+    ([0.01, 0.0], [True] * 2, None),                    # a run that is exactly 0
+])
+def test_a_symmetric_log_scale_only_where_a_run_would_be_squeezed_flat(amps, oks, expect):
+    """Amplitudes between 0.1 % and 10 % of the largest ok one are unreadable on a linear
+    scale; the threshold is the power of ten at or below the smallest of them."""
+    from wmrctl.outputs.figures.scales import symlog_threshold
+
+    t = np.linspace(0.0, 20.0, 401)
+    arrays = [a * np.sin(t) / np.abs(np.sin(t)).max() for a in amps]
+    got = symlog_threshold(arrays, oks)
+    assert got == (None if expect is None else pytest.approx(expect, rel=1e-12))

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .scales import symlog_threshold
 from .common import (panel_title, OUTCOME_COLOUR, REF_COLOUR, STYLES, Series, colour, label, legend_above,
                      robust_ylim, style, titles)
 from .layouts import figure_for, layout
@@ -149,6 +150,12 @@ def error(runs: list[Series], col: str, ref: str, title: str, subtitle: str = ""
             include += [p["value"] for p in paper if p["kind"] == "hline"]
         ys = _signal_panel(ax, runs, col, m, err_of=ref)
         _finish(ax, runs, ys, m, f"{sym} $-$ {esym} ({unit}", include=include)   # each panel its own y scale
+        lt = symlog_threshold(ys, [s.ok for s in runs]) if panel == "steady" else None
+        if lt is not None:             # amplitudes decades apart: each run at its own size
+            lim = ax.get_ylim()
+            ax.set_yscale("symlog", linthresh=lt, linscale=0.5)
+            ax.set_ylim(*lim)
+            name += ", symmetric log scale"
         panel_title(ax, name)
     titles(fig, title, subtitle)
     legend_above(fig, axes, y=0.875, ncol=4)

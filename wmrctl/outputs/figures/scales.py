@@ -110,6 +110,32 @@ def robust_ylim(ax, arrays, ok_flags, pad: float = 0.08, include=()) -> None:
     ax.set_ylim(a - pad * span, b + pad * span)
 
 
+SQUEEZED = (1e-3, 0.1)   # amplitudes, as fractions of the largest, drawn too small to read on a linear scale
+
+
+def symlog_threshold(arrays, ok_flags) -> float | None:
+    r"""The linear threshold of a symmetric log scale for a panel where an ok run's
+    amplitude (max :math:`|y|`) lies between 0.1 % and 10 % of the largest one (a flat
+    line near 0 on a linear scale, though it is not 0), else None: the power of ten at
+    or below the smallest such amplitude.  Under friction DSC's heading error is 10 to
+    40 times NNDSC's and NNDSC-obs's, which could not be told apart.  A run below 0.1 %
+    (DSC's velocity error of 1e-9 m/s, its exact cancellation) is drawn as the 0 it is,
+    and leaves the scale linear."""
+    amps = []
+    for y, ok in zip(arrays, ok_flags):
+        y = np.abs(np.asarray(y, float))
+        y = y[np.isfinite(y)]
+        if ok and y.size and y.max() > 0:
+            amps.append(float(y.max()))
+    if len(amps) < 2:
+        return None
+    top = max(amps)
+    squeezed = [a for a in amps if SQUEEZED[0] * top < a < SQUEEZED[1] * top]
+    if not squeezed:
+        return None
+    return float(10.0 ** np.floor(np.log10(min(squeezed))))
+
+
 def off_scale_time(t: np.ndarray, y: np.ndarray, ylim) -> float | None:
     """The first time at which ``y`` lies outside ``ylim`` (its samples that are finite),
     None when it never does."""
