@@ -107,3 +107,14 @@ def test_a_scale_that_reads_like_per_cent_is_warned(field, value, warned):
     assert bool(w) == warned
     if warned:
         assert f"plant.{field} = {value:g}" in w[0] and f"plant.{field}: 2" in w[0]
+
+
+def test_a_loop_gain_made_by_k_hat0_and_eps_names_them():
+    """k_hat(0) = 0.05 with eps = 1e-4 makes NNDSC's loop gain 2 x 0.05 / (0.0025 + 0.0001)
+    = 38.5 on a nominal plant: the warning must say where the 770 1/s comes from."""
+    ct = {"type": "nndsc", "k_hat0": 0.05, "eps": 1e-4, "k_projection": {"enabled": False}}
+    sc = scenario(controller=ct, simulation={"duration": 6.0})
+    kappa = sc.plant.k_nominal * 0.05 / (0.05**2 + 1e-4)
+    assert prerun.loop_gain(sc) == pytest.approx(kappa, rel=1e-12)
+    (w,) = prerun.step_warnings(sc)
+    assert f"= {kappa:.3g}" in w and "controller.k_hat0" in w and "controller.eps" in w

@@ -34,8 +34,14 @@ def loop_gain(sc: Scenario) -> float:
 
 
 def _via(sc: Scenario) -> str:
-    pl = sc.plant
-    return "" if pl.k_scale == 1.0 else f", through the true drive gain: plant.k_scale = {pl.k_scale:g}"
+    """What makes the loop gain, when it is not 1 (within 5 %)."""
+    kappa, pl = loop_gain(sc), sc.plant
+    if abs(kappa - 1.0) <= 0.05:
+        return ""
+    if not isinstance(sc.controller, NNDSC):
+        return f", through the true drive gain: plant.k_scale = {pl.k_scale:g}"
+    return (f", times the loop gain k_true k_hat(0)/(k_hat(0)^2 + eps) = {kappa:.3g}: plant.k_scale = {pl.k_scale:g}, "
+            f"controller.k_hat0 and controller.eps")
 
 
 def controller_rates(sc: Scenario) -> dict[str, float]:
