@@ -200,6 +200,10 @@ def test_unknown_keys_are_never_suggested_as_themselves():
     ("plant: {k1: 3}\n", "<input>:1: plant.k1: not a field of plant; it is a field of controller: controller.k1 (or did you mean 'k'?)"),
     ("controller: {type: dsc, kk1: 3}\n", "<input>:1: controller.kk1: unknown key; did you mean 'k1'?"),
     ("simulation: {dtt: 0.1}\n", "<input>:1: simulation.dtt: unknown key; did you mean 'dt'?"),
+    # a numbered key one past the section's last: too short for a close match, so its kin are named
+    ("controller: {type: nndsc, m4: 0.1}\n", "<input>:1: controller.m4: unknown key; the section has m1, m2, m3"),
+    ("controller: {type: dsc, k4: 3}\n", "<input>:1: controller.k4: unknown key; the section has k1, k2, k3"),
+    ("controller: {type: dsc, x4: 3}\n", "<input>:1: controller.x4: unknown key"),
 ])
 def test_unknown_key_suggestions_come_from_its_section(text, expected):
     assert _errors(text) == [expected]

@@ -134,7 +134,7 @@ def unknown_key(root: type[BaseModel], data, loc: tuple, doc=None) -> str:
                     "(choose one of them as type, or remove the key)")
         names = [n for n in model.model_fields if n != key]
     guess = difflib.get_close_matches(str(key), names, n=1, cutoff=0.6)
-    mean = f"did you mean '{guess[0]}'?" if guess else ""
+    mean = f"did you mean '{guess[0]}'?" if guess else _numbered(str(key), names)
     own = dotted(loc, data).replace("[", ".[")
     places = [(p, t) for p, t in homes(root, key) if not _same_place(p, own)] if model is not None else []
     if not places:
@@ -148,6 +148,14 @@ def unknown_key(root: type[BaseModel], data, loc: tuple, doc=None) -> str:
     where_ = f"not a field of {sec}" if loc[:-1] else "not a top-level field"
     also = f"; also {', '.join(shown_places[1:])}" if len(shown_places) > 1 else ""
     return f"{where_}; it is a field of {parent}: {shown_places[0]}{also}" + (f" (or did you mean '{guess[0]}'?)" if guess else "")
+
+
+def _numbered(key: str, names) -> str:
+    """For a numbered key the section lacks (``m4``, ``k5``: too short for a close match),
+    the section's fields of the same name and another number."""
+    m = re.fullmatch(r"([A-Za-z_]+?)(\d+)", key)
+    kin = sorted(n for n in names if m and re.fullmatch(re.escape(m.group(1)) + r"\d+", n))
+    return f"the section has {', '.join(kin)}" if kin else ""
 
 
 def _same_place(path: str, own: str) -> bool:
