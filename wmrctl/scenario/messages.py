@@ -22,7 +22,7 @@ from pydantic import BaseModel, ValidationError
 
 from . import accepts, guards
 from .base import CrossFieldError
-from .sections import _all_fields, _choices, _tag, homes, section  # noqa: F401 (_choices, _tag: tests)
+from .sections import _all_fields, _choices, _numbered, _same_place, _tag, homes, section  # noqa: F401 (_choices, _tag: tests)
 
 
 def where(path: Path | None, line: int | None, col: int | None = None) -> str:
@@ -148,19 +148,6 @@ def unknown_key(root: type[BaseModel], data, loc: tuple, doc=None) -> str:
     where_ = f"not a field of {sec}" if loc[:-1] else "not a top-level field"
     also = f"; also {', '.join(shown_places[1:])}" if len(shown_places) > 1 else ""
     return f"{where_}; it is a field of {parent}: {shown_places[0]}{also}" + (f" (or did you mean '{guess[0]}'?)" if guess else "")
-
-
-def _numbered(key: str, names) -> str:
-    """For a numbered key the section lacks (``m4``, ``k5``: too short for a close match),
-    the section's fields of the same name and another number."""
-    m = re.fullmatch(r"([A-Za-z_]+?)(\d+)", key)
-    kin = sorted(n for n in names if m and re.fullmatch(re.escape(m.group(1)) + r"\d+", n))
-    return f"the section has {', '.join(kin)}" if kin else ""
-
-
-def _same_place(path: str, own: str) -> bool:
-    """``disturbances[i].Fc`` is the place of ``disturbances.[0].Fc``."""
-    return re.sub(r"\[\d+\]", "[i]", own).replace(".[", "[") == path
 
 
 _KINDS = {bool: "a boolean", int: "an integer", float: "a number"}

@@ -5,6 +5,7 @@ that name lives (``freeze_adaptation`` written under ``controller`` is a field o
 """
 from __future__ import annotations
 
+import re
 import typing
 
 from pydantic import BaseModel
@@ -113,3 +114,16 @@ def homes(root: type[BaseModel], key: str) -> list[tuple[str, list[str]]]:
 
     walk(root, "", frozenset())
     return sorted(found.items(), key=lambda kv: (kv[0].count(".") + kv[0].count("["), kv[0]))
+
+
+def _numbered(key: str, names) -> str:
+    """For a numbered key the section lacks (``m4``, ``k5``: too short for a close match),
+    the section's fields of the same name and another number."""
+    m = re.fullmatch(r"([A-Za-z_]+?)(\d+)", key)
+    kin = sorted(n for n in names if m and re.fullmatch(re.escape(m.group(1)) + r"\d+", n))
+    return f"the section has {', '.join(kin)}" if kin else ""
+
+
+def _same_place(path: str, own: str) -> bool:
+    """``disturbances[i].Fc`` is the place of ``disturbances.[0].Fc``."""
+    return re.sub(r"\[\d+\]", "[i]", own).replace(".[", "[") == path
