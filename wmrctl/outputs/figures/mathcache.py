@@ -12,7 +12,7 @@ glyphs (matplotlib drops its own font cache in a forked child for that reason). 
 child therefore keeps the parsed layout (boxes, glyph indices, offsets: plain numbers) and
 swaps each glyph's font for its own ``get_font`` of the same file, opened in the child, on
 first use.  The glyphs are drawn from the same file at the same size, so the pixels are
-the same bytes (``tests/test_figures_fork.py``).
+the same bytes (``tests/test_mathcache.py``).
 """
 from __future__ import annotations
 
