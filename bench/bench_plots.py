@@ -7,7 +7,8 @@ kernel cache.  Targets (issue 14): ratio <= 1.3, reproduce <= 3 s on 2 cores.
 Prints min and median of each; on a shared machine compare the ratios of one run.
 
 It then measures, in this process, what drawing costs: the CPU time to draw and save the
-simulate figure set (every figure of ``configs/example.yaml``), the part the drawing
+simulate figure set (every figure of ``configs/example.yaml``; and with matplotlib's own
+text rendering, without figures/glyphcache.py's bitmaps), the part the drawing
 workers do ahead (the blank figures of its layouts, built while the command simulates),
 the part left after the hand-over (drawn in a process forked after the blank figures are
 built, as the sibling worker draws it, with per-process caches dropped), and matplotlib's own floor on this machine, the cost
@@ -100,7 +101,7 @@ def floor(cfg: str, base: float, plots: float) -> None:
     from wmrctl.engine.runner import run_scenarios
     from wmrctl.experiments.simulate import measure
     from wmrctl.outputs import figures as F
-    from wmrctl.outputs.figures import extra, layouts, mathcache, paper
+    from wmrctl.outputs.figures import extra, glyphcache, layouts, mathcache, paper
     from wmrctl.outputs.figures.worker import _warm
     from wmrctl.outputs.figures.common import label, save
     from wmrctl.scenario.loader import load
@@ -113,14 +114,17 @@ def floor(cfg: str, base: float, plots: float) -> None:
         jobs = F.standard([run], Path(out), run.scenario.name)
         n_axes = sum(len(F.figure_of(j).axes) for j in jobs)
         set_cpu = _cpu(lambda: [F.draw_one(j) for j in jobs])
+        with _stock_text():
+            stock_cpu = _cpu(lambda: [F.draw_one(j) for j in jobs])
         ahead = _cpu(lambda: (layouts.prebuild(keys), layouts._STOCK.clear()))
 
         def after():
             """As a sibling worker draws: forked after the leader's warm-up (which parses the
             time label only) and the blank figures, so it starts with matplotlib's font
-            cache dropped and the parse cache of that warm-up (mathcache: adopted with
-            fonts of its own); the CPU time comes back through a pipe."""
+            cache dropped and the parse cache and glyph bitmaps of that warm-up (mathcache:
+            adopted with fonts of its own; glyphcache); the CPU time comes back through a pipe."""
             mathcache._SHARED.clear()
+            glyphcache.clear()
             _warm()
             layouts.prebuild(keys)
             r, w = os.pipe()
@@ -156,6 +160,8 @@ def floor(cfg: str, base: float, plots: float) -> None:
     per_fig = c1 - per_axes
     fl = len(jobs) * per_fig + n_axes * per_axes
     print(f"figure set of simulate   {len(jobs)} figures, {n_axes} axes: {set_cpu:.2f} s CPU to draw and save (warm)")
+    print(f"  text as matplotlib     {stock_cpu:.2f} s CPU for the same set with each glyph rendered every time "
+          "(figures/glyphcache.py off; the same bytes)")
     print(f"  built ahead            {ahead:.2f} s CPU (blank figures and their ticks, while the command simulates)")
     print(f"  left after hand-over   {left:.2f} s CPU, {left / 2:.2f} s on each of 2 workers at best")
     print(f"matplotlib floor here    {per_fig * 1e3:.0f} ms per figure + {per_axes * 1e3:.0f} ms per axes "
@@ -165,6 +171,15 @@ def floor(cfg: str, base: float, plots: float) -> None:
           f"Pillow {pil:.3f} s, {pil_b / 1e3:.0f} kB (its adaptive filters, zlib 1); same pixels")
     print(f"smallest ratio possible  (no-plots + left / 2 workers) / no-plots = {(base + left / 2) / base:.2f}"
           f"   (measured {plots / base:.2f})")
+
+
+def _stock_text():
+    """A context in which figures draw their text with matplotlib's own renderer."""
+    from unittest import mock
+
+    from wmrctl.outputs.figures import glyphcache
+
+    return mock.patch.object(glyphcache, "install", lambda renderer: None)
 
 
 def _png_encoders(figs):

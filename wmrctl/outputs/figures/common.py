@@ -218,9 +218,12 @@ def legend_above(fig, axes, y: float = 0.885, ncol: int | None = None) -> None:
 def share_mathtext(canvas) -> None:
     """Give ``canvas``'s Agg renderer this process's one mathtext parse cache
     (:mod:`.mathcache`, kept across a fork with the child's own fonts)."""
+    from . import glyphcache
     from .mathcache import share
 
-    share(canvas.get_renderer())
+    renderer = canvas.get_renderer()
+    share(renderer)
+    glyphcache.install(renderer)
 
 
 def _write_png(canvas, path: Path) -> None:
