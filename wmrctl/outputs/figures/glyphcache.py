@@ -33,11 +33,17 @@ import os
 from types import MethodType
 
 import numpy as np
+from matplotlib import font_manager, rcParams
+from matplotlib.backends.backend_agg import RendererAgg, get_hinting_flag
+from matplotlib.ft2font import FT2Font, RenderMode
+
+# (only the drawing processes import this module: common.share_mathtext imports it)
 
 _BITMAPS: dict = {}          # glyph key -> (bitmap, left, top) rendered at the fractional pen offset
 _LAYOUTS: dict = {}          # (text, font files, size, dpi, flags, ...) -> glyph tuples (with FT2Font objects)
 _EXTENTS: dict = {}          # (text, font files, size, dpi, flags, kerning) -> (width, height, descent)
 _HEIGHTS: dict = {}          # (font files, size, dpi, flags, kerning) -> (ascent, descent, line gap)
+_FONT_KEYS: dict = {}        # (font properties, dpi, font settings) -> that key of theirs
 LIMIT = 100_000              # entries per cache; a full cache starts again (a long sweep draws many figures)
 
 
@@ -56,6 +62,7 @@ def clear() -> None:
     _LAYOUTS.clear()
     _EXTENTS.clear()
     _HEIGHTS.clear()
+    _FONT_KEYS.clear()
 
 
 def stats() -> dict:
@@ -70,22 +77,30 @@ def _put(cache: dict, key, value):
     return value
 
 
+_FONT_RC = ("font.family", "font.sans-serif", "font.serif", "font.monospace", "font.cursive", "font.fantasy",
+            "text.kerning_factor", "text.hinting")
+
+
+def _frozen(v):
+    return tuple(v) if isinstance(v, list) else v
+
+
 def _font_key(prop, dpi):
     """What a plain-text layout depends on besides the text: the font files the
-    properties resolve to now (rcParams' font lists included), the size, the resolution,
-    the hinting flags and the kerning factor."""
-    from matplotlib import rcParams
-    from matplotlib.backends.backend_agg import get_hinting_flag
-    from matplotlib.font_manager import fontManager
-
-    return (tuple(fontManager._find_fonts_by_props(prop)), prop.get_size_in_points(), dpi, get_hinting_flag(),
-            rcParams["text.kerning_factor"])
+    properties resolve to now (through rcParams' font lists and the font manager's
+    fonts), the size, the resolution, the hinting flags and the kerning factor.  The
+    files are looked up once per properties and settings."""
+    fm = font_manager.fontManager
+    memo = (prop.copy(), dpi, tuple(_frozen(rcParams[k]) for k in _FONT_RC), id(fm), len(fm.ttflist))
+    key = _FONT_KEYS.get(memo)
+    if key is None:
+        key = _put(_FONT_KEYS, memo, (tuple(fm._find_fonts_by_props(prop)), prop.get_size_in_points(), dpi,
+                                      get_hinting_flag(), rcParams["text.kerning_factor"]))
+    return key
 
 
 def _draw_glyphs(self, gc, x, y, angle, glyphs, boxes):
     """:meth:`RendererAgg._draw_text_glyphs_and_boxes` with each glyph's bitmap cached."""
-    from matplotlib.backends.backend_agg import RendererAgg, get_hinting_flag
-    from matplotlib.ft2font import RenderMode
 
     cos = math.cos(math.radians(angle))
     sin = math.sin(math.radians(angle))
@@ -129,8 +144,6 @@ def _draw_text(self, gc, x, y, s, prop, angle, ismath=False, mtext=None):
     except TypeError:                  # a language given as a list: not a key; laid out each time
         key, glyphs = None, None
     if glyphs is None:
-        from matplotlib.backends.backend_agg import get_hinting_flag
-
         font = self._prepare_font(prop)
         size = prop.get_size_in_points()
         glyphs = tuple((item.ft_object, size, item.glyph_index, 0, 1, item.x, item.y)
@@ -142,8 +155,6 @@ def _draw_text(self, gc, x, y, s, prop, angle, ismath=False, mtext=None):
 
 def _extent(self, s, prop, ismath):
     """:meth:`RendererAgg.get_text_width_height_descent`, cached for plain text."""
-    from matplotlib.backends.backend_agg import RendererAgg
-
     if ismath is not False:
         return RendererAgg.get_text_width_height_descent(self, s, prop, ismath)
     key = (s, _font_key(prop, self.dpi))
@@ -162,9 +173,7 @@ def _heights(self, prop):
     key = _font_key(prop, self.dpi)
     hit = _HEIGHTS.get(key)
     if hit is None:
-        from matplotlib.font_manager import fontManager, get_font
-
-        font = get_font(fontManager._find_fonts_by_props(prop))
+        font = font_manager.get_font(font_manager.fontManager._find_fonts_by_props(prop))
         hit = (None, None, None)
         for table_name, gap, ascent, descent in (("OS/2", "sTypoLineGap", "sTypoAscender", "sTypoDescender"),
                                                  ("hhea", "lineGap", "ascent", "descent")):
@@ -180,13 +189,10 @@ def _heights(self, prop):
 
 def supported() -> bool:
     """Whether this matplotlib draws text glyph by glyph (3.11 and later)."""
-    from matplotlib.backends.backend_agg import RendererAgg
-    from matplotlib.font_manager import fontManager
-    from matplotlib.ft2font import FT2Font
 
     return (all(hasattr(RendererAgg, a) for a in ("_draw_text_glyphs_and_boxes", "_prepare_font"))
             and all(hasattr(FT2Font, a) for a in ("_render_glyph", "_set_transform", "_layout"))
-            and hasattr(fontManager, "_find_fonts_by_props"))
+            and hasattr(font_manager.fontManager, "_find_fonts_by_props"))
 
 
 def install(renderer) -> None:
@@ -194,8 +200,6 @@ def install(renderer) -> None:
     this matplotlib draws text otherwise, leave it as it is."""
     if not supported():
         return
-    from matplotlib.backends.backend_agg import RendererAgg
-
     renderer._draw_text_glyphs_and_boxes = MethodType(_draw_glyphs, renderer)
     renderer.draw_text = MethodType(_draw_text, renderer)
     renderer.get_text_width_height_descent = MethodType(_extent, renderer)
