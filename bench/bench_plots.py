@@ -113,9 +113,14 @@ def floor(cfg: str, base: float, plots: float) -> None:
     with tempfile.TemporaryDirectory() as out:
         jobs = F.standard([run], Path(out), run.scenario.name)
         n_axes = sum(len(F.figure_of(j).axes) for j in jobs)
-        set_cpu = _cpu(lambda: [F.draw_one(j) for j in jobs])
-        with _stock_text():
-            stock_cpu = _cpu(lambda: [F.draw_one(j) for j in jobs])
+        draw_set = lambda: [F.draw_one(j) for j in jobs]  # noqa: E731
+        ours, stock = [], []
+        for _ in range(7):            # interleaved pairs: the host's speed drifts between them
+            ours.append(_cpu(draw_set, 1))
+            with _stock_text():
+                stock.append(_cpu(draw_set, 1))
+        set_cpu, stock_cpu = min(ours), min(stock)
+        text_ratio = statistics.median(a / b for a, b in zip(ours, stock))
         ahead = _cpu(lambda: (layouts.prebuild(keys), layouts._STOCK.clear()))
 
         def after():
@@ -161,7 +166,8 @@ def floor(cfg: str, base: float, plots: float) -> None:
     fl = len(jobs) * per_fig + n_axes * per_axes
     print(f"figure set of simulate   {len(jobs)} figures, {n_axes} axes: {set_cpu:.2f} s CPU to draw and save (warm)")
     print(f"  text as matplotlib     {stock_cpu:.2f} s CPU for the same set with each glyph rendered every time "
-          "(figures/glyphcache.py off; the same bytes)")
+          f"(figures/glyphcache.py off; the same bytes); with the caches {text_ratio:.2f} of that, median of 7 "
+          "interleaved pairs")
     print(f"  built ahead            {ahead:.2f} s CPU (blank figures and their ticks, while the command simulates)")
     print(f"  left after hand-over   {left:.2f} s CPU, {left / 2:.2f} s on each of 2 workers at best")
     print(f"matplotlib floor here    {per_fig * 1e3:.0f} ms per figure + {per_axes * 1e3:.0f} ms per axes "

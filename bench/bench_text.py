@@ -1,0 +1,93 @@
+"""What the glyph cache (wmrctl/outputs/figures/glyphcache.py) saves a drawing worker, in
+instructions executed, which do not drift with the host's speed as CPU seconds do.
+
+    python bench/bench_text.py            # needs valgrind (cachegrind); about 3 minutes on 2 cores
+
+For each of the two drawing workers' shares of the simulate figure set of
+``configs/example.yaml`` (as ``pool.share`` splits it), a fresh process warms matplotlib
+and builds the blank figures as the leader does, then draws its share; the same process
+without drawing is the baseline, so the difference is the drawing after the hand-over
+(caches cold but for the warm-up, as in a worker).  Each is run with the caches and with
+matplotlib's own text rendering (``glyphcache.install`` made a no-op); the figures are
+the same bytes either way (tests/test_glyphcache.py).  The instruction counts are
+cachegrind's "I refs" of the whole process.
+"""
+from __future__ import annotations
+
+import pickle
+import platform
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+from concurrent.futures import ThreadPoolExecutor
+from datetime import datetime
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+CHILD = r"""
+import pickle, sys
+import matplotlib
+matplotlib.use("Agg")
+from wmrctl.outputs import figures as F
+from wmrctl.outputs.figures import extra, glyphcache, layouts, paper
+from wmrctl.outputs.figures.pool import share
+from wmrctl.outputs.figures.worker import _warm
+mode, draw, part, jobs_file = sys.argv[1], sys.argv[2] == "draw", int(sys.argv[3]), sys.argv[4]
+if mode == "stock":
+    glyphcache.install = lambda renderer: None
+jobs = pickle.load(open(jobs_file, "rb"))
+_warm()
+layouts.prebuild(paper.LAYOUTS + extra.LAYOUTS)
+if draw:
+    for k in share(jobs, 2)[part]:
+        F.draw_one(jobs[k])
+"""
+
+
+def jobs_file(out: Path) -> Path:
+    """The figure jobs of one simulate run, pickled (the child processes do not load the
+    engine: under valgrind its kernels would be compiled again)."""
+    from wmrctl.engine.runner import run_scenarios
+    from wmrctl.experiments.simulate import measure
+    from wmrctl.outputs import figures as F
+    from wmrctl.scenario.loader import load
+    from wmrctl.scenario.schema import Scenario
+
+    run = run_scenarios([load(ROOT / "configs" / "example.yaml", Scenario, None)])[0]
+    measure([run])
+    (out / "figs").mkdir()
+    jobs = F.standard([run], out / "figs", run.scenario.name)
+    path = out / "jobs.pkl"
+    path.write_bytes(pickle.dumps(jobs))
+    return path
+
+
+def instructions(args: list[str]) -> int:
+    p = subprocess.run(["valgrind", "--tool=cachegrind", "--cache-sim=no", "--cachegrind-out-file=/dev/null",
+                        sys.executable, "-c", CHILD, *args], capture_output=True, text=True, cwd=ROOT, check=True)
+    return int(re.search(r"I\s+refs:\s+([\d,]+)", p.stderr).group(1).replace(",", ""))
+
+
+def main() -> None:
+    if shutil.which("valgrind") is None:
+        sys.exit("bench_text.py needs valgrind (cachegrind)")
+    import matplotlib
+
+    with tempfile.TemporaryDirectory() as out:
+        jf = str(jobs_file(Path(out)))
+        runs = [(mode, draw, part) for part in (0, 1) for mode in ("cached", "stock") for draw in ("nodraw", "draw")]
+        with ThreadPoolExecutor(2) as pool:
+            counts = dict(zip(runs, pool.map(lambda r: instructions([r[0], r[1], str(r[2]), jf]), runs)))
+    print(f"# bench_text  {datetime.now():%Y-%m-%d %H:%M}  python {platform.python_version()}, "
+          f"matplotlib {matplotlib.__version__}; instructions (cachegrind I refs), not seconds")
+    for part in (0, 1):
+        d = {m: counts[(m, "draw", part)] - counts[(m, "nodraw", part)] for m in ("cached", "stock")}
+        print(f"worker {part} share: drawing {d['cached'] / 1e9:.3f} G instructions with the glyph cache, "
+              f"{d['stock'] / 1e9:.3f} G with matplotlib's text rendering: ratio {d['cached'] / d['stock']:.3f}")
+
+
+if __name__ == "__main__":
+    main()
