@@ -83,6 +83,36 @@ def test_the_bounds_apply_only_after_the_settling_window():
     assert v.outcome == "ok"
 
 
+@pytest.mark.parametrize("windows, n, back", [
+    ([(6.0, 8.0)], 1, 8.0),                      # one excursion, over by t = 8 s: back from the sample at 8 s
+    ([(6.0, 8.0), (9.0, 9.5)], 2, 9.5),          # two: back after the second
+    ([(6.0, 8.0), (15.0, 99.0)], 2, None),       # the second lasts to the end
+])
+def test_a_run_back_within_the_bounds_is_still_lost_tracking_and_says_when_it_came_back(windows, n, back):
+    """e_phi = 0.8 rad on the open windows (a, b), 0 elsewhere; on the 0.01-s grid the
+    last sample out of a window (a, b) is b - 0.01, so the run is back from b."""
+    bump = lambda t: sum(np.where((t > a + 1e-9) & (t < b - 1e-9), 0.8, 0.0) for a, b in windows)  # noqa: E731
+    v = oc.classify(trajectory(e_phi=bump), **LIMITS)
+    assert v.outcome == "lost_tracking" and v.t == pytest.approx(6.01)
+    assert "largest |e_phi| 0.8 rad at t = " in v.reason
+    assert f"; {n} excursion{'s' if n > 1 else ''}, " in v.reason
+    if back is None:
+        assert v.reason.endswith("still out of the bounds at the end, t = 20 s)")
+    else:
+        assert v.reason.endswith(f"back within the bounds from t = {back:g} s to the end)")
+
+
+def test_the_largest_error_is_named_with_its_time_for_each_quantity_out():
+    """e_v = 0.1 (t - 8.003) grows to its largest at the last sample, 1.1997 m/s at 20 s;
+    e_phi is out (0.7 rad) only on (12, 13)."""
+    ts = trajectory(e_v=lambda t: 0.1 * np.maximum(t - 8.003, 0.0),
+                    e_phi=lambda t: np.where((t > 12.0) & (t < 13.0), 0.7, 0.0))
+    v = oc.classify(ts, **LIMITS)
+    assert v.reason.startswith("|e_phi| = 0.7 > 0.5 rad at t = 12.01 s (")     # e_v crosses 0.5 only at 13.003
+    assert "(largest |e_v| 1.2 m/s at t = 20 s, largest |e_phi| 0.7 rad at t = " in v.reason
+    assert v.reason.endswith("still out of the bounds at the end, t = 20 s)")
+
+
 def test_an_error_equal_to_the_bound_has_not_left_it():
     ts = trajectory()
     ts["phi_ref"][:] = 0.0

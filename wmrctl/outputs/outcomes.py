@@ -20,7 +20,10 @@ which the condition holds; for ``diverged``, the engine's step time):
 
     at any sample with ``t >= metrics.steady_state_start`` (after the settling window);
     b_v = ``metrics.tracking_bound_v`` (m/s), q = ``metrics.tracking_bound_v_fraction``
-    and max |v_d| over that window (b_v alone when q max |v_d| = 0).
+    and max |v_d| over that window (b_v alone when q max |v_d| = 0).  A run that
+    comes back within the bounds is still ``lost_tracking``: its reason says the largest
+    error, how many excursions there were and from when it was back within the bounds
+    (or that it was still out at the end).
 ``ok``
     none of the above.
 
@@ -73,6 +76,25 @@ def first_time(t: np.ndarray, condition: np.ndarray) -> float:
     """Time of the first sample where ``condition`` holds; NaN if it never does."""
     hit = np.flatnonzero(condition)
     return float(t[hit[0]]) if hit.size else math.nan
+
+
+def _excursions(t, out, e_v, e_phi, out_v, out_phi) -> str:
+    """What followed the loss of tracking: the largest error of each quantity that left
+    its bound (with its time), how many separate excursions there were, and whether the
+    run was back within the bounds at its end (from which sample) or still out."""
+    worst = []
+    for name, unit, e, o in (("e_v", "m/s", e_v, out_v), ("e_phi", "rad", e_phi, out_phi)):
+        if o.any():
+            k = int(np.flatnonzero(o)[np.nanargmax(e[o])]) if np.isfinite(e[o]).any() else int(np.flatnonzero(o)[0])
+            worst.append(f"largest |{name}| {e[k]:.4g} {unit} at t = {t[k]:.6g} s")
+    idx = np.flatnonzero(out)
+    n = 1 + int(np.count_nonzero(np.diff(idx) > 1))     # runs of consecutive samples out of the bounds
+    times = f"{n} excursions" if n > 1 else "1 excursion"
+    if idx[-1] == len(t) - 1:
+        end = f"still out of the bounds at the end, t = {t[-1]:.6g} s"
+    else:
+        end = f"back within the bounds from t = {t[idx[-1] + 1]:.6g} s to the end"
+    return ", ".join(worst) + f"; {times}, {end}"
 
 
 def limits(scenario) -> dict:
@@ -145,7 +167,7 @@ def classify(ts: dict[str, np.ndarray], *, steady_state_start: float, tracking_b
         i = int(np.searchsorted(t, t_lost))
         what = (f"|e_v| = {e_v[i]:.4g} > {bound_v:.4g} m/s" if out_v[i]
                 else f"|e_phi| = {e_phi[i]:.4g} > {tracking_bound_phi:g} rad")
-        texts[LOST_TRACKING] = f"{what} at t = {t_lost:.6g} s"
+        texts[LOST_TRACKING] = f"{what} at t = {t_lost:.6g} s (" + _excursions(t, out_v | out_phi, e_v, e_phi, out_v, out_phi) + ")"
 
     held = [name for name in PRECEDENCE if not math.isnan(events[name])]
     if not held:
