@@ -148,6 +148,7 @@ def test_tune_improves_on_the_base_and_its_best_file_reruns_exactly(tmp_path):
     m = json.loads((folder / "manifest.json").read_text())
     assert m["best_objective"] <= m["reference_objective"]  # the base gains are in the box's reach, not worse
     assert m["reference_objective"] == pytest.approx(2.0)  # normalised by itself: 1 + 1 on every member
+    assert m["conclusion"] is None and not (folder / "conclusion.txt").exists()   # no targets: nothing to conclude
     rows = list(__import__("csv").DictReader(open(folder / "comparison.csv")))
     best_nominal = [r for r in rows if r["member"] == "nominal" and r["gains"] == "best"][0]
     res = runner.invoke(app, ["simulate", str(folder / "best-scenario.yaml"), "-o", str(tmp_path / "s"), "--no-plots"])

@@ -157,7 +157,7 @@ def tune_to_folder(cfg: TuneConfig, path: Path | None, results_dir: Path, jobs: 
                    "evaluations": res.evaluations, "evaluations_per_s": round(res.evaluations / res.wall_s, 1),
                    "workers": jobs, "executor": executor}
         extra = {"kind": "tune", "name": cfg.name, "seed": cfg.search.seed, "best": res.best,
-                 "conclusion": fit_conclusion(trows),
+                 "conclusion": fit_conclusion(trows) or None,      # None: a search without targets to match
                  "best_objective": res.best_score, "reference_objective": res.reference_score, "feasible": res.feasible}
         results.write_json(tmp / "manifest.json", results.manifest(command or sys.argv, started, timings, extra=extra))
     return holder["path"], res
