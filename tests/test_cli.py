@@ -200,6 +200,11 @@ def test_an_internal_error_is_exit_70_with_one_line_and_nothing_kept(runner, tmp
     assert "nothing was kept" in res.output
     assert ("Traceback" in res.output) == debug
     assert not (tmp_path / "r").exists() or not any((tmp_path / "r").iterdir())
+    # the figure it was drawing is named, and the way to the results without figures
+    assert "drawing path)" in res.output
+    assert "the figures could not be drawn; --no-plots writes the results without them" in res.output
+    if debug:                      # the drawing's own traceback, down to the function that raised
+        assert 'in boom\n    raise ValueError("boom from a figure")' in res.output
 
 
 def _sweep_through_a_pipe(tmp_path, **env):

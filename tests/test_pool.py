@@ -124,9 +124,15 @@ def test_a_workers_error_reaches_the_caller_and_the_worker_goes_on(run, tmp_path
     jobs = _jobs(run, tmp_path / "f")
     broken = type(jobs[0])("tracking", tmp_path / "f" / "broken", {"runs": [], "no_such_argument": 1})
     with pool.Drawer(2) as d:
-        with pytest.raises(TypeError, match="no_such_argument"):
+        with pytest.raises(TypeError, match="no_such_argument") as got:
             d.draw([jobs[0], broken, jobs[1]])
         assert [p[0].exists() for p in d.draw(jobs[:2])] == [True, True]   # the workers still serve
+    with pytest.raises(TypeError, match="no_such_argument") as here:       # drawn in this process
+        pool.Drawer(0).draw([jobs[0], broken])
+    for exc in (got.value, here.value):       # which figure, where, and the drawing's traceback (it crossed the pipe)
+        info = exc.wmrctl_drawing
+        assert info["figure"] == "broken" and info["where"].startswith("outputs/figures/worker.py:")
+        assert "no_such_argument" in info["traceback"] and "in figure_of" in info["traceback"]
 
 
 @linux

@@ -115,13 +115,19 @@ def _internal(exc: BaseException, mark: int) -> None:
     import os
     import traceback
 
+    drawing = getattr(exc, "wmrctl_drawing", None)     # raised while drawing a figure (see figures.worker.mark_drawing)
     frames = traceback.extract_tb(exc.__traceback__)
     own = [f for f in frames if f"{os.sep}wmrctl{os.sep}" in f.filename] or frames
     where = f" (at {own[-1].filename.rsplit(os.sep + 'wmrctl' + os.sep, 1)[-1]}:{own[-1].lineno})" if own else ""
+    if isinstance(drawing, dict):
+        where = f" (at {drawing.get('where')}, drawing {drawing.get('figure')})"
     err.print("[bold red]error:[/] ", end="")
     err.print(f"internal error, a bug in wmrctl: {type(exc).__name__}: {exc}{where}", markup=False)
     _stopped("stopped by it", mark)
+    if isinstance(drawing, dict):
+        err.print("the figures could not be drawn; --no-plots writes the results without them", markup=False)
     if os.environ.get("WMRCTL_DEBUG") == "1":
+        err.print(drawing.get("traceback", "") if isinstance(drawing, dict) else "", end="", markup=False)
         err.print("".join(traceback.format_exception(exc)), markup=False)
     else:
         err.print("set WMRCTL_DEBUG=1 to see the traceback (please include it in a bug report)", markup=False)

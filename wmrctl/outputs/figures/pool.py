@@ -24,7 +24,7 @@ import signal
 import time
 
 from ..._process import DRAWING_COMMANDS, draws  # noqa: F401 - the rule, where the console script reads it
-from .worker import DRAW, cost, draw_one, figure_of  # noqa: F401 - the drawing functions, re-exported
+from .worker import DRAW, cost, draw_all, draw_one, figure_of  # noqa: F401 - the drawing functions, re-exported
 from .worker import _leader as _lead
 
 
@@ -160,7 +160,7 @@ class Drawer:
         jobs = list(jobs)
         formats = tuple(formats or self.formats)
         if not jobs or not self._conns:
-            return ("done", [draw_one(j, formats) for j in jobs])
+            return ("done", draw_all(jobs, formats))
         parts = share(jobs, len(self._conns))     # one message per worker (its jobs share their runs' arrays)
         busy = [i for i, part in enumerate(parts) if part]
         for i in busy:

@@ -115,9 +115,39 @@ def _serve(conns) -> None:
                 _answer(conn, *msg)
 
 
+def draw_all(jobs, formats=("png",)) -> list:
+    """:func:`draw_one` for each job, in order; an error says which figure it was drawing
+    (:func:`mark_drawing`)."""
+    out = []
+    for j in jobs:
+        try:
+            out.append(draw_one(j, formats))
+        except Exception as exc:
+            mark_drawing(exc, j)
+            raise
+    return out
+
+
+def mark_drawing(exc: BaseException, job) -> BaseException:
+    """Attach to ``exc``, as ``exc.wmrctl_drawing`` (plain strings, which cross the pipe
+    with it: a pickled exception loses its traceback), the figure being drawn, where in
+    wmrctl it was raised and the traceback, for the command's error message."""
+    import traceback
+
+    frames = traceback.extract_tb(exc.__traceback__)
+    own = [f for f in frames if f"{os.sep}wmrctl{os.sep}" in f.filename] or frames
+    where = f"{own[-1].filename.rsplit(os.sep + 'wmrctl' + os.sep, 1)[-1]}:{own[-1].lineno}" if own else ""
+    try:
+        exc.wmrctl_drawing = {"figure": os.path.basename(str(job.stem)), "where": where,
+                              "traceback": "".join(traceback.format_exception(type(exc), exc, exc.__traceback__))}
+    except (AttributeError, TypeError):   # an exception that takes no attributes: it goes as it is
+        pass
+    return exc
+
+
 def _answer(conn, jobs, formats) -> None:
     try:
-        reply = (True, [draw_one(j, formats) for j in jobs])
+        reply = (True, draw_all(jobs, formats))
     except BaseException as exc:  # noqa: BLE001 - the caller re-raises it
         reply = (False, exc)
     try:
