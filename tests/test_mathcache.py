@@ -109,6 +109,8 @@ def test_a_forked_child_parses_nothing_again_and_draws_the_same_bytes(drawn):
 
 
 def test_a_forked_child_draws_with_fonts_it_opened_itself(drawn):
+    if mathcache._SHARED[0].output != "path":
+        pytest.skip("this matplotlib (before 3.11) parses mathtext for Agg to pixels: no fonts to adopt")
     parent_fonts = {id(font) for parsed in mathcache._SHARED[0]._cache.values() for font, *_ in parsed.glyphs}
     assert parent_fonts
 

@@ -207,13 +207,28 @@ def test_a_signal_before_the_guarded_block_is_its_exit_code_and_one_line(tmp_pat
 
 @linux
 def test_too_many_open_files_names_the_limit(tmp_path):
-    """The workers hold a few more descriptors than drawing here: with 16 the fonts cannot
-    be opened.  The error names the limit (it said "cannot write <font>")."""
-    code, err, listing, left = drive(tmp_path, "none", ["simulate", str(_config(tmp_path))], limit_fds=16)
-    assert code == 3, err
-    assert re.fullmatch(r"error: cannot write results: too many open files \(the limit, ulimit -n, is 16\)"
-                        r"( when opening \S+)?", err.strip()), err
-    assert not [p for p in listing if not p.startswith(".tmp")] and left == []
+    """The workers hold a few more descriptors than drawing here: under a low enough limit
+    the fonts (or a file) cannot be opened.  How low depends on matplotlib (3.11 fails at
+    16, 3.10 draws at 16), so the limit comes down from 16: each run either writes its
+    complete folder or fails with exit 3 and a line that names the limit (it said
+    "cannot write <font>"), leaving nothing; and one of them fails."""
+    failed = []
+    for n in (16, 14, 12, 10):
+        (tmp_path / str(n)).mkdir()
+        code, err, listing, left = drive(tmp_path / str(n), "none", ["simulate", str(_config(tmp_path))], limit_fds=n)
+        assert left == [], n
+        if code == 0:
+            (folder,) = {p.split("/")[0] for p in listing}
+            assert {"metrics.csv", "timeseries.csv", "manifest.json"} <= {p.split("/")[-1] for p in listing}, listing
+            assert len([p for p in listing if p.endswith(".png")]) == 8, listing
+            continue
+        assert code == 3, err
+        assert re.fullmatch(rf"error: cannot write results: too many open files \(the limit, ulimit -n, is {n}\)"
+                            r"( when opening \S+)?", err.strip()), err
+        assert not [p for p in listing if not p.startswith(".tmp")]
+        failed.append(n)
+        break
+    assert failed, "no limit down to 10 descriptors made simulate fail"
 
 
 # ------------------------------------------------------------------ the Drawer itself

@@ -35,7 +35,7 @@ from types import MethodType
 import numpy as np
 from matplotlib import font_manager, rcParams
 from matplotlib.backends.backend_agg import RendererAgg, get_hinting_flag
-from matplotlib.ft2font import FT2Font, RenderMode
+from matplotlib.ft2font import FT2Font
 
 # (only the drawing processes import this module: common.share_mathtext imports it)
 
@@ -101,6 +101,8 @@ def _font_key(prop, dpi):
 
 def _draw_glyphs(self, gc, x, y, angle, glyphs, boxes):
     """:meth:`RendererAgg._draw_text_glyphs_and_boxes` with each glyph's bitmap cached."""
+    from matplotlib.ft2font import RenderMode     # matplotlib 3.10 and later
+
 
     cos = math.cos(math.radians(angle))
     sin = math.sin(math.radians(angle))

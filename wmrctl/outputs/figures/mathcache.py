@@ -21,13 +21,19 @@ import os
 _SHARED: list = []          # the process's SharedParser, made on first use
 
 
-class SharedParser:
-    """A stand-in for the renderer's ``MathTextParser("path")`` with one cache for all."""
+OUTPUTS = {"vector": "path", "raster": "agg"}   # a parser's output type -> the name MathTextParser takes
 
-    def __init__(self):
+
+class SharedParser:
+    """A stand-in for the renderer's ``MathTextParser`` with one cache for all: of the
+    same output, ``"path"`` (matplotlib 3.11: a ``VectorParse`` of glyphs) or ``"agg"``
+    (before: a ``RasterParse`` with the label drawn to an image)."""
+
+    def __init__(self, output: str = "path"):
         from matplotlib.mathtext import MathTextParser
 
-        self._parser = MathTextParser("path")
+        self.output = output
+        self._parser = MathTextParser(output)
         self._cache: dict = {}
         self._pid = os.getpid()
 
@@ -54,7 +60,7 @@ class SharedParser:
         from matplotlib.font_manager import get_font
         from matplotlib.mathtext import MathTextParser
 
-        self._parser = MathTextParser("path")
+        self._parser = MathTextParser(self.output)
         self._pid = os.getpid()
         fonts: dict = {}
 
@@ -66,6 +72,9 @@ class SharedParser:
 
         kept = {}
         for key, parsed in self._cache.items():
+            if not hasattr(parsed, "glyphs"):      # a RasterParse: pixels, no fonts
+                kept[key] = parsed
+                continue
             try:
                 glyphs = [(own(font), *rest) for font, *rest in parsed.glyphs]
                 kept[key] = parsed._replace(glyphs=glyphs)
@@ -75,7 +84,13 @@ class SharedParser:
 
 
 def share(renderer) -> None:
-    """Give ``renderer`` (an Agg renderer) this process's :class:`SharedParser`."""
+    """Give ``renderer`` (an Agg renderer) this process's :class:`SharedParser`, when it
+    parses to the same output as the renderer's own parser (else it keeps its own)."""
+    own = getattr(renderer, "mathtext_parser", None)
+    output = OUTPUTS.get(getattr(own, "_output_type", None))   # unknown: the renderer keeps its own
+    if isinstance(own, SharedParser) or output is None:
+        return
     if not _SHARED:
-        _SHARED.append(SharedParser())
-    renderer.mathtext_parser = _SHARED[0]
+        _SHARED.append(SharedParser(output))
+    if _SHARED[0].output == output:
+        renderer.mathtext_parser = _SHARED[0]
