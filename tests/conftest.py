@@ -3,6 +3,10 @@ import os
 import pytest
 
 os.environ.setdefault("MPLBACKEND", "Agg")
+# The tests read what the commands print at rich's width for a pipe (80 columns): the
+# terminal they are started from must not narrow it (COLUMNS=50 wrapped 8 tests' lines).
+for _var in ("COLUMNS", "LINES"):
+    os.environ.pop(_var, None)
 
 
 @pytest.fixture(autouse=True)
