@@ -81,6 +81,22 @@ def test_a_label_is_parsed_once_per_process_and_keyed_by_its_font(drawn):
     assert bigger is not a and bigger.width > 1.8 * a.width   # twice the size: twice as wide (rounding aside)
 
 
+def test_a_changed_custom_math_font_is_parsed_again(drawn):
+    """With ``mathtext.fontset: custom`` the glyphs' fonts come from ``mathtext.rm`` and
+    friends, which the font properties do not carry: the cache key must."""
+    import matplotlib
+    from matplotlib.font_manager import FontProperties
+
+    shared, widths = mathcache._SHARED[0], []
+    for face in ("DejaVu Sans", "DejaVu Serif"):
+        with matplotlib.rc_context({"mathtext.fontset": "custom", "mathtext.rm": face, "mathtext.it": f"{face}:italic"}):
+            parsed = shared.parse("$x + y = 2$", 150, FontProperties(size=10))
+            want = type(shared._parser)(shared.output).parse("$x + y = 2$", 150, FontProperties(size=10))
+            assert parsed.width == want.width            # what matplotlib's own parser gives under these settings
+            widths.append(parsed.width)
+    assert widths[0] != widths[1]                        # the two faces are laid out differently
+
+
 def test_a_forked_child_parses_nothing_again_and_draws_the_same_bytes(drawn):
     jobs, tmp = drawn
     parent = _digests(tmp / "parent")

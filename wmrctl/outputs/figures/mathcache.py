@@ -19,6 +19,8 @@ from __future__ import annotations
 import os
 
 _SHARED: list = []          # the process's SharedParser, made on first use
+_MATH_RC = ("mathtext.rm", "mathtext.it", "mathtext.bf", "mathtext.bfit", "mathtext.sf", "mathtext.tt",
+            "mathtext.cal", "mathtext.fallback", "mathtext.default")
 
 
 OUTPUTS = {"vector": "path", "raster": "agg"}   # a parser's output type -> the name MathTextParser takes
@@ -34,22 +36,29 @@ class SharedParser:
 
         self.output = output
         self._parser = MathTextParser(output)
+        self._fonts = None            # the mathtext.* settings self._parser has parsed under
         self._cache: dict = {}
         self._pid = os.getpid()
 
     def parse(self, s, dpi=72, prop=None, *, antialiased=None):
         """As :meth:`matplotlib.mathtext.MathTextParser.parse` (same arguments, same
         result), cached by everything the result depends on: the text, the dpi, a copy of
-        the font properties, antialiasing and the hinting flag of the moment."""
+        the font properties (with their math font set), antialiasing, the hinting flag and
+        the ``mathtext.*`` fonts of the moment."""
         from matplotlib import rcParams
         from matplotlib.backends.backend_agg import get_hinting_flag
 
         if self._pid != os.getpid():
             self._adopt()
         aa = rcParams["text.antialiased"] if antialiased is None else antialiased
-        key = (s, dpi, prop.copy() if prop is not None else None, aa, get_hinting_flag())
+        fonts = tuple(str(rcParams.get(k)) for k in _MATH_RC)   # the fonts of a "custom" set, the fallback
+        key = (s, dpi, prop.copy() if prop is not None else None, aa, get_hinting_flag(), fonts)
         hit = self._cache.get(key)
         if hit is None:
+            if fonts != self._fonts:   # matplotlib's own cache in a parser is keyed without them: a new parser
+                from matplotlib.mathtext import MathTextParser
+
+                self._parser, self._fonts = MathTextParser(self.output), fonts
             hit = self._cache[key] = self._parser.parse(s, dpi, prop, antialiased=antialiased)
         return hit
 
