@@ -103,7 +103,6 @@ def _draw_glyphs(self, gc, x, y, angle, glyphs, boxes):
     """:meth:`RendererAgg._draw_text_glyphs_and_boxes` with each glyph's bitmap cached."""
     from matplotlib.ft2font import RenderMode     # matplotlib 3.10 and later
 
-
     cos = math.cos(math.radians(angle))
     sin = math.sin(math.radians(angle))
     flags = get_hinting_flag()
