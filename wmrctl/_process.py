@@ -78,6 +78,17 @@ def draws(argv: list[str]) -> bool:
     return not any(a in ("--no-plots", "-h", "--help", "--version") for a in argv)
 
 
+def raised_at(tb) -> str:
+    """``path:line`` of the innermost frame of traceback ``tb`` in wmrctl's own files (the
+    path from the package, ``outputs/figures/paper.py:88``), else of the innermost frame;
+    "" for no traceback."""
+    import traceback
+
+    frames = traceback.extract_tb(tb)
+    own = [f for f in frames if f"{os.sep}wmrctl{os.sep}" in f.filename] or frames
+    return f"{own[-1].filename.rsplit(os.sep + 'wmrctl' + os.sep, 1)[-1]}:{own[-1].lineno}" if own else ""
+
+
 def memory_limit() -> str:
     """`` (the address-space limit, ulimit -v, is N MiB)`` when one is set, else ``""``."""
     try:

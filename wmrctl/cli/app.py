@@ -115,10 +115,11 @@ def _internal(exc: BaseException, mark: int) -> None:
     import os
     import traceback
 
+    from .._process import raised_at
+
     drawing = getattr(exc, "wmrctl_drawing", None)     # raised while drawing a figure (see figures.worker.mark_drawing)
-    frames = traceback.extract_tb(exc.__traceback__)
-    own = [f for f in frames if f"{os.sep}wmrctl{os.sep}" in f.filename] or frames
-    where = f" (at {own[-1].filename.rsplit(os.sep + 'wmrctl' + os.sep, 1)[-1]}:{own[-1].lineno})" if own else ""
+    at = raised_at(exc.__traceback__)
+    where = f" (at {at})" if at else ""
     if isinstance(drawing, dict):
         where = f" (at {drawing.get('where')}, drawing {drawing.get('figure')})"
     err.print("[bold red]error:[/] ", end="")

@@ -134,11 +134,10 @@ def mark_drawing(exc: BaseException, job) -> BaseException:
     wmrctl it was raised and the traceback, for the command's error message."""
     import traceback
 
-    frames = traceback.extract_tb(exc.__traceback__)
-    own = [f for f in frames if f"{os.sep}wmrctl{os.sep}" in f.filename] or frames
-    where = f"{own[-1].filename.rsplit(os.sep + 'wmrctl' + os.sep, 1)[-1]}:{own[-1].lineno}" if own else ""
+    from ..._process import raised_at
+
     try:
-        exc.wmrctl_drawing = {"figure": os.path.basename(str(job.stem)), "where": where,
+        exc.wmrctl_drawing = {"figure": os.path.basename(str(job.stem)), "where": raised_at(exc.__traceback__),
                               "traceback": "".join(traceback.format_exception(type(exc), exc, exc.__traceback__))}
     except (AttributeError, TypeError):   # an exception that takes no attributes: it goes as it is
         pass
