@@ -161,13 +161,14 @@ def classify(ts: dict[str, np.ndarray], *, steady_state_start: float, tracking_b
     bound_v = min(tracking_bound_v, relative) if relative > 0 else tracking_bound_v
     out_v = window & (e_v > bound_v)
     out_phi = window & (e_phi > tracking_bound_phi)
-    t_lost = first_time(t, out_v | out_phi)
+    out = out_v | out_phi
+    t_lost = first_time(t, out)
     events[LOST_TRACKING] = t_lost
     if not math.isnan(t_lost):
         i = int(np.searchsorted(t, t_lost))
         what = (f"|e_v| = {e_v[i]:.4g} > {bound_v:.4g} m/s" if out_v[i]
                 else f"|e_phi| = {e_phi[i]:.4g} > {tracking_bound_phi:g} rad")
-        texts[LOST_TRACKING] = f"{what} at t = {t_lost:.6g} s (" + _excursions(t, out_v | out_phi, e_v, e_phi, out_v, out_phi) + ")"
+        texts[LOST_TRACKING] = f"{what} at t = {t_lost:.6g} s (" + _excursions(t, out, e_v, e_phi, out_v, out_phi) + ")"
 
     held = [name for name in PRECEDENCE if not math.isnan(events[name])]
     if not held:
