@@ -11,7 +11,8 @@ simulate figure set (every figure of ``configs/example.yaml``; and with matplotl
 text rendering, without figures/glyphcache.py's bitmaps), the part the drawing
 workers do ahead (the blank figures of its layouts, built while the command simulates),
 the part left after the hand-over (drawn in a process forked after the blank figures are
-built, as the sibling worker draws it, with per-process caches dropped), and matplotlib's own floor on this machine, the cost
+built and the collector's objects frozen, as the sibling worker draws it, with
+per-process caches dropped; and without that freeze), and matplotlib's own floor on this machine, the cost
 of a figure and of one axes (a line of 2001 points, labels and a grid, this project's
 layout and 150-dpi PNG save; fitted from figures of 1 and 4 axes).  The part left after
 the hand-over, shared by the two drawing workers, gives the smallest ratio this drawing
@@ -20,6 +21,7 @@ of that set can reach here.
 from __future__ import annotations
 
 import argparse
+import gc
 import os
 import platform
 import statistics
@@ -102,7 +104,7 @@ def floor(cfg: str, base: float, plots: float) -> None:
     from wmrctl.experiments.simulate import measure
     from wmrctl.outputs import figures as F
     from wmrctl.outputs.figures import extra, glyphcache, layouts, mathcache, paper
-    from wmrctl.outputs.figures.worker import _warm
+    from wmrctl.outputs.figures.worker import head_start
     from wmrctl.outputs.figures.common import label, save
     from wmrctl.scenario.loader import load
     from wmrctl.scenario.schema import Scenario
@@ -123,32 +125,50 @@ def floor(cfg: str, base: float, plots: float) -> None:
         text_ratio = statistics.median(a / b for a, b in zip(ours, stock))
         ahead = _cpu(lambda: (layouts.prebuild(keys), layouts._STOCK.clear()))
 
-        def after():
-            """As a sibling worker draws: forked after the leader's warm-up (which parses the
-            time label only) and the blank figures, so it starts with matplotlib's font
-            cache dropped and the parse cache and glyph bitmaps of that warm-up (mathcache:
-            adopted with fonts of its own; glyphcache); the CPU time comes back through a pipe."""
+        def after(freeze=True):
+            """As a sibling worker draws: forked after the leader's head start (its warm-up,
+            which parses the time label only, the blank figures and the collector's freeze;
+            ``freeze=False`` undoes the freeze), so it starts with matplotlib's font cache
+            dropped and the parse cache and glyph bitmaps of that warm-up (mathcache:
+            adopted with fonts of its own; glyphcache).  The CPU time, and the part of it
+            the garbage collector took, come back through a pipe."""
             mathcache._SHARED.clear()
             glyphcache.clear()
-            _warm()
-            layouts.prebuild(keys)
+            head_start()
+            if not freeze:
+                gc.unfreeze()
             r, w = os.pipe()
             pid = os.fork()
             if pid == 0:
                 os.close(r)
+                spent, began = [0.0], [0.0]
+
+                def clock(phase, info):
+                    if phase == "start":
+                        began[0] = time.process_time()
+                    else:
+                        spent[0] += time.process_time() - began[0]
+
+                gc.callbacks.append(clock)
                 t0 = time.process_time()
                 for j in jobs:
                     F.draw_one(j)
-                os.write(w, repr(time.process_time() - t0).encode())
+                os.write(w, repr((time.process_time() - t0, spent[0])).encode())
                 os._exit(0)
             os.close(w)
             with os.fdopen(r) as f:
-                cpu = float(f.read())
+                cpu = eval(f.read())  # noqa: S307 - a tuple of two floats from our own child
             os.waitpid(pid, 0)
+            gc.unfreeze()
             layouts._STOCK.clear()
             return cpu
 
-        left = min(after() for _ in range(3))
+        frozen, thawed = [], []
+        for _ in range(3):            # interleaved: the host's speed drifts between them
+            frozen.append(after())
+            thawed.append(after(freeze=False))
+        left, left_gc = min(frozen)
+        thawed_cpu, thawed_gc = min(thawed)
         t = np.linspace(0, 20, 2001)
 
         def one(k):
@@ -169,7 +189,10 @@ def floor(cfg: str, base: float, plots: float) -> None:
           f"(figures/glyphcache.py off; the same bytes); with the caches {text_ratio:.2f} of that, median of 7 "
           "interleaved pairs")
     print(f"  built ahead            {ahead:.2f} s CPU (blank figures and their ticks, while the command simulates)")
-    print(f"  left after hand-over   {left:.2f} s CPU, {left / 2:.2f} s on each of 2 workers at best")
+    print(f"  left after hand-over   {left:.2f} s CPU, {left / 2:.2f} s on each of 2 workers at best "
+          f"(garbage collector {left_gc:.3f} s of it)")
+    print(f"  without gc.freeze      {thawed_cpu:.2f} s CPU (garbage collector {thawed_gc:.3f} s of it): the leader's "
+          "objects walked, and their pages copied, by the collector in the forked worker")
     print(f"matplotlib floor here    {per_fig * 1e3:.0f} ms per figure + {per_axes * 1e3:.0f} ms per axes "
           f"-> {fl:.2f} s CPU for that set (one line per axes, labels, grid, this project's layout and PNG save)")
     (ours, ours_b), (pil, pil_b) = pngs

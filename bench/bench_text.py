@@ -5,7 +5,7 @@ instructions executed, which do not drift with the host's speed as CPU seconds d
 
 For each of the two drawing workers' shares of the simulate figure set of
 ``configs/example.yaml`` (as ``pool.share`` splits it), a fresh process warms matplotlib
-and builds the blank figures as the leader does, then draws its share; the same process
+builds the blank figures and freezes the collector as the leader does (worker.head_start), then draws its share; the same process
 without drawing is the baseline, so the difference is the drawing after the hand-over
 (caches cold but for the warm-up, as in a worker).  Each is run with the caches and with
 matplotlib's own text rendering (``glyphcache.install`` made a no-op); the figures are
@@ -32,15 +32,14 @@ import pickle, sys
 import matplotlib
 matplotlib.use("Agg")
 from wmrctl.outputs import figures as F
-from wmrctl.outputs.figures import extra, glyphcache, layouts, paper
+from wmrctl.outputs.figures import glyphcache
 from wmrctl.outputs.figures.pool import share
-from wmrctl.outputs.figures.worker import _warm
+from wmrctl.outputs.figures.worker import head_start
 mode, draw, part, jobs_file = sys.argv[1], sys.argv[2] == "draw", int(sys.argv[3]), sys.argv[4]
 if mode == "stock":
     glyphcache.install = lambda renderer: None
 jobs = pickle.load(open(jobs_file, "rb"))
-_warm()
-layouts.prebuild(paper.LAYOUTS + extra.LAYOUTS)
+head_start()
 if draw:
     for k in share(jobs, 2)[part]:
         F.draw_one(jobs[k])

@@ -119,6 +119,28 @@ def test_prebuild_stops_as_soon_as_a_job_arrives():
         common._STOCK.clear()
 
 
+def test_the_head_start_leaves_the_collector_nothing_of_the_leaders_to_walk():
+    """After the leader's head start (matplotlib imported, warmed, the blank figures
+    built) every object then alive is frozen: a full collection in a forked worker walks
+    none of them (walking them copied the leader's pages into each worker).  What is
+    made afterwards is still collected.  In a fresh process: the freeze is process-wide."""
+    code = ("import gc\n"
+            "from wmrctl.outputs.figures import layouts\n"
+            "from wmrctl.outputs.figures.worker import head_start\n"
+            "head_start()\n"
+            "assert layouts._STOCK, 'no blank figures were built'\n"
+            "print(gc.get_freeze_count(), len(gc.get_objects()))\n"
+            "class Cycle:\n"
+            "    pass\n"
+            "c = Cycle(); c.me = c; del c\n"
+            "print(gc.collect())\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True)
+    frozen, tracked, collected = map(int, out.stdout.split())
+    assert frozen > 50_000               # matplotlib alone: well over that many tracked objects
+    assert tracked < 100                 # left for a collection to walk: what the print itself made
+    assert collected >= 1                # a cycle made after the freeze is still freed
+
+
 @linux
 def test_a_workers_error_reaches_the_caller_and_the_worker_goes_on(run, tmp_path):
     jobs = _jobs(run, tmp_path / "f")

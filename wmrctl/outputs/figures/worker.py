@@ -81,14 +81,27 @@ def _warm() -> None:
     canvas.draw()
 
 
-def _prebuild(conns) -> None:
-    """Build the blank figures of a simulate folder ahead (layouts.prebuild), in the time
-    the caller still loads and simulates; stop when a job arrives on any pipe.  Done
-    before the siblings are forked, so that each inherits them."""
+def head_start(stop=lambda: False) -> None:
+    """What the leader does before its first job, in the time the caller still loads and
+    simulates: :func:`_warm`, then the blank figures of a simulate folder
+    (``layouts.prebuild``, until ``stop()``: a job has arrived), then ``gc.freeze()``.
+    Done before the siblings are forked, so that each inherits all of it.
+
+    The freeze moves the ~120,000 objects of matplotlib, numpy and the warm caches out of
+    the collector's reach.  A full collection in a forked worker walks every one of them,
+    and writing each object's collector header copies its memory page from the leader:
+    one such collection cost a worker about 0.2 s of the 0.8 s its figures took
+    (``python bench/bench_plots.py`` prints the collector's time).  What the workers
+    allocate while drawing is still collected; what is frozen (the modules, the caches,
+    the blank figures) lives as long as the worker anyway."""
+    import gc
+
     from . import extra, paper
     from .layouts import prebuild
 
-    prebuild(paper.LAYOUTS + extra.LAYOUTS, stop=lambda: any(c.poll(0) for c in conns))
+    _warm()
+    prebuild(paper.LAYOUTS + extra.LAYOUTS, stop=stop)
+    gc.freeze()
 
 
 def _serve(conns) -> None:
@@ -166,8 +179,7 @@ def _leader(conns, others, parent: int) -> None:
     for c in others:                   # the caller's ends: only the caller holds them
         c.close()
     try:
-        _warm()
-        _prebuild(conns)
+        head_start(stop=lambda: any(c.poll(0) for c in conns))
     except Exception:  # noqa: BLE001 - only a head start: the drawing reports the real error
         pass
     kids, mine = [], [conns[0]]
