@@ -4,7 +4,7 @@ instructions executed, which do not drift with the host's speed as CPU seconds d
     python bench/bench_text.py            # needs valgrind (cachegrind); about 3 minutes on 2 cores
 
 For each of the two drawing workers' shares of the simulate figure set of
-``configs/example.yaml`` (as ``pool.share`` splits it), a fresh process warms matplotlib
+``configs/example.yaml`` (as the workers' claiming splits it when every job takes the time its cost estimate says), a fresh process warms matplotlib
 builds the blank figures and freezes the collector as the leader does (worker.head_start), then draws its share; the same process
 without drawing is the baseline, so the difference is the drawing after the hand-over
 (caches cold but for the warm-up, as in a worker).  Each is run with the caches and with
@@ -33,15 +33,24 @@ import matplotlib
 matplotlib.use("Agg")
 from wmrctl.outputs import figures as F
 from wmrctl.outputs.figures import glyphcache
-from wmrctl.outputs.figures.pool import share
+from wmrctl.outputs.figures.worker import cost
 from wmrctl.outputs.figures.worker import head_start
 mode, draw, part, jobs_file = sys.argv[1], sys.argv[2] == "draw", int(sys.argv[3]), sys.argv[4]
 if mode == "stock":
     glyphcache.install = lambda renderer: None
 jobs = pickle.load(open(jobs_file, "rb"))
 head_start()
+def shares(jobs, n=2):
+    # longest processing time first on the cost estimate: the split the workers' claiming
+    # (worker.claims, heaviest first) gives when each job takes the time its cost says
+    load, parts = [0] * n, [[] for _ in range(n)]
+    for k in sorted(range(len(jobs)), key=lambda k: (-cost(jobs[k]), k)):
+        i = load.index(min(load))
+        parts[i].append(k)
+        load[i] += cost(jobs[k])
+    return parts
 if draw:
-    for k in share(jobs, 2)[part]:
+    for k in shares(jobs)[part]:
         F.draw_one(jobs[k])
 """
 

@@ -61,22 +61,58 @@ def test_workers_write_the_same_bytes_in_the_jobs_order(run, tmp_path):
         assert a[0].read_bytes() == b[0].read_bytes(), a[0].name
 
 
-@pytest.mark.parametrize("seed", range(30))
-@pytest.mark.parametrize("n", [2, 3])
-def test_share_gives_every_job_once_within_grahams_bound(monkeypatch, seed, n):
-    """Longest processing time first: the busiest worker's cost is at most
-    (4/3 - 1/(3n)) of the best possible (Graham 1969), found here by trying every split."""
-    import itertools
+@pytest.mark.parametrize("pulls", ["ABABAB", "AAAAAB", "BAABBA", "A"])
+def test_claims_give_each_job_once_in_order_to_whichever_worker_asks(pulls):
+    import multiprocessing as mp
 
-    monkeypatch.setattr(pool, "cost", lambda c: c)       # a job is its cost
-    rng = np.random.default_rng(seed)
-    costs = [int(c) for c in rng.integers(1, 9, size=int(rng.integers(n, 10)))]
-    parts = pool.share(costs, n)
-    assert sorted(k for p in parts for k in p) == list(range(len(costs)))
-    busiest = max(sum(costs[k] for k in p) for p in parts)
-    best = min(max(sum(c for c, w in zip(costs, ws) if w == i) for i in range(n))
-               for ws in itertools.product(range(n), repeat=len(costs)))
-    assert busiest <= (4 / 3 - 1 / (3 * n)) * best + 1e-9
+    from wmrctl.outputs.figures.worker import claims
+
+    turn = mp.get_context("fork").Value("q", 0)
+    order = [4, 0, 3, 1, 2]
+    workers = {"A": claims(order, turn), "B": claims(order, turn)}
+    got = []
+    for w in pulls * len(order):
+        k = next(workers[w], None)
+        if k is not None:
+            got.append(k)
+    assert got == order                   # all of them, each once, heaviest (first in order) first
+    assert turn.value == len(order)
+
+
+def _slow_draw(job, formats):
+    """A stand-in for drawing: sleeps for the job's seconds, says which process drew it."""
+    time.sleep(job.kwargs["seconds"])
+    return [f"{job.stem}:{os.getpid()}"]
+
+
+@linux
+def test_a_free_worker_takes_the_next_job(monkeypatch, tmp_path):
+    """Jobs go to whichever worker is free, not by a split made beforehand: one long job
+    and four short ones of the same estimated cost end up with the long one on one
+    worker and all the short ones on the other (a split by the estimate, 3 and 2, would
+    leave the long job's worker with short ones too, the batch taking 0.9 s, not 0.6)."""
+    from wmrctl.outputs.figures import worker
+    from wmrctl.outputs.figures.common import FigJob
+
+    monkeypatch.setattr(worker, "draw_one", _slow_draw)     # the workers fork from this process
+    jobs = [FigJob("path", tmp_path / "long", {"seconds": 0.6})]
+    jobs += [FigJob("path", tmp_path / f"short{i}", {"seconds": 0.05}) for i in range(4)]
+    with pool.Drawer(2) as d:
+        assert len(d._conns) == 2
+        paths = d.draw(jobs)
+        again = d.draw(jobs[:1])           # the next batch starts its turns from the first job
+    by = [p[0].rsplit(":", 1) for p in paths]
+    assert [name for name, _ in by] == [str(j.stem) for j in jobs]     # in the jobs' order
+    assert {pid for _, pid in by[1:]} == {pid for _, pid in by[1:2]} != {by[0][1]}
+    assert again[0][0].startswith(str(jobs[0].stem))
+
+
+def test_a_second_batch_waits_for_the_first_to_be_collected(run, tmp_path):
+    with pool.Drawer(1) as d:
+        ticket = d.submit(_jobs(run, tmp_path / "a"))
+        with pytest.raises(RuntimeError, match="previous batch"):
+            d.submit(_jobs(run, tmp_path / "b"))
+        assert len(d.result(ticket)) == len(_jobs(run, tmp_path / "c"))
 
 
 def test_cost_counts_each_figures_panels(run, tmp_path):
@@ -139,6 +175,31 @@ def test_the_head_start_leaves_the_collector_nothing_of_the_leaders_to_walk():
     assert frozen > 50_000               # matplotlib alone: well over that many tracked objects
     assert tracked < 100                 # left for a collection to walk: what the print itself made
     assert collected >= 1                # a cycle made after the freeze is still freed
+
+
+FREED = """
+import resource, sys
+import numpy as np
+from wmrctl.outputs.figures.worker import keep_freed_memory
+if sys.argv[1] == "keep":
+    assert keep_freed_memory()
+a = np.ones(5 << 20, np.uint8); del a                 # the first one may fault its pages in
+before = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
+for _ in range(10):                                   # a figure's pixel buffer, ten times
+    a = np.ones(5 << 20, np.uint8); del a
+print(resource.getrusage(resource.RUSAGE_SELF).ru_minflt - before)
+"""
+
+
+@pytest.mark.skipif(__import__("platform").libc_ver()[0] != "glibc", reason="glibc's mallopt")
+def test_a_worker_reuses_the_memory_it_freed_without_faulting_it_in_again():
+    """Ten 5-MB buffers, allocated and freed in turn: with the worker's malloc settings
+    the pages of the first are reused (no page fault at all); without them each buffer
+    is mapped afresh and faulted in (dozens of faults each, hundreds in all, even with
+    transparent huge pages)."""
+    faults = {how: int(subprocess.run([sys.executable, "-c", FREED, how], capture_output=True, text=True,
+                                      check=True).stdout) for how in ("keep", "default")}
+    assert faults["keep"] < 10 < 100 < faults["default"]
 
 
 @linux

@@ -5,8 +5,10 @@ the caller loads the engine).  The leader imports matplotlib and warms its cache
 (fonts, the mathtext parser, the axis labels every figure uses) while the caller runs
 its simulation on the other core; only then does it fork its sibling workers, which
 inherit that warm state instead of paying for it again on a busy core.  The caller's
-process never imports matplotlib.  ``draw`` sends :class:`~.common.FigJob` objects
-(plain data) over one pipe per worker and returns the written paths in order.
+process never imports matplotlib.  ``draw`` sends the batch of :class:`~.common.FigJob`
+objects (plain data) over each worker's pipe; each worker that is free takes the next job
+not yet taken, heaviest first (``worker.claims``), and ``draw`` returns the written paths
+in the jobs' order.
 
 A worker that dies makes ``submit`` or ``result`` raise :class:`WorkerDied`, naming the
 worker and how it ended (its pipe reaches end of file: each pipe end is held by one
@@ -69,19 +71,6 @@ def _zombie_status(pid: int, wait_s: float = 1.0):
         time.sleep(0.01)
 
 
-def share(jobs, n: int) -> list[list[int]]:
-    """The job indices each of ``n`` workers draws: heaviest first (by :func:`cost`), each
-    to the worker with the least cost so far (longest processing time first), so that
-    the workers finish together; ties go to the lower job index and the lower worker."""
-    costs = [cost(j) for j in jobs]
-    load, parts = [0] * n, [[] for _ in range(n)]
-    for k in sorted(range(len(jobs)), key=lambda k: -costs[k]):
-        i = load.index(min(load))
-        parts[i].append(k)
-        load[i] += costs[k]
-    return parts
-
-
 def _children(pid: int) -> list[int]:
     try:
         return [int(k) for k in open(f"/proc/{pid}/task/{pid}/children", encoding="ascii").read().split()]
@@ -98,6 +87,8 @@ class Drawer:
         self._conns = []
         self._pids = []
         self._leader = None
+        self._turn = None              # how many jobs of the batch being drawn the workers have taken
+        self._open = False             # a batch was submitted and its result not yet asked for
         if self.workers:
             try:
                 self._start()
@@ -112,7 +103,8 @@ class Drawer:
             for _ in range(self.workers if ctx.get_start_method() == "fork" else 1):  # no fork: no siblings
                 pairs.append(ctx.Pipe())
             mine, theirs = [a for a, _ in pairs], [b for _, b in pairs]
-            leader = ctx.Process(target=_lead, args=(theirs, mine, os.getpid()), daemon=True)
+            turn = ctx.Value("q", 0)
+            leader = ctx.Process(target=_lead, args=(theirs, mine, os.getpid(), turn), daemon=True)
             leader.start()
         except BaseException:
             for c in (c for pair in pairs for c in pair):
@@ -121,6 +113,7 @@ class Drawer:
         for c in theirs:
             c.close()
         self.workers, self._leader, self._conns, self._pids = len(mine), leader, mine, [None] * len(mine)
+        self._turn = turn
 
     def _recv(self, i):
         """The next reply of worker ``i`` (its id, sent first, is kept on the way)."""
@@ -155,39 +148,49 @@ class Drawer:
 
     def submit(self, jobs, formats=None):
         """Hand ``jobs`` to the workers and return at once (the caller can write its
-        other files meanwhile); :meth:`result` waits for them.  Without workers the jobs
-        are drawn here, now."""
+        other files meanwhile); :meth:`result` waits for them.  Every worker is sent the
+        whole batch and draws the jobs it claims (:func:`~.worker.claims`), heaviest
+        first (:func:`cost`), until none is left.  Without workers the jobs are drawn
+        here, now.  One batch at a time: its :meth:`result` comes before the next."""
         jobs = list(jobs)
         formats = tuple(formats or self.formats)
         if not jobs or not self._conns:
             return ("done", draw_all(jobs, formats))
-        parts = share(jobs, len(self._conns))     # one message per worker (its jobs share their runs' arrays)
-        busy = [i for i, part in enumerate(parts) if part]
-        for i in busy:
+        if self._open:
+            raise RuntimeError("the figures of the previous batch have not been collected (Drawer.result)")
+        costs = [cost(j) for j in jobs]
+        order = sorted(range(len(jobs)), key=lambda k: (-costs[k], k))
+        with self._turn.get_lock():    # no worker is claiming: the last batch's result is in
+            self._turn.value = 0
+        self._open = True
+        for i in range(len(self._conns)):
             try:
-                self._conns[i].send(([jobs[k] for k in parts[i]], formats))
+                self._conns[i].send((jobs, formats, order))
             except OSError:
+                self._open = False
                 raise self._died(i) from None
-        return ("sent", (len(jobs), parts, busy))
+        return ("sent", len(jobs))
 
     def result(self, ticket) -> list[list]:
         """The paths of a :meth:`submit`, in the order of its jobs; re-raises a worker's error."""
         state, data = ticket
         if state == "done":
             return data
-        count, parts, busy = data
-        out = [None] * count
+        out = [None] * data
         error = None
-        for i in busy:
-            try:
-                ok, paths = self._recv(i)
-            except (EOFError, OSError):
-                ok, paths = False, self._died(i)
-            if not ok:
-                error = error or paths
-                continue
-            for k, p in zip(parts[i], paths):
-                out[k] = p
+        try:
+            for i in range(len(self._conns)):
+                try:
+                    ok, paths = self._recv(i)
+                except (EOFError, OSError):
+                    ok, paths = False, self._died(i)
+                if not ok:
+                    error = error or paths
+                    continue
+                for k, p in paths:
+                    out[k] = p
+        finally:
+            self._open = False
         if error is not None:
             raise error
         return out

@@ -1,7 +1,8 @@
 r"""What runs in the figure-drawing processes of :class:`~.pool.Drawer` (and, for
 ``draw_one``, in the calling process when there are none): the leader warms matplotlib,
 builds the blank figures of a simulate folder ahead (until the first job arrives), forks
-its siblings, which inherit them, and serves its pipe; each sibling serves its own.
+its siblings, which inherit them, and serves its pipe; each sibling serves its own, and
+of each batch every worker draws the jobs it claims in turn with the others.
 """
 from __future__ import annotations
 
@@ -54,6 +55,29 @@ def _init(parent: int) -> None:
     signal.signal(signal.SIGHUP, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     die_with_parent(parent)
+    keep_freed_memory()
+
+
+M_TRIM_THRESHOLD, M_MMAP_THRESHOLD = -1, -3      # glibc's mallopt parameters (malloc.h)
+
+
+def keep_freed_memory() -> bool:
+    """Have glibc's malloc keep what this process frees for its next allocations, instead
+    of handing it back to the system: every figure allocates its ~5 MB pixel buffer and
+    the PNG encoder's copies, and each of those came fresh from the system (malloc maps a
+    block that large on its own and unmaps it when freed), so each page of it was
+    faulted in and zeroed again, figure after figure: about 9,000 of a drawing worker's
+    28,000 page faults for the simulate set.  Blocks up to 32 MB (the most glibc allows)
+    now come from the heap, which is never trimmed.  A worker's memory stays at its
+    peak, which it reaches with its first figures.  Returns whether the C library took
+    the settings (not glibc: nothing is changed)."""
+    import ctypes
+
+    try:
+        mallopt = ctypes.CDLL(None).mallopt
+    except (OSError, AttributeError):
+        return False
+    return bool(mallopt(M_TRIM_THRESHOLD, 1 << 30) and mallopt(M_MMAP_THRESHOLD, 32 << 20))
 
 
 def _warm() -> None:
@@ -104,9 +128,11 @@ def head_start(stop=lambda: False) -> None:
     gc.freeze()
 
 
-def _serve(conns) -> None:
+def _serve(conns, turn) -> None:
     """Say this process's id on each of ``conns``, then draw what arrives on them until
-    ``None`` or end of file; answer each batch with ``(True, paths)`` or ``(False, exception)``."""
+    ``None`` or end of file: of each batch, the jobs this process claims (:func:`claims`,
+    with ``turn`` shared by every worker); answer with ``(True, [(index, paths), ...])``
+    or ``(False, exception)``."""
     from multiprocessing.connection import wait
 
     live = []
@@ -125,20 +151,22 @@ def _serve(conns) -> None:
             if msg is None:
                 live.remove(conn)
             else:
-                _answer(conn, *msg)
+                _answer(conn, turn, *msg)
 
 
 def draw_all(jobs, formats=("png",)) -> list:
     """:func:`draw_one` for each job, in order; an error says which figure it was drawing
     (:func:`mark_drawing`)."""
-    out = []
-    for j in jobs:
-        try:
-            out.append(draw_one(j, formats))
-        except Exception as exc:
-            mark_drawing(exc, j)
-            raise
-    return out
+    return [_drawn(j, formats) for j in jobs]
+
+
+def _drawn(job, formats):
+    """:func:`draw_one`, its error marked with the figure (:func:`mark_drawing`)."""
+    try:
+        return draw_one(job, formats)
+    except Exception as exc:
+        mark_drawing(exc, job)
+        raise
 
 
 def mark_drawing(exc: BaseException, job) -> BaseException:
@@ -157,9 +185,27 @@ def mark_drawing(exc: BaseException, job) -> BaseException:
     return exc
 
 
-def _answer(conn, jobs, formats) -> None:
+def claims(order, turn):
+    """The job indices of ``order`` this worker draws, one at a time: each worker that is
+    free takes the next one not yet taken (``turn``: a shared ``multiprocessing.Value``
+    holding how many are taken).  With ``order`` heaviest first this is longest
+    processing time first on the times the jobs really take, not on an estimate: a worker
+    slowed down by the machine, or by an expensive figure, simply takes fewer."""
+    while True:
+        with turn.get_lock():
+            n = turn.value
+            if n >= len(order):
+                return
+            turn.value = n + 1
+        yield order[n]
+
+
+def _answer(conn, turn, jobs, formats, order) -> None:
+    done = []
     try:
-        reply = (True, draw_all(jobs, formats))
+        for k in claims(order, turn):
+            done.append((k, _drawn(jobs[k], formats)))
+        reply = (True, done)
     except BaseException as exc:  # noqa: BLE001 - the caller re-raises it
         reply = (False, exc)
     try:
@@ -172,7 +218,7 @@ def _answer(conn, jobs, formats) -> None:
         conn.send((False, RuntimeError("".join(traceback.format_exception(reply[1])))))
 
 
-def _leader(conns, others, parent: int) -> None:
+def _leader(conns, others, parent: int, turn) -> None:
     """Warm, fork one sibling per further pipe, then serve the first pipe (and the pipes
     of siblings that could not be forked)."""
     _init(parent)
@@ -196,7 +242,7 @@ def _leader(conns, others, parent: int) -> None:
                     if j != i:
                         cc.close()
                 _init(os.getppid())
-                _serve([c])
+                _serve([c], turn)
             except BaseException:  # noqa: BLE001
                 code = 1
             finally:
@@ -204,7 +250,7 @@ def _leader(conns, others, parent: int) -> None:
         kids.append(pid)
         c.close()
     try:
-        _serve(mine)
+        _serve(mine, turn)
     finally:
         for pid in kids:
             try:
