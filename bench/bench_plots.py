@@ -11,8 +11,8 @@ simulate figure set (every figure of ``configs/example.yaml``; and with matplotl
 text rendering, without figures/glyphcache.py's bitmaps), the part the drawing
 workers do ahead (the blank figures of its layouts, built while the command simulates),
 the part left after the hand-over (drawn in a process forked after the blank figures are
-built and the collector's objects frozen, as the sibling worker draws it, with
-per-process caches dropped; and without that freeze), and matplotlib's own floor on this machine, the cost
+built, the text store of earlier commands loaded and the collector's objects frozen, as
+the sibling worker draws it, in a fresh process; and without the store), and matplotlib's own floor on this machine, the cost
 of a figure and of one axes (a line of 2001 points, labels and a grid, this project's
 layout and 150-dpi PNG save; fitted from figures of 1 and 4 axes).  The part left after
 the hand-over, shared by the two drawing workers, gives the smallest ratio this drawing
@@ -21,8 +21,8 @@ of that set can reach here.
 from __future__ import annotations
 
 import argparse
-import gc
 import os
+import pickle
 import platform
 import statistics
 import subprocess
@@ -91,6 +91,51 @@ def _cpu(fn, repeat=3) -> float:
     return best
 
 
+AFTER = r"""
+import gc, os, pickle, resource, sys, time
+mode, jobs_file = sys.argv[1], sys.argv[2]
+if mode == "no-store":
+    os.environ["WMRCTL_NO_CACHE"] = "1"
+import matplotlib
+matplotlib.use("Agg")
+from wmrctl.outputs import figures as F
+from wmrctl.outputs.figures import worker
+jobs = pickle.loads(open(jobs_file, "rb").read())
+worker.keep_freed_memory()                      # as the leader's _init
+worker.head_start()
+r, w = os.pipe()
+if os.fork() == 0:
+    spent, began = [0.0], [0.0]
+    def clock(phase, info):
+        if phase == "start":
+            began[0] = time.process_time()
+        else:
+            spent[0] += time.process_time() - began[0]
+    gc.callbacks.append(clock)
+    f0 = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
+    t0 = time.process_time()
+    for j in jobs:
+        F.draw_one(j)
+    faults = resource.getrusage(resource.RUSAGE_SELF).ru_minflt - f0
+    os.write(w, repr((time.process_time() - t0, spent[0], faults)).encode())
+    os._exit(0)
+os.close(w)
+print(os.read(r, 1000).decode())
+os.wait()
+"""
+
+
+def after(mode: str, jobs_file: Path) -> tuple:
+    """As a sibling worker draws, in a fresh process: the leader's head start (its warm-up,
+    which parses the time label only, the text store of earlier commands, the blank
+    figures and the collector's freeze), then a fork, whose drawing of the whole set is
+    timed: CPU seconds, the garbage collector's part of them, page faults.  ``mode``:
+    ``leader`` as the leader does it; ``no-store`` without the text store."""
+    out = subprocess.run([sys.executable, "-c", AFTER, mode, str(jobs_file)], capture_output=True, text=True,
+                         check=True, cwd=ROOT)
+    return tuple(float(x) for x in out.stdout.strip().strip("()").split(","))
+
+
 def floor(cfg: str, base: float, plots: float) -> None:
     """The drawing cost of the simulate figure set, split into what the workers build ahead
     (blank figures of the set's layouts, while the command still simulates) and what is
@@ -103,8 +148,7 @@ def floor(cfg: str, base: float, plots: float) -> None:
     from wmrctl.engine.runner import run_scenarios
     from wmrctl.experiments.simulate import measure
     from wmrctl.outputs import figures as F
-    from wmrctl.outputs.figures import extra, glyphcache, layouts, mathcache, paper
-    from wmrctl.outputs.figures.worker import head_start
+    from wmrctl.outputs.figures import extra, layouts, paper
     from wmrctl.outputs.figures.common import label, save
     from wmrctl.scenario.loader import load
     from wmrctl.scenario.schema import Scenario
@@ -125,50 +169,13 @@ def floor(cfg: str, base: float, plots: float) -> None:
         text_ratio = statistics.median(a / b for a, b in zip(ours, stock))
         ahead = _cpu(lambda: (layouts.prebuild(keys), layouts._STOCK.clear()))
 
-        def after(freeze=True):
-            """As a sibling worker draws: forked after the leader's head start (its warm-up,
-            which parses the time label only, the blank figures and the collector's freeze;
-            ``freeze=False`` undoes the freeze), so it starts with matplotlib's font cache
-            dropped and the parse cache and glyph bitmaps of that warm-up (mathcache:
-            adopted with fonts of its own; glyphcache).  The CPU time, and the part of it
-            the garbage collector took, come back through a pipe."""
-            mathcache._SHARED.clear()
-            glyphcache.clear()
-            head_start()
-            if not freeze:
-                gc.unfreeze()
-            r, w = os.pipe()
-            pid = os.fork()
-            if pid == 0:
-                os.close(r)
-                spent, began = [0.0], [0.0]
-
-                def clock(phase, info):
-                    if phase == "start":
-                        began[0] = time.process_time()
-                    else:
-                        spent[0] += time.process_time() - began[0]
-
-                gc.callbacks.append(clock)
-                t0 = time.process_time()
-                for j in jobs:
-                    F.draw_one(j)
-                os.write(w, repr((time.process_time() - t0, spent[0])).encode())
-                os._exit(0)
-            os.close(w)
-            with os.fdopen(r) as f:
-                cpu = eval(f.read())  # noqa: S307 - a tuple of two floats from our own child
-            os.waitpid(pid, 0)
-            gc.unfreeze()
-            layouts._STOCK.clear()
-            return cpu
-
-        frozen, thawed = [], []
+        jobs_file = Path(out) / "jobs.pickle"
+        jobs_file.write_bytes(pickle.dumps(jobs))
+        runs = {mode: [] for mode in ("leader", "no-store")}
         for _ in range(3):            # interleaved: the host's speed drifts between them
-            frozen.append(after())
-            thawed.append(after(freeze=False))
-        left, left_gc = min(frozen)
-        thawed_cpu, thawed_gc = min(thawed)
+            for mode in runs:
+                runs[mode].append(after(mode, jobs_file))
+        left, left_gc, left_faults = min(runs["leader"])
         t = np.linspace(0, 20, 2001)
 
         def one(k):
@@ -190,9 +197,10 @@ def floor(cfg: str, base: float, plots: float) -> None:
           "interleaved pairs")
     print(f"  built ahead            {ahead:.2f} s CPU (blank figures and their ticks, while the command simulates)")
     print(f"  left after hand-over   {left:.2f} s CPU, {left / 2:.2f} s on each of 2 workers at best "
-          f"(garbage collector {left_gc:.3f} s of it)")
-    print(f"  without gc.freeze      {thawed_cpu:.2f} s CPU (garbage collector {thawed_gc:.3f} s of it): the leader's "
-          "objects walked, and their pages copied, by the collector in the forked worker")
+          f"(garbage collector {left_gc:.3f} s of it; {left_faults} page faults)")
+    cold = min(runs["no-store"])
+    print(f"  without the text store {cold[0]:.2f} s CPU: every glyph rendered and every mathtext label parsed again "
+          "(figures/textstore.py; WMRCTL_NO_CACHE=1)")
     print(f"matplotlib floor here    {per_fig * 1e3:.0f} ms per figure + {per_axes * 1e3:.0f} ms per axes "
           f"-> {fl:.2f} s CPU for that set (one line per axes, labels, grid, this project's layout and PNG save)")
     (ours, ours_b), (pil, pil_b) = pngs

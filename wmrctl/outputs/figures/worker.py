@@ -108,22 +108,25 @@ def _warm() -> None:
 def head_start(stop=lambda: False) -> None:
     """What the leader does before its first job, in the time the caller still loads and
     simulates: :func:`_warm`, then the blank figures of a simulate folder
-    (``layouts.prebuild``, until ``stop()``: a job has arrived), then ``gc.freeze()``.
+    (``layouts.prebuild``, until ``stop()``: a job has arrived), then ``gc.freeze()``;
+    after the warm-up it loads the text earlier commands drew (:mod:`.textstore`).
     Done before the siblings are forked, so that each inherits all of it.
 
     The freeze moves the ~120,000 objects of matplotlib, numpy and the warm caches out of
     the collector's reach.  A full collection in a forked worker walks every one of them,
     and writing each object's collector header copies its memory page from the leader:
-    one such collection cost a worker about 0.2 s of the 0.8 s its figures took
-    (``python bench/bench_plots.py`` prints the collector's time).  What the workers
-    allocate while drawing is still collected; what is frozen (the modules, the caches,
-    the blank figures) lives as long as the worker anyway."""
+    timed with a ``gc.callbacks`` clock in the workers of ``wmrctl simulate
+    configs/example.yaml``, such a collection fell in a worker's batch in about half the
+    runs and took 0.06-0.08 s of that worker's 0.3-0.4 s; with the freeze, none did.
+    What the workers allocate while drawing is still collected; what is frozen (the
+    modules, the caches, the blank figures) lives as long as the worker anyway."""
     import gc
 
-    from . import extra, paper
+    from . import extra, paper, textstore
     from .layouts import prebuild
 
     _warm()
+    textstore.load()
     prebuild(paper.LAYOUTS + extra.LAYOUTS, stop=stop)
     gc.freeze()
 
@@ -211,11 +214,23 @@ def _answer(conn, turn, jobs, formats, order) -> None:
     try:
         conn.send(reply)
     except OSError:                    # the caller has gone
-        pass
+        return
     except Exception:  # noqa: BLE001 - an exception that does not pickle
         import traceback
 
         conn.send((False, RuntimeError("".join(traceback.format_exception(reply[1])))))
+    _keep_text()
+
+
+def _keep_text() -> None:
+    """Add what this worker rendered anew to the text store (:mod:`.textstore`), once
+    its answer is on its way: the caller writes its manifest meanwhile."""
+    try:
+        from . import textstore
+
+        textstore.save()
+    except Exception:  # noqa: BLE001 - only a head start for the next command
+        pass
 
 
 def _leader(conns, others, parent: int, turn) -> None:
