@@ -15,6 +15,7 @@ import pickle
 import shutil
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -194,15 +195,20 @@ def test_a_planted_file_runs_nothing(store, tmp_path):
     assert not marker.exists()
 
 
-def test_a_writer_killed_mid_write_leaves_nothing_behind_the_next_save(store):
+def test_the_next_save_removes_a_killed_writers_file_and_long_unused_stores(store):
     textstore.load()
     path = textstore._STATE["path"]
     path.parent.mkdir(parents=True)
     stale = path.parent / f".{path.name}.99999.tmp"
     stale.write_bytes(b"half a store")
+    old, recent = path.parent / "text-0000old.pickle", path.parent / "text-0recent.pickle"
+    old.write_bytes(b"")
+    recent.write_bytes(b"")
+    month = time.time() - (textstore.UNUSED_DAYS + 1) * 86400
+    os.utime(old, (month, month))                          # another version's store, unused for a month
     _pixels(_text_figure())
     assert textstore.save()
-    assert sorted(p.name for p in path.parent.iterdir()) == sorted([".lock", path.name])
+    assert sorted(p.name for p in path.parent.iterdir()) == sorted([".lock", path.name, recent.name])
 
 
 def test_two_workers_additions_are_merged(store):

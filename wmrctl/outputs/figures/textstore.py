@@ -26,6 +26,7 @@ entry is the bytes a fresh rendering gives (``tests/test_textstore.py``).
 Where: ``$WMRCTL_CACHE_DIR/text``, else ``$XDG_CACHE_HOME/wmrctl/text`` or
 ``~/.cache/wmrctl/text``; ``WMRCTL_NO_CACHE=1`` keeps nothing.  A folder that cannot be
 written, a file that cannot be read: the figures are drawn without the store, as before.
+Another version's or setting's store not written for 30 days is removed by the next save.
 """
 from __future__ import annotations
 
@@ -33,6 +34,7 @@ import hashlib
 import io
 import os
 import pickle
+import time
 from pathlib import Path
 
 from . import glyphcache, mathcache
@@ -40,6 +42,7 @@ from . import glyphcache, mathcache
 FORMAT = 1
 MAX_BITMAPS = 30_000          # kept on disk at most (newest first): about 5 MB, loaded in tens of ms
 MAX_OTHER = 20_000            # text sizes, line metrics, mathtext layouts, each
+UNUSED_DAYS = 30              # another store not written for this long is removed by the next save
 _STATE: dict = {}             # the file this process uses, and the cache sizes it last loaded or saved
 
 
@@ -282,6 +285,9 @@ def save() -> bool:
             fcntl.flock(lock, fcntl.LOCK_EX)
             for stale in path.parent.glob(".text-*.tmp"):   # a writer killed mid-write (only writers hold the lock)
                 stale.unlink(missing_ok=True)
+            for other in path.parent.glob("text-*.pickle"):  # another version's or setting's, unused for long
+                if other != path and other.stat().st_mtime < time.time() - UNUSED_DAYS * 86400:
+                    other.unlink(missing_ok=True)
             mine = _snapshot()
             old = _read(path) or {}
             data = {"format": FORMAT, "fonts": {**old.get("fonts", {}), **mine["fonts"]}}

@@ -122,10 +122,10 @@ def head_start(stop=lambda: False) -> None:
     modules, the caches, the blank figures) lives as long as the worker anyway."""
     import gc
 
+    _warm()                            # first: it imports matplotlib, with the Agg backend set
     from . import extra, paper, textstore
     from .layouts import prebuild
 
-    _warm()
     textstore.load()
     prebuild(paper.LAYOUTS + extra.LAYOUTS, stop=stop)
     gc.freeze()
