@@ -7,13 +7,15 @@ For each of the two drawing workers' shares of the simulate figure set of
 ``configs/example.yaml`` (as the workers' claiming splits it when every job takes the time its cost estimate says), a fresh process warms matplotlib
 builds the blank figures and freezes the collector as the leader does (worker.head_start), then draws its share; the same process
 without drawing is the baseline, so the difference is the drawing after the hand-over
-(caches cold but for the warm-up, as in a worker).  Each is run with the caches and with
+(caches cold but for the warm-up, as in a worker of a first command: the text store
+of earlier commands is off, ``WMRCTL_NO_CACHE=1``; ``bench_plots.py`` measures it).  Each is run with the caches and with
 matplotlib's own text rendering (``glyphcache.install`` made a no-op); the figures are
 the same bytes either way (tests/test_glyphcache.py).  The instruction counts are
 cachegrind's "I refs" of the whole process.
 """
 from __future__ import annotations
 
+import os
 import pickle
 import platform
 import re
@@ -74,8 +76,9 @@ def jobs_file(out: Path) -> Path:
 
 
 def instructions(args: list[str]) -> int:
+    env = {**os.environ, "WMRCTL_NO_CACHE": "1"}   # the glyph cache alone: no text store of earlier commands
     p = subprocess.run(["valgrind", "--tool=cachegrind", "--cache-sim=no", "--cachegrind-out-file=/dev/null",
-                        sys.executable, "-c", CHILD, *args], capture_output=True, text=True, cwd=ROOT, check=True)
+                        sys.executable, "-c", CHILD, *args], capture_output=True, text=True, cwd=ROOT, check=True, env=env)
     return int(re.search(r"I\s+refs:\s+([\d,]+)", p.stderr).group(1).replace(",", ""))
 
 
