@@ -204,7 +204,8 @@ def floor(cfg: str, base: float, plots: float) -> None:
     print(f"matplotlib floor here    {per_fig * 1e3:.0f} ms per figure + {per_axes * 1e3:.0f} ms per axes "
           f"-> {fl:.2f} s CPU for that set (one line per axes, labels, grid, this project's layout and PNG save)")
     (ours, ours_b), (pil, pil_b) = pngs
-    print(f"PNG encoding of that set {ours:.3f} s CPU, {ours_b / 1e3:.0f} kB (rows Up-filtered with numpy, zlib 1); "
+    from wmrctl.outputs.figures.png import COMPRESSOR
+    print(f"PNG encoding of that set {ours:.3f} s CPU, {ours_b / 1e3:.0f} kB (RGBA rows Up-filtered with numpy, {COMPRESSOR}); "
           f"Pillow {pil:.3f} s, {pil_b / 1e3:.0f} kB (its adaptive filters, zlib 1); same pixels")
     print(f"smallest ratio possible  (no-plots + left / 2 workers) / no-plots = {(base + left / 2) / base:.2f}"
           f"   (measured {plots / base:.2f})")
@@ -221,7 +222,7 @@ def _stock_text():
 
 def _png_encoders(figs):
     """CPU time and bytes to encode the set's drawn pixels: the project's PNG writer
-    against Pillow's (RGB, zlib level 1, as the project wrote them before); both must
+    (RGBA) against Pillow's (RGBA, as matplotlib's own savefig, zlib level 1); both must
     decode to the same pixels."""
     import io
 
@@ -241,13 +242,13 @@ def _png_encoders(figs):
 
     def pil(b):
         f = io.BytesIO()
-        Image.fromarray(b).convert("RGB").save(f, format="png", compress_level=1, dpi=(DPI, DPI))
+        Image.fromarray(b).save(f, format="png", compress_level=1, dpi=(DPI, DPI))
         return f.getvalue()
 
     theirs = [pil(b) for b in bufs]
     for a, b, px in zip(ours, theirs, bufs):
         assert (np.asarray(Image.open(io.BytesIO(a))) == np.asarray(Image.open(io.BytesIO(b)))).all()
-        assert (np.asarray(Image.open(io.BytesIO(a))) == px[..., :3]).all()
+        assert (np.asarray(Image.open(io.BytesIO(a))) == px).all()
     return ((_cpu(lambda: [png.encode(b, DPI) for b in bufs], 5), sum(map(len, ours))),
             (_cpu(lambda: [pil(b) for b in bufs], 5), sum(map(len, theirs))))
 

@@ -28,13 +28,13 @@ def _agg_pixels(fig):
     return np.asarray(c.buffer_rgba()).copy()
 
 
-def test_opaque_figure_is_written_as_rgb_with_the_drawn_pixels(tmp_path):
+def test_opaque_figure_is_written_with_the_drawn_pixels(tmp_path):
     (p,) = save(_figure(), tmp_path / "f", ("png",))
     ref = _agg_pixels(_figure())
     assert (ref[..., 3] == 255).all()          # the figures' background is opaque white
     im = Image.open(p)
-    assert im.mode == "RGB" and im.size == (4 * DPI, 3 * DPI)
-    np.testing.assert_array_equal(np.asarray(im), ref[..., :3])
+    assert im.mode == "RGBA" and im.size == (4 * DPI, 3 * DPI)   # RGBA, as matplotlib's own PNG files
+    np.testing.assert_array_equal(np.asarray(im), ref)
     assert im.info["dpi"] == pytest.approx((DPI, DPI), abs=0.05)   # pHYs stores pixels per metre
     assert not any(k in im.info for k in ("Software", "Creation Time"))
 
@@ -93,7 +93,7 @@ def test_a_full_disk_names_the_png_and_leaves_no_partial_file(monkeypatch, tmp_p
 def test_png_encoder_round_trips_random_pixels(shape, alpha):
     """Random bytes (no structure for a filter to exploit, every value 0..255, rows that
     wrap modulo 256 under the Up filter) decode, through Pillow's independent decoder, to
-    exactly the image given; colour type follows the alpha channel."""
+    exactly the image given, alpha channel and all."""
     import io
 
     from wmrctl.outputs.figures import png
@@ -107,8 +107,28 @@ def test_png_encoder_round_trips_random_pixels(shape, alpha):
     data = png.encode(a, DPI)
     Image.open(io.BytesIO(data)).verify()     # CRCs and the zlib stream check out
     im = Image.open(io.BytesIO(data))
-    assert im.size == (shape[1], shape[0]) and im.mode == ("RGBA" if alpha else "RGB")
-    np.testing.assert_array_equal(np.asarray(im), a if alpha else a[..., :3])
+    assert im.size == (shape[1], shape[0]) and im.mode == "RGBA"
+    np.testing.assert_array_equal(np.asarray(im), a)
+
+
+@pytest.mark.parametrize("deflate", ["as installed", "zlib"])
+def test_png_encoder_gives_the_pixels_with_either_compressor(monkeypatch, deflate):
+    """ISA-L's deflate where it is installed, the standard library's zlib where not: a
+    drawn figure decodes to its own pixels either way."""
+    import io
+    import zlib
+
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    from wmrctl.outputs.figures import png
+
+    if deflate == "zlib":
+        monkeypatch.setattr(png, "_deflate", lambda data, level: zlib.compress(data, level))
+    canvas = FigureCanvasAgg(_figure())
+    canvas.draw()
+    px = np.asarray(canvas.buffer_rgba())
+    data = png.encode(px, DPI)
+    np.testing.assert_array_equal(np.asarray(Image.open(io.BytesIO(data))), px)
 
 
 def test_png_encoder_refuses_what_is_not_rgba8():

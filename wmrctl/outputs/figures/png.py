@@ -1,13 +1,18 @@
-r"""PNG files from an Agg buffer, with the standard library's zlib.
+r"""PNG files from an Agg buffer.
 
 Pillow's PNG encoder tries four row filters on every row and keeps the best (its
 adaptive filter choice, which cannot be switched off); on this project's figures that
 choice takes most of its time.  Here every row gets filter 2 ("Up", the byte above
-subtracted), done for the whole image at once with numpy, then zlib level 1.  On the 8
-figures of ``configs/example.yaml`` that takes about 60 % of Pillow's CPU time, for 7 %
-more bytes and the same pixels (``python bench/bench_plots.py`` prints both).  The file is
-a plain PNG (PNG specification, 2nd ed., sections 5, 9 and 11): IHDR, pHYs with the
-resolution, one IDAT, IEND; no text chunk, so the bytes repeat run to run.
+subtracted), done for the whole image at once with numpy on the RGBA buffer as Agg
+draws it (dropping the alpha channel first was a strided copy that cost as much as the
+filter and the compression together), then deflate at its fastest level: ISA-L's
+(``isal``, about five times zlib's speed at level 1) where it is installed, else the
+standard library's zlib.  The pixels are the same either way; the bytes depend on the
+compressor (same machine and versions, same bytes).  ``python bench/bench_plots.py``
+prints the time and size against Pillow's.  The file is a plain PNG (PNG specification,
+2nd ed., sections 5, 9 and 11): IHDR (RGBA, 8 bits per sample, as matplotlib's own PNG
+files), pHYs with the resolution, one IDAT, IEND; no text chunk, so the bytes repeat run
+to run.
 """
 from __future__ import annotations
 
@@ -18,8 +23,17 @@ from pathlib import Path
 
 import numpy as np
 
+try:                                   # ISA-L's deflate, a zlib stream as zlib.compress makes
+    from isal.isal_zlib import compress as _deflate
+    COMPRESSOR = "isal 1"
+except ImportError:                    # no wheel for this machine: the standard library's
+    def _deflate(data, level):
+        return zlib.compress(data, level)
+    COMPRESSOR = "zlib 1"
+
 SIGNATURE = b"\x89PNG\r\n\x1a\n"
 UP = 2           # filter type 2: Up
+RGBA = 6         # colour type 6: red, green, blue, alpha
 
 
 def _chunk(kind: bytes, data: bytes) -> bytes:
@@ -27,18 +41,16 @@ def _chunk(kind: bytes, data: bytes) -> bytes:
 
 
 def encode(rgba: np.ndarray, dpi: float) -> bytes:
-    r"""PNG bytes of an ``(h, w, 4)`` uint8 image: colour type 2 (RGB) when every pixel is
-    opaque, else 6 (RGBA); 8 bits per sample; every row filtered with Up,
+    r"""PNG bytes of an ``(h, w, 4)`` uint8 image: colour type 6 (RGBA), 8 bits per
+    sample; every row filtered with Up,
     :math:`\mathrm{Up}(x) = \mathrm{Raw}(x) - \mathrm{Prior}(x) \bmod 256` (the first row
     has a prior row of zeros, so it is stored as it is)."""
     a = np.asarray(rgba)
     if a.ndim != 3 or a.shape[2] != 4 or a.dtype != np.uint8:
         raise ValueError(f"an (h, w, 4) uint8 image is needed, not {a.dtype} {a.shape}")
     h, w, _ = a.shape
-    opaque = bool(a[..., 3].min() == 255) if a.size else True
-    c = 3 if opaque else 4
-    px = np.ascontiguousarray(a[..., :c]).reshape(h, w * c)   # one copy: row arithmetic on
-    rows = np.empty((h, 1 + w * c), np.uint8)                  # 3-byte strides is 2x slower
+    px = np.ascontiguousarray(a).reshape(h, w * 4)     # Agg's buffer is contiguous already: no copy
+    rows = np.empty((h, 1 + w * 4), np.uint8)
     rows[:, 0] = UP
     if h:
         rows[0, 1:] = px[0]
@@ -46,9 +58,9 @@ def encode(rgba: np.ndarray, dpi: float) -> bytes:
     ppm = int(dpi / 0.0254 + 0.5)                        # pHYs: pixels per metre
     return b"".join((
         SIGNATURE,
-        _chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2 if opaque else 6, 0, 0, 0)),
+        _chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, RGBA, 0, 0, 0)),
         _chunk(b"pHYs", struct.pack(">IIB", ppm, ppm, 1)),
-        _chunk(b"IDAT", zlib.compress(rows, 1)),
+        _chunk(b"IDAT", _deflate(rows, 1)),
         _chunk(b"IEND", b""),
     ))
 
