@@ -106,6 +106,21 @@ def test_a_free_worker_takes_the_next_job(monkeypatch, tmp_path):
     assert again[0][0].startswith(str(jobs[0].stem))
 
 
+@linux
+def test_released_workers_end_on_their_own_and_draw_nothing_more(run, tmp_path):
+    d = pool.Drawer(2)
+    try:
+        assert len(d.draw(_jobs(run, tmp_path / "a"))) >= 6
+        d.release()
+        d._leader.join(10)                 # not closed, not killed: the workers stop by themselves
+        assert d._leader.exitcode == 0
+        with pytest.raises(RuntimeError, match="released"):
+            d.submit(_jobs(run, tmp_path / "b"))
+    finally:
+        d.close()
+    assert d._leader is None
+
+
 def test_a_second_batch_waits_for_the_first_to_be_collected(run, tmp_path):
     with pool.Drawer(1) as d:
         ticket = d.submit(_jobs(run, tmp_path / "a"))

@@ -50,6 +50,7 @@ def simulate(
             folder, run, tm = simulate_to_folder(sc, results_dir, command=sys.argv,
                                                  plots=False if no_plots else None, overrides=set_, formats=format_,
                                                  drawer=drawer)
+        drawer.release()             # its workers end while the summary is printed
         if as_json:
             print_json(runs_json(folder, [run], tm))
             raise typer.Exit(EXIT_FAILED if run.outcome != "ok" else 0)

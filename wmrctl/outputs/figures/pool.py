@@ -89,6 +89,7 @@ class Drawer:
         self._leader = None
         self._turn = None              # how many jobs of the batch being drawn the workers have taken
         self._open = False             # a batch was submitted and its result not yet asked for
+        self._released = False         # the workers were asked to stop
         if self.workers:
             try:
                 self._start()
@@ -158,6 +159,8 @@ class Drawer:
             return ("done", draw_all(jobs, formats))
         if self._open:
             raise RuntimeError("the figures of the previous batch have not been collected (Drawer.result)")
+        if self._released:
+            raise RuntimeError("the drawing workers were released (Drawer.release): nothing more can be drawn")
         costs = [cost(j) for j in jobs]
         order = sorted(range(len(jobs)), key=lambda k: (-costs[k], k))
         with self._turn.get_lock():    # no worker is claiming: the last batch's result is in
@@ -195,16 +198,26 @@ class Drawer:
             raise error
         return out
 
-    def close(self) -> None:
-        """Ask every worker to stop and wait for the leader (which waits for its
-        siblings); a worker that does not stop within 5 s is killed."""
-        if self._leader is None:
+    def release(self) -> None:
+        """Ask every worker to stop, without waiting: they end while the caller goes on
+        (printing its summary); :meth:`close` then finds them gone.  Nothing can be drawn
+        after it."""
+        if self._leader is None or self._released:
             return
+        self._released = True
         for c in self._conns:
             try:
                 c.send(None)
             except (BrokenPipeError, OSError):
                 pass
+
+    def close(self) -> None:
+        """Ask every worker to stop (unless :meth:`release` did) and wait for the leader
+        (which waits for its siblings); a worker that does not stop within 5 s is killed."""
+        if self._leader is None:
+            return
+        self.release()
+        for c in self._conns:
             c.close()
         self._leader.join(5)
         if self._leader.is_alive():
