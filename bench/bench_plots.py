@@ -197,7 +197,7 @@ def floor(cfg: str, base: float, plots: float) -> None:
           "interleaved pairs")
     print(f"  built ahead            {ahead:.2f} s CPU (blank figures and their ticks, while the command simulates)")
     print(f"  left after hand-over   {left:.2f} s CPU, {left / 2:.2f} s on each of 2 workers at best "
-          f"(garbage collector {left_gc:.3f} s of it; {left_faults} page faults)")
+          f"(garbage collector {left_gc:.3f} s of it; {int(left_faults)} page faults)")
     cold = min(runs["no-store"])
     print(f"  without the text store {cold[0]:.2f} s CPU: every glyph rendered and every mathtext label parsed again "
           "(figures/textstore.py; WMRCTL_NO_CACHE=1)")
