@@ -1,4 +1,6 @@
 """Small helpers shared by the tests (building scenarios in code)."""
+from pathlib import Path
+
 import numpy as np
 
 from wmrctl.experiments import simulate as run
@@ -21,3 +23,13 @@ def simulate(sc: Scenario):
 
 def err(ts, sig, ref):
     return np.asarray(ts[sig]) - np.asarray(ts[ref])
+
+
+EXAMPLE = Path(__file__).resolve().parent.parent / "configs" / "example.yaml"
+
+
+def short_example(path: Path, duration: float = 6) -> Path:
+    """``configs/example.yaml`` without its expectations, cut to ``duration`` seconds,
+    written to ``path`` (a run that draws every figure of a simulate folder, quickly)."""
+    path.write_text(EXAMPLE.read_text().split("\nexpect:")[0].replace("duration: 20", f"duration: {duration:g}"))
+    return path

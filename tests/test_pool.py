@@ -18,15 +18,15 @@ from wmrctl.outputs.figures import pool
 from wmrctl.scenario.loader import load
 from wmrctl.scenario.schema import Scenario
 
+from helpers import short_example
+
 ROOT = Path(__file__).resolve().parent.parent
 linux = pytest.mark.skipif(not sys.platform.startswith("linux"), reason="fork and /proc")
 
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
-    cfg = tmp_path_factory.mktemp("cfg") / "s.yaml"
-    cfg.write_text((ROOT / "configs" / "example.yaml").read_text().split("\nexpect:")[0]
-                   .replace("duration: 20", "duration: 6"))
+    cfg = short_example(tmp_path_factory.mktemp("cfg") / "s.yaml")
     r = run_scenarios([load(cfg, Scenario, None)])[0]
     measure([r])
     return r
@@ -299,9 +299,7 @@ def test_the_command_claims_the_prestarted_drawer_and_no_plots_kills_it(monkeypa
 def test_console_script_with_closed_stdout_still_writes_its_figures(tmp_path):
     """The workers are forked before the command line repairs the standard streams: with
     fd 1 closed, a pipe must not take its number (prints would land in a worker's pipe)."""
-    cfg = tmp_path / "s.yaml"
-    cfg.write_text((ROOT / "configs" / "example.yaml").read_text().split("\nexpect:")[0]
-                   .replace("duration: 20", "duration: 6"))
+    cfg = short_example(tmp_path / "s.yaml")
     out = tmp_path / "r"
     p = subprocess.run(f'"{sys.executable}" -m wmrctl simulate "{cfg}" -o "{out}" >&-', shell=True,
                        capture_output=False, stderr=subprocess.PIPE, text=True, timeout=120)

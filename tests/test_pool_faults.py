@@ -19,6 +19,8 @@ import pytest
 from wmrctl.outputs import figures as F
 from wmrctl.outputs.figures import pool
 
+from helpers import short_example
+
 ROOT = Path(__file__).resolve().parent.parent
 linux = pytest.mark.skipif(not sys.platform.startswith("linux"), reason="fork, /proc and PR_SET_PDEATHSIG")
 
@@ -110,9 +112,7 @@ if __name__ == "__main__":
 
 
 def _config(tmp_path: Path) -> Path:
-    cfg = tmp_path / "s.yaml"
-    cfg.write_text((ROOT / "configs" / "example.yaml").read_text().split("\nexpect:")[0]
-                   .replace("duration: 20", "duration: 6"))
+    cfg = short_example(tmp_path / "s.yaml")
     return cfg
 
 

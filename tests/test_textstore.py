@@ -24,6 +24,7 @@ pytest.importorskip("matplotlib")
 
 from wmrctl.outputs import figures as F  # noqa: E402
 from wmrctl.outputs.figures import glyphcache, mathcache, textstore  # noqa: E402
+from helpers import short_example  # noqa: E402
 
 pytestmark = pytest.mark.skipif(not glyphcache.supported(), reason="this matplotlib does not draw glyph by glyph")
 ROOT = Path(__file__).resolve().parent.parent
@@ -52,9 +53,7 @@ def jobs(tmp_path_factory):
     from wmrctl.scenario.loader import load
     from wmrctl.scenario.schema import Scenario
 
-    cfg = tmp_path_factory.mktemp("cfg") / "s.yaml"
-    cfg.write_text((ROOT / "configs" / "example.yaml").read_text().split("\nexpect:")[0]
-                   .replace("duration: 20", "duration: 6"))
+    cfg = short_example(tmp_path_factory.mktemp("cfg") / "s.yaml")
     run = run_scenarios([load(cfg, Scenario, None)])[0]
     measure([run])
     return F.standard([run], tmp_path_factory.mktemp("jobs"), run.scenario.name)
@@ -256,9 +255,7 @@ def test_a_second_command_draws_the_same_bytes_from_the_store(tmp_path):
     env = {**os.environ, "WMRCTL_CACHE_DIR": str(tmp_path / "cache")}
     if jit.CACHING:
         env["NUMBA_CACHE_DIR"] = os.environ.get("NUMBA_CACHE_DIR", str(jit._OURS))
-    cfg = tmp_path / "s.yaml"
-    cfg.write_text((ROOT / "configs" / "example.yaml").read_text().split("\nexpect:")[0]
-                   .replace("duration: 20", "duration: 6"))
+    cfg = short_example(tmp_path / "s.yaml")
     folders = []
     for k in range(2):
         subprocess.run([sys.executable, "-m", "wmrctl", "simulate", str(cfg), "-o", str(tmp_path / f"r{k}")],
