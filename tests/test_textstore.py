@@ -108,6 +108,8 @@ def test_a_store_read_back_draws_matplotlibs_bytes_without_rendering_or_parsing(
     assert not textstore.save()                           # nothing new since: no second write
     _forget()                                             # the next command
     assert textstore.load() > len(cold.parsed)
+    lazy = sum(len(v) == 5 for v in glyphcache._BITMAPS.values())
+    assert lazy > 0.9 * len(glyphcache._BITMAPS)          # loaded as stored: arrays only when first drawn
     with _Counting() as warm:
         assert _draw_set(jobs, tmp_path / "warm") == want
     assert warm.rendered == [] and warm.parsed == []

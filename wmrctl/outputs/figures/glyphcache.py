@@ -39,7 +39,8 @@ from matplotlib.ft2font import FT2Font
 
 # (only the drawing processes import this module: common.share_mathtext imports it)
 
-_BITMAPS: dict = {}          # glyph key -> (bitmap, left, top) rendered at the fractional pen offset
+_BITMAPS: dict = {}          # glyph key -> (bitmap, left, top) rendered at the fractional pen offset, or
+                             # (bytes, rows, cols, left, top) as the text store keeps it until first used
 _LAYOUTS: dict = {}          # (text, font files, size, dpi, flags, ...) -> glyph tuples (with FT2Font objects)
 _EXTENTS: dict = {}          # (text, font files, size, dpi, flags, kerning) -> (width, height, descent)
 _HEIGHTS: dict = {}          # (font files, size, dpi, flags, kerning) -> (ascent, descent, line gap)
@@ -106,6 +107,7 @@ def _draw_glyphs(self, gc, x, y, angle, glyphs, boxes):
     cos = math.cos(math.radians(angle))
     sin = math.sin(math.radians(angle))
     flags = get_hinting_flag()
+    flag_bits = getattr(flags, "value", flags)     # the key holds plain numbers (the text store keeps keys as they are)
     aa = bool(gc.get_antialiased())
     mode = RenderMode.NORMAL if aa else RenderMode.MONO
     height, ih = self.height, int(self.height)
@@ -116,8 +118,11 @@ def _draw_glyphs(self, gc, x, y, angle, glyphs, boxes):
             shape = ((slant, extend), m, m.tobytes())
         px = round(0x40 * (x + dx * cos - dy * sin))               # the pen, in 1/64 pixel
         py = round(0x40 * (height - y + dx * sin + dy * cos))      # FreeType's y is upwards
-        key = (font.fname, font.face_index, size, self.dpi, glyph_index, shape[2], px & 63, py & 63, flags, aa)
+        key = (font.fname, font.face_index, size, self.dpi, glyph_index, shape[2], px & 63, py & 63, flag_bits, aa)
         hit = _BITMAPS.get(key)
+        if hit is not None and len(hit) == 5:     # as the text store keeps it: made an array on first use
+            raw, rows, cols, left, top = hit
+            hit = _BITMAPS[key] = (np.frombuffer(bytearray(raw), np.uint8).reshape(rows, cols), left, top)
         if hit is None:                # rendered at the fractional offset; whole pixels move it
             font.set_size(size, self.dpi)
             font._set_transform(shape[1], [px & 63, py & 63])

@@ -39,8 +39,8 @@ from pathlib import Path
 
 from . import glyphcache, mathcache
 
-FORMAT = 1
-MAX_BITMAPS = 30_000          # kept on disk at most (newest first): about 5 MB, loaded in tens of ms
+FORMAT = 2
+MAX_BITMAPS = 10_000          # kept on disk at most (the newest): under 1 MB, read in about 10 ms
 MAX_OTHER = 20_000            # text sizes, line metrics, mathtext layouts, each
 UNUSED_DAYS = 30              # another store not written for this long is removed by the next save
 _STATE: dict = {}             # the file this process uses, and the cache sizes it last loaded or saved
@@ -170,8 +170,12 @@ def _prop(state: tuple):
 
 def _snapshot() -> dict:
     """This process's text caches as plain data (entries that cannot be, are left out)."""
-    bitmaps = _kept({k: v for k, v in glyphcache._BITMAPS.items() if v[0].ndim == 2 and str(v[0].dtype) == "uint8"},
-                    lambda v: (v[0].tobytes(), v[0].shape, _enc(v[1]), _enc(v[2])))
+    bitmaps = {}
+    for k, v in glyphcache._BITMAPS.items():     # keys of plain numbers, bytes and strings: kept as they are
+        if len(v) == 5:                          # loaded from the store and not used since
+            bitmaps[k] = v
+        elif all(type(x) in _PLAIN for x in k) and v[0].ndim == 2 and str(v[0].dtype) == "uint8":
+            bitmaps[k] = (v[0].tobytes(), *v[0].shape, _enc(v[1]), _enc(v[2]))
     extents = _kept(glyphcache._EXTENTS, _enc)
     heights = _kept(glyphcache._HEIGHTS, _enc)
     math = {}
@@ -218,9 +222,9 @@ def _read(path: Path) -> dict | None:
 
 def load() -> int:
     """Add the stored entries to this process's text caches; return how many.  Called
-    by the drawing leader after matplotlib is warm, before its siblings are forked."""
-    import numpy as np
-
+    by the drawing leader after matplotlib is warm, before its siblings are forked.  The
+    bitmaps go in as stored (their keys are plain data), each made an array when first
+    drawn: loading costs no more than reading the file."""
     where = folder()
     if where is None or not glyphcache.supported():
         return 0
@@ -229,8 +233,9 @@ def load() -> int:
     data = _read(path)
     n = 0
     if data is not None:
-        for k, (raw, shape, left, top) in data["bitmaps"].items():
-            glyphcache._BITMAPS.setdefault(_dec(k), (np.frombuffer(bytearray(raw), np.uint8).reshape(shape), left, top))
+        live = dict(glyphcache._BITMAPS)       # the warm-up's own: kept over the stored ones
+        glyphcache._BITMAPS.update(data["bitmaps"])   # made arrays on first use (glyphcache._draw_glyphs)
+        glyphcache._BITMAPS.update(live)
         for mine, stored in ((glyphcache._EXTENTS, data["extents"]), (glyphcache._HEIGHTS, data["heights"])):
             for k, v in stored.items():
                 mine.setdefault(_dec(k), _dec(v))
