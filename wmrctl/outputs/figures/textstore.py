@@ -2,7 +2,7 @@ r"""The drawing workers' text caches, kept on disk from one command to the next.
 
 A drawing worker renders each glyph, lays out each string and parses each mathtext label
 once per process (:mod:`.glyphcache`, :mod:`.mathcache`); a new command starts them
-empty, and filling them again was about a fifth of a worker's CPU time for the simulate
+empty, and filling them again was a quarter to a third of a worker's CPU time for the simulate
 figures of a scenario drawn before (``python bench/bench_plots.py`` prints both).  The
 same figures, or a scenario with a gain changed, draw mostly the same text at the same
 places, so the leader loads what earlier commands kept (:func:`load`, before it forks its
