@@ -124,20 +124,25 @@ def test_a_forked_child_parses_nothing_again_and_draws_the_same_bytes(drawn):
     assert out["digests"] == parent and len(parent) == len(jobs)
 
 
-def test_a_forked_child_draws_with_fonts_it_opened_itself(drawn):
+def test_a_forked_child_draws_with_fonts_it_opened_itself_when_first_used(drawn):
     if mathcache._SHARED[0].output != "path":
         pytest.skip("this matplotlib (before 3.11) parses mathtext for Agg to pixels: no fonts to adopt")
     parent_fonts = {id(font) for parsed in mathcache._SHARED[0]._cache.values() for font, *_ in parsed.glyphs}
     assert parent_fonts
 
     def child():
-        from matplotlib.font_manager import FontProperties, get_font
+        from matplotlib.font_manager import get_font
 
         shared = mathcache._SHARED[0]
-        shared.parse("$x$", 150, FontProperties(size=10))          # first use in the child: adopt
-        fonts = [font for parsed in shared._cache.values() for font, *_ in parsed.glyphs]
-        return {"n": len(fonts), "parents": sum(id(f) in parent_fonts for f in fonts),
+        keys = list(shared._cache)
+        shared.parse(keys[0][0], keys[0][1], keys[0][2], antialiased=keys[0][3])   # first use in the child: adopt
+        untouched = sum(k in shared._foreign for k in keys[1:])                   # swapped only when used
+        got = [shared.parse(k[0], k[1], k[2], antialiased=k[3]) for k in keys]
+        fonts = [font for parsed in got for font, *_ in parsed.glyphs]
+        return {"keys": len(keys), "untouched": untouched, "n": len(fonts),
+                "parents": sum(id(f) in parent_fonts for f in fonts),
                 "not_own": sum(f is not get_font(f.fname) for f in fonts)}
 
     out = _in_child(child)
+    assert out["keys"] > 1 and out["untouched"] == out["keys"] - 1
     assert out["n"] > 0 and out["parents"] == 0 and out["not_own"] == 0

@@ -38,6 +38,8 @@ class SharedParser:
         self._parser = MathTextParser(output)
         self._fonts = None            # the mathtext.* settings self._parser has parsed under
         self._cache: dict = {}
+        self._foreign: set = set()     # keys whose layouts hold a parent process's fonts
+        self._own_fonts: dict = {}
         self._pid = os.getpid()
 
     def parse(self, s, dpi=72, prop=None, *, antialiased=None):
@@ -54,6 +56,8 @@ class SharedParser:
         fonts = tuple(str(rcParams.get(k)) for k in _MATH_RC)   # the fonts of a "custom" set, the fallback
         key = (s, dpi, prop.copy() if prop is not None else None, aa, get_hinting_flag(), fonts)
         hit = self._cache.get(key)
+        if hit is not None and key in self._foreign:
+            hit = self._own(key, hit)
         if hit is None:
             if fonts != self._fonts:   # matplotlib's own cache in a parser is keyed without them: a new parser
                 from matplotlib.mathtext import MathTextParser
@@ -64,14 +68,23 @@ class SharedParser:
 
     def _adopt(self) -> None:
         """In a forked child: its own parser (matplotlib's cache of the parent's would hand
-        back the parent's fonts) and the cached layouts with the child's own fonts; an entry
-        whose fonts cannot be swapped is dropped (parsed again when asked for)."""
-        from matplotlib.font_manager import get_font
+        back the parent's fonts); every cached layout is marked as holding the parent's
+        fonts, swapped for the child's own when it is first used (:meth:`_own`): a child
+        opens only the fonts of the labels it draws."""
         from matplotlib.mathtext import MathTextParser
 
         self._parser = MathTextParser(self.output)
         self._pid = os.getpid()
-        fonts: dict = {}
+        self._own_fonts = {}
+        self._foreign = {k for k, parsed in self._cache.items() if hasattr(parsed, "glyphs")}   # a RasterParse: pixels, no fonts
+
+    def _own(self, key, parsed):
+        """``parsed`` with each glyph's font swapped for this process's ``get_font`` of the
+        same file; None (parsed again) when a font cannot be swapped."""
+        from matplotlib.font_manager import get_font
+
+        self._foreign.discard(key)
+        fonts = self._own_fonts
 
         def own(font):
             name = font.fname
@@ -79,17 +92,13 @@ class SharedParser:
                 fonts[name] = get_font(name)
             return fonts[name]
 
-        kept = {}
-        for key, parsed in self._cache.items():
-            if not hasattr(parsed, "glyphs"):      # a RasterParse: pixels, no fonts
-                kept[key] = parsed
-                continue
-            try:
-                glyphs = [(own(font), *rest) for font, *rest in parsed.glyphs]
-                kept[key] = parsed._replace(glyphs=glyphs)
-            except (AttributeError, TypeError, ValueError, OSError):
-                continue
-        self._cache = kept
+        try:
+            mine = parsed._replace(glyphs=[(own(font), *rest) for font, *rest in parsed.glyphs])
+        except (AttributeError, TypeError, ValueError, OSError):
+            del self._cache[key]
+            return None
+        self._cache[key] = mine
+        return mine
 
 
 def share(renderer) -> None:
