@@ -40,7 +40,7 @@ from pathlib import Path
 from . import glyphcache, mathcache
 
 FORMAT = 2
-MAX_BITMAPS = 10_000          # kept on disk at most (the newest): under 1 MB, read in about 10 ms
+MAX_BITMAPS = 10_000          # kept on disk at most (the newest): a full store, about 1.4 MB, reads in 10-25 ms
 MAX_OTHER = 20_000            # text sizes, line metrics, mathtext layouts, each
 UNUSED_DAYS = 30              # another store not written for this long is removed by the next save
 _STATE: dict = {}             # the file this process uses, and the cache sizes it last loaded or saved
