@@ -64,7 +64,7 @@ M_TRIM_THRESHOLD, M_MMAP_THRESHOLD = -1, -3      # glibc's mallopt parameters (m
 def keep_freed_memory() -> bool:
     """Have glibc's malloc keep what this process frees for its next allocations, instead
     of handing it back to the system: every figure allocates its ~5 MB pixel buffer and
-    the PNG encoder's copies, and each of those came fresh from the system (malloc maps a
+    the PNG encoder's row buffer, and each came fresh from the system (malloc maps a
     block that large on its own and unmaps it when freed), so each page of it was
     faulted in and zeroed again, figure after figure: about 9,000 of a drawing worker's
     28,000 page faults for the simulate set.  Blocks up to 32 MB (the most glibc allows)
