@@ -30,3 +30,17 @@ def paper_configs():
     from pathlib import Path
 
     return Path(__file__).resolve().parent.parent / "configs"
+
+
+# hypothesis: a small default profile keeps `python3 -m pytest` within its two minutes;
+# HYPOTHESIS_PROFILE=thorough (what .ci/run sets) draws ten times as many examples.
+try:
+    from hypothesis import HealthCheck, settings
+
+    settings.register_profile("default", max_examples=30, deadline=None,
+                              suppress_health_check=[HealthCheck.too_slow])
+    settings.register_profile("thorough", max_examples=300, deadline=None,
+                              suppress_health_check=[HealthCheck.too_slow])
+    settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
+except ImportError:  # hypothesis is a test extra
+    pass
