@@ -1,44 +1,15 @@
-"""The ``wmrctl`` console script: take over SIGINT, SIGTERM and SIGHUP, start the figure-drawing
-workers (when the command draws) before importing the command line, then run it.
+"""The ``wmrctl`` console script: SIGTERM and SIGHUP raise :class:`~wmrctl._process.Stopped`
+from the start, the figure-drawing workers start (when the command draws) before the
+command line is imported, then the command line runs.
 
-Until a command's :func:`~wmrctl.cli.app.guarded` block takes over (and again after it),
-SIGINT and SIGTERM end the process with 130 / 143 and one line, never a traceback: the
-command line's own import (numpy, typer, rich) takes a few tenths of a second, in which
-SIGTERM killed the process without a word (status -15) and SIGINT printed a
-KeyboardInterrupt traceback.  The handler's exception is not a KeyboardInterrupt, which
-click would catch during its parsing.
+A Ctrl-C, SIGTERM or SIGHUP that lands outside a command's guarded block (while the
+command line is imported, or after the command) ends the process here, with 130 / 143 /
+129 and one line, without the interpreter's exit handlers.
 """
 from __future__ import annotations
 
 import os
-import signal
 import sys
-
-
-def _raise(signum, frame):  # pragma: no cover - exercised in subprocess tests
-    from ._process import SIGNALS, Interrupted, Terminated
-
-    SIGNALS.append(signum)
-    raise Interrupted() if signum == signal.SIGINT else Terminated()
-
-
-def _leave(code: int, what: str) -> None:
-    """Say what was kept (a results folder published before the signal) and leave now;
-    the drawing workers die with this process."""
-    from ._process import leaving
-
-    leaving()                        # a second Ctrl-C must not cut the line short
-    try:
-        app = sys.modules.get("wmrctl.cli.app")
-        if app is not None:
-            app._stopped(what, 0)
-        else:
-            sys.stderr.write(f"{what}: nothing was kept\n")
-        sys.stdout.flush()
-        sys.stderr.flush()
-    except BaseException:  # noqa: BLE001, S110 - a closed stderr, a second signal: leave anyway
-        pass
-    os._exit(code)
 
 
 def _freeze_at_exit() -> None:
@@ -48,7 +19,7 @@ def _freeze_at_exit() -> None:
     collections no longer walk the ~130,000 objects numpy, numba, pydantic and rich leave:
     they took 0.09-0.17 s of every command after its work was done (``python
     bench/bench_startup.py`` prints it).
-    Every results file is closed before this (written through ``outputs.atomic``)."""
+    Every results file is closed before this (written through :mod:`wmrctl._fs`)."""
     import gc
 
     gc.freeze()
@@ -75,14 +46,11 @@ def _one_blas_thread() -> None:
 def main() -> None:
     import atexit
 
-    from ._process import (SIGNALS, STOP_SIGNALS, Interrupted, Terminated, free_frames, memory_limit,
-                           out_of_memory, stop_of)
+    from ._process import Stopped, handle_stops, kept_line, stop_of
 
+    handle_stops()
     atexit.register(_freeze_at_exit)
     _one_blas_thread()
-
-    for s in STOP_SIGNALS:
-        signal.signal(s, _raise)
     try:
         from ._process import reopen_closed_fds
 
@@ -101,14 +69,11 @@ def main() -> None:
         from .cli import main as cli_main
 
         cli_main()
-    except (KeyboardInterrupt, Interrupted):
-        _leave(130, "interrupted")
-    except Terminated:               # SIGTERM or SIGHUP: the last signal seen says which
-        _leave(*stop_of(SIGNALS[-1] if SIGNALS else signal.SIGTERM))
-    except BaseException as exc:
-        if SIGNALS:                  # the signal's exception was replaced by another one
-            _leave(*stop_of(SIGNALS[-1]))
-        if out_of_memory(exc) and not isinstance(exc, SystemExit):   # out of memory before the command line loaded
-            free_frames(exc)
-            _leave(3, "error: cannot write results: out of memory" + memory_limit() + "; stopped by it")
-        raise
+    except (KeyboardInterrupt, Stopped) as exc:
+        code, word = stop_of(exc)
+        try:
+            sys.stderr.write(kept_line(word) + "\n")
+            sys.stderr.flush()
+        except BaseException:  # noqa: BLE001, S110 - a closed stderr, a second signal: leave anyway
+            pass
+        os._exit(code)

@@ -1,8 +1,11 @@
-"""Worker processes that never outlive the process that started them."""
+"""The process itself: the stop signals (the one place they are handled), worker
+processes that never outlive the process that started them, standard streams, memory."""
 from __future__ import annotations
 
 import os
 import signal
+from contextlib import contextmanager
+from pathlib import Path
 
 
 def die_with_parent(parent: int) -> None:
@@ -35,34 +38,69 @@ def reopen_closed_fds() -> None:
                 os.close(nfd)
 
 
-# The signals a command turns into a clean stop (temporary folder removed, one line, the
-# exit code 128 + the signal's number): Ctrl-C, a kill, and a closed terminal (SIGHUP,
-# whose default action killed the process without a word, its temporary folder left).
-STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
-_STOPPED = {signal.SIGINT: (130, "interrupted"), signal.SIGTERM: (143, "terminated"),
-            signal.SIGHUP: (129, "hung up")}
+# Ctrl-C is Python's KeyboardInterrupt, handled by click and by the command's guard;
+# SIGTERM (a kill) and SIGHUP (a closed terminal) raise :class:`Stopped` in the same
+# places, so that the same clean-up runs (the temporary folder removed, one line).
+_STOPS = {signal.SIGINT: (130, "interrupted"), signal.SIGTERM: (143, "terminated"),
+          signal.SIGHUP: (129, "hung up")}
 
 
-def stop_of(signum: int) -> tuple[int, str]:
-    """The exit code and the word for a stop by ``signum``: SIGINT 130 ``interrupted``,
-    SIGTERM 143 ``terminated``, SIGHUP 129 ``hung up``."""
-    return _STOPPED.get(signum, (143, "terminated"))
+class Stopped(BaseException):
+    """Raised by the SIGTERM and SIGHUP handlers (not a KeyboardInterrupt, which click
+    would turn into its own "Aborted!" and exit 1)."""
+
+    def __init__(self, signum: int):
+        super().__init__(signum)
+        self.signum = signum
 
 
-# Every SIGINT / SIGTERM / SIGHUP the handlers have seen, in order: a library that catches the
-# handler's exception and raises another one (numpy's import turns it into an ImportError)
-# must not turn an interrupted run into a crash report.
-SIGNALS: list[int] = []
+def _raise_stopped(signum, frame):  # pragma: no cover - exercised in subprocess tests
+    raise Stopped(signum)
 
 
-class Terminated(BaseException):
-    """Raised from the SIGTERM (and SIGHUP) handler so that clean-up runs as for Ctrl-C;
-    which signal it was is the last one in :data:`SIGNALS`."""
+def handle_stops() -> None:
+    """SIGTERM and SIGHUP raise :class:`Stopped` from now on (the console script's first step)."""
+    for s in (signal.SIGTERM, signal.SIGHUP):
+        signal.signal(s, _raise_stopped)
 
 
-class Interrupted(BaseException):
-    """Raised from the console script's SIGINT handler outside a command's guarded block
-    (not a KeyboardInterrupt, which click catches while it parses the command line)."""
+def stop_of(exc: BaseException) -> tuple[int, str]:
+    """The exit code and the word for a stop: Ctrl-C 130 ``interrupted``, SIGTERM 143
+    ``terminated``, SIGHUP 129 ``hung up``."""
+    return _STOPS[exc.signum if isinstance(exc, Stopped) else signal.SIGINT]
+
+
+def kept_line(word: str, since: int = 0) -> str:
+    """The one line a stopped command prints: what it kept (the results folders published
+    since ``since``), or that nothing was, or which unfinished folder is left."""
+    from . import _fs
+
+    kept = _fs.PUBLISHED[since:]
+    left = [p for p in _fs.STAGING if os.path.lexists(p)]
+    if kept:
+        return f"{word} after the results were written: kept {', '.join(map(str, kept))}"
+    if left:
+        return (f"{word}: nothing was kept; the unfinished folder {left[-1]} could not be removed (the next "
+                "run in that directory removes it)")
+    return f"{word}: nothing was kept (the unfinished results folder was removed)"
+
+
+@contextmanager
+def quiet_children():
+    """Start child processes inside this block with SIGINT and SIGHUP ignored: a Ctrl-C or
+    a closed terminal reaches the whole process group, and this process stops its
+    children itself (an ignored signal stays ignored across ``exec``, so a worker still
+    importing numba prints no traceback of its own).  The stop signals are held back
+    meanwhile, so that one sent to this process is not lost while it ignores them."""
+    held = {signal.SIGINT, signal.SIGTERM, signal.SIGHUP}
+    old_mask = signal.pthread_sigmask(signal.SIG_BLOCK, held)
+    old = {s: signal.signal(s, signal.SIG_IGN) for s in (signal.SIGINT, signal.SIGHUP)}
+    try:
+        yield
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+        signal.pthread_sigmask(signal.SIG_SETMASK, old_mask)
 
 
 DRAWING_COMMANDS = ("simulate", "compare", "reproduce")
@@ -125,65 +163,21 @@ def free_frames(exc: BaseException | None) -> None:
     gc.collect()
 
 
-def writable_dir(d) -> str | None:
-    """None if ``d`` (a path) is, or can be made, a folder this process can create files in;
-    else why not (matplotlib's folder here, numba's kernel cache in :mod:`wmrctl.physics.jit`)."""
-    import tempfile
-
-    try:
-        os.makedirs(d, exist_ok=True)
-        fd, probe = tempfile.mkstemp(dir=d, prefix=".probe-")
-        os.close(fd)
-        os.unlink(probe)
-    except OSError as exc:
-        return exc.strerror or str(exc)
-    return None
-
-
 def sane_mplconfigdir() -> str | None:
     """Where matplotlib keeps its font cache: ``MPLCONFIGDIR``, else
     ``$XDG_CONFIG_HOME/matplotlib`` or ``~/.config/matplotlib``.  When that folder cannot be
-    written, matplotlib prints two long lines (the failed ``mkdir`` and advice) in every
-    process that imports it; instead ``MPLCONFIGDIR`` is pointed at a private temporary
-    folder, ``<tmp>/wmrctl-<uid>/matplotlib`` (mode 0700, owned by this user, writable by
-    nobody else; inherited by the drawing workers), and one line says so.  Returns that
-    line, or None when nothing was changed."""
-    import stat
-    import tempfile
+    written, matplotlib prints two long lines in every process that imports it; instead
+    ``MPLCONFIGDIR`` is pointed at ``<tmp>/wmrctl-<uid>/matplotlib``
+    (:func:`wmrctl._fs.user_folder`; inherited by the drawing workers), and one line says
+    so.  Returns that line, or None when nothing was changed."""
+    from ._fs import home_folder, user_folder
 
-    given = os.environ.get("MPLCONFIGDIR")
-    if given:
-        wanted = given
-    else:
-        try:
-            base = os.environ.get("XDG_CONFIG_HOME") or os.path.join(os.path.expanduser("~"), ".config")
-        except (KeyError, RuntimeError):
-            return None                    # no home at all: matplotlib makes its own temporary folder
-        wanted = os.path.join(base, "matplotlib")
-    why = writable_dir(wanted)
-    if why is None:
-        return None
-    root = os.path.join(tempfile.gettempdir(), f"wmrctl-{os.geteuid()}")
     try:
-        os.makedirs(root, mode=0o700, exist_ok=True)
-        st = os.lstat(root)
-    except OSError:
+        wanted = Path(os.environ.get("MPLCONFIGDIR") or home_folder("XDG_CONFIG_HOME", ".config") / "matplotlib")
+    except (KeyError, RuntimeError):
+        return None                        # no home at all: matplotlib makes its own temporary folder
+    folder, why = user_folder(wanted, "matplotlib")
+    if why is None or folder is None:
         return None
-    if not stat.S_ISDIR(st.st_mode) or st.st_uid != os.geteuid() or st.st_mode & 0o022:
-        return None                        # not ours alone: leave matplotlib to its own fallback
-    private = os.path.join(root, "matplotlib")
-    if writable_dir(private) is not None:
-        return None
-    os.environ["MPLCONFIGDIR"] = private
-    return f"wmrctl: note: matplotlib's folder {wanted} is not writable ({why}); using {private}"
-
-
-def leaving() -> None:
-    """The process is stopping (a first Ctrl-C, SIGTERM or SIGHUP is being handled): a
-    second one, pressed while it cleans up and says what was kept, is ignored; it would
-    else cut the clean-up or the one line short (SIGKILL still ends it)."""
-    for s in STOP_SIGNALS:
-        try:
-            signal.signal(s, signal.SIG_IGN)
-        except (ValueError, OSError):   # not the main thread
-            pass
+    os.environ["MPLCONFIGDIR"] = str(folder)
+    return f"wmrctl: note: matplotlib's folder {why}; using {folder}"

@@ -43,10 +43,11 @@ def main():  # console-script entry point and `python -m wmrctl`
         # out of memory where the command's guard could not say so (its own message found
         # no memory): free what the run held, one line, exit 3
         free_frames(exc)
-        from .app import EXIT_WRITE, _remove_left, _stopped
+        from .. import _fs
+        from .app import EXIT_WRITE, _stopped
 
         try:
-            _remove_left()
+            _fs.remove_staging()
             sys.stderr.write(f"error: cannot write results: out of memory{memory_limit()}\n")
             _stopped("stopped by it", 0)
             sys.stderr.flush()

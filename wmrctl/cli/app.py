@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import errno
 import os
-import signal
 import sys
 from contextlib import contextmanager
 from pathlib import Path
@@ -28,9 +27,9 @@ from typing import Annotated, Optional
 import typer
 from rich.console import Console
 
-from .._process import SIGNALS, STOP_SIGNALS, Interrupted, Terminated, free_frames, leaving, memory_limit, stop_of  # raised (and recorded) by the signal handlers
+from .. import _fs
+from .._process import Stopped, free_frames, kept_line, memory_limit, stop_of
 from .._version import __version__
-from .interrupts import _on_signal, _unraisable  # the handlers guarded() installs
 
 EXIT_OK, EXIT_FAILED, EXIT_CONFIG, EXIT_WRITE, EXIT_INT, EXIT_TERM = 0, 1, 2, 3, 130, 143
 EXIT_HUP = 129  # hung up (SIGHUP): 128 + its number, as a shell reports it
@@ -84,28 +83,8 @@ def _fd_limit() -> str:
         return "a limit of this process"
 
 
-def _published_count() -> int:
-    mod = sys.modules.get("wmrctl.outputs.folders")
-    return len(mod.PUBLISHED) if mod is not None else 0
-
-
-def _kept_since(mark: int) -> list:
-    mod = sys.modules.get("wmrctl.outputs.folders")
-    return list(mod.PUBLISHED[mark:]) if mod is not None else []
-
-
 def _stopped(what: str, mark: int) -> None:
-    kept = _kept_since(mark)
-    mod = sys.modules.get("wmrctl.outputs.folders")
-    left = [p for p in (mod.LEFT if mod is not None else []) if os.path.lexists(p)]
-    if left and not kept:
-        err.print(f"{what}: nothing was kept; the unfinished folder {left[-1]} could not be removed (the next "
-                  "run in that directory removes it)", markup=False)
-    elif kept:
-        err.print(f"{what} after the results were written: kept {', '.join(map(str, kept))}",
-                  markup=False)
-    else:
-        err.print(f"{what}: nothing was kept (the unfinished results folder was removed)")
+    err.print(kept_line(what, mark), markup=False)
 
 
 def _internal(exc: BaseException, mark: int) -> None:
@@ -134,18 +113,10 @@ def _internal(exc: BaseException, mark: int) -> None:
         err.print("set WMRCTL_DEBUG=1 to see the traceback (please include it in a bug report)", markup=False)
 
 
-def _remove_left() -> None:
-    mod = sys.modules.get("wmrctl.outputs.folders")
-    if mod is not None and mod.LEFT:
-        from ..outputs.resultsdir import remove_left
-
-        remove_left(mod.LEFT)
-
-
 def out_of_memory_exit(exc: BaseException, mark: int):
     """Out of memory: free what the failed run held, say so in one line, exit 3."""
     free_frames(exc)
-    _remove_left()
+    _fs.remove_staging()
     err.print("[bold red]error:[/] ", end="")
     err.print(f"cannot write results: out of memory{memory_limit()}", markup=False)
     _stopped("stopped by it", mark)
@@ -156,25 +127,16 @@ def out_of_memory_exit(exc: BaseException, mark: int):
 def guarded():
     """Map errors to one clear message and an exit code; never a traceback.
 
-    A signal after a results folder was published (see
-    :data:`wmrctl.outputs.folders.PUBLISHED`) says which folder was kept; the exit code
-    still says the command was interrupted (130) or terminated (143).  An exception with
+    A Ctrl-C (click's KeyboardInterrupt), SIGTERM or SIGHUP (:class:`~wmrctl._process.Stopped`)
+    exits 130 / 143 / 129 with one line saying what was kept (a folder published before
+    the signal; the unfinished one is removed by its own clean-up).  An exception with
     ``usage_error = True`` (e.g. a malformed Dask address) is a usage error: its message
     and exit code 2.  Any other exception is a bug in wmrctl: one line naming it and where
     it was raised, what was kept, and exit code 70 (not 1, which means a run not ok).
     """
     from ..scenario.loader import ConfigError
 
-    mark = _published_count()
-    seen = len(SIGNALS)
-    old = {}
-    for s in STOP_SIGNALS:
-        try:
-            old[s] = signal.signal(s, _on_signal)
-        except (ValueError, TypeError):  # not the main thread
-            pass
-    old_hook = sys.unraisablehook
-    sys.unraisablehook = _unraisable(old_hook)
+    mark = len(_fs.PUBLISHED)
     try:
         yield
     except ConfigError as exc:
@@ -182,22 +144,13 @@ def guarded():
         for line in exc.lines:
             err.print(f"  - {line}", markup=False)
         raise typer.Exit(EXIT_CONFIG)
-    except (KeyboardInterrupt, Interrupted):
-        leaving()                    # a second Ctrl-C while the line is printed is ignored
-        _stopped("interrupted", mark)
-        raise typer.Exit(EXIT_INT)
-    except Terminated:               # SIGTERM or SIGHUP: the last signal seen says which
-        leaving()
-        code, word = stop_of(SIGNALS[-1] if len(SIGNALS) > seen else signal.SIGTERM)
+    except (KeyboardInterrupt, Stopped) as exc:
+        code, word = stop_of(exc)
         _stopped(word, mark)
         raise typer.Exit(code)
     except MemoryError as exc:
         out_of_memory_exit(exc, mark)
     except Exception as exc:
-        if len(SIGNALS) > seen:      # the signal's exception was caught and replaced (an import, a library)
-            code, word = stop_of(SIGNALS[-1])
-            _stopped(word, mark)
-            raise typer.Exit(code)
         if isinstance(exc, (typer.Exit, typer.Abort)) or any(   # the command's own exit and usage errors
                 c.__name__ in ("ClickException", "TyperException") for c in type(exc).__mro__):
             raise
@@ -208,7 +161,7 @@ def guarded():
             err.print("[bold red]error:[/] ", end="")
             err.print(str(exc), markup=False)
             raise typer.Exit(EXIT_CONFIG)
-        if exc.__class__.__name__ == "WriteError":  # already "cannot write <file>: <reason>"
+        if isinstance(exc, _fs.WriteError):  # already "cannot write <file>: <reason>"
             msg = str(exc)
         elif exc.errno == errno.EMFILE:  # opening anything (a font, a kernel) fails alike: say which limit
             msg = f"cannot write results: too many open files ({_fd_limit()}){f' when opening {exc.filename}' if exc.filename else ''}"
@@ -221,11 +174,6 @@ def guarded():
         err.print("[bold red]error:[/] ", end="")
         err.print(msg, markup=False)
         raise typer.Exit(EXIT_WRITE)
-    finally:
-        sys.unraisablehook = old_hook
-        for s, h in old.items():
-            if h is not None:
-                signal.signal(s, h)
 
 
 def _version(value: bool):

@@ -36,7 +36,7 @@ def check(
     seconds = {}
     with guarded():
         if junit is not None:   # before the runs: an unwritable file is known now, not after them
-            from ..outputs.folders import verify_destination
+            from .._fs import verify_destination
 
             verify_destination(junit, file=True)
         for f in files:
@@ -47,9 +47,9 @@ def check(
         if junit is not None:
             from ..outputs.junit import junit_xml
 
-            from ..outputs.atomic import atomic_write_text
+            from .._fs import write_text
 
-            atomic_write_text(junit, junit_xml(reports, seconds))
+            write_text(junit, junit_xml(reports, seconds))
     if update:
         unwritten = 0
         for rep in reports:

@@ -43,7 +43,7 @@ def _start(kind: str, cfg, config: Path, jobs, executor: str, results_dir: Path)
     before anything starts), pick the workers, make the progress bar.  Returns
     ``(workers, progress, step)``."""
     from ..experiments.search import members
-    from ..outputs.folders import verify_destination
+    from .._fs import verify_destination
 
     members(cfg, config)
     verify_destination(results_dir)

@@ -128,7 +128,7 @@ def _run_sweep(cfg, config, n, workers, executor, scheduler, fail_fast, save_ts,
     from ..engine import executor as ex
     from ..experiments.sweep import outcome_counts, sweep_to_folder
     from ..outputs.tables import print_sweep
-    from ..outputs.folders import verify_destination
+    from .._fs import verify_destination
     from ..scenario.sweep import expand
 
     verify_destination(results_dir)   # before the workers start and the jobs are checked: not after they ran

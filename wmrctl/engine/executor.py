@@ -137,41 +137,23 @@ def _die_with_parent(parent: int) -> None:
 def _new_pool(jobs: int):
     import multiprocessing as mp
 
-    # Workers are started with SIGINT/SIGTERM held back: a signal that lands while a
-    # worker is being spawned would otherwise leave the pool half built.  The workers
-    # inherit the mask, so a Ctrl-C of the terminal reaches only this process, which
-    # stops them (SIGKILL) and cleans up.
     # After an interrupt the parent leaves at once (cli.main); the semaphores of the pool's
     # queues are then removed by multiprocessing's resource tracker, which would warn
     # about each.  That clean-up is expected: keep the tracker quiet about it.
     import os
-    import signal
     from concurrent.futures import ProcessPoolExecutor
+
+    from .._process import quiet_children
 
     quiet = "ignore:resource_tracker:UserWarning"
     current = os.environ.get("PYTHONWARNINGS", "")
     if quiet not in current:
         os.environ["PYTHONWARNINGS"] = f"{current},{quiet}" if current else quiet
-    held = {signal.SIGINT, signal.SIGTERM, signal.SIGHUP}
-    old = signal.pthread_sigmask(signal.SIG_BLOCK, held)
-    # A Ctrl-C of the terminal goes to the whole process group, workers included.  A
-    # worker started with SIGINT ignored keeps ignoring it (an ignored signal stays
-    # ignored across exec, and Python then installs no KeyboardInterrupt handler), so a
-    # Ctrl-C while it is still importing numba prints no traceback of its own; this
-    # process stops the workers itself.
-    # The same for SIGHUP (a closed terminal hangs up the whole group): this process
-    # stops, and the workers die with it.
-    old_int = signal.signal(signal.SIGINT, signal.SIG_IGN)
-    old_hup = signal.signal(signal.SIGHUP, signal.SIG_IGN)
-    try:
+    with quiet_children():       # a Ctrl-C of the terminal: this process stops the workers
         pool = ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context("spawn"),
                                    initializer=_die_with_parent, initargs=(os.getpid(),))
         for _ in range(jobs):
             pool.submit(warm_up)
-    finally:
-        signal.signal(signal.SIGINT, old_int)
-        signal.signal(signal.SIGHUP, old_hup)
-        signal.pthread_sigmask(signal.SIG_SETMASK, old)
     return pool
 
 

@@ -25,7 +25,7 @@ import numpy as np
 
 from ..outputs import folders as results
 from ..outputs import metrics
-from ..outputs.atomic import atomic_write_text
+from .._fs import TMP_PREFIX, write_text
 from ..scenario import loader as yamlio
 from ..scenario.formats import MODELS, detect
 
@@ -62,7 +62,7 @@ def find_configs(paths: list[Path]) -> list[Path]:
         p = Path(p)
         if p.is_dir():
             out += [f for f in sorted(p.rglob("*.y*ml")) if f.suffix in (".yaml", ".yml") and not any(
-                part.startswith(results.TMP_PREFIX) for part in f.parts)]
+                part.startswith(TMP_PREFIX) for part in f.parts)]
         else:
             out.append(p)
     return out
@@ -293,5 +293,5 @@ def update_file(path: Path, measured: dict[str, dict[str, float]], runs: list[st
     body += "# Expected metrics for `wmrctl check`; regenerate with `wmrctl check --update`.\n"
     body += block_text
     # atomic: a full disk, a read-only file or a kill leaves the file as it was, byte for byte
-    atomic_write_text(path, body)
+    write_text(path, body)
     return changes

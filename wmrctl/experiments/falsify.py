@@ -17,6 +17,7 @@ from datetime import datetime
 from pathlib import Path
 
 from ..engine.evaluate import Evaluator
+from .._fs import verify_destination
 from ..outputs import folders as results
 from ..outputs.objectives import margins, robustness
 from ..scenario import loader
@@ -117,7 +118,7 @@ def falsify_to_folder(cfg: FalsifyConfig, path: Path | None, results_dir: Path, 
     from .simulate import METRICS_HEADER, measure, metrics_rows, run_scenarios
 
     started = datetime.now()
-    results.verify_destination(results_dir)   # before the search: an unusable folder is known now, not after it
+    verify_destination(results_dir)   # before the search: an unusable folder is known now, not after it
     res = falsify(cfg, path, jobs, executor, scheduler, progress)
     with results.staging(Path(results_dir), cfg.name, started) as (tmp, holder):
         resolved = cfg.model_dump(mode="json")

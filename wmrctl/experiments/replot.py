@@ -10,6 +10,7 @@ import time
 from datetime import datetime
 from pathlib import Path
 
+from .._fs import verify_destination
 from ..outputs import folders as results
 from ..outputs.catalog import read_manifest
 from ..outputs.reopen import open_folder
@@ -53,7 +54,7 @@ def plot_folders(folders: list[Path], results_dir: Path, out: Path | None = None
         signals = check_signals(list(runs.values()), signals, "--signals")
     t_read = time.perf_counter() - t0
     if out is None:    # before any figure is drawn (--out is checked, and made, below)
-        results.verify_destination(results_dir)
+        verify_destination(results_dir)
 
     def draw(target: Path) -> int:
         from ..outputs import figures as P
@@ -69,7 +70,7 @@ def plot_folders(folders: list[Path], results_dir: Path, out: Path | None = None
 
     tm = {"engine_s": 0.0, "read_s": round(t_read, 6)}
     if out is not None:
-        out = results.check_writable(Path(out), "folder")
+        out = verify_destination(Path(out), "folder", make=True)
         t1 = time.perf_counter()
         n = draw(out)
         tm["plot_s"] = round(time.perf_counter() - t1, 6)

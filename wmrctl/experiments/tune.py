@@ -16,6 +16,7 @@ from datetime import datetime
 from pathlib import Path
 
 from ..engine.evaluate import Evaluator
+from .._fs import verify_destination
 from ..outputs import folders as results
 from ..outputs.objectives import PENALTY, log_ratio_max, tune_objective, violation
 from ..scenario import loader
@@ -122,7 +123,7 @@ def tune_to_folder(cfg: TuneConfig, path: Path | None, results_dir: Path, jobs: 
                    plots: bool = True, formats=("png",)):
     """Run the search and write its folder; return ``(folder, TuneResult)``."""
     started = datetime.now()
-    results.verify_destination(results_dir)   # before the search: an unusable folder is known now, not after it
+    verify_destination(results_dir)   # before the search: an unusable folder is known now, not after it
     res = tune(cfg, path, jobs, executor, scheduler, progress)
     metric_keys = list(dict.fromkeys(list(cfg.objective.terms) + [t.metric for t in cfg.objective.targets] +
                                      [b.metric for b in cfg.constraints.bounds]))

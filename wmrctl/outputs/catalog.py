@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from datetime import datetime
 from pathlib import Path
 
-from .folders import TMP_PREFIX
+from .._fs import TMP_PREFIX
 from .saved import KINDS, BadFile, NotARun, check_folder, command_of, read_manifest, read_table  # noqa: F401 (re-exported)
 
 KEY_METRICS = ("ss_max_abs_error_phi", "ss_max_abs_error_v")

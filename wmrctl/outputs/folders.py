@@ -1,20 +1,9 @@
 """Results folders and their files.
 
-A folder is built under a hidden temporary name (``.tmp-<name>-<pid>-<random>``) inside
-the results directory and published under ``<YYYYmmdd-HHMMSS>-<name>[-N]`` only when
-every file is written, by one atomic no-replace rename (:func:`finalize`).  The rules:
-
-* **A final name appears only on a complete folder.**  No name is claimed in advance:
-  the temporary folder is renamed onto a name that does not exist yet
-  (``renameat2(RENAME_NOREPLACE)``, see :func:`~wmrctl.outputs.atomic.rename_noreplace`);
-  if a run of the same second took it, the next suffix (``-2``, ``-3``, ...) is tried.
-  A kill at any instant leaves either no final name or a complete folder.
-* **Live work is never cleaned up.**  A run holds an exclusive ``flock`` on
-  ``.tmp-*/.lock`` for as long as it lives (the kernel drops it when the process ends,
-  however it ends, SIGKILL included).  :func:`clean_stale` removes a temporary folder
-  only after taking that lock itself, that is only when its run is dead; never by age.
-* **Every file is written atomically** (:mod:`wmrctl.outputs.atomic`); the files of a
-  folder are synced once, just before it is published.
+A folder is built under a hidden temporary name inside the results directory and
+published under ``<YYYYmmdd-HHMMSS>-<name>[-N]`` only when every file is written
+(:func:`staging`, on :func:`wmrctl._fs.atomic_folder`); every file is written atomically
+(:func:`wmrctl._fs.write_text`).
 
 CSV numbers are written in their shortest round-trip form (``repr(float)``, without a
 trailing ``.0``): exact, readable, and the same scenario gives the same bytes.
@@ -22,48 +11,27 @@ trailing ``.0``): exact, readable, and the same scenario gives the same bytes.
 from __future__ import annotations
 
 import csv
-import errno
-import fcntl
 import io
 import json
 import math
-import os
 import platform
-import shutil
 import subprocess
 import sys
-import uuid
 from contextlib import contextmanager
 from datetime import datetime
 from pathlib import Path
 
 import numpy as np
 
+from .. import _fs
+from .._fs import atomic_folder
 from .._version import __version__
-from .atomic import WriteError, atomic_write_text, fsync_dir, rename_noreplace, sync_tree
 from .saved import RESULTS_FORMAT
-from .._process import Terminated
-from .resultsdir import _RD, Anchor, _signals_deferred, check_writable, verify_destination  # noqa: F401 - re-exported
-
-TMP_PREFIX = ".tmp-"
-LOCK_NAME = ".lock"  # inside every temporary folder; flock-ed by its run while it lives
-
-# Folders published by this process, in order: lets the CLI say what was kept when a
-# signal arrives after a folder was made final.
-PUBLISHED: list[Path] = []
-# Temporary folders a failed run could not remove (the next run in the directory does).
-LEFT: list[Path] = []
-
-
-def _staged(path: Path) -> bool:
-    """Whether ``path`` lies inside a temporary (staging) folder: its files are synced
-    once when the folder is published, not one by one."""
-    return any(p.name.startswith(TMP_PREFIX) for p in list(Path(path).parents)[:3])
 
 
 def write_text(path: Path, text: str) -> None:
-    """Write a text file atomically (see :mod:`wmrctl.outputs.atomic`)."""
-    atomic_write_text(path, text, durable=not _staged(path))
+    """Write a text file atomically (:func:`wmrctl._fs.write_text`)."""
+    _fs.write_text(path, text)
 
 
 def fmt(x) -> str:
@@ -172,142 +140,17 @@ def write_json(path: Path, data) -> None:
     write_text(path, json.dumps(json_ready(data), indent=2, sort_keys=False, default=str) + "\n")
 
 
-def _same_file(fd: int, path: Path) -> bool:
-    try:
-        a, b = os.fstat(fd), os.stat(path)
-    except OSError:
-        return False
-    return (a.st_dev, a.st_ino) == (b.st_dev, b.st_ino)
-
-
-def _take_lock(folder: Path, create: bool) -> int | None:
-    """An fd holding the exclusive lock of ``folder/.lock``, or None if it is held
-    elsewhere (or the folder went away meanwhile)."""
-    flags = os.O_RDWR | getattr(os, "O_CLOEXEC", 0) | (os.O_CREAT if create else 0)
-    try:
-        fd = os.open(folder / LOCK_NAME, flags, 0o644)
-    except OSError:
-        return None
-    try:
-        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-    except OSError:
-        os.close(fd)
-        return None
-    if not _same_file(fd, folder / LOCK_NAME):  # removed (and maybe re-made) meanwhile
-        os.close(fd)
-        return None
-    return fd
-
-
-def clean_stale(results_dir: Path) -> list[Path]:
-    """Remove the temporary folders of dead runs; return them.
-
-    The rule: a ``.tmp-*`` folder is removed only while this process holds the
-    exclusive lock on its ``.lock`` file.  A live run holds that lock from the instant
-    its folder is made until it is published or removed, so a live run's folder is never
-    touched, whatever its age.  A dead run's lock was released by the kernel with the
-    process.  A folder without a ``.lock`` (killed between ``mkdir`` and the lock, or
-    made by an older wmrctl) gets one created here and locked, which also stops a run
-    that is just starting in it (it then retries under another name).  The age of a
-    folder is never looked at.
-    """
-    removed = []
-    for p in sorted(Path(results_dir).glob(TMP_PREFIX + "*")):
-        try:
-            if p.is_symlink() or not p.is_dir():
-                continue
-        except OSError:
-            continue
-        fd = _take_lock(p, create=True)
-        if fd is None:
-            continue
-        try:
-            shutil.rmtree(p, ignore_errors=True)
-        finally:
-            os.close(fd)
-        if not p.exists():
-            removed.append(p)
-    return removed
-
-
-def _new_tmp(results_dir: Path, name: str) -> tuple[Path, int]:
-    for _ in range(100):
-        tmp = results_dir / f"{TMP_PREFIX}{name}-{os.getpid()}-{uuid.uuid4().hex[:8]}"
-        try:
-            tmp.mkdir()
-        except FileExistsError:
-            continue
-        except OSError as exc:
-            raise WriteError(tmp, exc.strerror or str(exc), exc.errno) from None
-        fd = _take_lock(tmp, create=True)
-        if fd is not None:
-            return tmp, fd
-        # another run's clean-up took the lock in the instant between mkdir and lock; it
-        # removes that folder: start again under a new name
-    raise WriteError(results_dir, "could not create a locked temporary folder", errno.EAGAIN)
-
-
 @contextmanager
 def staging(results_dir: Path, name: str, stamp: datetime | None = None):
-    """Yield a temporary folder; on success rename it to its final, unique name.
+    """Yield ``(tmp, holder)``: a temporary folder in ``results_dir``; when the block ends
+    normally it is published under ``<YYYYmmdd-HHMMSS>-<name>`` (``-2``, ``-3``, ... when a
+    run of the same second took the name; the stamp is ``stamp``, else the time of
+    publication) and ``holder["path"]`` names it.  However the block ends otherwise, the
+    temporary folder is removed (:func:`wmrctl._fs.atomic_folder`)."""
+    def names():
+        base = f"{(stamp or datetime.now()).strftime('%Y%m%d-%H%M%S')}-{name}"
+        yield base
+        yield from (f"{base}-{n}" for n in range(2, 10_000))
 
-    The run holds the folder's lock (see :func:`clean_stale`) until the end.  On any
-    exception (including KeyboardInterrupt) the temporary folder is removed and nothing
-    with a final name is left behind.  The final path is stored in ``holder["path"]``
-    of the yielded ``(tmp, holder)``.
-    """
-    results_dir = check_writable(Path(results_dir))
-    clean_stale(results_dir)
-    tmp, fd = _new_tmp(results_dir, name)
-    anchor = Anchor(results_dir)     # the directory itself, wherever it goes meanwhile
-    holder: dict = {}
-    try:
-        try:
-            yield tmp, holder
-            holder["path"] = finalize(tmp, results_dir, name, stamp or datetime.now())
-        except BaseException as exc:
-            # stopping already: a second Ctrl-C must not cut the clean-up short (dropped)
-            with _signals_deferred(drop=isinstance(exc, (KeyboardInterrupt, Terminated))):
-                gone = anchor.discard(tmp.name, exc)  # a no-op once the folder is published
-            if not gone:
-                LEFT.append(tmp)
-            if isinstance(exc, OSError) and anchor.moved():
-                raise WriteError(results_dir, "it was removed, renamed or replaced while the run was writing into "
-                                 "it; nothing was kept", exc.errno, _RD) from None
-            raise
-    finally:
-        os.close(fd)
-        anchor.close()
-
-
-def finalize(tmp: Path, results_dir: Path, name: str, stamp: datetime) -> Path:
-    """Publish ``tmp`` under ``<stamp>-<name>[-N]``: sync its files, then one atomic
-    no-replace rename onto the first name that does not exist (``-2``, ``-3``, ... for
-    runs of the same second).  SIGINT and SIGTERM are deferred from just before the
-    rename until the folder is recorded in :data:`PUBLISHED`, so a signal in that
-    instant is reported as arriving after the folder was kept."""
-    try:
-        sync_tree(tmp)
-    except OSError as exc:
-        raise WriteError(tmp, f"cannot flush the results to the disk: {exc.strerror or exc}", exc.errno) from None
-    base = f"{stamp.strftime('%Y%m%d-%H%M%S')}-{name}"
-    for n in range(1, 10_000):
-        final = results_dir / (base if n == 1 else f"{base}-{n}")
-        with _signals_deferred():
-            try:
-                rename_noreplace(tmp, final)
-            except FileExistsError:
-                continue
-            except OSError as exc:
-                raise WriteError(final, exc.strerror or str(exc), exc.errno) from None
-            PUBLISHED.append(final)
-            try:
-                os.unlink(final / LOCK_NAME)  # the lock is only for temporary folders
-            except OSError:
-                pass
-        try:
-            fsync_dir(results_dir)
-        except OSError:
-            pass  # the folder is complete and renamed; only its durability is at stake
-        return final
-    raise WriteError(results_dir / base, "no free results folder name", errno.EEXIST)
+    with atomic_folder(results_dir, name, names()) as staged:
+        yield staged

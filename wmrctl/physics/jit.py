@@ -16,12 +16,10 @@ from __future__ import annotations
 
 import hashlib
 import os
-import stat
 import sys
-import tempfile
 from pathlib import Path
 
-from .._process import writable_dir
+from .._fs import home_folder, user_folder
 
 _PKG = Path(__file__).resolve().parent.parent  # the wmrctl package
 
@@ -51,50 +49,21 @@ def cache_dir() -> Path:
     ``$XDG_CACHE_HOME/wmrctl`` or ``~/.cache/wmrctl``, in a folder named by the sources'
     hash.  Raises ``RuntimeError`` or ``KeyError`` when no home directory can be found."""
     base = os.environ.get("WMRCTL_CACHE_DIR")
-    if base:
-        return Path(base) / f"numba-{source_hash()}"
-    xdg = os.environ.get("XDG_CACHE_HOME")
-    if not (xdg and os.path.isabs(xdg)):  # the XDG spec: a relative value is ignored
-        env_home = os.environ.get("HOME")
-        if env_home is not None and not os.path.isabs(env_home):  # HOME="" means "/" to Python
-            raise RuntimeError(f"HOME is {env_home!r}, not an absolute path")
-        home = Path.home()
-        xdg = str(home / ".cache")
-    return Path(xdg) / "wmrctl" / f"numba-{source_hash()}"
-
-
-def _private_tmp() -> Path | None:
-    """``<tmp>/wmrctl-<uid>``, made with mode 0700 and used only if it is a real directory
-    owned by this user that nobody else can write (numba's cache holds pickles: a folder
-    someone else could plant files in would run their code)."""
-    root = Path(tempfile.gettempdir()) / f"wmrctl-{os.geteuid()}"
-    try:
-        root.mkdir(mode=0o700, exist_ok=True)
-        st = os.lstat(root)
-    except OSError:
-        return None
-    if not stat.S_ISDIR(st.st_mode) or st.st_uid != os.geteuid() or st.st_mode & 0o022:
-        return None
+    root = Path(base) if base else home_folder("XDG_CACHE_HOME", ".cache") / "wmrctl"
     return root / f"numba-{source_hash()}"
 
 
 def _choose_cache() -> tuple[Path | None, str | None]:
     """The cache folder to use (None: compile in memory, no cache) and the one line to
-    print when it is not the usual one."""
+    print when it is not the usual one (:func:`wmrctl._fs.user_folder`)."""
     if os.environ.get("WMRCTL_NO_CACHE") == "1":
         return None, None
     given = os.environ.get("NUMBA_CACHE_DIR")
-    try:
-        wanted = Path(given) if given else cache_dir()
-        why = writable_dir(wanted)
-    except (OSError, RuntimeError, KeyError) as exc:  # no home directory at all
-        wanted, why = None, f"no home directory ({exc})"
-    if why is None:
-        return wanted, None
-    where = f"{wanted} is not writable ({why})" if wanted is not None else why
-    fallback = _private_tmp()
-    if fallback is not None and writable_dir(fallback) is None:
-        return fallback, f"note: kernel cache: {where}; using {fallback}"
+    folder, where = user_folder(Path(given) if given else cache_dir, f"numba-{source_hash()}")
+    if where is None:
+        return folder, None
+    if folder is not None:
+        return folder, f"note: kernel cache: {where}; using {folder}"
     os.environ["WMRCTL_NO_CACHE"] = "1"  # worker processes: same choice, no second note
     return None, f"note: kernel cache: {where}, nor is a private temporary folder; compiling without a cache"
 

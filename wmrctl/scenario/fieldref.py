@@ -156,16 +156,15 @@ def _presets() -> list[str]:
 
 def write(path) -> bool:
     """Rewrite ``path`` with :func:`markdown` (atomically); return whether it changed."""
-    import os
     from pathlib import Path
+
+    from .._fs import write_text
 
     p = Path(path)
     new = markdown()
     if p.exists() and p.read_text(encoding="utf-8") == new:
         return False
-    tmp = p.with_name(f".{p.name}.tmp")
-    tmp.write_text(new, encoding="utf-8")
-    os.replace(tmp, p)
+    write_text(p, new)
     return True
 
 

@@ -6,8 +6,6 @@ read or built.  Every limit is in :mod:`limits`.
   open descriptor (no race with a swapped path), and at most ``MAX_YAML_BYTES`` read.
 - :func:`check_depth`: nesting depth on PyYAML's event stream (its parser keeps its own
   stack and never recurses), before any node is composed.
-- :func:`blocked_by` (also for the writers: a results folder, ``plot --out``, ``init``):
-  which part of a path to be created is at fault.
 - :func:`check_nodes`: on the composed node graph, linear in the text: the size after
   alias expansion (each alias counts the whole tree it points to, so an alias bomb of a
   few hundred bytes is refused before it is built), recursive aliases, and keys given
@@ -23,6 +21,7 @@ from pathlib import Path
 
 import yaml
 
+from .._fs import link_chain
 from . import limits
 
 
@@ -133,63 +132,12 @@ def missing(p: Path) -> str | None:
         return None
     except OSError as exc:
         if exc.errno == errno.ELOOP:
-            return "a symbolic link loop" + (f" ({_chain(p)})" if p.is_symlink() else " in its path")
+            return "a symbolic link loop" + (f" ({link_chain(p)})" if p.is_symlink() else " in its path")
         if exc.errno == errno.ENOENT:
             return "no such file" + (" (a dangling symbolic link)" if p.is_symlink() else "")
         if exc.errno == errno.ENOTDIR:
             return "no such file (a part of its path is not a directory)"
         return f"cannot be read ({exc.strerror})"
-
-
-def blocked_by(results_dir: Path) -> str | None:
-    """Why ``results_dir`` (missing) cannot be created, naming the part of its path at
-    fault, or ``None`` when no part is (the system's own reason then stands).
-
-    ``mkdir -p`` reports a parent that is a dangling symbolic link as "File exists" and a
-    removed current folder as "No such file or directory" of the path given."""
-    p = Path(results_dir)
-    if not p.is_absolute():
-        try:
-            os.getcwd()
-        except FileNotFoundError:
-            return ("the current folder was removed (a relative path is read from it); "
-                    "cd to a folder that exists, or give an absolute path")
-    parts = p.parts
-    for i in range(1, len(parts)):
-        part = Path(*parts[:i + 1]) if i + 1 < len(parts) else p
-        try:
-            st = os.lstat(part)
-        except FileNotFoundError:
-            return None                      # from here on mkdir creates the rest
-        except OSError as exc:
-            return f"{part}: {exc.strerror}"
-        if stat.S_ISLNK(st.st_mode):
-            try:
-                st = os.stat(part)
-            except OSError as exc:
-                if exc.errno == errno.ELOOP:
-                    return f"{part} is a symbolic link loop ({_chain(part)}); replace it by a folder or by a link to one"
-                return (f"{part} is a symbolic link to {os.readlink(part)}, which does not exist "
-                        "(create the target or remove the link)")
-        if not stat.S_ISDIR(st.st_mode) and part != p:
-            return f"{part} exists and is not a directory"
-    return None
-
-
-def _chain(p: Path, limit: int = 8) -> str:
-    """``a -> b -> a``: the links from ``p`` until one repeats (at most ``limit`` shown)."""
-    seen, names, cur = set(), [str(p)], p
-    while cur.is_symlink() and len(names) <= limit:
-        key = os.path.realpath(cur.parent) + os.sep + cur.name
-        if key in seen:
-            break
-        seen.add(key)
-        target = Path(os.readlink(cur))
-        names.append(str(target))
-        cur = target if target.is_absolute() else cur.parent / target
-    else:
-        names.append("...")
-    return " -> ".join(names)
 
 
 def check_depth(text: str) -> None:

@@ -7,12 +7,11 @@ the folder into the package when the wheel is built), found here with
 """
 from __future__ import annotations
 
-import os
-import shutil
-import uuid
+import errno
 from importlib import resources
 from pathlib import Path
 
+from .._fs import blocked_by, write_bytes
 from . import loader as yamlio
 
 MARKER = ("paper", "5.1-tracking.yaml")  # a file every copy of the shipped configs has
@@ -47,7 +46,7 @@ def init_configs(dest: Path) -> list[Path]:
 
     Refuses, before writing anything, when any of the files already exists (a
     :class:`~wmrctl.scenario.loader.ConfigError` listing them), so a user's edited file is
-    never overwritten.  Each file is written under a temporary name and renamed; if any
+    never overwritten.  Each file is written atomically (:func:`wmrctl._fs.write_bytes`); if any
     copy fails, the files copied so far are removed again.  Returns the written paths.
     """
     dest = Path(dest)
@@ -69,22 +68,14 @@ def init_configs(dest: Path) -> list[Path]:
                     try:
                         parent.mkdir()
                     except OSError as exc:   # name the part at fault (a dangling link said "File exists")
-                        from .guards import blocked_by
-
                         raise OSError(exc.errno, blocked_by(parent) or exc.strerror, str(parent)) from None
                     made_dirs.append(parent)
-            tmp = target.with_name(f".{target.name}.{uuid.uuid4().hex[:8]}.tmp")
             try:
-                shutil.copyfile(root / r, tmp)
-                try:
-                    os.link(tmp, target)  # fails if the name was taken meanwhile: never overwrites
-                except FileExistsError:
+                write_bytes(target, (root / r).read_bytes(), new=True)   # never overwrites
+            except OSError as exc:
+                if exc.errno == errno.EEXIST:
                     raise yamlio.ConfigError(dest, [f"{target}: appeared while copying; it was left alone"]) from None
-                except OSError:  # a file system without hard links
-                    os.replace(tmp, target)
-            finally:
-                if tmp.exists():
-                    tmp.unlink()
+                raise
             written.append(target)
     except BaseException:
         for p in written:
