@@ -1,5 +1,5 @@
-"""The console script's way out: the collector is frozen by the last exit handler, and
-nothing a command prints or writes is lost for it, nor is its exit code changed."""
+"""The console script: nothing a command prints or writes is lost on its way out, its
+exit code is kept, and numpy starts one BLAS thread unless the user chose a count."""
 import os
 import subprocess
 import sys
@@ -17,6 +17,7 @@ def _script(*args, code=None):
     return subprocess.run(cmd, capture_output=True, cwd=ROOT, timeout=120)
 
 
+@pytest.mark.slow
 def test_a_long_output_through_a_pipe_is_complete(runner):
     """50 kB of JSON schema through a pipe (block-buffered, flushed only at exit) equals
     what the same command prints in this process."""
@@ -28,27 +29,13 @@ def test_a_long_output_through_a_pipe_is_complete(runner):
     assert out.stdout.decode() == want.stdout
 
 
+@pytest.mark.slow
 def test_exit_codes_are_kept(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text("plant: {M: -1}\n")
     assert _script("validate", str(ROOT / "configs" / "example.yaml")).returncode == 0
     res = _script("validate", str(bad))
     assert res.returncode == 2 and b"plant.M" in res.stderr
-
-
-def test_the_collector_is_frozen_after_the_other_exit_handlers():
-    """A handler registered before the console script's runs after its handler (exit
-    handlers run last-in, first-out): it sees the objects in the permanent generation,
-    so the interpreter's finalization does not walk them."""
-    code = ("import atexit, gc, sys\n"
-            "atexit.register(lambda: sys.stdout.write(f'frozen {gc.get_freeze_count()}\\n'))\n"
-            "import wmrctl._entry as e\n"
-            "sys.argv = ['wmrctl'] + sys.argv[1:]\n"
-            "e.main()\n")
-    out = _script("validate", str(ROOT / "configs" / "example.yaml"), code=code)
-    assert out.returncode == 0, out.stderr
-    (line,) = [ln for ln in out.stdout.decode().splitlines() if ln.startswith("frozen ")]
-    assert int(line.split()[1]) > 10_000
 
 
 @pytest.mark.parametrize("given", [{}, {"OPENBLAS_NUM_THREADS": "3"}, {"GOTO_NUM_THREADS": "2"},
@@ -67,6 +54,7 @@ def test_one_blas_thread_unless_the_user_set_a_count(monkeypatch, given):
     assert {v: os.environ[v] for v in _entry.BLAS_THREAD_VARS if v in os.environ} == want
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not Path("/proc/self/task").is_dir(), reason="counts threads through /proc (Linux)")
 def test_numpy_starts_no_blas_thread_under_the_console_script():
     """Through the console script's start (numpy imported after it), the process has one

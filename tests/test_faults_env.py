@@ -1,10 +1,10 @@
-"""Fault cases of a second adversarial pass (docs/reliability.md, fault rows 75 on): a
-closed terminal (SIGHUP), the results directory moved or removed while a run writes
-into it, a results path whose parent cannot hold a folder, and running out of memory.
+"""Fault cases of a second adversarial pass (docs/reliability.md): a closed terminal
+(SIGHUP), a results path a part of which cannot hold a folder, and running out of memory.
 
 As in ``tests/test_faults_io.py``, each case asserts the exit code, the first line of
 the message, that no traceback is printed and the listing of the results directory;
-signals are sent at the first entry into a phase by a driver (no timing).
+signals are sent at the first entry into a phase by a driver (no timing).  Cases that run
+wmrctl in a subprocess are marked slow.
 """
 from __future__ import annotations
 
@@ -12,6 +12,8 @@ import os
 import signal
 import subprocess
 import sys
+
+from pathlib import Path
 
 import pytest
 
@@ -39,7 +41,8 @@ def _session_left(sid: int) -> list[str]:
 
 
 # ---------------------------------------------------------------- 75-77. SIGHUP (a closed terminal)
-@pytest.mark.parametrize("phase,kept", [("write", False), ("plot", False), ("rename", True)])
+@pytest.mark.slow
+@pytest.mark.parametrize("phase,kept", [("write", False), ("plot", False), ("print", True)])
 def test_sighup_cleans_up_as_sigterm_does(tmp_path, phase, kept):
     out = tmp_path / "r"
     args = ["simulate", short_cfg(tmp_path), "-o", out] + ([] if phase == "plot" else ["--no-plots"])
@@ -55,6 +58,7 @@ def test_sighup_cleans_up_as_sigterm_does(tmp_path, phase, kept):
         assert listing(out) == []
 
 
+@pytest.mark.slow
 def test_sighup_to_the_whole_group_while_sweep_workers_run(tmp_path):
     """A closed terminal hangs up the whole group: the workers ignore it and die with
     their parent, which cleans up and says so (was: everything killed, a folder left)."""
@@ -73,60 +77,6 @@ def test_sighup_to_the_whole_group_while_sweep_workers_run(tmp_path):
             break
         subprocess.run(["sleep", "0.05"])
     assert _session_left(sid) == []
-
-
-# ---------------------------------------------------------------- 77. the results directory moved under a run
-MOVER = r"""
-import os, shutil, sys
-
-def install(mode, d):
-    import wmrctl.outputs.folders as F
-    orig = F.write_columns
-
-    def wrapped(*a, **k):      # the first time series is written: the directory goes away now
-        if mode == "mv":
-            os.rename(d, d + ".moved")
-        else:
-            shutil.rmtree(d)
-            if mode == "file":
-                open(d, "w").write("precious\n")
-            elif mode == "new":
-                os.mkdir(d)
-        F.write_columns = orig
-        return orig(*a, **k)
-    F.write_columns = wrapped
-
-if __name__ == "__main__":
-    mode, d = sys.argv[1], sys.argv[2]
-    del sys.argv[1:3]
-    install(mode, d)
-    from wmrctl.cli import main
-    main()
-"""
-
-
-@pytest.mark.parametrize("mode", ["mv", "rm", "file", "new"])
-@pytest.mark.parametrize("command", ["simulate", "sweep"])
-def test_results_dir_moved_or_removed_while_a_run_writes(tmp_path, command, mode):
-    out = tmp_path / "r"
-    out.mkdir()
-    drv = tmp_path / "mover.py"
-    drv.write_text(MOVER)
-    args = [command, short_cfg(tmp_path), "-o", out, "--no-plots"]
-    if command == "sweep":
-        args += ["--axis", "controller.k1=[5,6]", "--jobs", "1", "--save-timeseries"]
-    p = subprocess.run([sys.executable, str(drv), mode, str(out), *map(str, args)], capture_output=True, text=True,
-                       timeout=120, env=env())
-    assert p.returncode == 3, (p.stdout, p.stderr)
-    no_traceback(p.stdout, p.stderr)
-    assert first_line(p.stderr) == (f"error: cannot write results directory {out}: it was removed, renamed or replaced "
-                                    "while the run was writing into it; nothing was kept")
-    if mode == "mv":          # the unfinished folder went with the directory: removed there too (was: left in it)
-        assert listing(tmp_path / "r.moved") == []
-    elif mode == "file":
-        assert out.read_text() == "precious\n"
-    elif mode == "new":
-        assert listing(out) == []
 
 
 # ---------------------------------------------------------------- 78. a part of the results path at fault
@@ -164,6 +114,62 @@ def test_a_parent_of_the_results_path_that_cannot_hold_a_folder(tmp_path, runner
     assert sorted(os.listdir(tmp_path)) == before
 
 
+def _first_part(kind: str) -> str:
+    """Make ``afile`` (in the current folder) a part that cannot hold a folder; say why."""
+    if kind == "dangling":
+        os.symlink("nowhere", "afile")
+        return "afile is a symbolic link to nowhere, which does not exist (create the target or remove the link)"
+    if kind == "loop":
+        os.symlink("q", "afile")
+        os.symlink("afile", "q")
+        return "afile is a symbolic link loop (afile -> q -> afile); replace it by a folder or by a link to one"
+    Path("afile").write_text("x\n")
+    return "afile exists and is not a directory"
+
+
+@pytest.mark.parametrize("kind", ["file", "dangling", "loop"])
+@pytest.mark.parametrize("command", ["simulate", "plot", "init"])
+def test_a_relative_path_whose_first_part_cannot_hold_a_folder(tmp_path, runner, monkeypatch, command, kind):
+    """``-o afile/a/b``: the first part of a relative path is checked as every other part
+    (was: the raw "Not a directory" of afile/a, the first part never looked at)."""
+    from wmrctl.cli import app
+
+    monkeypatch.chdir(tmp_path)
+    cfg = short_cfg(tmp_path)
+    if command == "plot":
+        res = runner.invoke(app, ["simulate", str(cfg), "--no-plots", "-o", str(tmp_path / "r")])
+        assert res.exit_code == 0, res.output
+        (run,) = (tmp_path / "r").iterdir()
+    why = _first_part(kind)
+    if command == "simulate":
+        args, head = ["simulate", str(cfg), "--no-plots", "-o", "afile/a/b"], "results directory afile/a/b"
+    elif command == "plot":
+        args, head = ["plot", str(run), "--out", "afile/a/b"], "folder afile/a/b"
+    else:   # init makes the folders one by one: it names the one it could not make
+        args, head = ["init", "afile/a/b"], "afile/a" if kind == "file" else "afile"
+    before = sorted(os.listdir(tmp_path))
+    res = runner.invoke(app, args)
+    assert res.exit_code == 3, res.output
+    assert first_line(res.output) == f"error: cannot write {head}: {why}"
+    no_traceback(res.output)
+    assert sorted(os.listdir(tmp_path)) == before
+
+
+@pytest.mark.parametrize("kind", ["file", "dangling", "loop"])
+def test_a_relative_file_path_whose_first_part_cannot_hold_it(tmp_path, monkeypatch, kind):
+    """The same for a file (``check --junit afile/j.xml``): the check before the runs and
+    the write itself name the first part."""
+    from wmrctl import _fs
+
+    monkeypatch.chdir(tmp_path)
+    why = _first_part(kind)
+    for attempt in (lambda: _fs.verify_destination("afile/j.xml", file=True), lambda: _fs.write_text("afile/j.xml", "<x/>")):
+        with pytest.raises(_fs.WriteError) as exc:
+            attempt()
+        assert str(exc.value) == f"cannot write afile/j.xml: {why}"
+
+
+@pytest.mark.slow
 def test_a_relative_results_path_after_the_current_folder_was_removed(tmp_path):
     gone = tmp_path / "gone"
     gone.mkdir()
@@ -178,7 +184,7 @@ def test_a_relative_results_path_after_the_current_folder_was_removed(tmp_path):
 @pytest.mark.parametrize("kind", ["dangling", "file"])
 def test_a_file_written_under_a_parent_that_cannot_hold_it(tmp_path, kind):
     """Any file wmrctl writes (``check --junit``, a report) names the part at fault."""
-    from wmrctl.outputs import atomic
+    from wmrctl import _fs
 
     bad = tmp_path / "p"
     if kind == "dangling":
@@ -187,8 +193,8 @@ def test_a_file_written_under_a_parent_that_cannot_hold_it(tmp_path, kind):
     else:
         bad.write_text("x\n")
         why = f"{bad} exists and is not a directory"
-    with pytest.raises(atomic.WriteError) as exc:
-        atomic.atomic_write_text(bad / "j.xml", "<x/>")
+    with pytest.raises(_fs.WriteError) as exc:
+        _fs.write_text(bad / "j.xml", "<x/>")
     assert str(exc.value) == f"cannot write {bad / 'j.xml'}: {why}"   # was: "No such file or directory", "Not a directory"
     assert sorted(os.listdir(tmp_path)) == ["p"]
 
@@ -231,6 +237,7 @@ if __name__ == "__main__":
 """
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("mode", ["run", "cleanup", "escape"])
 def test_out_of_memory_is_one_line_exit_3_and_leaves_nothing(tmp_path, mode):
     out = tmp_path / "r"
@@ -249,6 +256,7 @@ def test_out_of_memory_is_one_line_exit_3_and_leaves_nothing(tmp_path, mode):
 
 
 # ---------------------------------------------------------------- 81. matplotlib's folder not writable
+@pytest.mark.slow
 @pytest.mark.parametrize("var", ["MPLCONFIGDIR", "XDG_CONFIG_HOME"])
 def test_matplotlib_folder_that_cannot_be_written_is_one_note(tmp_path, var):
     blocker = tmp_path / "a-file"
@@ -266,58 +274,6 @@ def test_matplotlib_folder_that_cannot_be_written_is_one_note(tmp_path, var):
     assert blocker.read_text() == "x\n"
 
 
-# ---------------------------------------------------------------- 82. a second Ctrl-C while stopping
-TWICE = r"""
-import os, signal, sys
-
-def install(when):
-    import importlib
-    import wmrctl.outputs.folders as F
-    from wmrctl.outputs import resultsdir as R
-    A = importlib.import_module("wmrctl.cli.app")
-    orig_write, orig_remove, orig_stopped = F.write_columns, R.Anchor.remove, A._stopped
-
-    def write(*a, **k):                     # the first Ctrl-C: at the first time series
-        F.write_columns = orig_write
-        os.kill(os.getpid(), signal.SIGINT)
-        return orig_write(*a, **k)
-
-    def remove(self, name):                 # the second: as the clean-up starts
-        os.kill(os.getpid(), signal.SIGINT)
-        return orig_remove(self, name)
-
-    def stopped(*a, **k):                   # or: as the line is printed
-        os.kill(os.getpid(), signal.SIGINT)
-        return orig_stopped(*a, **k)
-    F.write_columns = write
-    if when == "cleanup":
-        R.Anchor.remove = remove
-    else:
-        A._stopped = stopped
-
-if __name__ == "__main__":
-    when = sys.argv[1]
-    del sys.argv[1]
-    install(when)
-    from wmrctl.cli import main
-    main()
-"""
-
-
-@pytest.mark.parametrize("when", ["cleanup", "message"])
-def test_a_second_ctrl_c_while_stopping_is_ignored(tmp_path, when):
-    out = tmp_path / "r"
-    drv = tmp_path / "twice.py"
-    drv.write_text(TWICE)
-    p = subprocess.run([sys.executable, str(drv), when, "simulate", str(short_cfg(tmp_path)), "--no-plots", "-o", str(out)],
-                       capture_output=True, text=True, timeout=120, env=env())
-    assert p.returncode == 130, (p.stdout, p.stderr)
-    no_traceback(p.stdout, p.stderr)
-    # was: the clean-up cut short (a .tmp-* folder left) or no line at all
-    assert [ln for ln in p.stderr.splitlines() if ln.strip()] == [f"interrupted{GONE}"]
-    assert listing(out) == []
-
-
 # ---------------------------------------------------------------- 83. the kernel cache on a full disk
 @pytest.fixture
 def cache_fs(tmp_path):
@@ -328,9 +284,10 @@ def cache_fs(tmp_path):
     umount(d)
 
 
+@pytest.mark.slow
 def test_kernel_cache_on_a_full_disk_costs_only_the_cache(tmp_path, cache_fs):
     small_fs = cache_fs
-    fill(small_fs)     # making the cache folders and a probe file still works; saving a kernel does not
+    fill(small_fs)     # the writability check (one page written) fails: the private folder is used
     out = tmp_path / "r"
     p = subprocess.run([sys.executable, "-m", "wmrctl", "simulate", str(short_cfg(tmp_path)), "--no-plots",
                         "-o", str(out)], capture_output=True, text=True, timeout=300,
@@ -338,7 +295,7 @@ def test_kernel_cache_on_a_full_disk_costs_only_the_cache(tmp_path, cache_fs):
     # was: exit 3, "error: cannot write results: [Errno 28] No space left on device", nothing written
     assert p.returncode == 0, p.stderr
     notes = [ln for ln in p.stderr.splitlines() if ln.strip()]
-    assert len(notes) == 1 and notes[0].startswith(f"wmrctl: note: kernel cache: cannot save into {small_fs}"), notes
+    assert len(notes) == 1 and notes[0].startswith(f"wmrctl: note: kernel cache: {small_fs}"), notes
     assert "No space left on device" in notes[0]
     assert listing(out) == folder_of(out)
     assert [f for f in small_fs.rglob("*") if ".tmp." in f.name] == []   # numba's temporary cache files

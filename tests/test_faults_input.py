@@ -474,6 +474,7 @@ def test_one_bullet_per_field_path(runner, tmp_path, case):
     assert len(bullets) == 1, text
 
 
+@pytest.mark.slow
 def test_dev_stdin_pipe_is_refused_in_a_process(tmp_path):
     """/dev/stdin fed by a pipe is a FIFO: refused at once instead of read until EOF."""
     proc = subprocess.run([sys.executable, "-m", "wmrctl", "simulate", "/dev/stdin", "-o", str(tmp_path / "r")],
@@ -486,6 +487,7 @@ def test_dev_stdin_pipe_is_refused_in_a_process(tmp_path):
     assert not (tmp_path / "r").exists()
 
 
+@pytest.mark.slow
 def test_alias_bomb_is_refused_in_bounded_memory(tmp_path):
     """The bomb is refused before it is built: under a 1.2 GB address-space limit (the
     interpreter and its libraries take about half of it), where building it would need far more."""

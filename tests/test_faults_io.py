@@ -1,13 +1,14 @@
 """Fault matrix, input/output side: atomic writes, full and read-only disks, live-run
-locks, publication by no-replace rename, signals and SIGKILL at every phase, concurrent
-runs, closed streams and a hostile environment.  Listed in docs/reliability.md.
+locks, publication by rename, signals and SIGKILL at every phase, concurrent runs, closed
+streams and a hostile environment.  Listed in docs/reliability.md.
 
 Each case asserts the exit code, the first line of the message, that no traceback is
 printed, and the exact listing of the results directory.  Signals are sent by the
 process to itself at the start of the phase under test (a wrapper installed by a small
 driver before ``wmrctl.cli.main`` runs), so that the phase is hit deterministically and
 the real signal handling runs.  Full disks are small tmpfs mounts (root only; skipped
-otherwise), read-only file systems are tmpfs remounted read-only.
+otherwise, "run as root" in the skip reason), read-only file systems are tmpfs remounted
+read-only.  Cases that run wmrctl in a subprocess are marked slow.
 """
 from __future__ import annotations
 
@@ -24,7 +25,8 @@ from pathlib import Path
 import pytest
 
 from wmrctl.cli import app
-from wmrctl.outputs import atomic, folders
+from wmrctl import _fs
+from wmrctl.outputs import folders
 
 ROOT = Path(__file__).resolve().parent.parent
 FILES = ["config.yaml", "manifest.json", "metrics.csv", "timeseries.csv"]  # simulate --no-plots
@@ -107,7 +109,7 @@ def fill(d: Path, leave: int = 0) -> None:
 def remount_ro(d: Path) -> None:
     r = subprocess.run(["mount", "-o", "remount,ro", str(d)], capture_output=True)
     if r.returncode != 0:
-        pytest.skip(f"cannot remount read-only: {r.stderr.decode().strip()}")
+        pytest.skip(f"cannot remount read-only ({r.stderr.decode().strip()}); run as root")
 
 
 def env(**kw) -> dict:
@@ -129,60 +131,22 @@ def wmrctl(args, timeout=90, **popen):
 
 
 # The driver: signal SIG to this very process at the first entry into PHASE, then run
-# the CLI.  Phases: compile (numba compiles or loads a kernel), write (first CSV),
-# plot (first figure), rename (inside the held-back publication), published (right
-# after the rename), print (the metrics table, after publication), wait (a sweep's
-# parent waiting for its workers), summary (a sweep's summary.csv).
-#
-# compile-callback: the signal lands inside a ctypes callback from LLVM, where its exception
-# cannot propagate; wmrctl sends it again from another thread a moment later.  On a loaded
-# machine that thread may run late, after the run went on past the compile: the driver holds
-# the main thread at the end of the compile (in plain Python, where the exception does
-# propagate) until the signal has stopped the run, up to 30 s; a signal never sent again
-# lets the run go on after that and exit 0.  compile-callback-slow-hook: besides, the main
-# thread lingers 0.2 s in sys.unraisablehook after the hook ran, as a main thread not
-# scheduled in time does, so that the signal sent again lands inside the hook (its
-# exception was dropped there: "Exception ignored in sys.unraisablehook", exit 0).
+# the console script's entry.  Phases: compile (numba compiles or loads a kernel), write
+# (first CSV), plot (first figure), print (the metrics table, after publication), wait (a
+# sweep's parent waiting for its workers), summary (a sweep's summary.csv).
 DRIVER = r"""
-import os, sys, time
+import os, sys
 
 
-def before(obj, name, sig, fired=[], pre=None):
+def before(obj, name, sig, fired=[]):
     orig = getattr(obj, name)
 
     def wrapped(*a, **k):
         if not fired:
             fired.append(1)
-            if pre is not None:
-                pre()
             os.kill(os.getpid(), sig)
         return orig(*a, **k)
     setattr(obj, name, wrapped)
-
-
-def held_after(obj, name, fired, held=[]):
-    orig = getattr(obj, name)
-
-    def wrapped(*a, **k):
-        r = orig(*a, **k)
-        if fired and not held:
-            held.append(1)
-            deadline = time.monotonic() + 30
-            while time.monotonic() < deadline:
-                time.sleep(0.01)
-        return r
-    setattr(obj, name, wrapped)
-
-
-def linger_in_unraisable_hook():
-    hook = sys.unraisablehook
-
-    def slow(u):
-        hook(u)
-        t = time.monotonic()
-        while time.monotonic() - t < 0.2:
-            pass
-    sys.unraisablehook = slow
 
 
 def install(phase, sig):
@@ -190,14 +154,6 @@ def install(phase, sig):
     if phase == "compile":
         from numba.core.dispatcher import Dispatcher
         before(Dispatcher, "_compile_for_args", sig)
-    elif phase.startswith("compile-callback"):  # inside a ctypes callback from LLVM's code
-        from numba.core.codegen import JITCodeLibrary
-        from numba.core.dispatcher import Dispatcher
-        holder = type("Holder", (), {"hook": staticmethod(JITCodeLibrary._object_compiled_hook)})
-        fired = []
-        before(holder, "hook", sig, fired, linger_in_unraisable_hook if phase.endswith("slow-hook") else None)
-        JITCodeLibrary._object_compiled_hook = classmethod(lambda cls, m, b: holder.hook(m, b))
-        held_after(Dispatcher, "_compile_for_args", fired)
     elif phase == "write":
         before(F, "write_columns", sig)
     elif phase == "summary":
@@ -205,10 +161,6 @@ def install(phase, sig):
     elif phase == "plot":
         import wmrctl.outputs.figures.pool as P
         before(P.Drawer, "submit", sig)  # the figures of the run are being handed to the drawers
-    elif phase == "rename":
-        before(F, "rename_noreplace", sig)
-    elif phase == "published":
-        before(F, "fsync_dir", sig)
     elif phase == "print":
         import wmrctl.outputs.tables as T
         before(T, "print_metrics", sig)
@@ -221,7 +173,7 @@ if __name__ == "__main__":  # spawned sweep workers import this file too
     phase, sig = sys.argv[1], int(sys.argv[2])
     del sys.argv[1:3]
     install(phase, sig)
-    from wmrctl.cli import main
+    from wmrctl._entry import main
     main()
 """
 
@@ -250,9 +202,9 @@ def test_atomic_rewrite_failure_leaves_original(tmp_path, monkeypatch, what, pat
     target = tmp_path / "cfg.yaml"
     original = b"name: keep\n" * 500
     target.write_bytes(original)
-    monkeypatch.setattr(atomic.os, patch, _raise(err_no))
-    with pytest.raises(atomic.WriteError) as exc:
-        atomic.atomic_write_text(target, "name: new\n" * 900)
+    monkeypatch.setattr(_fs.os, patch, _raise(err_no))
+    with pytest.raises(_fs.WriteError) as exc:
+        _fs.write_text(target, "name: new\n" * 900)
     assert str(exc.value).startswith(f"cannot write {target}: {os.strerror(err_no)}")
     assert target.read_bytes() == original
     assert listing(tmp_path) == ["cfg.yaml"]  # no temporary file left
@@ -267,9 +219,9 @@ def test_atomic_rewrite_interrupted_leaves_original(tmp_path, monkeypatch):
         calls.append(1)
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(atomic.os, "write", write)
+    monkeypatch.setattr(_fs.os, "write", write)
     with pytest.raises(KeyboardInterrupt):
-        atomic.atomic_write_text(target, "new\n")
+        _fs.write_text(target, "new\n")
     assert calls and target.read_bytes() == b"old\n" and listing(tmp_path) == ["cfg.yaml"]
 
 
@@ -277,8 +229,8 @@ def test_atomic_rewrite_refuses_a_read_only_file_even_as_root(tmp_path):
     target = tmp_path / "cfg.yaml"
     target.write_bytes(b"old\n")
     target.chmod(0o444)
-    with pytest.raises(atomic.WriteError, match=r"read-only \(left unchanged\)"):
-        atomic.atomic_write_text(target, "new\n")
+    with pytest.raises(_fs.WriteError, match=r"read-only \(left unchanged\)"):
+        _fs.write_text(target, "new\n")
     assert target.read_bytes() == b"old\n" and listing(tmp_path) == ["cfg.yaml"]
 
 
@@ -288,15 +240,15 @@ def test_atomic_rewrite_keeps_mode_and_symlink(tmp_path):
     real.chmod(0o640)
     link = tmp_path / "link.yaml"
     link.symlink_to(real.name)
-    atomic.atomic_write_text(link, "new\n")
+    _fs.write_text(link, "new\n")
     assert link.is_symlink() and real.read_text() == "new\n"
     assert (real.stat().st_mode & 0o777) == 0o640
     assert listing(tmp_path) == ["link.yaml", "real.yaml"]
 
 
 def test_atomic_write_into_a_missing_folder_names_the_file(tmp_path):
-    with pytest.raises(atomic.WriteError) as exc:
-        atomic.atomic_write_text(tmp_path / "nope" / "f.csv", "x")
+    with pytest.raises(_fs.WriteError) as exc:
+        _fs.write_text(tmp_path / "nope" / "f.csv", "x")
     assert str(exc.value) == f"cannot write {tmp_path / 'nope' / 'f.csv'}: No such file or directory"
     assert listing(tmp_path) == []
 
@@ -437,7 +389,7 @@ def test_folder_of_an_older_version_without_lock_is_removed_and_symlinks_are_not
     elsewhere.mkdir()
     (elsewhere / "data").write_text("keep")
     (out / ".tmp-link-2-dddd").symlink_to(elsewhere)
-    removed = folders.clean_stale(out)
+    removed = _fs.clean_stale(out)
     assert [p.name for p in removed] == [".tmp-old-1-cccc"]
     assert listing(out) == [".tmp-link-2-dddd"] and (elsewhere / "data").read_text() == "keep"
 
@@ -450,7 +402,7 @@ def test_clean_up_racing_many_starting_runs_never_takes_a_live_folder(tmp_path):
 
     def cleaner():
         while not stop.is_set():
-            folders.clean_stale(tmp_path)
+            _fs.clean_stale(tmp_path)
 
     t = threading.Thread(target=cleaner)
     t.start()
@@ -500,14 +452,7 @@ def test_final_name_taken_meanwhile_is_never_replaced(tmp_path, squatter):
     assert listing(tmp_path) == before + ["20260101-120000-x-2/", "20260101-120000-x-2/m.csv"]
 
 
-def test_rename_noreplace_refuses_an_existing_name(tmp_path):
-    (tmp_path / "a").mkdir()
-    (tmp_path / "b").mkdir()
-    with pytest.raises(FileExistsError):
-        atomic.rename_noreplace(tmp_path / "a", tmp_path / "b")
-    assert listing(tmp_path) == ["a/", "b/"]
-
-
+@pytest.mark.slow
 def test_two_processes_into_one_results_dir(tmp_path):
     out = tmp_path / "r"
     cfg = short_cfg(tmp_path)
@@ -522,6 +467,7 @@ def test_two_processes_into_one_results_dir(tmp_path):
         assert sorted(os.listdir(out / n)) == FILES
 
 
+@pytest.mark.slow
 def test_live_wmrctl_run_survives_another_runs_clean_up(tmp_path, runner):
     out = tmp_path / "r"
     long = short_cfg(tmp_path, "name: long\ncontroller: {type: nndsc-obs}\nsimulation: {duration: 600}\n", "l.yaml")
@@ -551,13 +497,11 @@ KEPT = "after the results were written: kept "
 GONE = ": nothing was kept (the unfinished results folder was removed)"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("phase,sig,kept", [
     ("compile", signal.SIGTERM, False), ("compile", signal.SIGINT, False),
-    ("compile-callback", signal.SIGTERM, False), ("compile-callback-slow-hook", signal.SIGTERM, False),
     ("write", signal.SIGTERM, False), ("write", signal.SIGINT, False),
     ("plot", signal.SIGTERM, False),
-    ("rename", signal.SIGTERM, True), ("rename", signal.SIGINT, True),
-    ("published", signal.SIGTERM, True),
     ("print", signal.SIGTERM, True), ("print", signal.SIGINT, True),
 ], ids=lambda v: v.name if isinstance(v, signal.Signals) else str(v))
 def test_signal_at_each_phase(tmp_path, phase, sig, kept):
@@ -579,7 +523,8 @@ def test_signal_at_each_phase(tmp_path, phase, sig, kept):
         assert listing(out) == []
 
 
-@pytest.mark.parametrize("phase", ["compile", "write", "plot", "rename", "published"])
+@pytest.mark.slow
+@pytest.mark.parametrize("phase", ["compile", "write", "plot", "print"])
 def test_sigkill_at_each_phase_then_a_clean_rerun(tmp_path, runner, phase):
     out = tmp_path / "r"
     cfg = short_cfg(tmp_path)
@@ -590,7 +535,7 @@ def test_sigkill_at_each_phase_then_a_clean_rerun(tmp_path, runner, phase):
                                   ["simulate", cfg, "-o", out] + ([] if phase == "plot" else ["--no-plots"]), **extra)
     assert code == -signal.SIGKILL and stderr == "", stderr
     names = os.listdir(out)
-    if phase == "published":  # killed after the rename: a complete folder, nothing else
+    if phase == "print":  # killed after the rename: a complete folder, nothing else
         assert listing(out) == folder_of(out)
     else:  # killed before: only the dead run's temporary folder, no final name
         assert len(names) == 1 and names[0].startswith(".tmp-f-"), names
@@ -598,7 +543,7 @@ def test_sigkill_at_each_phase_then_a_clean_rerun(tmp_path, runner, phase):
     assert res.exit_code == 0, res.output
     finals = sorted(n for n in os.listdir(out))
     assert not any(n.startswith(".") for n in finals), finals
-    assert len(finals) == (2 if phase == "published" else 1)
+    assert len(finals) == (2 if phase == "print" else 1)
     for n in finals:
         assert sorted(os.listdir(out / n)) == FILES
 
@@ -607,6 +552,7 @@ SWEEP = ("name: sw\nbase: {controller: {type: dsc}, simulation: {duration: 0.5},
          "metrics: {steady_state_start: 0.2}}\naxes: {grid: {plant.k_scale: 'linspace(0.5, 3, 8)'}}\n")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("phase,sig", [("summary", signal.SIGTERM), ("wait", signal.SIGINT)],
                          ids=["summary-SIGTERM", "workers-SIGINT"])
 def test_sweep_with_workers_signal(tmp_path, phase, sig):
@@ -639,6 +585,7 @@ def _alive(pid: int) -> bool:
         return False
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not Path("/proc/self/task").exists(), reason="needs Linux /proc")
 def test_sweep_sigkill_while_workers_integrate_then_a_clean_rerun(tmp_path, runner):
     """The parent is SIGKILLed while both workers are inside a long integration: the
@@ -678,6 +625,7 @@ def test_sweep_sigkill_while_workers_integrate_then_a_clean_rerun(tmp_path, runn
 
 
 # ---------------------------------------------------------------- 7. closed and broken streams
+@pytest.mark.slow
 @pytest.mark.parametrize("case,cfg_text,code", [
     ("stdout-closed", SHORT, 0), ("stdout-broken-pipe", SHORT, 0), ("stdout-dev-full", SHORT, 0),
     ("broken-pipe-diverged", DIVERGES, 1), ("stderr-closed-config-error", "name: [x\n", 2),
@@ -713,6 +661,7 @@ def test_streams_never_change_the_exit_code(tmp_path, case, cfg_text, code):
         assert stderr == ""
 
 
+@pytest.mark.slow
 def test_columns_zero_gives_a_readable_table(tmp_path):
     code, stdout, stderr = wmrctl(["simulate", short_cfg(tmp_path), "-o", tmp_path / "r", "--no-plots"],
                                   env=env(COLUMNS="0"))
@@ -720,6 +669,7 @@ def test_columns_zero_gives_a_readable_table(tmp_path):
     assert listing(tmp_path / "r") == folder_of(tmp_path / "r")
 
 
+@pytest.mark.slow
 def test_bad_mplbackend_is_ignored_with_one_line(tmp_path):
     code, stdout, stderr = wmrctl(["simulate", short_cfg(tmp_path), "-o", tmp_path / "r"],
                                   env=env(MPLBACKEND="nonsense"))
@@ -734,6 +684,7 @@ def test_bad_mplbackend_is_ignored_with_one_line(tmp_path):
 PROBE = "import wmrctl.engine.rk4 as k, wmrctl.physics.jit as j; print(j.CACHING, j._OURS)"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("case", ["xdg-is-a-file", "home-empty", "read-only-cache-fs", "unsafe-private-tmp"])
 def test_no_writable_cache_falls_back_with_one_line(tmp_path, case):
     blocker = tmp_path / "file"

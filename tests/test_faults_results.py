@@ -95,7 +95,7 @@ def _destination(tmp_path: Path, kind: str) -> tuple[Path, str, Path]:
 
 
 @pytest.mark.parametrize("kind", ["read-only", "file", "dangling-parent", "full", "device", "no-inodes"])
-@pytest.mark.parametrize("command", list(COMMANDS))
+@pytest.mark.parametrize("command", [pytest.param(c, marks=pytest.mark.slow) if c == "plot" else c for c in COMMANDS])  # plot: a saved run made in a subprocess
 def test_an_unusable_destination_is_found_before_any_work(tmp_path, runner, work, command, kind):
     from wmrctl.cli import app
 
@@ -163,7 +163,7 @@ def test_the_check_leaves_no_probe_and_makes_no_folder(tmp_path):
     """The check before the run writes a probe into the deepest folder that exists and
     removes it; a missing results directory is not made by it (a config error after it
     must leave no folder)."""
-    from wmrctl.outputs.folders import verify_destination
+    from wmrctl._fs import verify_destination
 
     d = tmp_path / "a" / "b"
     assert verify_destination(d) == d
@@ -320,6 +320,7 @@ def _wmrctl(*args) -> subprocess.CompletedProcess:
                           env=env(PYTHONIOENCODING="utf-8:strict", COLUMNS="200"))
 
 
+@pytest.mark.slow
 def test_names_that_are_not_utf8_are_written_as_valid_utf8_and_recoverable(tmp_path):
     import json
     import shutil

@@ -90,7 +90,7 @@ def blocked_by(path) -> str | None:
             return ("the current folder was removed (a relative path is read from it); "
                     "cd to a folder that exists, or give an absolute path")
     parts = p.parts
-    for i in range(len(parts) - 1):          # the parents; the path itself is the caller's
+    for i in range(len(parts)):              # every part: the first of a relative path too
         part = Path(*parts[:i + 1])
         try:
             st = os.lstat(part)
@@ -106,7 +106,7 @@ def blocked_by(path) -> str | None:
                     return f"{part} is a symbolic link loop ({link_chain(part)}); replace it by a folder or by a link to one"
                 return (f"{part} is a symbolic link to {os.readlink(part)}, which does not exist "
                         "(create the target or remove the link)")
-        if not stat.S_ISDIR(st.st_mode):
+        if not stat.S_ISDIR(st.st_mode) and i < len(parts) - 1:   # the path itself may be a file
             return f"{part} exists and is not a directory"
     return None
 
@@ -165,7 +165,7 @@ def verify_destination(d, what: str = RD, file: bool = False, make: bool = False
         why = blocked_by(d)
         if why is not None:
             raise WriteError(d, why, errno.ENOTDIR)
-        _refuse_read_only(Path(os.path.realpath(d)))       # a folder, a device, a read-only file
+        _refuse_read_only(d)                                # a folder, a device, a read-only file
         if not d.parent.is_dir():
             raise WriteError(d, os.strerror(errno.ENOENT), errno.ENOENT)
         where, what = d.parent, ""
@@ -193,22 +193,28 @@ def verify_destination(d, what: str = RD, file: bool = False, make: bool = False
 
 
 # ---------------------------------------------------------------- the atomic file write
-def _refuse_read_only(target: Path) -> os.stat_result | None:
+def _refuse_read_only(path) -> tuple[Path, os.stat_result | None]:
+    """The file ``path`` names (a symbolic link stays a link: what it points to is
+    rewritten) and its status (None: a new file), or a :class:`WriteError` naming
+    ``path`` when it must not be written."""
+    target = Path(os.path.realpath(path))
     try:
         st = os.stat(target)
     except (FileNotFoundError, NotADirectoryError):   # a new file (a parent at fault is named when it is opened)
-        return None
+        return target, None
+    except OSError as exc:                            # a link loop on the way
+        raise WriteError(path, blocked_by(path) or _why(exc), exc.errno) from None
     if stat.S_ISDIR(st.st_mode):
-        raise WriteError(target, "is a directory", errno.EISDIR)
+        raise WriteError(path, "is a directory", errno.EISDIR)
     if not stat.S_ISREG(st.st_mode):
-        raise WriteError(target, "is not a regular file", errno.EINVAL)
+        raise WriteError(path, "is not a regular file", errno.EINVAL)
     if not st.st_mode & stat.S_IWUSR:
-        raise WriteError(target, "the file is read-only (left unchanged)", errno.EACCES)
+        raise WriteError(path, "the file is read-only (left unchanged)", errno.EACCES)
     if not os.access(target, os.W_OK):
         if os.statvfs(target.parent).f_flag & os.ST_RDONLY:
-            raise WriteError(target, os.strerror(errno.EROFS), errno.EROFS)
-        raise WriteError(target, "no permission to write the file (left unchanged)", errno.EACCES)
-    return st
+            raise WriteError(path, os.strerror(errno.EROFS), errno.EROFS)
+        raise WriteError(path, "no permission to write the file (left unchanged)", errno.EACCES)
+    return target, st
 
 
 def write_bytes(path, data: bytes, *, new: bool = False) -> Path:
@@ -216,8 +222,7 @@ def write_bytes(path, data: bytes, *, new: bool = False) -> Path:
     of that name exists (``WriteError`` with ``errno.EEXIST`` otherwise), never replacing
     one that appears meanwhile.  Any failure is a :class:`WriteError` naming ``path``;
     the target is then untouched and no temporary file is left."""
-    target = Path(os.path.realpath(path))  # a symlink stays a link: rewrite what it points to
-    old = _refuse_read_only(target)
+    target, old = _refuse_read_only(path)
     tmp = target.parent / f".{target.name}.{uuid.uuid4().hex[:12]}.part"
     try:
         fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_CLOEXEC, 0o666)

@@ -247,7 +247,6 @@ def execute(tasks, outcomes: list[Outcome], executor: str = "local", jobs: int =
 
 
 def _run_local(tasks: list[dict], take, jobs: int, pool=None) -> None:
-    import signal
     from concurrent.futures import FIRST_COMPLETED, wait
 
     own = pool is None
@@ -255,19 +254,14 @@ def _run_local(tasks: list[dict], take, jobs: int, pool=None) -> None:
         pool = _new_pool(jobs)
     pending: dict = {}
     try:
-        held = {signal.SIGINT, signal.SIGTERM, signal.SIGHUP}
         source = iter(tasks)
 
-        def refill():
-            old = signal.pthread_sigmask(signal.SIG_BLOCK, held)
-            try:
-                while len(pending) < 4 * jobs:
-                    t = next(source, None)
-                    if t is None:
-                        return
-                    pending[pool.submit(run_chunk, t)] = t
-            finally:
-                signal.pthread_sigmask(signal.SIG_SETMASK, old)
+        def refill():      # a signal meanwhile ends the sweep: the pool is killed below
+            while len(pending) < 4 * jobs:
+                t = next(source, None)
+                if t is None:
+                    return
+                pending[pool.submit(run_chunk, t)] = t
 
         refill()
         while pending:
