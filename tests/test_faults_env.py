@@ -268,7 +268,10 @@ def test_matplotlib_folder_that_cannot_be_written_is_one_note(tmp_path, var):
     assert p.returncode == 0, p.stderr
     lines = [ln for ln in p.stderr.splitlines() if ln.strip()]
     # was: matplotlib's two lines ("mkdir -p failed for path ...", "Matplotlib created a temporary cache directory ...")
-    assert len(lines) == 1 and lines[0].startswith(f"wmrctl: note: matplotlib's folder {blocker}"), lines
+    wanted = blocker if var == "MPLCONFIGDIR" else blocker / "matplotlib"
+    why = "it exists and is not a directory" if var == "MPLCONFIGDIR" else f"{blocker} exists and is not a directory"
+    assert len(lines) == 1 and lines[0].startswith(f"wmrctl: note: matplotlib's folder {wanted} is not writable ({why}); "
+                                                   "using "), lines
     (run,) = out.iterdir()
     assert any(f.suffix == ".png" for f in run.iterdir())
     assert blocker.read_text() == "x\n"

@@ -728,6 +728,24 @@ def test_no_writable_cache_falls_back_with_one_line(tmp_path, case):
         assert lines[0].endswith("compiling without a cache") and p.stdout.startswith("False None")
 
 
+def test_a_per_user_folder_that_cannot_be_written_falls_back_to_a_private_one(tmp_path, monkeypatch):
+    """The one resolver (kernel cache, matplotlib's folder): the wanted folder, else
+    <tmp>/wmrctl-<uid>/<name> only while that folder is this user's alone, else none."""
+    import tempfile
+
+    (tmp_path / "t").mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path / "t"))
+    blocker = tmp_path / "f"
+    blocker.write_text("")
+    assert _fs.user_folder(tmp_path / "ok", "x") == (tmp_path / "ok", None)
+    folder, why = _fs.user_folder(blocker / "cache", "numba-x")
+    assert folder == tmp_path / "t" / f"wmrctl-{os.geteuid()}" / "numba-x" and folder.is_dir()
+    assert why == f"{blocker / 'cache'} is not writable ({blocker} exists and is not a directory)"
+    os.chmod(folder.parent, 0o777)   # writable by others: never used
+    assert _fs.user_folder(blocker / "cache", "numba-x") == (None, why)
+    assert blocker.read_text() == ""
+
+
 # ---------------------------------------------------------------- 9. malformed Dask addresses
 @pytest.mark.parametrize("address,why", [
     ("tcp://localhost", "missing port number"), ("localhost:abc", "invalid literal"),

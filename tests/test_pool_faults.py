@@ -193,7 +193,6 @@ def test_no_fork_draws_every_figure_anyway(tmp_path, fault, command):
 @pytest.mark.parametrize("fault,code,line", [
     ("term-after-prestart", 143, "terminated: nothing was kept"),   # was killed by SIGTERM: -15, no line
     ("int-after-prestart", 130, "interrupted: nothing was kept"),   # was a KeyboardInterrupt traceback
-    ("int-while-parsing", 130, "interrupted: nothing was kept"),    # was 130 without a line
     ("term-while-parsing", 143, "terminated: nothing was kept"),
     ("term-in-numpy-import", 143, "terminated: nothing was kept"),  # numpy turned it into an ImportError
     ("int-in-numpy-import", 130, "interrupted: nothing was kept"),

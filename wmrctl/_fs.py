@@ -1,20 +1,7 @@
-"""Files and folders, one mechanism for each job (it imports nothing from wmrctl's layers).
-
-- :func:`write_bytes` / :func:`write_text`: the one atomic file write.  The new content
-  goes to a temporary ``.<name>.<random>.part`` in the same folder, is flushed to the disk
-  and renamed onto the target (``os.replace``); on any failure (a full disk, a read-only
-  file or file system, Ctrl-C) the temporary file is removed and the old file is left
-  byte for byte.  A rewrite keeps the file's mode (and owner, where allowed), a symbolic
-  link stays a link, and a file without write permission for its owner is refused, even
-  for root.
-- :func:`atomic_folder`: the one atomic results folder.  It is built under a hidden
-  ``.tmp-<name>-<pid>-<random>`` and renamed onto its final name when complete; a final
-  name never appears on an incomplete folder.  Its run holds a ``flock`` on its ``.lock``
-  while it lives, so :func:`clean_stale` removes only the temporary folders of dead runs.
-- :func:`verify_destination`: the one "can this be written" check (the part of the path
-  at fault, the permission, then a real write of one page, :func:`probe`).
-- :func:`user_folder`: the one resolver of a per-user folder (the kernel cache,
-  matplotlib's folder), with its fallback ``<tmp>/wmrctl-<uid>/...``.
+"""Files and folders, one mechanism for each job (importing nothing from wmrctl's layers):
+the atomic file write (:func:`write_bytes`), the atomic results folder
+(:func:`atomic_folder`), the check that a destination can be written
+(:func:`verify_destination`) and the resolver of a per-user folder (:func:`user_folder`).
 """
 from __future__ import annotations
 
@@ -26,19 +13,15 @@ import shutil
 import stat
 import tempfile
 import uuid
-from contextlib import contextmanager
+from contextlib import contextmanager, suppress
 from pathlib import Path
 
 RD = "results directory"
 TMP_PREFIX = ".tmp-"      # a run's folder while it is written (and the probe's file)
 LOCK_NAME = ".lock"       # inside every temporary folder; flock-ed by its run while it lives
 PROBE_BYTES = 4096        # one page: a disk that cannot take it cannot take any results folder
-
-# Folders published by this process, in order (the command line says which were kept
-# when a signal arrives after one was published), and the temporary folders of this
-# process that still exist (one that could not be removed is named as left).
-PUBLISHED: list[Path] = []
-STAGING: list[Path] = []
+PUBLISHED: list[Path] = []   # the folders this process published, in order (what a stop kept)
+STAGING: list[Path] = []     # its temporary folders that still exist (what a stop left)
 
 
 class WriteError(OSError):
@@ -58,7 +41,6 @@ def _why(exc: OSError) -> str:
     return exc.strerror or str(exc)
 
 
-# ---------------------------------------------------------------- paths
 def link_chain(p: Path, limit: int = 8) -> str:
     """``a -> b -> a``: the links from ``p`` until one repeats (at most ``limit`` shown)."""
     seen, names, cur = set(), [str(p)], Path(p)
@@ -75,13 +57,11 @@ def link_chain(p: Path, limit: int = 8) -> str:
     return " -> ".join(names)
 
 
-def blocked_by(path) -> str | None:
-    """Why ``path`` (a folder or file to be made) cannot be, naming the part of its path at
-    fault, or ``None`` when no part is (the system's own reason then stands).
-
-    Every part is checked, the first one of a relative path included: a part that is a
-    file, a dangling symbolic link or a link loop, and a current folder that was removed
-    (``mkdir -p`` said "File exists" of a dangling link, "Not a directory" of a file)."""
+def blocked_by(path, folder: bool = False) -> str | None:
+    """Why ``path`` cannot be made (``folder``: nor be a folder), naming the part of its
+    path at fault ("it": the path itself), or ``None``.  Every part is checked, the first
+    of a relative path included: a file, a dangling symbolic link, a link loop; and a
+    current folder that was removed (``mkdir -p`` said "File exists" of a dangling link)."""
     p = Path(path)
     if not p.is_absolute():
         try:
@@ -90,47 +70,31 @@ def blocked_by(path) -> str | None:
             return ("the current folder was removed (a relative path is read from it); "
                     "cd to a folder that exists, or give an absolute path")
     parts = p.parts
-    for i in range(len(parts)):              # every part: the first of a relative path too
-        part = Path(*parts[:i + 1])
+    for i in range(len(parts)):
+        part, last = Path(*parts[:i + 1]), i == len(parts) - 1
+        who = "it" if last else str(part)
         try:
             st = os.lstat(part)
+            if stat.S_ISLNK(st.st_mode):
+                st = os.stat(part)
         except FileNotFoundError:
+            if os.path.islink(part):
+                return (f"{who} is a symbolic link to {os.readlink(part)}, which does not exist "
+                        "(create the target or remove the link)")
             return None                      # from here on mkdir creates the rest
         except OSError as exc:
+            if exc.errno == errno.ELOOP:
+                return (f"{who} is a symbolic link loop ({link_chain(part)}); replace "
+                        f"{'the link' if last else 'it'} by a folder or by a link to one")
             return f"{part}: {exc.strerror}"
-        if stat.S_ISLNK(st.st_mode):
-            try:
-                st = os.stat(part)
-            except OSError as exc:
-                if exc.errno == errno.ELOOP:
-                    return f"{part} is a symbolic link loop ({link_chain(part)}); replace it by a folder or by a link to one"
-                return (f"{part} is a symbolic link to {os.readlink(part)}, which does not exist "
-                        "(create the target or remove the link)")
-        if not stat.S_ISDIR(st.st_mode) and i < len(parts) - 1:   # the path itself may be a file
-            return f"{part} exists and is not a directory"
+        if not stat.S_ISDIR(st.st_mode) and (folder or not last):
+            return f"{who} exists and is not a directory"
     return None
 
 
-def _refuse_folder(d: Path, what: str) -> None:
-    """``d`` itself cannot be a folder: a dangling link, a link loop, a file."""
-    if d.is_symlink():
-        try:
-            os.stat(d)
-        except OSError as exc:
-            if exc.errno == errno.ELOOP:
-                raise WriteError(d, f"it is a symbolic link loop ({link_chain(d)}); replace the link by a "
-                                    "folder or by a link to one", errno.ELOOP, what) from None
-            raise WriteError(d, f"it is a symbolic link to {os.readlink(d)}, which does not exist "
-                                "(create the target or remove the link)", errno.ENOENT, what) from None
-    if d.exists() and not d.is_dir():
-        raise WriteError(d, "it exists and is not a directory", errno.ENOTDIR, what)
-
-
-# ---------------------------------------------------------------- the writability check
 def probe(folder) -> None:
-    """Write one page into a new hidden file of ``folder``, flush it to the disk and remove
-    it: what any results folder needs first.  A read-only file system, a folder without
-    write permission and a full disk fail here (``OSError``)."""
+    """Write one page into a new hidden file of ``folder``, flush it and remove it: a
+    read-only file system, no permission and a full disk fail here (``OSError``)."""
     name = Path(folder) / f"{TMP_PREFIX}probe-{os.getpid()}-{uuid.uuid4().hex[:8]}"
     fd = os.open(name, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_CLOEXEC, 0o600)
     try:
@@ -141,45 +105,26 @@ def probe(folder) -> None:
         os.unlink(name)
 
 
-def writable(d) -> str | None:
-    """None if ``d`` is, or can be made, a folder this process can write in; else why not."""
-    try:
-        os.makedirs(d, exist_ok=True)
-        probe(d)
-    except OSError as exc:
-        return blocked_by(d) or _why(exc)
-    return None
-
-
 def verify_destination(d, what: str = RD, file: bool = False, make: bool = False) -> Path:
-    """Check that a results folder (``file=True``: a file) ``d`` can be written, before a
-    run spends anything; raise the :class:`WriteError` the write would raise (exit 3).
-
-    The causes, named: a path that is a dangling link, a link loop or a file; a part of
-    the path that cannot hold a folder; a folder without write permission; then a real
-    write (:func:`probe`) into the deepest folder of the path that exists (a read-only
-    file system, a full disk).  Nothing is made unless ``make`` (then ``d`` is created,
-    as when its results folder is made)."""
+    """Check that a results folder (``file``: a file) ``d`` can be written, or raise the
+    :class:`WriteError` the write would: every part of the path (:func:`blocked_by`), the
+    permission, then a real write (:func:`probe`) into the deepest folder that exists.
+    Nothing is made unless ``make`` (then ``d`` is)."""
     d = Path(d)
+    why = blocked_by(d, folder=not file)
+    if why is not None:
+        raise WriteError(d, why, errno.ENOTDIR, "" if file else what)
     if file:
-        why = blocked_by(d)
-        if why is not None:
-            raise WriteError(d, why, errno.ENOTDIR)
         _refuse_read_only(d)                                # a folder, a device, a read-only file
         if not d.parent.is_dir():
             raise WriteError(d, os.strerror(errno.ENOENT), errno.ENOENT)
         where, what = d.parent, ""
     else:
-        _refuse_folder(d, what)
-        if not d.is_dir():
-            why = blocked_by(d)
-            if why is not None:
-                raise WriteError(d, why, errno.ENOTDIR, what)
-            if make:
-                try:
-                    d.mkdir(parents=True, exist_ok=True)
-                except OSError as exc:
-                    raise WriteError(d, _why(exc), exc.errno, what) from None
+        if make and not d.is_dir():
+            try:
+                d.mkdir(parents=True, exist_ok=True)
+            except OSError as exc:
+                raise WriteError(d, _why(exc), exc.errno, what) from None
         if d.is_dir() and not os.access(d, os.W_OK | os.X_OK):
             raise WriteError(d, "not writable", errno.EACCES, what)
         where = d
@@ -192,11 +137,9 @@ def verify_destination(d, what: str = RD, file: bool = False, make: bool = False
     return d
 
 
-# ---------------------------------------------------------------- the atomic file write
 def _refuse_read_only(path) -> tuple[Path, os.stat_result | None]:
-    """The file ``path`` names (a symbolic link stays a link: what it points to is
-    rewritten) and its status (None: a new file), or a :class:`WriteError` naming
-    ``path`` when it must not be written."""
+    """The file ``path`` names (what a symbolic link points to) and its status (None: a
+    new file); a :class:`WriteError` when it must not be written (read-only, not a file)."""
     target = Path(os.path.realpath(path))
     try:
         st = os.stat(target)
@@ -218,10 +161,10 @@ def _refuse_read_only(path) -> tuple[Path, os.stat_result | None]:
 
 
 def write_bytes(path, data: bytes, *, new: bool = False) -> Path:
-    """Write ``data`` to ``path`` atomically; return ``path``.  ``new``: only if no file
-    of that name exists (``WriteError`` with ``errno.EEXIST`` otherwise), never replacing
-    one that appears meanwhile.  Any failure is a :class:`WriteError` naming ``path``;
-    the target is then untouched and no temporary file is left."""
+    """Write ``data`` to ``path`` atomically: a temporary ``.<name>.<random>.part`` beside
+    it, flushed, renamed onto it (keeping its mode and owner); ``new``: only if no file of
+    that name exists (``errno.EEXIST``).  Any failure (Ctrl-C too) leaves the target
+    untouched and no temporary file; an ``OSError`` is a :class:`WriteError` naming it."""
     target, old = _refuse_read_only(path)
     tmp = target.parent / f".{target.name}.{uuid.uuid4().hex[:12]}.part"
     try:
@@ -236,11 +179,8 @@ def write_bytes(path, data: bytes, *, new: bool = False) -> Path:
             os.fsync(fd)
             if old is not None:
                 os.fchmod(fd, stat.S_IMODE(old.st_mode))
-                if (old.st_uid, old.st_gid) != (os.geteuid(), os.getegid()):
-                    try:
-                        os.fchown(fd, old.st_uid, old.st_gid)
-                    except OSError:
-                        pass  # not permitted: the file becomes ours, as with any editor
+                with suppress(OSError):   # not permitted: the file becomes ours, as with any editor
+                    os.fchown(fd, old.st_uid, old.st_gid)
         finally:
             os.close(fd)
         if not new:
@@ -257,26 +197,27 @@ def write_bytes(path, data: bytes, *, new: bool = False) -> Path:
             raise WriteError(path, _why(exc), exc.errno) from None
         raise
     finally:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
+        with suppress(OSError):
+            os.unlink(tmp)                # gone once renamed; a hard link's other name
     return Path(path)
 
 
-_LONE = re.compile("[\ud800-\udfff]")   # a lone surrogate: a byte of a file name that is not UTF-8
+LONE_SURROGATE = re.compile("[\ud800-\udfff]")   # a byte of a file name that is not UTF-8 (PEP 383)
+
+
+def readable(text: str) -> str:
+    """``text`` with every lone surrogate (an undecodable byte of a file name) as U+FFFD."""
+    return LONE_SURROGATE.sub("\ufffd", text)
 
 
 def write_text(path, text: str, *, new: bool = False) -> Path:
-    """:func:`write_bytes` of ``text`` in UTF-8; a byte of a file name that is not UTF-8
-    (a lone surrogate, PEP 383) is written as U+FFFD, so that the file is valid UTF-8."""
-    return write_bytes(path, _LONE.sub("\ufffd", text).encode("utf-8"), new=new)
+    """:func:`write_bytes` of ``text`` in UTF-8, made :func:`readable` first, so that the
+    file is valid UTF-8."""
+    return write_bytes(path, readable(text).encode("utf-8"), new=new)
 
 
-# ---------------------------------------------------------------- the atomic results folder
 def _take_lock(folder: Path, create: bool) -> int | None:
-    """An fd holding the exclusive lock of ``folder/.lock``, or None if it is held
-    elsewhere (or the folder went away meanwhile)."""
+    """An fd holding the lock of ``folder/.lock``, or None (held elsewhere, or gone)."""
     try:
         fd = os.open(folder / LOCK_NAME, os.O_RDWR | os.O_CLOEXEC | (os.O_CREAT if create else 0), 0o644)
     except OSError:
@@ -293,13 +234,10 @@ def _take_lock(folder: Path, create: bool) -> int | None:
 
 
 def clean_stale(parent) -> list[Path]:
-    """Remove the temporary folders of dead runs in ``parent``; return them.
-
-    A ``.tmp-*`` folder is removed only while this process holds the lock on its
-    ``.lock``; a live run holds it from the instant its folder is made, so its folder is
-    never touched, whatever its age (which is never looked at).  A folder without a
-    ``.lock`` (a run killed between ``mkdir`` and the lock) gets one, which also stops a
-    run just starting in it (it starts again under another name).  Links are not followed."""
+    """Remove the temporary folders of dead runs in ``parent``; return them.  A folder is
+    removed only while this process holds its lock, which a live run holds from the
+    instant its folder is made, whatever its age; a folder without ``.lock`` gets one (a
+    run just starting in it starts again under another name).  Links are not followed."""
     removed = []
     for p in sorted(Path(parent).glob(TMP_PREFIX + "*")):
         if p.is_symlink() or not p.is_dir():
@@ -307,18 +245,15 @@ def clean_stale(parent) -> list[Path]:
         fd = _take_lock(p, create=True)
         if fd is None:
             continue
-        try:
-            shutil.rmtree(p, ignore_errors=True)
-        finally:
-            os.close(fd)
+        shutil.rmtree(p, ignore_errors=True)
+        os.close(fd)
         if not p.exists():
             removed.append(p)
     return removed
 
 
 def remove_staging() -> None:
-    """Remove this process's temporary folders that are still there (a clean-up that
-    failed for want of memory, tried again once the run's frames are freed)."""
+    """Remove this process's temporary folders still there (out of memory at the clean-up)."""
     for tmp in list(STAGING):
         shutil.rmtree(tmp, ignore_errors=True)
         if not os.path.lexists(tmp):
@@ -327,15 +262,11 @@ def remove_staging() -> None:
 
 @contextmanager
 def atomic_folder(parent, name: str, finals):
-    """Yield ``(tmp, holder)``: a new locked temporary folder in ``parent`` (made, and
-    checked with :func:`verify_destination`).  When the block ends normally, the folder
-    is renamed onto the first name of ``finals`` (an iterable of names) that is free and
-    ``holder["path"]`` is set; however the block ends otherwise (an error, Ctrl-C,
-    SIGTERM), the temporary folder is removed and no final name appears.
-
-    The rename: ``os.rename`` of a folder cannot replace a folder that holds files, nor a
-    file (POSIX); a name that exists is skipped (at worst an empty folder made in the
-    same instant is replaced)."""
+    """Yield ``(tmp, holder)``: a new locked ``.tmp-<name>-<pid>-<random>`` in ``parent``.
+    When the block ends, it is renamed onto the first free name of ``finals`` (set in
+    ``holder["path"]``); however else it ends, it is removed.  A folder's rename cannot
+    replace a folder with files nor a file (POSIX): at worst an empty folder made in the
+    same instant under that name."""
     parent = verify_destination(parent, make=True)
     clean_stale(parent)
     for _ in range(100):
@@ -367,10 +298,8 @@ def atomic_folder(parent, name: str, finals):
                 raise WriteError(final, _why(exc), exc.errno) from None
             PUBLISHED.append(final)
             holder["path"] = final
-            try:
+            with suppress(OSError):
                 os.unlink(final / LOCK_NAME)   # the lock is only for temporary folders
-            except OSError:
-                pass
             break
         else:
             raise WriteError(parent / name, "no free results folder name", errno.EEXIST)
@@ -384,11 +313,9 @@ def atomic_folder(parent, name: str, finals):
             STAGING.remove(tmp)
 
 
-# ---------------------------------------------------------------- per-user folders
 def home_folder(var: str, default: str) -> Path:
-    """``$var`` if it is an absolute path (the XDG rule: a relative value is ignored), else
-    ``~/<default>``.  ``RuntimeError`` or ``KeyError`` when there is no home (``HOME=""``
-    means "/" to Python, and is refused)."""
+    """``$var`` if absolute (XDG: a relative value is ignored), else ``~/<default>``;
+    ``RuntimeError`` or ``KeyError`` when there is no home (``HOME=""`` is refused)."""
     given = os.environ.get(var)
     if given and os.path.isabs(given):
         return Path(given)
@@ -399,26 +326,24 @@ def home_folder(var: str, default: str) -> Path:
 
 
 def user_folder(wanted, private: str) -> tuple[Path | None, str | None]:
-    """The folder to use for ``wanted`` (a path, or a function giving one, which raises
-    ``RuntimeError``/``KeyError`` when there is no home) and, when it is not ``wanted``,
-    why: ``wanted`` if it can be written; else ``<tmp>/wmrctl-<uid>/<private>``, used only
-    if ``<tmp>/wmrctl-<uid>`` is a real folder of this user that nobody else can write
-    (mode 0700: a cache holds pickles, a folder others could plant files in would run
-    their code); else None."""
+    """``(folder, why)``: ``wanted`` (a path, or a function giving one that may find no
+    home) if it can be written (``why`` None); else ``<tmp>/wmrctl-<uid>/<private>`` if
+    ``<tmp>/wmrctl-<uid>`` is this user's alone (mode 0700: a cache holds pickles), or None,
+    with why ``wanted`` was not used."""
     try:
         folder = Path(wanted() if callable(wanted) else wanted)
-        why = writable(folder)
-    except (OSError, RuntimeError, KeyError) as exc:
-        folder, why = None, f"no home directory ({exc})"
-    if why is None:
+        verify_destination(folder, make=True)
         return folder, None
-    where = f"{folder} is not writable ({why})" if folder is not None else why
+    except WriteError as exc:
+        where = f"{folder} is not writable ({exc.reason})"
+    except (RuntimeError, KeyError) as exc:
+        where = f"no home directory ({exc})"
     root = Path(tempfile.gettempdir()) / f"wmrctl-{os.geteuid()}"
     try:
         root.mkdir(mode=0o700, exist_ok=True)
         st = os.lstat(root)
+        if stat.S_ISDIR(st.st_mode) and st.st_uid == os.geteuid() and not st.st_mode & 0o022:
+            return verify_destination(root / private, make=True), where
     except OSError:
-        return None, where
-    if not stat.S_ISDIR(st.st_mode) or st.st_uid != os.geteuid() or st.st_mode & 0o022:
-        return None, where
-    return (root / private if writable(root / private) is None else None), where
+        pass
+    return None, where

@@ -7,9 +7,9 @@ results go to files; the terminal output is for a human, who may have gone away.
 from __future__ import annotations
 
 import os
-import re
 import sys
 
+from .._fs import LONE_SURROGATE
 from .._process import reopen_closed_fds
 
 # matplotlib's own backend names (matplotlib.rcsetup); anything else is looked up there
@@ -18,9 +18,6 @@ _MPL_BACKENDS = {
     "gtk4cairo", "macosx", "nbagg", "notebook", "qtagg", "qtcairo", "qt5agg", "qt5cairo", "tkagg",
     "tkcairo", "webagg", "wx", "wxagg", "wxcairo", "inline", "ipympl", "widget",
 }
-
-
-_LONE = re.compile("[\ud800-\udfff]")   # a lone surrogate: a byte of a name that is not UTF-8
 
 
 class SafeStream:
@@ -55,7 +52,7 @@ class SafeStream:
 
     def write(self, text: str) -> int:
         if not self.dead and self._s is not None:
-            if _LONE.search(text) and getattr(self._s, "errors", None) != "surrogateescape":
+            if LONE_SURROGATE.search(text) and getattr(self._s, "errors", None) != "surrogateescape":
                 from ..outputs.names import shown   # a file name that is not UTF-8: its bytes as \xNN
 
                 n, text = len(text), shown(text)

@@ -6,7 +6,7 @@ Latin-1) reaches Python as text with a lone surrogate for each such byte (``\udc
 PEP 383).  Written as it is, it either fails to encode (``report.html``, JUnit XML) or
 lands in ``manifest.json`` as the escape ``\udcff``, which no strict JSON or UTF-8 reader
 accepts (``jq`` turns it into U+FFFD, the bytes lost).  So every text file wmrctl writes
-shows such a byte as U+FFFD (:func:`readable`); and every JSON object it writes
+shows such a byte as U+FFFD (:func:`wmrctl._fs.readable`); and every JSON object it writes
 records where it did that and the exact bytes, under ``"undecodable"``: a JSON pointer
 (RFC 6901) to the string, mapped to the string's bytes percent-encoded (RFC 3986: every
 byte but ASCII letters, digits, ``_.-~`` and ``/`` as ``%XX``, so ``%`` itself is
@@ -16,16 +16,12 @@ exact text back (``urllib.parse.unquote_to_bytes`` gives the bytes in any langua
 from __future__ import annotations
 
 import os
-import re
 from urllib.parse import quote_from_bytes, unquote_to_bytes
 
+from .._fs import LONE_SURROGATE as _LONE
+from .._fs import readable
+
 KEY = "undecodable"
-_LONE = re.compile("[\ud800-\udfff]")
-
-
-def readable(text: str) -> str:
-    """``text`` with every lone surrogate (an undecodable byte) shown as U+FFFD."""
-    return _LONE.sub("\ufffd", text)
 
 
 def shown(text: str) -> str:

@@ -68,7 +68,7 @@ def init_configs(dest: Path) -> list[Path]:
                     try:
                         parent.mkdir()
                     except OSError as exc:   # name the part at fault (a dangling link said "File exists")
-                        raise OSError(exc.errno, blocked_by(parent) or exc.strerror, str(parent)) from None
+                        raise OSError(exc.errno, blocked_by(target) or exc.strerror, str(parent)) from None
                     made_dirs.append(parent)
             try:
                 write_bytes(target, (root / r).read_bytes(), new=True)   # never overwrites
