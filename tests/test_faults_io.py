@@ -497,6 +497,37 @@ KEPT = "after the results were written: kept "
 GONE = ": nothing was kept (the unfinished results folder was removed)"
 
 
+@pytest.mark.parametrize("stop,code,word", [
+    (KeyboardInterrupt(), 130, "interrupted"), (signal.SIGTERM, 143, "terminated"), (signal.SIGHUP, 129, "hung up"),
+], ids=["ctrl-c", "SIGTERM", "SIGHUP"])
+@pytest.mark.parametrize("published", [False, True])
+def test_a_stop_inside_a_command_is_one_clean_up_its_code_and_one_line(tmp_path, capsys, stop, code, word, published):
+    """In this process, what the handlers raise (Ctrl-C: KeyboardInterrupt; SIGTERM and
+    SIGHUP: Stopped) inside a command's guard: the temporary folder removed by the
+    folder's own clean-up, then the code and the one line; a folder published before is named."""
+    import typer
+
+    from wmrctl._process import Stopped
+    from wmrctl.cli.app import guarded
+
+    exc = stop if isinstance(stop, BaseException) else Stopped(stop)
+    with pytest.raises(typer.Exit) as out:
+        with guarded():
+            if published:
+                with folders.staging(tmp_path, "done", datetime(2026, 1, 1)) as (tmp, holder):
+                    (tmp / "m.csv").write_text("1\n")
+            with folders.staging(tmp_path, "x") as (tmp, holder):
+                (tmp / "m.csv").write_text("1\n")
+                raise exc
+    assert out.value.exit_code == code
+    err = capsys.readouterr().err
+    if published:
+        assert listing(tmp_path) == ["20260101-000000-done/", "20260101-000000-done/m.csv"]
+        assert first_line(err) == f"{word} {KEPT}{tmp_path / '20260101-000000-done'}"
+    else:
+        assert listing(tmp_path) == [] and first_line(err) == f"{word}{GONE}"
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("phase,sig,kept", [
     ("compile", signal.SIGTERM, False), ("compile", signal.SIGINT, False),
