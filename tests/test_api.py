@@ -99,15 +99,15 @@ def _figure_of_the_cli(monkeypatch, argv):
     from typer.testing import CliRunner
 
     from wmrctl.cli import app
-    from wmrctl.outputs.figures import common
+    from wmrctl.outputs.figures import pool
 
-    drawn, save = {}, common.save
+    drawn, save = {}, pool.save
 
     def keep(fig, stem, formats=("png",)):
         drawn[Path(stem).name] = fig
         return save(fig, stem, formats)
 
-    monkeypatch.setattr(common, "save", keep)
+    monkeypatch.setattr(pool, "save", keep)
     res = CliRunner().invoke(app, argv)
     assert res.exit_code == 0, res.output
     return drawn
@@ -153,7 +153,7 @@ def test_result_plot_is_the_figure_wmrctl_plot_draws(tmp_path, monkeypatch, sign
 def test_results_plot_marks_a_run_that_is_not_ok_and_keeps_each_runs_colour():
     """A compare's runs in their controllers' colours, and a run that is not ok with its
     cross and its note, as in the folder's figures (the old plot drew neither)."""
-    from wmrctl.outputs.figures.common import CONTROLLER_COLOURS
+    from wmrctl.outputs.figures.style import CONTROLLER_COLOURS
     from wmrctl.outputs.result import Result, Results
 
     t = np.arange(0.0, 4.0 + 1e-9, 0.01)

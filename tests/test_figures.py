@@ -268,7 +268,7 @@ def test_heatmap_log_axes_grid_ticks_shared_scale_and_hatched_nan():
 
 
 def test_metric_vs_axis_one_colour_per_controller_and_counts():
-    from wmrctl.outputs.figures.common import CONTROLLER_COLOURS
+    from wmrctl.outputs.figures.style import CONTROLLER_COLOURS
     from wmrctl.outputs.figures.ecdf import distribution
     from wmrctl.outputs.figures.sweep import metric_vs_axis
 
@@ -387,8 +387,8 @@ def test_a_sweep_with_a_zip_axis_gets_one_heatmap_per_zipped_value(tmp_path):
 def test_a_legend_moved_beside_the_panels_keeps_the_gaps_between_them():
     """The gap between panels holds the next panel's y tick and axis labels: when a long
     legend narrows the panels, the gap keeps its width in inches."""
-    from wmrctl.outputs.figures.common import legend_above
-    from wmrctl.outputs.figures.layouts import new_figure
+    from wmrctl.outputs.figures.layout import legend_above
+    from wmrctl.outputs.figures.layout import new_figure
 
     fig, axes = new_figure(12, 4.0, 1, 3, width_ratios=[1.6, 1, 1], wspace=0.32, left=0.07)
 
@@ -414,7 +414,7 @@ def test_no_two_roles_share_a_colour():
 
     from matplotlib.colors import to_rgb
 
-    from wmrctl.outputs.figures.common import CONTROLLER_COLOURS, EXTRA_COLOURS, OUTCOME_COLOUR, REF_COLOUR
+    from wmrctl.outputs.figures.style import CONTROLLER_COLOURS, EXTRA_COLOURS, OUTCOME_COLOUR, REF_COLOUR
 
     roles = {**CONTROLLER_COLOURS, **{f"run {i + 1}": c for i, c in enumerate(EXTRA_COLOURS)},
              "reference": REF_COLOUR, "not ok": OUTCOME_COLOUR}

@@ -132,7 +132,7 @@ def test_compare_of_variants_draws_each_variant_alike_in_every_figure(robustness
 
 
 def test_controllers_keep_their_own_colours(tracking, tmp_path):
-    from wmrctl.outputs.figures.common import CONTROLLER_COLOURS
+    from wmrctl.outputs.figures.style import CONTROLLER_COLOURS
 
     seen, _ = _styles(F.compare(tracking, tmp_path, "t"))
     for r in tracking:

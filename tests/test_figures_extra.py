@@ -10,7 +10,7 @@ import pytest
 from wmrctl.engine.runner import run_scenarios
 from wmrctl.experiments.simulate import measure
 from wmrctl.outputs import figures as F
-from wmrctl.outputs.figures.common import Series
+from wmrctl.outputs.figures.sets import Series
 from wmrctl.outputs.figures.extra import inputs, k_hat
 from wmrctl.scenario.loader import load
 from wmrctl.scenario.schema import Scenario

@@ -6,7 +6,7 @@ import pytest
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 
 from wmrctl.outputs.figures import paper
-from wmrctl.outputs.figures.common import Series
+from wmrctl.outputs.figures.sets import Series
 
 
 def _runs(n, t_lost, noisy=False):
@@ -50,7 +50,7 @@ def test_notes_keep_clear_of_the_outcome_crosses():
     """The corner with the fewest points wins, but an outcome cross outweighs any number
     of line points: here the emptiest corner (upper right) holds the cross, so the
     notes go to the next emptiest (upper left, 10 points) instead."""
-    from wmrctl.outputs.figures.layouts import new_figure
+    from wmrctl.outputs.figures.layout import new_figure
     from wmrctl.outputs.figures.marks import mark_outcome, stack_notes
 
     fig, axes = new_figure(6, 4, 1, 1)

@@ -8,8 +8,9 @@ pytest.importorskip("matplotlib")
 from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: E402
 from PIL import Image  # noqa: E402
 
-from wmrctl.outputs.figures.common import DPI, save  # noqa: E402
-from wmrctl.outputs.figures.layouts import new_figure  # noqa: E402
+from wmrctl.outputs.figures.pool import save  # noqa: E402
+from wmrctl.outputs.figures.style import DPI  # noqa: E402
+from wmrctl.outputs.figures.layout import new_figure  # noqa: E402
 
 
 def _figure(facecolor=None):
@@ -111,19 +112,14 @@ def test_png_encoder_round_trips_random_pixels(shape, alpha):
     np.testing.assert_array_equal(np.asarray(im), a)
 
 
-@pytest.mark.parametrize("deflate", ["as installed", "zlib"])
-def test_png_encoder_gives_the_pixels_with_either_compressor(monkeypatch, deflate):
-    """ISA-L's deflate where it is installed, the standard library's zlib where not: a
-    drawn figure decodes to its own pixels either way."""
+def test_png_encoder_gives_a_drawn_figures_pixels():
+    """A drawn figure decodes, through Pillow, to its own pixels."""
     import io
-    import zlib
 
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
     from wmrctl.outputs.figures import png
 
-    if deflate == "zlib":
-        monkeypatch.setattr(png, "_deflate", lambda data, level: zlib.compress(data, level))
     canvas = FigureCanvasAgg(_figure())
     canvas.draw()
     px = np.asarray(canvas.buffer_rgba())

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from wmrctl.outputs.figures import extra, paper
-from wmrctl.outputs.figures.common import Series
+from wmrctl.outputs.figures.sets import Series
 
 T_OUT = 3.3
 
@@ -93,8 +93,8 @@ def test_a_legend_too_long_for_one_row_takes_rows_above_the_panels_when_they_fit
     legend overlaps neither the titles nor the panels (drawn extents)."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
-    from wmrctl.outputs.figures.common import legend_above, titles
-    from wmrctl.outputs.figures.layouts import new_figure
+    from wmrctl.outputs.figures.layout import legend_above, titles
+    from wmrctl.outputs.figures.layout import new_figure
 
     fig, axes = new_figure(width, 4.6, 1, 1, top=0.76, left=0.10, right=0.97)
     right = axes[0, 0].get_position().x1

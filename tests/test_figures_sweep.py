@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from matplotlib.colors import to_rgba
 
-from wmrctl.outputs.figures.common import CONTROLLER_COLOURS, OUTCOME_COLOUR
+from wmrctl.outputs.figures.style import CONTROLLER_COLOURS, OUTCOME_COLOUR
 from wmrctl.outputs.figures.sweep import heatmap
 
 X, Y = "controller.rate_hz", "sensors.noise.seed"

@@ -1,6 +1,6 @@
 """The figure-drawing workers under a hostile user and environment, through the console
 script's own entry (``wmrctl._entry.main``, which prestarts the workers): a worker that
-dies is exit 3 and one line naming it; no fork or no pipe draws in this process; a signal
+dies is exit 3 and one line naming it; a signal
 before a command's guarded block is 130 / 143 and one line; no process is left behind and
 nothing half-written is kept.  The cases are rows 60-71 of docs/reliability.md."""
 from __future__ import annotations
@@ -17,27 +17,16 @@ from pathlib import Path
 import pytest
 
 from wmrctl.outputs import figures as F
-from wmrctl.outputs.figures import pool
 
 from helpers import short_example
 
 ROOT = Path(__file__).resolve().parent.parent
-linux = pytest.mark.skipif(not sys.platform.startswith("linux"), reason="fork, /proc and PR_SET_PDEATHSIG")
+linux = pytest.mark.skipif(not sys.platform.startswith("linux"), reason="/proc and PR_SET_PDEATHSIG")
 
-# Runs the console script's entry with one fault installed first.  The patches are made
-# in the main process before the workers are forked, so the workers inherit them.
+# Runs the console script's entry with one fault installed first (in the main process:
+# the workers are forked from a fresh forkserver and never see the patches).
 DRIVER = r"""
 import os, signal, sys, time
-
-MAIN = os.getpid()
-
-
-def children(pid):
-    try:
-        return [int(k) for k in open(f"/proc/{pid}/task/{pid}/children").read().split()]
-    except OSError:
-        return []
-
 
 def kill_self_before(obj, name, sig):
     orig = getattr(obj, name)
@@ -48,39 +37,29 @@ def kill_self_before(obj, name, sig):
     setattr(obj, name, wrapped)
 
 
+def workers():
+    import multiprocessing as mp
+
+    deadline = time.monotonic() + 60
+    while not mp.active_children() and time.monotonic() < deadline:   # the workers start in a thread
+        time.sleep(0.01)
+    return mp.active_children()
+
+
 def install(fault):
     import wmrctl.outputs.figures.pool as P
-    try:
-        import wmrctl.outputs.figures.worker as W
-    except ImportError:                 # before the worker side had its own module
-        W = P
-    if fault in ("sibling-dies-drawing", "leader-dies-drawing"):
-        orig = W.draw_one
-        def draw_one(job, formats=("png",)):
-            sibling = os.getppid() != MAIN
-            if sibling == (fault == "sibling-dies-drawing"):
-                os.kill(os.getpid(), signal.SIGKILL)
-            return orig(job, formats)
-        W.draw_one = draw_one
-    elif fault in ("sibling-killed-before-submit", "leader-killed-before-submit"):
+    if fault in ("worker-killed-drawing", "worker-killed-before-submit"):
         orig = P.Drawer.submit
         def submit(self, jobs, formats=None):
-            leader = self._leader.pid
-            deadline = time.monotonic() + 60
-            while not children(leader) and time.monotonic() < deadline:   # the sibling is forked after warming
-                time.sleep(0.01)
-            victim = children(leader)[0] if fault.startswith("sibling") else leader
-            os.kill(victim, signal.SIGKILL)
-            time.sleep(0.3)
-            return orig(self, jobs, formats)
+            victim = workers()[0]
+            open("victim", "w").write(str(victim.pid))
+            if fault.endswith("before-submit"):
+                os.kill(victim.pid, signal.SIGKILL)
+                victim.join(10)
+            ticket = orig(self, jobs, formats)
+            os.kill(victim.pid, signal.SIGKILL)     # while the workers draw (harmless if dead already)
+            return ticket
         P.Drawer.submit = submit
-    elif fault in ("fork-fails", "sibling-fork-fails"):
-        real = os.fork
-        def fork():
-            if fault == "fork-fails" or os.getpid() != MAIN:
-                raise OSError(11, os.strerror(11))
-            return real()
-        os.fork = fork
     elif fault in ("term-after-prestart", "int-after-prestart"):
         kill_self_before(P, "prestart", signal.SIGTERM if fault.startswith("term") else signal.SIGINT)
     elif fault in ("int-while-parsing", "term-while-parsing"):
@@ -162,31 +141,15 @@ def drive(tmp_path: Path, fault: str, args: list[str], limit_fds: int | None = N
 
 
 @linux
-@pytest.mark.parametrize("fault,who", [
-    ("sibling-dies-drawing", "sibling"),
-    ("leader-dies-drawing", "leader"),
-    ("sibling-killed-before-submit", "sibling"),
-    ("leader-killed-before-submit", "leader"),
-])
-def test_a_dead_worker_is_exit_3_and_one_line(tmp_path, fault, who):
+@pytest.mark.slow
+@pytest.mark.parametrize("fault", ["worker-killed-drawing", "worker-killed-before-submit"])
+def test_a_dead_worker_is_exit_3_and_one_line(tmp_path, fault):
     code, err, listing, left = drive(tmp_path, fault, ["simulate", str(_config(tmp_path))])
     assert code == 3, err
-    assert re.fullmatch(r"error: cannot write results: a figure-drawing worker \(pid \d+\) was killed by SIGKILL; "
-                        r"the figures were not drawn", err.strip()), err
+    victim = (tmp_path / "victim").read_text()
+    assert err.strip() == (f"error: cannot write results: a figure-drawing worker (pid {victim}) was killed by "
+                           "SIGKILL; the figures were not drawn"), err
     assert listing == [] and left == []        # the staging folder removed, no worker left
-
-
-@linux
-@pytest.mark.parametrize("fault", ["fork-fails", "sibling-fork-fails"])
-@pytest.mark.parametrize("command", [["simulate", "CFG"], ["compare", "dsc", "nndsc", "-c", "CFG"]])
-def test_no_fork_draws_every_figure_anyway(tmp_path, fault, command):
-    cfg = str(_config(tmp_path))
-    code, err, listing, left = drive(tmp_path, fault, [a.replace("CFG", cfg) for a in command])
-    assert code == 0 and err == "", err
-    (folder,) = {p.split("/")[0] for p in listing}
-    assert not folder.startswith(".tmp") and left == []
-    pngs = [p for p in listing if p.endswith(".png")]
-    assert len(pngs) >= 7, listing
 
 
 @linux
@@ -242,36 +205,6 @@ def _jobs(tmp_path, n=4):
     measure([r])
     (tmp_path / "f").mkdir()
     return F.standard([r], tmp_path / "f", "faults")[:n]
-
-
-@linux
-@pytest.mark.parametrize("what", ["pipe", "process"])
-def test_no_pipe_or_no_process_draws_here(monkeypatch, tmp_path, what):
-    import multiprocessing.process as MP
-    import socket
-
-    def refuse(*a, **k):
-        raise OSError(errno.EMFILE if what == "pipe" else errno.EAGAIN, "refused")
-
-    monkeypatch.setattr(socket, "socketpair", refuse) if what == "pipe" else monkeypatch.setattr(MP.BaseProcess, "start", refuse)
-    d = pool.Drawer(2)
-    assert d.workers == 0 and d._leader is None
-    paths = d.draw(_jobs(tmp_path, 2))
-    assert all(p[0].stat().st_size > 10_000 for p in paths)
-
-
-@linux
-def test_a_sibling_killed_is_named_by_its_own_pid(tmp_path):
-    jobs = _jobs(tmp_path)
-    d = pool.Drawer(2)
-    deadline = time.monotonic() + 30
-    while not pool._children(d._leader.pid) and time.monotonic() < deadline:
-        time.sleep(0.02)
-    (sibling,) = pool._children(d._leader.pid)
-    os.kill(sibling, signal.SIGTERM)
-    with pytest.raises(pool.WorkerDied, match=rf"\(pid {sibling}\) was killed by SIGTERM"):
-        d.draw(jobs)
-    d.kill()
 
 
 def test_svg_bytes_repeat(tmp_path):

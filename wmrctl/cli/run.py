@@ -11,7 +11,7 @@ from .app import EXIT_FAILED, JsonOpt, ResultsDir, SetOpt, _advise, app, console
 
 
 def _formats(value: Optional[str]):
-    from ..outputs.figures.common import parse_formats
+    from ..outputs.figures import parse_formats
 
     try:
         return parse_formats(value)

@@ -242,7 +242,7 @@ def plot(
         sig = tuple(s.strip() for s in signals.split(",") if s.strip()) if signals is not None else None
         if signals is not None and not sig:
             _fail(f"--signals: no signal given ({signals!r}); give them comma-separated, e.g. v,phi,k_hat")
-        from ..outputs.figures.common import parse_formats
+        from ..outputs.figures import parse_formats
 
         try:
             formats = parse_formats(format_)

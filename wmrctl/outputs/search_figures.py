@@ -12,7 +12,7 @@ def convergence(generations: list[dict], ylabel: str, title: str, path: Path, re
     """Best and median score per generation, the best so far, and an optional reference
     line (the base gains' objective, or a falsification's threshold 0), written to
     ``path`` (its suffix replaced by each of ``formats``); returns the files."""
-    from .figures.common import save
+    from .figures.pool import save
 
     fig = convergence_figure(generations, ylabel, title, reference, log, threshold, subtitle)
     return save(fig, Path(path).with_suffix(""), formats)
@@ -25,8 +25,7 @@ def convergence_figure(generations: list[dict], ylabel: str, title: str, referen
     a search without one feasible score says so instead of drawing empty axes."""
     from matplotlib.ticker import MaxNLocator
 
-    from .figures.common import legend_above, titles
-    from .figures.layouts import new_figure
+    from .figures.layout import legend_above, new_figure, titles
     from .objectives import PENALTY
 
     def shown(v):

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .common import OUTCOME_COLOUR, label, legend_above, titles
-from .layouts import new_figure
+from .layout import legend_above, new_figure, titles
+from .style import OUTCOME_COLOUR, label
 from .sweep import _colour, _controllers, _counts, _title
 
 

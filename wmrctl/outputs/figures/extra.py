@@ -3,18 +3,18 @@ from __future__ import annotations
 
 import numpy as np
 
-from .layouts import figure_for, layout
-from .common import (panel_title, OUTCOME_COLOUR, REF_COLOUR, Series, colour, label, legend_above, style,
-                     robust_ylim, titles)
+from .layout import figure_for, layout, legend_above, panel_title, titles
 from .marks import add_note, stack_notes
 from .paper import _finish, _window
+from .scales import robust_ylim
+from .sets import Series
+from .style import OUTCOME_COLOUR, REF_COLOUR, colour, label, style
 
-# The fixed layouts of these figures (see paper.LAYOUTS)
+# The fixed layouts of these figures
 K_HAT = {norms: layout(10, 3.9 + (2.2 if norms else 0), 2 if norms else 1, 1, top=0.80,
                        bottom=0.08 if norms else 0.12, sharex_cols=True, left=0.08) for norms in (False, True)}
 INPUTS = layout(10, 5.6, 2, 2, width_ratios=[1.6, 1], top=0.83, bottom=0.09, sharex_cols=True)
 PATH = layout(8, 5.2, 1, 1, top=0.80, left=0.11, right=0.97)
-LAYOUTS = [K_HAT[True], INPUTS, PATH]
 
 
 OFF_SCALE = 0.5   # k_max is drawn when it lies within this fraction of the plot's height above its top

@@ -9,8 +9,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from .common import OUTCOME_COLOUR, Series, _text_width_in
+from .layout import text_width_in
 from .scales import off_scale_time
+from .sets import Series
+from .style import OUTCOME_COLOUR
 
 NOTE_SIZE = 7.0                       # points
 NOTE_LINE = 1.3 * NOTE_SIZE / 72.0    # inches from one note's baseline to the next
@@ -74,10 +76,10 @@ def _fit(t, width_in: float) -> None:
     import textwrap
 
     text = t.get_text().replace("\n", " ")
-    if _text_width_in(text, NOTE_SIZE) <= width_in:
+    if text_width_in(text, NOTE_SIZE) <= width_in:
         return
     # 0.85: the width per character is an average; wide letters (a name of m or x) take more
-    chars = max(12, int(0.85 * len(text) * width_in / _text_width_in(text, NOTE_SIZE)))
+    chars = max(12, int(0.85 * len(text) * width_in / text_width_in(text, NOTE_SIZE)))
     t.set_text("\n".join(textwrap.wrap(text, chars)))
 
 
@@ -114,7 +116,7 @@ def stack_notes(ax) -> str | None:
     for t in notes:                  # a note wider than the panel (a long run name) is wrapped inside it
         _fit(t, w_in - 0.2)
     lines = [t.get_text().count("\n") + 1 for t in notes]
-    bw = min(1.0, max(_text_width_in(line, NOTE_SIZE) for t in notes for line in t.get_text().split("\n")) / w_in
+    bw = min(1.0, max(text_width_in(line, NOTE_SIZE) for t in notes for line in t.get_text().split("\n")) / w_in
              + 2 * pad_x)
     bh = min(1.0, sum(lines) * NOTE_LINE / h_in + 2 * pad_y)
     boxes = {"upper left": (0, 1 - bh, bw, 1), "upper right": (1 - bw, 1 - bh, 1, 1),

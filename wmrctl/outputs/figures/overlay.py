@@ -5,9 +5,10 @@ figures, references where the runs carry them, and the marks of runs that are no
 (:func:`wmrctl.outputs.result.plot_runs`)."""
 from __future__ import annotations
 
-from .common import Series, colour, label, legend_above, style, titles
-from .layouts import grid_in, new_figure
+from .layout import grid_in, legend_above, new_figure, titles
 from .paper import _finish, _reference
+from .sets import Series
+from .style import colour, label, style
 
 REFERENCE = {"v": "v_ref", "phi": "phi_ref"}
 

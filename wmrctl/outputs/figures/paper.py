@@ -1,6 +1,6 @@
 r"""The paper's Figures 4-10 (Luo et al. 2014, Section 5), each from its own runs.
 
-Every function takes :class:`~.common.Series` (one per run, each carrying its own
+Every function takes :class:`~.sets.Series` (one per run, each carrying its own
 columns) and returns a :class:`matplotlib.figure.Figure`.  Full runs sit beside a
 transient zoom or the steady-state window; the paper's reported values are drawn as
 bands or lines when given (``paper=[{"kind": "band", "value": 0.003, "label": ...}]``).
@@ -9,20 +9,18 @@ from __future__ import annotations
 
 import numpy as np
 
-from .scales import symlog_threshold
-from .common import (panel_title, OUTCOME_COLOUR, REF_COLOUR, STYLES, Series, colour, label, legend_above,
-                     robust_ylim, style, titles)
-from .layouts import figure_for, layout
+from .layout import figure_for, layout, legend_above, panel_title, titles
 from .marks import add_note, mark_outcome, note_text, stack_notes
+from .scales import robust_ylim, symlog_threshold
+from .sets import Series
+from .style import OUTCOME_COLOUR, REF_COLOUR, STYLES, colour, label, style
 
 
-# The fixed layouts of these figures (:func:`~.layouts.layout` keys); LAYOUTS lists those
-# of one simulate folder in drawing order, which a drawing worker builds ahead.
+# The fixed layouts of these figures (:func:`~.layout.layout` keys)
 TRACKING = {rows: layout(10, 3.9 + 2.2 * (rows - 1), rows, 2, width_ratios=[2.2, 1], top=0.78 if rows == 1 else 0.84,
                          bottom=0.12 if rows == 1 else 0.08, sharex_cols=True) for rows in (1, 2)}
 ERROR = layout(12, 4.0, 1, 3, width_ratios=[1.6, 1, 1], top=0.78, wspace=0.32, left=0.07)
 DISTURBANCE = layout(10, 6.0, 2, 2, width_ratios=[2.2, 1], top=0.82, bottom=0.08, sharex_cols=True)
-LAYOUTS = [TRACKING[1], TRACKING[2], ERROR, ERROR, DISTURBANCE]   # Figs. 4, 5, 6, 7 or 10, 9
 
 
 def _window(ts, lo, hi):
@@ -41,7 +39,7 @@ def _reference(ax, runs: list[Series], ref: str, sym: str, m=None):
                 label=f"reference {sym}" + ("" if same else f" ({s.label})"), gid=f"ref:{s.label}")
 
 
-# The paper's values: dotted, a pattern no run has (runs: common.STYLES, each solid or
+# The paper's values: dotted, a pattern no run has (runs: style.STYLES, each solid or
 # with a dash), so that a band in a run's colour is not read as that run.
 PAPER_DASHES = (0, (1, 1.5))
 

@@ -5,11 +5,7 @@ adaptive filter choice, which cannot be switched off); on this project's figures
 choice takes most of its time.  Here every row gets filter 2 ("Up", the byte above
 subtracted), done for the whole image at once with numpy on the RGBA buffer as Agg
 draws it (dropping the alpha channel first was a strided copy that cost as much as the
-filter and the compression together), then deflate at its fastest level: ISA-L's
-(``isal``, about five times zlib's speed at level 1) where it is installed, else the
-standard library's zlib.  The pixels are the same either way; the bytes depend on the
-compressor (same machine and versions, same bytes).  ``python bench/bench_plots.py``
-prints the time and size against Pillow's.  The file is a plain PNG (PNG specification,
+filter and the compression together), then zlib at its fastest level, 1.  The file is a plain PNG (PNG specification,
 2nd ed., sections 5, 9 and 11): IHDR (RGBA, 8 bits per sample, as matplotlib's own PNG
 files), pHYs with the resolution, one IDAT, IEND; no text chunk, so the bytes repeat run
 to run.
@@ -22,14 +18,6 @@ import zlib
 from pathlib import Path
 
 import numpy as np
-
-try:                                   # ISA-L's deflate, a zlib stream as zlib.compress makes
-    from isal.isal_zlib import compress as _deflate
-    COMPRESSOR = "isal 1"
-except ImportError:                    # no wheel for this machine: the standard library's
-    def _deflate(data, level):
-        return zlib.compress(data, level)
-    COMPRESSOR = "zlib 1"
 
 SIGNATURE = b"\x89PNG\r\n\x1a\n"
 UP = 2           # filter type 2: Up
@@ -60,7 +48,7 @@ def encode(rgba: np.ndarray, dpi: float) -> bytes:
         SIGNATURE,
         _chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, RGBA, 0, 0, 0)),
         _chunk(b"pHYs", struct.pack(">IIB", ppm, ppm, 1)),
-        _chunk(b"IDAT", _deflate(rows, 1)),
+        _chunk(b"IDAT", zlib.compress(rows, 1)),
         _chunk(b"IEND", b""),
     ))
 

@@ -1,21 +1,15 @@
-r"""Drawing figures: in this process, or in worker processes started early.
+r"""Drawing figures: a :class:`~.sets.FigJob` (plain data) to its figure and files, in this
+process or in worker processes (:class:`Drawer`).
 
-A :class:`Drawer` with workers forks one *leader* process when it is created (before
-the caller loads the engine).  The leader imports matplotlib and warms its caches
-(fonts, the mathtext parser, the axis labels every figure uses) while the caller runs
-its simulation on the other core; only then does it fork its sibling workers, which
-inherit that warm state instead of paying for it again on a busy core.  The caller's
-process never imports matplotlib.  ``draw`` sends the batch of :class:`~.common.FigJob`
-objects (plain data) over each worker's pipe; each worker that is free takes the next job
-not yet taken, heaviest first (``worker.claims``), and ``draw`` returns the written paths
-in the jobs' order.
-
-A worker that dies makes ``submit`` or ``result`` raise :class:`WorkerDied`, naming the
-worker and how it ended (its pipe reaches end of file: each pipe end is held by one
-process only); every worker dies with its parent, however the parent ends.  Where no
-worker can be started (no ``fork``, no free file descriptor, a process limit), the
-figures are drawn in the calling process; where the leader cannot fork a sibling, it
-serves that sibling's pipe itself.
+The workers are a :class:`concurrent.futures.ProcessPoolExecutor` on a ``forkserver``
+context whose server imports matplotlib and the figure modules once (:data:`PRELOAD`,
+``set_forkserver_preload``); each worker is forked from it.  A drawer is made as soon as
+the command line names a command that draws (:func:`prestart`, from the console script),
+so that import overlaps the command's own imports and simulation.  Jobs are submitted
+heaviest first (:func:`cost`) and a free worker takes the next one.  A drawing that
+raises carries the figure and where it was raised (``exc.wmrctl_drawing``); a worker that
+dies is :class:`WorkerDied`, naming its pid and how it ended.  Where no worker can be
+started, the figures are drawn in the calling process.
 """
 from __future__ import annotations
 
@@ -23,11 +17,118 @@ import errno
 import multiprocessing as mp
 import os
 import signal
-import time
+import threading
+from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
+from pathlib import Path
 
-from ..._process import DRAWING_COMMANDS, draws  # noqa: F401 - the rule, where the console script reads it
-from .worker import DRAW, cost, draw_all, draw_one, figure_of  # noqa: F401 - the drawing functions, re-exported
-from .worker import _leader as _lead
+from ..._process import draws
+from .style import DPI
+
+FORMATS = ("png", "svg", "pdf")
+
+# kind -> (module, function) of the drawing functions
+DRAW = {
+    "tracking": ("paper", "tracking"), "error": ("paper", "error"), "disturbance": ("paper", "disturbance"),
+    "k_hat": ("extra", "k_hat"), "inputs": ("extra", "inputs"), "path": ("extra", "path"),
+    "metric_vs_axis": ("sweep", "metric_vs_axis"), "heatmap": ("sweep", "heatmap"),
+    "distribution": ("ecdf", "distribution"), "overlay": ("overlay", "overlay"),
+}
+PRELOAD = [f"{__package__}.warm"]    # what the forkserver imports before it forks a worker
+
+
+def cost(job) -> int:
+    """A job's rough drawing cost, to submit the heaviest first: its panels, plus one for
+    what every figure has (titles, legend, saving)."""
+    k = job.kwargs
+    panels = {"tracking": 4 if k.get("error_panel") else 2, "error": 3, "disturbance": 4, "k_hat": 2,
+              "inputs": 4, "path": 1, "overlay": len(k.get("signals", ())) or 1,
+              "heatmap": len({r.get("controller") for r in k.get("table", ())}) or 1}
+    return panels.get(job.kind, 1) + 1
+
+
+def figure_of(job):
+    """The :class:`matplotlib.figure.Figure` of one job (drawn, not saved)."""
+    import importlib
+
+    mod, fn = DRAW[job.kind]
+    return getattr(importlib.import_module(f"{__package__}.{mod}"), fn)(**job.kwargs)
+
+
+# this process's one mathtext parser (that of its first Agg renderer): its cache of parsed
+# labels serves every figure, not only the one whose renderer made it
+_MATHTEXT: list = []
+os.register_at_fork(after_in_child=_MATHTEXT.clear)
+
+
+def save(fig, stem: Path, formats=("png",)) -> list[Path]:
+    """Write ``stem.<fmt>`` for each format (no creation date, and SVG ids hashed with a
+    fixed salt instead of a random one, so the bytes repeat).  PNG goes from the Agg
+    buffer (:mod:`.png`) when the figure is at :data:`DPI`; SVG and PDF through ``savefig``."""
+    from contextlib import nullcontext
+
+    import matplotlib
+    import numpy as np
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    from . import png
+
+    canvas = FigureCanvasAgg(fig)
+    out = []
+    for fmt in formats:
+        p = Path(stem).parent / f"{Path(stem).name}.{fmt}"   # stems may hold dots (plant.k_scale)
+        meta = {"Date": None} if fmt == "svg" else {"CreationDate": None}
+        try:
+            if fmt == "png" and fig.dpi == DPI:
+                renderer = canvas.get_renderer()
+                if not _MATHTEXT:
+                    _MATHTEXT.append(renderer.mathtext_parser)
+                renderer.mathtext_parser = _MATHTEXT[0]
+                canvas.draw()
+                png.write(p, png.encode(np.asarray(canvas.buffer_rgba()), DPI))
+            elif fmt == "png":          # a figure made at another resolution: savefig redraws it at DPI
+                fig.savefig(p, format=fmt, dpi=DPI, metadata={"Software": None}, pil_kwargs={"compress_level": 1})
+            else:
+                with matplotlib.rc_context({"svg.hashsalt": "wmrctl"}) if fmt == "svg" else nullcontext():
+                    fig.savefig(p, format=fmt, dpi=DPI, metadata=meta)
+        except OSError as exc:         # a full disk: the writer's error names no file
+            if not exc.filename:
+                exc.filename = str(p)
+            raise
+        out.append(p)
+    return out
+
+
+def parse_formats(text: str | None) -> tuple[str, ...]:
+    """``"png,svg"`` -> ``("png", "svg")``; an unknown format is a ValueError naming it."""
+    if text is None:
+        return ("png",)
+    if not text.replace(",", "").strip():   # "" or ",": an unset variable, not a choice of the default
+        raise ValueError(f"--format: no format given ({text!r}); choose from {', '.join(FORMATS)}")
+    fmts = tuple(dict.fromkeys(f.strip().lower() for f in text.split(",") if f.strip()))
+    bad = [f for f in fmts if f not in FORMATS]
+    if bad or not fmts:
+        raise ValueError(f"--format: unknown format {', '.join(bad) or repr(text)}; choose from {', '.join(FORMATS)}")
+    return fmts
+
+
+def draw_one(job, formats=("png",)) -> list[Path]:
+    """Draw one job and write it in every format; return the paths.  An error carries, as
+    ``exc.wmrctl_drawing`` (plain strings, which survive pickling), the figure, where in
+    wmrctl it was raised and the traceback, for the command's error message."""
+    try:
+        return save(figure_of(job), job.stem, formats)
+    except Exception as exc:
+        import traceback
+
+        from ..._process import raised_at
+
+        try:
+            exc.wmrctl_drawing = {"figure": os.path.basename(str(job.stem)), "where": raised_at(exc.__traceback__),
+                                  "traceback": "".join(traceback.format_exception(exc))}
+        except (AttributeError, TypeError):   # an exception that takes no attributes: it goes as it is
+            pass
+        raise
 
 
 class WorkerDied(OSError):
@@ -42,40 +143,27 @@ class WorkerDied(OSError):
 
 
 def _how(code) -> str:
-    """``multiprocessing`` exit code (negative: the signal) as words."""
-    if code is None:
-        return "ended (how is not known)"
-    if code < 0:
-        try:
-            return f"was killed by {signal.Signals(-code).name}"
-        except ValueError:
-            return f"was killed by signal {-code}"
-    return f"exited with code {code}"
-
-
-def _zombie_status(pid: int, wait_s: float = 1.0):
-    """The exit code (as :func:`_how` takes it) of a dead sibling: it is not our child,
-    but it stays a zombie of the leader, whose ``/proc/<pid>/stat`` keeps its wait
-    status (Linux); None when that cannot be read."""
-    deadline = time.monotonic() + wait_s
-    while True:
-        try:
-            fields = open(f"/proc/{pid}/stat", encoding="ascii").read().rsplit(")", 1)[1].split()
-        except (OSError, IndexError):
-            return None
-        if fields[0] == "Z" and len(fields) >= 50:
-            status = int(fields[-1])
-            return -(status & 0x7F) if status & 0x7F else (status >> 8) & 0xFF
-        if time.monotonic() > deadline:
-            return None
-        time.sleep(0.01)
-
-
-def _children(pid: int) -> list[int]:
+    """A process's exit code (negative: the signal) as words."""
+    if code is None or code >= 0:
+        return "ended" if code is None else f"exited with code {code}"
     try:
-        return [int(k) for k in open(f"/proc/{pid}/task/{pid}/children", encoding="ascii").read().split()]
-    except OSError:
-        return []
+        return f"was killed by {signal.Signals(-code).name}"
+    except ValueError:
+        return f"was killed by signal {-code}"
+
+
+def _init() -> None:
+    """A drawing worker leaves Ctrl-C and a hang-up to the command, which stops it, and
+    dies with the forkserver, which ends with the command (no orphan holds a core)."""
+    from ..._process import die_with_parent
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGHUP, signal.SIG_IGN)
+    die_with_parent(os.getppid())
+
+
+def _pid() -> int:
+    return os.getpid()
 
 
 class Drawer:
@@ -84,151 +172,114 @@ class Drawer:
     def __init__(self, workers: int = 1, formats=("png",)):
         self.formats = tuple(formats or ("png",))
         self.workers = max(0, int(workers))
-        self._conns = []
-        self._pids = []
-        self._leader = None
-        self._turn = None              # how many jobs of the batch being drawn the workers have taken
-        self._open = False             # a batch was submitted and its result not yet asked for
-        self._released = False         # the workers were asked to stop
-        if self.workers:
-            try:
-                self._start()
-            except OSError:                # no pipe or no process to be had: draw here
-                self.workers, self._leader, self._conns, self._pids = 0, None, [], []
+        self._pool, self._procs, self._open, self._released = None, [], False, False
+        self._starting = None
+        if self.workers:                   # in a thread: the forkserver's imports take a second
+            self._starting = threading.Thread(target=self._start, daemon=True)
+            self._starting.start()
 
     def _start(self) -> None:
-        methods = mp.get_all_start_methods()
-        ctx = mp.get_context("fork" if "fork" in methods else methods[0])
-        pairs = []
+        ctx = mp.get_context("forkserver")
+        ctx.set_forkserver_preload(PRELOAD)
+        before = set(mp.active_children())
         try:
-            for _ in range(self.workers if ctx.get_start_method() == "fork" else 1):  # no fork: no siblings
-                pairs.append(ctx.Pipe())
-            mine, theirs = [a for a, _ in pairs], [b for _, b in pairs]
-            turn = ctx.Value("q", 0)
-            leader = ctx.Process(target=_lead, args=(theirs, mine, os.getpid(), turn), daemon=True)
-            leader.start()
-        except BaseException:
-            for c in (c for pair in pairs for c in pair):
-                c.close()
-            raise
-        for c in theirs:
-            c.close()
-        self.workers, self._leader, self._conns, self._pids = len(mine), leader, mine, [None] * len(mine)
-        self._turn = turn
+            self._pool = ProcessPoolExecutor(self.workers, mp_context=ctx, initializer=_init)
+            for _ in range(self.workers):      # start the server and every worker now
+                self._pool.submit(_pid)
+        except OSError:                        # no pipe or no process to be had: draw here
+            if self._pool is not None:
+                self._pool.shutdown(wait=False, cancel_futures=True)
+            self._pool = None
+        self._before = before
+        self._procs = [p for p in mp.active_children() if p not in before]
+        if self._pool is not None and self._released:     # killed while starting
+            self._pool.shutdown(wait=False, cancel_futures=True)
+            for p in self._procs:
+                p.kill()
 
-    def _recv(self, i):
-        """The next reply of worker ``i`` (its id, sent first, is kept on the way)."""
-        while True:
-            msg = self._conns[i].recv()
-            if isinstance(msg, tuple) and msg[0] == "pid":
-                self._pids[i] = msg[1]
-                continue
-            return msg
-
-    def _died(self, i) -> WorkerDied:
-        """The error for worker ``i``, whose pipe broke: the leader's death (which takes
-        every sibling with it) if the leader is dead, else that worker's own end."""
-        conn = self._conns[i]
-        try:
-            while self._pids[i] is None and conn.poll(0):
-                self._recv(i)
-        except (EOFError, OSError):
-            pass
-        self._leader.join(0.2 if i else 1.0)
-        code, pid = self._leader.exitcode, self._pids[i]
-        if code is not None or i == 0 or pid == self._leader.pid:
-            return WorkerDied(self._leader.pid, _how(code))
-        if pid is None:                # died before it said its id: a dead child of the leader
-            dead = [k for k in _children(self._leader.pid) if _zombie_status(k, 0) is not None]
-            pid = dead[0] if len(dead) == 1 else "unknown"
-        return WorkerDied(pid, _how(_zombie_status(pid) if isinstance(pid, int) else None))
+    def _started(self) -> bool:
+        """Whether there are workers (waits for their start)."""
+        if self._starting is not None:
+            self._starting.join()
+            self._starting = None
+            if self._pool is None:
+                self.workers = 0
+        return self._pool is not None
 
     def draw(self, jobs, formats=None) -> list[list]:
         """Write every job's files; return one list of paths per job, in order."""
         return self.result(self.submit(jobs, formats))
 
     def submit(self, jobs, formats=None):
-        """Hand ``jobs`` to the workers and return at once (the caller can write its
-        other files meanwhile); :meth:`result` waits for them.  Every worker is sent the
-        whole batch and draws the jobs it claims (:func:`~.worker.claims`), heaviest
-        first (:func:`cost`), until none is left.  Without workers the jobs are drawn
-        here, now.  One batch at a time: its :meth:`result` comes before the next."""
-        jobs = list(jobs)
-        formats = tuple(formats or self.formats)
-        if not jobs or not self._conns:
-            return ("done", draw_all(jobs, formats))
+        """Hand ``jobs`` to the workers, heaviest first, and return at once (the caller can
+        write its other files meanwhile); :meth:`result` waits for them.  Without workers
+        the jobs are drawn here, now.  One batch at a time."""
+        jobs, formats = list(jobs), tuple(formats or self.formats)
+        if not jobs or not self._started():
+            return [draw_one(j, formats) for j in jobs]
         if self._open:
             raise RuntimeError("the figures of the previous batch have not been collected (Drawer.result)")
         if self._released:
             raise RuntimeError("the drawing workers were released (Drawer.release): nothing more can be drawn")
-        costs = [cost(j) for j in jobs]
-        order = sorted(range(len(jobs)), key=lambda k: (-costs[k], k))
-        with self._turn.get_lock():    # no worker is claiming: the last batch's result is in
-            self._turn.value = 0
+        order = sorted(range(len(jobs)), key=lambda k: -cost(jobs[k]))
+        futures = [None] * len(jobs)
+        try:
+            for k in order:
+                futures[k] = self._pool.submit(draw_one, jobs[k], formats)
+        except BrokenProcessPool:
+            raise self._died() from None
+        self._procs += [p for p in mp.active_children() if p not in self._before and p not in self._procs]
         self._open = True
-        for i in range(len(self._conns)):
-            try:
-                self._conns[i].send((jobs, formats, order))
-            except OSError:
-                self._open = False
-                raise self._died(i) from None
-        return ("sent", len(jobs))
+        return futures
 
     def result(self, ticket) -> list[list]:
-        """The paths of a :meth:`submit`, in the order of its jobs; re-raises a worker's error."""
-        state, data = ticket
-        if state == "done":
-            return data
-        out = [None] * data
-        error = None
+        """The paths of a :meth:`submit`, in the order of its jobs; re-raises a drawing's error."""
+        if self._pool is None or not self._open:
+            return ticket
         try:
-            for i in range(len(self._conns)):
-                try:
-                    ok, paths = self._recv(i)
-                except (EOFError, OSError):
-                    ok, paths = False, self._died(i)
-                if not ok:
-                    error = error or paths
-                    continue
-                for k, p in paths:
-                    out[k] = p
+            return [f.result() for f in ticket]
+        except BrokenProcessPool:
+            raise self._died() from None
         finally:
             self._open = False
-        if error is not None:
-            raise error
-        return out
+
+    def _died(self) -> WorkerDied:
+        """The error of a broken pool: the worker that ended first by itself (the pool
+        stops the others with SIGTERM once one has died)."""
+        for p in self._procs:
+            p.join(1.0)
+        dead = [p for p in self._procs if p.exitcode is not None]
+        first = next((p for p in dead if p.exitcode != -signal.SIGTERM), dead[0] if dead else None)
+        return WorkerDied(first.pid if first else "unknown", _how(first.exitcode if first else None))
 
     def release(self) -> None:
-        """Ask every worker to stop, without waiting: they end while the caller goes on
-        (printing its summary); :meth:`close` then finds them gone.  Nothing can be drawn
-        after it."""
-        if self._leader is None or self._released:
-            return
-        self._released = True
-        for c in self._conns:
-            try:
-                c.send(None)
-            except (BrokenPipeError, OSError):
-                pass
+        """Let the workers end once they are idle, without waiting (the caller prints its
+        summary meanwhile); nothing can be drawn after it."""
+        if self._started() and not self._released:
+            self._released = True
+            self._pool.shutdown(wait=False)
 
     def close(self) -> None:
-        """Ask every worker to stop (unless :meth:`release` did) and wait for the leader
-        (which waits for its siblings); a worker that does not stop within 5 s is killed."""
-        if self._leader is None:
+        """Stop the workers and wait for them; one that does not stop within 5 s is killed."""
+        if not self._started():
             return
         self.release()
-        for c in self._conns:
-            c.close()
-        self._leader.join(5)
-        if self._leader.is_alive():
-            self._leader.kill()          # its siblings die with it
-            self._leader.join()
-        self._leader, self._conns, self._pids = None, [], []
+        for p in self._procs:
+            p.join(5)
+            if p.exitcode is None:
+                p.kill()
+        self._pool.shutdown(wait=True)
+        self._pool, self._procs = None, []
 
     def kill(self) -> None:
-        """Stop at once, whatever the workers are doing (their siblings die with the leader)."""
-        if self._leader is not None and self._leader.is_alive():
-            self._leader.kill()
+        """Stop at once, whatever the workers are doing (still starting: once started)."""
+        if self._starting is not None and self._starting.is_alive():
+            self._released = True
+            return
+        if self._started():
+            self._pool.shutdown(wait=False, cancel_futures=True)
+        for p in self._procs:
+            p.kill()
         self.close()
 
     def __enter__(self):
@@ -247,14 +298,12 @@ _PRESTARTED: Drawer | None = None
 
 
 def prestart(argv: list[str], workers: int = 2) -> None:
-    """Start the drawing workers first thing, when the command line names a command that
-    draws and does not say ``--no-plots``: their matplotlib import then overlaps the
-    command's own imports and simulation instead of following them.  Unclaimed workers
-    end with the process (they are daemons, and die with their parent)."""
+    """Start the drawing workers first thing when the command line names a command that
+    draws (and not ``--no-plots``): the server's matplotlib import then overlaps the
+    command's own imports and simulation instead of following them."""
     global _PRESTARTED
-    if _PRESTARTED is not None or not draws(argv):
-        return
-    _PRESTARTED = Drawer(workers)    # no fork, no pipes: a drawer that draws in the command's process
+    if _PRESTARTED is None and draws(argv):
+        _PRESTARTED = Drawer(workers)
 
 
 def drawer(workers: int, formats=None) -> Drawer:

@@ -11,8 +11,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .common import CONTROLLER_COLOURS
 from .sets import baseline_label, slots, standard, variants, variants_k_hat
+from .style import CONTROLLER_COLOURS
 
 EXPERIMENT_TITLE = {"5.1-tracking": "paper 5.1 tracking", "5.2-robustness": "paper 5.2 robustness",
                     "5.3-friction": "paper 5.3 friction"}

@@ -1,4 +1,4 @@
-r"""Which figures a folder gets, as :class:`~.common.FigJob` lists (plain data, no
+r"""Which figures a folder gets, as :class:`FigJob` lists (plain data, no
 matplotlib): one simulate run, a compare, the paper's reproduction, a sweep.
 
 Each figure gets the series of the runs it shows, each with its own columns; a figure
@@ -6,11 +6,68 @@ with nothing to show (no disturbance, no observer, no adaptive gain) is not list
 """
 from __future__ import annotations
 
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from .common import FigJob, Series, series
+from .style import SYMBOL, colour
+
+@dataclass
+class FigJob:
+    """One figure to draw: the drawing function's name in :data:`DRAW`, its arguments, the
+    file stem, and what the report says about it."""
+
+    kind: str
+    stem: Path
+    kwargs: dict = field(default_factory=dict)
+    paper_fig: str = ""          # "4".."10", or "" for a figure beyond the paper
+    caption: str = ""
+
+
+@dataclass
+class Series:
+    """One finished run as a figure sees it: columns, controller, outcome."""
+
+    label: str
+    controller: str
+    ts: dict
+    outcome: str = "ok"
+    outcome_t: float | None = None
+    note: str = ""
+    slot: int | None = None      # the run's place among the runs of its folder: its colour and line style there
+
+
+    @property
+    def ok(self) -> bool:
+        return self.outcome == "ok"
+
+
+def outcome_of(run) -> tuple[str, float | None]:
+    """``(outcome, time)`` of a run: its ``outcome`` when it has one, else status/t_end."""
+    o = getattr(run, "outcome", None)
+    if o is None:
+        status = getattr(run, "status", "ok")
+        return status, (None if status == "ok" else float(getattr(run, "t_end", np.nan)))
+    if isinstance(o, str):
+        name = o
+        t = getattr(run, "outcome_t", None)
+        if t is None:
+            t = getattr(run, "t_outcome", None)
+    else:
+        name = next((str(getattr(o, a)) for a in ("name", "kind", "outcome", "value") if hasattr(o, a)), str(o))
+        t = next((getattr(o, a) for a in ("t", "time", "t_event") if getattr(o, a, None) is not None), None)
+    if name != "ok" and t is None:
+        t = float(getattr(run, "t_end", np.nan))
+    return name, (None if t is None or name == "ok" else float(t))
+
+
+def series(run, label: str | None = None) -> Series:
+    """A :class:`Series` from an engine ``Run`` (its own columns, never another run's)."""
+    name, t = outcome_of(run)
+    return Series(label=label or run.label, controller=run.scenario.controller.type, ts=run.ts,
+                  outcome=name, outcome_t=t)
+
 
 ZOOM = (0.0, 2.0)
 
@@ -87,8 +144,6 @@ def folder_series(runs, slot_of: dict | None = None) -> list[Series]:
 def overlay(runs, folder: Path, signals, experiment: str, subtitle: str = "") -> FigJob:
     """The overlay of ``signals`` of ``runs`` (``wmrctl plot --signals``), each run as in
     the folder's other figures."""
-    from .common import SYMBOL
-
     names = ", ".join(SYMBOL.get(s, (s,))[0] for s in signals)
     return FigJob("overlay", Path(folder) / f"overlay-{'-'.join(signals)}", dict(
         runs=folder_series(runs), signals=list(signals), title=f"{experiment}: {names} against time",
@@ -216,8 +271,6 @@ def variants(runs, folder: Path, experiment: str, subtitle: str = "", paper: lis
         S = [s for s, _ in variant_series(sel, base, slot_of)]
         marks = None
         if paper:
-            from .common import colour
-
             by = {s.label: (i, s) for i, s in enumerate(S)}
             order = {s.label: i for i, s in enumerate(S)}     # the legend in the curves' order
             marks = [dict(p, colour=colour(by[p["run"]][1], by[p["run"]][0]))
@@ -258,4 +311,3 @@ def overrides_text(command) -> str:
     return ("overrides: " + ", ".join(out)) if out else ""
 
 
-__all__ = ["FigJob", "Series", "standard", "variants", "compare", "overrides_text", "reference_path"]

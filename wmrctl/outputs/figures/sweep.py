@@ -9,9 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .common import panel_title, CONTROLLER_COLOURS, EXTRA_COLOURS, OUTCOME_COLOUR, label, legend_above, titles
-from .texts import SUB_LINE_IN, TITLE_LINE_IN, _wrap, title_text
-from .layouts import new_figure
+from .layout import SUB_LINE_IN, TITLE_LINE_IN, _wrap, legend_above, new_figure, panel_title, title_text, titles
+from .style import CONTROLLER_COLOURS, EXTRA_COLOURS, OUTCOME_COLOUR, label
 
 MARKERS = ("o", "s", "^", "D", "v", "P")
 
