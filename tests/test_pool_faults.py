@@ -57,7 +57,8 @@ def install(fault):
                 os.kill(victim.pid, signal.SIGKILL)
                 victim.join(10)
             ticket = orig(self, jobs, formats)
-            os.kill(victim.pid, signal.SIGKILL)     # while the workers draw (harmless if dead already)
+            if victim.exitcode is None:
+                os.kill(victim.pid, signal.SIGKILL)     # while the workers draw
             return ticket
         P.Drawer.submit = submit
     elif fault in ("term-after-prestart", "int-after-prestart"):
@@ -170,8 +171,8 @@ def test_a_signal_before_the_guarded_block_is_its_exit_code_and_one_line(tmp_pat
 
 @linux
 def test_too_many_open_files_names_the_limit(tmp_path):
-    """The workers hold a few more descriptors than drawing here: under a low enough limit
-    the fonts (or a file) cannot be opened.  How low depends on matplotlib (3.11 fails at
+    """Under such a limit no worker is started (the figures are drawn in the command's
+    process), and under a low enough one the fonts (or a file) cannot be opened.  How low depends on matplotlib (3.11 fails at
     16, 3.10 draws at 16), so the limit comes down from 16: each run either writes its
     complete folder or fails with exit 3 and a line that names the limit (it said
     "cannot write <font>"), leaving nothing; and one of them fails."""

@@ -17,6 +17,7 @@ import errno
 import multiprocessing as mp
 import os
 import signal
+import sys
 import threading
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
@@ -35,6 +36,22 @@ DRAW = {
     "distribution": ("ecdf", "distribution"), "overlay": ("overlay", "overlay"),
 }
 PRELOAD = [f"{__package__}.warm"]    # what the forkserver imports before it forks a worker
+# The pool's queues hold named semaphores, which multiprocessing's resource tracker removes
+# when a command leaves by os._exit (a signal), with a warning per leak on stderr: it
+# removes them either way, so its warnings alone are silenced (its -W options come from
+# sys.warnoptions).
+QUIET_TRACKER = "ignore::UserWarning:multiprocessing.resource_tracker"
+MIN_FDS = 64     # the server and the workers' pipes need a few dozen descriptors; under a lower limit
+                 # (ulimit -n) the figures are drawn in the command's process
+
+
+def _fd_limit() -> int:
+    try:
+        import resource
+
+        return resource.getrlimit(resource.RLIMIT_NOFILE)[0]
+    except (ImportError, OSError, ValueError):
+        return MIN_FDS
 
 
 def cost(job) -> int:
@@ -154,12 +171,16 @@ def _how(code) -> str:
 
 def _init() -> None:
     """A drawing worker leaves Ctrl-C and a hang-up to the command, which stops it, and
-    dies with the forkserver, which ends with the command (no orphan holds a core)."""
-    from ..._process import die_with_parent
-
+    ends when the command's process ends, however it ends: a forkserver worker is not the
+    command's child, and the pool's workers would else wait for work forever."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGHUP, signal.SIG_IGN)
-    die_with_parent(os.getppid())
+    threading.Thread(target=_end_with, args=(mp.parent_process(),), daemon=True).start()
+
+
+def _end_with(parent) -> None:
+    parent.join()                      # returns when the command's process has ended
+    os._exit(1)
 
 
 def _pid() -> int:
@@ -179,14 +200,18 @@ class Drawer:
             self._starting.start()
 
     def _start(self) -> None:
-        ctx = mp.get_context("forkserver")
-        ctx.set_forkserver_preload(PRELOAD)
         before = set(mp.active_children())
         try:
+            if _fd_limit() < MIN_FDS:
+                raise OSError(errno.EMFILE, "too few file descriptors for the drawing workers")
+            ctx = mp.get_context("forkserver")
+            ctx.set_forkserver_preload(PRELOAD)
+            if QUIET_TRACKER not in sys.warnoptions:   # read by the resource tracker, started below
+                sys.warnoptions.append(QUIET_TRACKER)
             self._pool = ProcessPoolExecutor(self.workers, mp_context=ctx, initializer=_init)
             for _ in range(self.workers):      # start the server and every worker now
                 self._pool.submit(_pid)
-        except OSError:                        # no pipe or no process to be had: draw here
+        except Exception:  # noqa: BLE001 - no pipe, no process, no descriptor: draw here
             if self._pool is not None:
                 self._pool.shutdown(wait=False, cancel_futures=True)
             self._pool = None
