@@ -15,7 +15,7 @@ from typer.testing import CliRunner
 
 import wmrctl
 from wmrctl.cli import app
-from wmrctl.outputs.saved import RESULTS_FORMAT, BadFile, NotARun
+from wmrctl.outputs.saved import MAX_JSON_BYTES, MAX_JSON_DEPTH, RESULTS_FORMAT, BadFile, NotARun
 
 ROOT = Path(__file__).resolve().parent.parent
 DSC = str(ROOT / "configs" / "paper" / "nominal-dsc.yaml")
@@ -129,7 +129,46 @@ CASES = [
      r"manifest\.json:\d+: key 'kind' is given twice in one object"),
     ("manifest-kind-of-other-files", lambda f: _manifest(f, lambda m: {**m, "kind": "sweep"}),
      r"summary\.csv: missing or without rows \(every sweep folder has one\)"),
+    # not a regular file, or too large (issue 30): a FIFO must not hang any reader
+    ("manifest-fifo", lambda f: _replace(f / "manifest.json", os.mkfifo), r"manifest\.json: is a FIFO \(named pipe\), expected a file"),
+    ("metrics-fifo", lambda f: _replace(f / "metrics.csv", os.mkfifo), r"metrics\.csv: is a FIFO \(named pipe\), expected a file"),
+    ("config-fifo", lambda f: _replace(f / "config.yaml", os.mkfifo), r"config\.yaml: is a FIFO \(named pipe\), expected a file"),
+    ("ts-fifo", lambda f: _replace(f / "timeseries.csv", os.mkfifo), r"timeseries\.csv: is a FIFO \(named pipe\), expected a file"),
+    ("metrics-a-device", lambda f: _replace(f / "metrics.csv", lambda p: os.symlink("/dev/zero", p)),
+     r"metrics\.csv: is a character device, expected a file"),
+    ("manifest-too-large", lambda f: os.truncate(f / "manifest.json", MAX_JSON_BYTES + 1),
+     rf"manifest\.json: {MAX_JSON_BYTES + 1:,} bytes, more than the {MAX_JSON_BYTES:,} a reader takes"),
+    # JSON nested too deep or integers too long: was exit 70 (RecursionError, ValueError)
+    ("manifest-100000-deep", lambda f: _manifest_text(f, lambda t: t.replace('"kind"', '"x": ' + "[" * 100_000 + "]" * 100_000
+                                                                              + ', "kind"', 1)),
+     rf"manifest\.json:\d+: nested more than {MAX_JSON_DEPTH} deep \(wmrctl writes 3\)"),
+    ("manifest-objects-too-deep", lambda f: _manifest(f, lambda m: {**m, "x": _nest(MAX_JSON_DEPTH)}),
+     rf"manifest\.json:\d+: nested more than {MAX_JSON_DEPTH} deep"),
+    ("manifest-huge-integer", lambda f: _manifest_text(f, lambda t: t.replace('"kind"', '"seed": ' + "7" * 5000 + ', "kind"', 1)),
+     r"manifest\.json:\d+: an integer of 5,000 digits \(more than 30\)"),
+    ("manifest-huge-negative-integer", lambda f: _manifest_text(f, lambda t: re.sub(r'"total_s": [^,\n]+', '"total_s": -'
+                                                                                     + "1" * 40, t)),
+     r"manifest\.json:\d+: an integer of 40 digits \(more than 30\)"),
 ]
+
+
+def _replace(path: Path, make) -> None:
+    path.unlink()
+    make(path)
+
+
+def _manifest_text(folder: Path, fn) -> None:
+    p = folder / "manifest.json"
+    p.write_text(fn(p.read_text()))
+
+
+def _nest(depth: int):
+    return {"a": _nest(depth - 1)} if depth else 1
+
+
+STRUCTURE = {"ts-a-folder", "ts-link-loop", "ts-missing", "ts-fifo"}
+"""Damage to a member file's place (every reader checks it); the other ``ts-`` cases damage
+its content, which only the readers of time series read."""
 
 
 def _listing(d: Path) -> list[str]:
@@ -148,19 +187,18 @@ def test_a_damaged_folder_is_named_by_every_reader(made, tmp_path, case, damage,
     assert res.exit_code == 2, res.output
     assert "Traceback" not in res.output and re.search(expected, res.output), res.output
     assert _listing(out) == []                      # no results folder, nothing half-written
-    reads_series = case.startswith("ts-")
-    reads_config = case.startswith("config-")
+    content = case.startswith("ts-") and case not in STRUCTURE
     for cmd in (["show", folder], ["diff", made[0], folder]):
         res = invoke(*cmd)
-        if reads_series:                            # they do not read time series
+        if content:                                 # they do not read time series
             assert res.exit_code == 0, res.output
             continue
         assert res.exit_code == 2, res.output
         assert "Traceback" not in res.output and re.search(expected, res.output), res.output
-    if not reads_series and not reads_config:       # runs reads manifests and tables: the folder is skipped, named
-        res = invoke("runs", folder.parent, "--json")
-        assert res.exit_code == 0, res.output
-        assert json.loads(res.stdout) == []
+    res = invoke("runs", folder.parent, "--json")   # the folder is skipped, named; the others listed
+    assert res.exit_code == 0, res.output
+    assert len(json.loads(res.stdout)) == (1 if content else 0)
+    if not content:
         assert re.search(expected, res.output.replace("\n", "")), res.output
     after = {p: p.read_bytes() if p.is_file() and not p.is_symlink() else None for p in folder.rglob("*")}
     assert after == before                          # the user's files are left as they were
@@ -258,4 +296,91 @@ def test_an_older_sweep_with_a_status_column_is_still_read(swept, tmp_path):
     assert [r["status"] for r in got.rows] == ["ok", "ok"] and [r.outcome for r in got.runs] == ["ok", "ok"]
     _line(folder / "summary.csv", 1, lambda s: s.replace(",status,", ",result,", 1))
     with pytest.raises(BadFile, match=r"summary\.csv:1: no column 'outcome' or 'status' in the header"):
+        wmrctl.open_run(folder)
+
+
+# (case id, damage done to a copy of the simulate folder, the message expected): three
+# more cases of a damaged CSV file (issue 30)
+CSV_CASES = [
+    ("metrics-quote-never-closed", lambda f: _line(f / "metrics.csv", 2, lambda s: '"' + s),
+     r"metrics\.csv:\d+: not valid CSV \(unexpected end of data\)"),
+    ("metrics-empty", lambda f: (f / "metrics.csv").write_bytes(b""), r"metrics\.csv: empty \(no header line\)"),
+    ("ts-header-only", lambda f: _edit(f / "timeseries.csv", lambda b: b.split(b"\n")[0] + b"\n"),
+     r"timeseries\.csv: no samples \(a header line only\)"),
+    ("metrics-column-without-name", lambda f: _line(f / "metrics.csv", 1, lambda s: s.replace("reason", "")),
+     r"metrics\.csv:1: column 5 of the header has no name"),
+]
+
+
+@pytest.mark.parametrize("case, damage, expected", CSV_CASES, ids=[c[0] for c in CSV_CASES])
+def test_a_damaged_csv_file_is_named_with_its_line(made, tmp_path, case, damage, expected):
+    folder = _copy(made[0], tmp_path)
+    damage(folder)
+    with pytest.raises(BadFile, match=expected):
+        wmrctl.open_run(folder)
+    res = invoke("plot", folder, "-o", tmp_path / "out")
+    assert res.exit_code == 2 and re.search(expected, res.output) and "Traceback" not in res.output, res.output
+
+
+def test_brackets_inside_manifest_strings_are_not_nesting(made, tmp_path):
+    """The depth limit counts JSON's own brackets, not those inside a string (an override
+    ``controller.k1=[[[...]]]`` is text)."""
+    folder = _copy(made[0], tmp_path)
+    _manifest(folder, lambda m: {**m, "name": "[" * 1000 + '\\"{' * 50})
+    assert wmrctl.open_run(folder).outcome == "ok"
+    assert json.loads(invoke("runs", folder.parent, "--json").stdout)[0]["name"].startswith("[[[")
+
+
+@pytest.fixture(scope="module")
+def reproduced(tmp_path_factory):
+    """A short reproduce folder (8 runs in 3 experiments)."""
+    d = tmp_path_factory.mktemp("reproduced")
+    res = invoke("reproduce", "-o", d, "--no-plots", "--set", "simulation.duration=2", "--set", "metrics.steady_state_start=1")
+    assert res.exit_code == 0, res.output
+    return next(d.iterdir())
+
+
+def _drop_row(path: Path, n: int) -> None:
+    lines = path.read_text().splitlines(keepends=True)
+    path.write_text("".join(lines[:n] + lines[n + 1:]))
+
+
+# a file a folder declares, missing: never a silent gap (was: 7 of 8 runs, without a word)
+MEMBER_CASES = [
+    ("reproduce-a-series-removed", "reproduced", lambda f: (f / "5.2-robustness" / "timeseries-nndsc_k_c_x2.csv").unlink(),
+     r"5\.2-robustness/timeseries-nndsc_k_c_x2\.csv: missing \(the results table lists its run\)"),
+    ("reproduce-an-experiment-table-removed", "reproduced", lambda f: (f / "5.3-friction" / "metrics.csv").unlink(),
+     r"5\.3-friction/metrics\.csv: missing or without rows \(every reproduce folder has one\)"),
+    ("reproduce-a-row-of-an-experiment-removed", "reproduced", lambda f: _drop_row(f / "5.1-tracking" / "metrics.csv", 1),
+     r"5\.1-tracking/metrics\.csv: runs \w+; .*metrics\.csv lists \w+, \w+ for 5\.1-tracking"),
+    ("compare-a-scenario-removed", "compare", lambda f: (f / "scenario-dsc.yaml").unlink(),
+     r"scenario-dsc\.yaml: missing \(the results table lists its run\)"),
+    ("compare-a-row-removed", "compare", lambda f: _drop_row(f / "metrics.csv", 2),
+     r"metrics\.csv: 1 row\(s\), the manifest declares 2 runs \(noise_seed\) \(the file may be cut off\)"),
+]
+
+
+@pytest.mark.parametrize("case, which, damage, expected", MEMBER_CASES, ids=[c[0] for c in MEMBER_CASES])
+def test_a_missing_member_file_is_the_folders_error_in_every_reader(made, reproduced, tmp_path, case, which, damage,
+                                                                     expected):
+    src = {"reproduced": reproduced, "compare": made[1]}[which]
+    folder = _copy(src, tmp_path)
+    assert len(wmrctl.open_run(folder).runs) == (8 if which == "reproduced" else 2)
+    damage(folder)
+    with pytest.raises(BadFile, match=expected):
+        wmrctl.open_run(folder)
+    for cmd in (["plot", folder, "-o", tmp_path / "out"], ["show", folder], ["diff", src, folder]):
+        res = invoke(*cmd)
+        assert res.exit_code == 2 and re.search(expected, res.output) and "Traceback" not in res.output, res.output
+        assert len(res.output.strip().splitlines()) == 1 or "error:" in res.output.splitlines()[0]
+    shutil.copytree(made[0], folder.parent / "other")
+    res = invoke("runs", folder.parent, "--json")
+    assert [Path(r["folder"]).name for r in json.loads(res.stdout)] == ["other"]
+    assert re.search("skipped: .*" + expected, res.output.replace("\n", "")), res.output
+
+
+def test_a_sweep_summary_cut_at_a_line_end_is_named(swept, tmp_path):
+    folder = _copy(swept, tmp_path)
+    _drop_row(folder / "summary.csv", 2)
+    with pytest.raises(BadFile, match=r"summary\.csv: 1 row\(s\), the manifest declares 2 jobs \(job_count\)"):
         wmrctl.open_run(folder)

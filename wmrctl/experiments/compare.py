@@ -12,7 +12,7 @@ from typing import Optional
 
 from ..outputs import folders as results
 from ..outputs.catalog import run_name
-from ..outputs.reopen import slug
+from ..outputs.saved import slug
 from ..scenario import loader as yamlio
 from ..scenario.compare import CompareConfig, scenarios
 from ..scenario.compare import resolved as resolved_compare

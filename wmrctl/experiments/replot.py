@@ -11,34 +11,37 @@ from datetime import datetime
 from pathlib import Path
 
 from ..outputs import folders as results
-from ..outputs.catalog import read_manifest
-from ..outputs.reopen import open_folder
+from ..outputs.reopen import open_saved
+from ..outputs.saved import comparable, read_folder
 from ..outputs.result import Result, check_signals, figure_run
 from .simulate import manifest_extra
 
 
-def label_of(folder: Path, result: Result, n_in_folder: int) -> str:
-    """A run's label in an overlay: its scenario name and its overrides in short form
-    (``nominal-nndsc k_scale=2``), then the run's own label when the folder holds several."""
-    m = read_manifest(folder)
-    parts = [str(m.get("name") or folder.name)]
-    parts += [o.split("=", 1)[0].split(".")[-1] + "=" + o.split("=", 1)[1] for o in (m.get("overrides") or []) if "=" in o]
-    label = " ".join(parts)
-    return f"{label} / {result.label}" if n_in_folder > 1 else label
-
-
-def collect(folders: list[Path]) -> dict[str, Result]:
-    """Every run with a time series in ``folders``, by a unique label."""
+def collect(folders: list[Path]) -> tuple[dict[str, Result], list[str]]:
+    """Every run with a time series in ``folders``, by a unique label (the scenario name and
+    its overrides in short form, ``nominal-nndsc k_scale=2``, then the run's own label when
+    the folder holds several), and each folder's name; folders of kinds that cannot be
+    drawn together are refused."""
+    saved = [read_folder(f) for f in folders]
+    comparable([s.kind for s in saved], "plot")
     out: dict[str, Result] = {}
-    for f in folders:
-        got = open_folder(f)
+    for s in saved:
+        if not s.series:
+            raise ValueError(f"{s.folder}: {NO_SERIES.get(s.kind, 'holds no time series')}")
+        got = open_saved(s)
         runs = [got] if isinstance(got, Result) else list(got.runs)
+        name = " ".join([str(s.manifest.get("name") or s.folder.name)] +
+                        [o.split("=", 1)[0].split(".")[-1] + "=" + o.split("=", 1)[1]
+                         for o in s.manifest.get("overrides") or [] if "=" in o])
         for r in runs:
-            label = label_of(f, r, len(runs))
-            if label in out:
-                label = f"{label} ({f.name[:15]})"
-            out[label] = r
-    return out
+            label = f"{name} / {r.label}" if len(runs) > 1 else name
+            out[label if label not in out else f"{label} ({s.folder.name[:15]})"] = r
+    return out, [str(s.manifest.get("name") or s.folder.name) for s in saved]
+
+
+NO_SERIES = {"sweep": "a sweep saved without --save-timeseries holds no time series",
+             "tune": "a tune folder holds no time series; draw its best gains with wmrctl simulate <folder>/best-scenario.yaml",
+             "plot": "a plot folder holds figures, not runs"}
 
 
 def plot_folders(folders: list[Path], results_dir: Path, out: Path | None = None,
@@ -46,9 +49,7 @@ def plot_folders(folders: list[Path], results_dir: Path, out: Path | None = None
     """Draw the runs of ``folders`` overlaid; return ``(folder, n_figures, timings)``."""
     started = datetime.now()
     t0 = time.perf_counter()
-    runs = collect(folders)
-    if not runs:
-        raise ValueError("none of these folders holds a time series (sweeps need --save-timeseries)")
+    runs, names = collect(folders)
     if signals:
         signals = check_signals(list(runs.values()), signals, "--signals")
     t_read = time.perf_counter() - t0
@@ -74,7 +75,7 @@ def plot_folders(folders: list[Path], results_dir: Path, out: Path | None = None
         n = draw(out)
         tm["plot_s"] = round(time.perf_counter() - t1, 6)
         return out, n, tm
-    names = "-vs-".join(dict.fromkeys(str(read_manifest(f).get("name") or f.name) for f in folders))[:60]
+    names = "-vs-".join(dict.fromkeys(names))[:60]
     with results.staging(Path(results_dir), f"plot-{names}", started) as (tmp, holder):
         t1 = time.perf_counter()
         n = draw(tmp)

@@ -19,7 +19,7 @@ from ..engine import executor as ex
 from ..outputs import folders as results
 from ..outputs import metrics
 from ..outputs import outcomes as oc
-from ..outputs.reopen import slug
+from ..outputs.saved import slug
 from ..outputs.catalog import run_name
 from ..scenario import loader as yamlio
 from ..scenario.limits import EXPAND_WINDOW

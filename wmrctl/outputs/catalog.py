@@ -14,8 +14,8 @@ from dataclasses import dataclass, field
 from datetime import datetime
 from pathlib import Path
 
-from .folders import TMP_PREFIX
-from .saved import KINDS, BadFile, NotARun, check_folder, command_of, read_manifest, read_table  # noqa: F401 (re-exported)
+from .folders import TMP_PREFIX, aware
+from .saved import KINDS, NotARun, check_folder, read_folder, read_manifest
 
 KEY_METRICS = ("ss_max_abs_error_phi", "ss_max_abs_error_v")
 
@@ -47,64 +47,27 @@ def number(text: str | None) -> float:
     """A CSV cell as a float; empty means NaN (undefined).  The tables are checked when
     read (:func:`wmrctl.outputs.saved.read_table`), so a cell that is not a number is
     text (a swept preset, a reason)."""
-    if text is None or text == "":
-        return math.nan
     try:
-        return float(text)
+        return float(text) if text else math.nan
     except ValueError:
         return math.nan
 
 
-_OUTCOME = ("outcome", "status")   # status: the column's name in folders of before the outcomes
-TABLES = (("metrics.csv", ("run", _OUTCOME)), ("summary.csv", ("job", _OUTCOME)),
-          ("comparison.csv", ("member", _OUTCOME)), ("worst-case/metrics.csv", ("run", _OUTCOME)))
-
-
-TABLE_OF = {"simulate": "metrics.csv", "compare": "metrics.csv", "sweep": "summary.csv", "tune": "comparison.csv",
-            "falsify": "worst-case/metrics.csv"}
-"""The results table every folder of a command has (reproduce has one per experiment, plot none)."""
-
-
-def metric_rows(folder: Path, kind: str | None = None) -> list[dict[str, str]]:
-    """``metrics.csv`` (simulate, compare, reproduce), ``summary.csv`` (sweep),
-    ``comparison.csv`` (tune: base and best on every member) or the worst case's
-    ``metrics.csv`` (falsify).  Given the folder's ``kind``, the table that command writes
-    is read, and a folder without it is damaged (:class:`BadFile`)."""
-    folder = Path(folder)
-    if kind in TABLE_OF:
-        name = TABLE_OF[kind]
-        rows = read_table(folder / name, dict(TABLES)[name])
-        if not rows:
-            raise BadFile(f"{folder / name}: missing or without rows (every {kind} folder has one)")
-        return rows
-    for name, needs in TABLES:
-        rows = read_table(folder / name, needs)
-        if rows:
-            return rows
-    return []
-
-
-def _outcome(row: dict[str, str]) -> str:
-    return row.get("outcome") or row.get("status") or "?"
-
-
 def record(folder: Path) -> RunRecord:
-    """Read one results folder into a :class:`RunRecord`."""
-    folder = Path(folder)
-    m = read_manifest(folder)
-    rows = metric_rows(folder, command_of(m))
-    controllers = list(dict.fromkeys(r.get("controller", "") for r in rows if r.get("controller")))
-    outcomes = dict(Counter(_outcome(r) for r in rows))
+    """Read one results folder (:func:`~wmrctl.outputs.saved.read_folder`) into a
+    :class:`RunRecord`; a tune's errors are those of its best gains."""
+    s = read_folder(folder)
+    m, rows = s.manifest, s.rows
+    shown = [r for r in rows if r.get("gains") == "best"] or rows
     key = {}
     for k in KEY_METRICS:
-        vals = [number(r.get(k)) for r in rows]
-        vals = [v for v in vals if not math.isnan(v)]
+        vals = [v for v in (number(r.get(k)) for r in shown) if not math.isnan(v)]
         key[k] = max(vals) if vals else math.nan
-    timings = m.get("timings") or {}
     return RunRecord(
-        folder=folder, command=command_of(m), name=str(m.get("name") or folder.name),
-        controllers=controllers, outcomes=outcomes, metrics=key,
-        started=str(m.get("started", "")), wall_s=float(timings.get("total_s", math.nan)),
+        folder=s.folder, command=s.kind, name=str(m.get("name") or s.folder.name),
+        controllers=list(dict.fromkeys(r["controller"] for r in rows if r.get("controller"))),
+        outcomes=dict(Counter(r.get("outcome") or r.get("status") or "?" for r in rows)), metrics=key,
+        started=str(m.get("started", "")), wall_s=float((m.get("timings") or {}).get("total_s", math.nan)),
         overrides=list(m.get("overrides") or []),
     )
 
@@ -140,12 +103,6 @@ def _since(text: str) -> datetime:
         raise ValueError(f"--since {text!r}: expected a date or time such as 2026-12-13 or 2026-12-13T10:00") from None
 
 
-def _aware(t: datetime) -> datetime:
-    """A time with its zone: one written without (a manifest's start, ``--since 2026-12-13``)
-    is local time, so that ``--since 2026-12-13T10:00+02:00`` or ``...Z`` can be compared."""
-    return t if t.tzinfo is not None else t.astimezone()
-
-
 def check_filters(outcome: str | None, command: str | None, prefix: str = "--") -> None:
     """``outcome`` and ``command`` filters name things that exist (checked before any folder
     is read); the message names them as options (``--outcome``), or with ``prefix=""`` as
@@ -176,7 +133,7 @@ def select(records: list[RunRecord], name: str | None = None, since: str | None 
             continue
         if t0 is not None:
             try:
-                if _aware(_iso(r.started)) < _aware(t0):
+                if aware(_iso(r.started)) < aware(t0):
                     continue
             except ValueError:
                 continue
@@ -190,7 +147,7 @@ def _instant(r: RunRecord) -> tuple:
     time zones, or from both sides of a change to or from summer time, come in the order
     they ran; a start that cannot be read comes last, in the order of the names."""
     try:
-        return (0, _aware(_iso(r.started)).timestamp())
+        return (0, aware(_iso(r.started)).timestamp())
     except ValueError:
         return (1, 0.0)
 

@@ -1,27 +1,29 @@
-"""Strict readers of the files of a results folder, for everything that reads one back
-(``wmrctl runs``, ``show``, ``diff``, ``plot``, :func:`wmrctl.open_run`,
-:func:`wmrctl.find_runs`).
+"""The one reader of a results folder, for everything that reads one back (``wmrctl runs``,
+``show``, ``diff``, ``plot``, :func:`wmrctl.open_run`, :func:`wmrctl.find_runs`):
+:func:`read_folder`.
 
-A folder that was edited or damaged by hand is never read as something it is not: every
-problem is a :class:`BadFile` (a :class:`NotARun`, a ``ValueError``) naming the file, the
-line and the field or column, instead of a NaN where a number was cut off, a label taken
-from the folder's name, an outcome ``'?'``, or a traceback from the ``csv`` or ``json``
-module.  What is checked:
+A folder edited or damaged by hand is never read as something it is not: every problem is
+a :class:`BadFile` (a :class:`NotARun`, a ``ValueError``) naming the file, the line and
+the field or column, never a NaN where a number was cut off, a label taken from the
+folder's name, a run left out, a hang or a traceback.  What is checked:
 
-- the path: a folder (not a file, not a symbolic link loop, not missing);
-- ``manifest.json``: JSON text (UTF-8), an object, its known keys of the type wmrctl
-  writes (``kind``, ``command``, ``name``, ``started``, ``timings``, ``overrides``,
-  ``undecodable``, ...; the strings ``undecodable`` names are given back exactly, see
-  :mod:`wmrctl.outputs.names`),
-  a ``kind`` this wmrctl knows and a results ``format`` it can read (a folder of a newer
-  wmrctl is refused, naming both versions; a folder from before the format number was
-  recorded is read as format 1);
-- a CSV table (``metrics.csv``, ``summary.csv``, ...): UTF-8 (a byte-order mark and CRLF
-  line ends are accepted, as a spreadsheet saves them), a header without empty or repeated
-  names, every row as long as the header, the columns a reader needs, and a number (or an
-  empty cell, NaN) in every metric column (:data:`NUMERIC_COLUMNS`);
-- a time series: as a table, all numbers, a column ``t`` that is finite and increasing;
-- a YAML copy (``config.yaml``, ``scenario-*.yaml``): read by the one YAML reader
+- every file: a regular file (a FIFO, a device or a socket is refused without being
+  opened for a blocking read), of at most :data:`MAX_JSON_BYTES` (JSON) or
+  :data:`MAX_TABLE_BYTES` (CSV), UTF-8 text (a byte-order mark and CRLF line ends are
+  accepted, as a spreadsheet saves them) without control characters;
+- ``manifest.json``: JSON nested at most :data:`MAX_JSON_DEPTH` deep, integers of at most
+  :data:`MAX_INT_DIGITS` digits, no key twice in one object, an object whose known keys have
+  the type wmrctl writes (:data:`MANIFEST_TYPES`; the strings ``undecodable`` names are given
+  back exactly, see :mod:`wmrctl.outputs.names`), a ``kind`` this wmrctl knows and a results
+  ``format`` it can read (a folder from before the format number was recorded is format 1);
+- the results table (``metrics.csv``, ``summary.csv``, ...): a header without empty or
+  repeated names, every row as long as the header, the columns a reader needs, a number
+  (or an empty cell, NaN) in every metric column (:data:`NUMERIC_COLUMNS`), as many rows as
+  the manifest declares (``job_count``, a compare's runs);
+- every member file the table declares (each run's time series, each experiment's table):
+  there, and a file; a time series read (:func:`read_columns`): all numbers, a column
+  ``t`` finite and increasing;
+- a YAML copy (``config.yaml``, ``scenario-*.yaml``): read by the config reader
   (:mod:`wmrctl.scenario.loader`), a mapping.
 """
 from __future__ import annotations
@@ -32,11 +34,14 @@ import json
 import math
 import os
 import re
+import stat
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from .._version import __version__
+from ..scenario.metric_names import METRIC_COLUMNS
 
 RESULTS_FORMAT = 1
 """The layout of a results folder this wmrctl writes (recorded as ``format`` in its
@@ -44,17 +49,17 @@ manifest) and the newest it reads.  Raise it when a reader of an older wmrctl wo
 misread a folder of the new layout."""
 
 KINDS = ("simulate", "compare", "sweep", "reproduce", "plot", "tune", "falsify")
+NUMERIC_COLUMNS = frozenset(METRIC_COLUMNS) | {"outcome_t", "t_end"}
+"""Columns of a results table that hold numbers (or an empty cell, NaN)."""
 
-def _numeric_columns() -> frozenset[str]:
-    from ..scenario.metric_names import METRIC_COLUMNS
-
-    return frozenset(METRIC_COLUMNS) | {"outcome_t", "t_end"}
-
-
-NUMERIC_COLUMNS = _numeric_columns()
-"""Columns of a results table that hold numbers (or an empty cell, NaN): the metrics, the
-outcome's time and the end of the run.  The others hold text or a swept value, which may
-be text (a preset, a list as JSON)."""
+MAX_JSON_BYTES = 4 * 1024 * 1024
+"""Largest ``manifest.json`` read (wmrctl writes a few kB)."""
+MAX_TABLE_BYTES = 1024 * 1024 * 1024
+"""Largest CSV file read: a 100,000-job summary or a long time series is far smaller."""
+MAX_JSON_DEPTH = 32
+"""Deepest nesting of a manifest (wmrctl writes 3): deeper would exhaust the parser's stack."""
+MAX_INT_DIGITS = 30
+"""Longest integer of a manifest (a seed of 2**64 has 20 digits)."""
 
 
 class NotARun(ValueError):
@@ -65,48 +70,70 @@ class BadFile(NotARun):
     """A file of a results folder that cannot be read back (cut off, edited, not ours)."""
 
 
-def _why_not_readable(path: Path) -> str | None:
-    """Why ``path`` cannot be opened as a file, or ``None``."""
+_KINDS = ((stat.S_ISFIFO, "a FIFO (named pipe)"), (stat.S_ISCHR, "a character device"),
+          (stat.S_ISBLK, "a block device"), (stat.S_ISSOCK, "a socket"), (stat.S_ISDIR, "a directory"))
+
+
+def _why_not_a_file(path: Path, st: os.stat_result) -> str | None:
+    for test, kind in _KINDS:
+        if test(st.st_mode):
+            return f"is {kind}, expected a file"
+    return None if stat.S_ISREG(st.st_mode) else "is not a regular file"
+
+
+def present(path: Path) -> None:
+    """``path`` is a regular file; :class:`BadFile` saying what it is otherwise."""
     from ..scenario import guards
 
     why = guards.missing(path)
-    if why is not None:
-        return why
-    if path.is_dir():
-        return "is a directory, expected a file"
-    return None
-
-
-def read_bytes(path: Path) -> bytes:
-    """The bytes of a file of a results folder; :class:`BadFile` naming it otherwise."""
-    path = Path(path)
-    why = _why_not_readable(path)
+    if why is None:
+        why = _why_not_a_file(path, os.stat(path))
     if why is not None:
         raise BadFile(f"{path}: {why}")
+
+
+def read_bytes(path: Path, limit: int = MAX_TABLE_BYTES) -> bytes:
+    """The bytes of a regular file of at most ``limit`` bytes: opened without blocking, its
+    kind and size checked on the open descriptor, the read bounded even if it grows."""
+    present(path)
     try:
-        return path.read_bytes()
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+        try:
+            st = os.fstat(fd)
+            why = _why_not_a_file(path, st) or (f"{st.st_size:,} bytes, more than the {limit:,} a reader takes"
+                                                if st.st_size > limit else None)
+            if why:
+                raise BadFile(f"{path}: {why}")
+            chunks, left = [], limit + 1
+            while left > 0 and (chunk := os.read(fd, min(left, 1 << 20))):
+                chunks.append(chunk)
+                left -= len(chunk)
+        finally:
+            os.close(fd)
     except OSError as exc:
         raise BadFile(f"{path}: cannot be read ({exc.strerror or exc})") from None
-
-
-def read_text(path: Path) -> str:
-    """A file's text: UTF-8 (a byte-order mark is dropped); CRLF line ends become LF."""
-    raw = read_bytes(path)
-    try:
-        text = raw.decode("utf-8-sig")
-    except UnicodeDecodeError as exc:
-        line = raw[:exc.start].count(b"\n") + 1
-        raise BadFile(f"{path}:{line}: not UTF-8 text (byte {exc.start})") from None
-    text = text.replace("\r\n", "\n")
-    bad = _CONTROL.search(text)
-    if bad:
-        line = text.count("\n", 0, bad.start()) + 1
-        col = bad.start() - (text.rfind("\n", 0, bad.start()) + 1) + 1
-        raise BadFile(f"{path}:{line}:{col}: control character {bad.group()!r} (the file is not text wmrctl wrote)")
-    return text
+    if left <= 0:
+        raise BadFile(f"{path}: more than the {limit:,} bytes a reader takes")
+    return b"".join(chunks)
 
 
 _CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f]")
+
+
+def read_text(path: Path, limit: int = MAX_TABLE_BYTES) -> str:
+    """A file's text: UTF-8 (a byte-order mark is dropped); CRLF line ends become LF."""
+    raw = read_bytes(path, limit)
+    try:
+        text = raw.decode("utf-8-sig").replace("\r\n", "\n")
+    except UnicodeDecodeError as exc:
+        line = raw[:exc.start].count(b"\n") + 1
+        raise BadFile(f"{path}:{line}: not UTF-8 text (byte {exc.start})") from None
+    bad = _CONTROL.search(text)
+    if bad:
+        line = text.count("\n", 0, bad.start()) + 1
+        col = bad.start() - text.rfind("\n", 0, bad.start())
+        raise BadFile(f"{path}:{line}:{col}: control character {bad.group()!r} (the file is not text wmrctl wrote)")
+    return text
 
 
 def check_folder(folder: Path) -> Path:
@@ -142,6 +169,8 @@ MANIFEST_TYPES = {
     "overrides": (_is_strings, "a list of text"),
     "timings": (lambda v: isinstance(v, dict), "an object"),
     "timings.total_s": (_is_number, "a number (seconds)"),
+    "job_count": (lambda v: isinstance(v, int) and not isinstance(v, bool) and v >= 0, "a whole number"),
+    "noise_seed": (lambda v: v is None or isinstance(v, (int, dict)), "a seed or an object of seeds"),
     "undecodable": (lambda v: isinstance(v, dict) and all(isinstance(x, str) and x.startswith("/") and isinstance(y, str)
                                                           for x, y in v.items()),
                     "an object of JSON pointers (\"/command/2\") to percent-encoded bytes"),
@@ -149,25 +178,62 @@ MANIFEST_TYPES = {
 """The manifest keys readers use, and the type each must have when present."""
 
 
-def _json_line(text: str, key: str, nth: int = 1) -> int | None:
-    """The line of the ``nth`` ``"key":`` in a JSON text, or ``None``."""
-    found = list(re.finditer(r'"' + re.escape(key) + r'"\s*:', text))
-    return text.count("\n", 0, found[nth - 1].start()) + 1 if len(found) >= nth else None
+def _line_of(text: str, needle: str, nth: int = 1) -> str:
+    """``:<line>`` of the ``nth`` occurrence of ``needle`` in ``text``, or ``""``."""
+    at = -1
+    for _ in range(nth):
+        at = text.find(needle, at + 1)
+        if at < 0:
+            return ""
+    return f":{text.count(NL, 0, at) + 1}"
 
 
-class _Repeated(Exception):
-    def __init__(self, key: str):
-        self.key = key
+NL, KIND_KEY = "\n", '"kind":'
+
+
+class _Refused(Exception):
+    pass
 
 
 def _no_repeats(pairs: list) -> dict:
-    """A JSON object whose keys are all different (the ``json`` module keeps the last)."""
     out: dict = {}
     for k, v in pairs:
         if k in out:
-            raise _Repeated(k)
+            raise _Refused(k)
         out[k] = v
     return out
+
+
+def _integer(digits: str) -> int:
+    if len(digits.lstrip("-")) > MAX_INT_DIGITS:
+        raise _Refused(digits)
+    return int(digits)
+
+
+_JSON_TOKEN = re.compile(r'"(?:[^"\\]|\\.)*"|[\[\]{}]')
+
+
+def read_json(path: Path) -> tuple[object, str]:
+    """The data of a JSON file and its text (depth, integer size and repeated keys checked)."""
+    text = read_text(path, MAX_JSON_BYTES)
+    depth = 0
+    for m in _JSON_TOKEN.finditer(text):   # a linear scan: the parser itself recurses
+        c = m.group()
+        depth += 1 if c in "[{" else -1 if c in "]}" else 0
+        if depth > MAX_JSON_DEPTH:
+            line = text.count("\n", 0, m.start()) + 1
+            raise BadFile(f"{path}:{line}: nested more than {MAX_JSON_DEPTH} deep (wmrctl writes 3)")
+    try:
+        return json.loads(text, object_pairs_hook=_no_repeats, parse_int=_integer), text
+    except json.JSONDecodeError as exc:
+        raise BadFile(f"{path}:{exc.lineno}:{exc.colno}: not valid JSON ({exc.msg})") from None
+    except _Refused as exc:
+        word = exc.args[0]
+        if word[:1].isdigit() or word[:1] == "-" and word[1:2].isdigit():
+            raise BadFile(f"{path}{_line_of(text, word)}: an integer of {len(word.lstrip('-')):,} digits "
+                          f"(more than {MAX_INT_DIGITS})") from None
+        raise BadFile(f"{path}{_line_of(text, json.dumps(word) + ':', 2) or _line_of(text, json.dumps(word), 2)}: "
+                      f"key {word!r} is given twice in one object") from None
 
 
 def _shown(v) -> str:
@@ -184,14 +250,7 @@ def read_manifest(folder: Path) -> dict:
         hint = (f"; it holds {inner} results folder(s): list them with wmrctl runs {folder}, or give one of them"
                 if inner else "")
         raise NotARun(f"{folder}: not a results folder (no manifest.json){hint}")
-    text = read_text(p)
-    try:
-        data = json.loads(text, object_pairs_hook=_no_repeats)
-    except json.JSONDecodeError as exc:
-        raise BadFile(f"{p}:{exc.lineno}:{exc.colno}: not valid JSON ({exc.msg})") from None
-    except _Repeated as exc:
-        line = _json_line(text, exc.key, nth=2)
-        raise BadFile(f"{p}{f':{line}' if line else ''}: key {exc.key!r} is given twice in one object") from None
+    data, text = read_json(p)
     if not isinstance(data, dict):
         raise BadFile(f"{p}: expected a JSON object, found {type(data).__name__}")
     for key, (ok, what) in MANIFEST_TYPES.items():
@@ -199,18 +258,15 @@ def read_manifest(folder: Path) -> dict:
         holder = data.get(head) if leaf else data
         name = leaf or head
         if isinstance(holder, dict) and name in holder and not ok(holder[name]):
-            line = _json_line(text, name)
-            raise BadFile(f"{p}{f':{line}' if line else ''}: {key}: expected {what}, got {_shown(holder[name])}")
+            raise BadFile(f"{p}{_line_of(text, json.dumps(name) + ':')}: {key}: expected {what}, got {_shown(holder[name])}")
     fmt = data.get("format", 1)
     if fmt > RESULTS_FORMAT:
         raise BadFile(f"{p}: written in results format {fmt} by wmrctl {data.get('wmrctl_version', '?')}; this wmrctl "
                       f"({__version__}) reads formats up to {RESULTS_FORMAT}: read it with a newer wmrctl")
     kind = data.get("kind")
     if kind is not None and kind not in KINDS:
-        line = _json_line(text, "kind")
-        raise BadFile(f"{p}{f':{line}' if line else ''}: kind: {kind!r} is not a "
-                      f"command this wmrctl ({__version__}) writes ({', '.join(KINDS)}); the folder was written by wmrctl "
-                      f"{data.get('wmrctl_version', '?')}")
+        raise BadFile(f"{p}{_line_of(text, KIND_KEY)}: kind: {kind!r} is not a command this wmrctl ({__version__}) "
+                      f"writes ({', '.join(KINDS)}); the folder was written by wmrctl {data.get('wmrctl_version', '?')}")
     from .names import restore
 
     return restore(data)   # a file name that was not UTF-8: its exact text again, as the run had it
@@ -218,13 +274,9 @@ def read_manifest(folder: Path) -> dict:
 
 def command_of(manifest: dict) -> str:
     """The command that wrote a folder: recorded as ``kind``; older folders: from argv."""
-    kind = manifest.get("kind")
-    if kind in KINDS:
-        return kind
-    for word in manifest.get("command") or []:
-        if word in KINDS:
-            return word
-    return "?"
+    if manifest.get("kind") in KINDS:
+        return manifest["kind"]
+    return next((w for w in manifest.get("command") or [] if w in KINDS), "?")
 
 
 def _subdirs(folder: Path) -> list[Path]:
@@ -239,18 +291,17 @@ def _subdirs(folder: Path) -> list[Path]:
 def read_rows(path: Path) -> tuple[list[str], list[tuple[int, list[str]]]]:
     """Header and ``(line, cells)`` rows of a CSV file, every row as long as the header."""
     text = read_text(path)
-    reader = csv.reader(io.StringIO(text, newline=""))
+    reader = csv.reader(io.StringIO(text, newline=""), strict=True)
     try:
         header = next(reader, None)
         if header is None:
             raise BadFile(f"{path}: empty (no header line)")
-        seen: dict[str, int] = {}
         for j, name in enumerate(header):
             if name.strip() == "":
                 raise BadFile(f"{path}:1: column {j + 1} of the header has no name")
-            if name in seen:
-                raise BadFile(f"{path}:1: column {name!r} is given twice in the header (columns {seen[name] + 1} and {j + 1})")
-            seen[name] = j
+            if name in header[:j]:
+                raise BadFile(f"{path}:1: column {name!r} is given twice in the header "
+                              f"(columns {header.index(name) + 1} and {j + 1})")
         rows = []
         for cells in reader:
             if not cells or cells == [""]:   # a blank line
@@ -273,43 +324,31 @@ def _number(path: Path, line: int, column: str, cell: str) -> float:
         raise BadFile(f"{path}:{line}: column {column!r}: {cell!r} is not a number") from None
 
 
-def is_metric_column(name: str) -> bool:
-    return name in NUMERIC_COLUMNS
-
-
-def read_table(path: Path, needs: tuple[str, ...] = ()) -> list[dict[str, str]]:
-    """Rows of a results table as dicts of text (empty list if the file does not exist):
-    every metric column (see :data:`NUMERIC_COLUMNS`) holds numbers or empty cells, and the
-    header has the columns in ``needs`` (a tuple in it: one of those)."""
-    path = Path(path)
-    if not os.path.lexists(path):
-        return []
+def read_table(path: Path, needs: tuple = ()) -> list[dict[str, str]]:
+    """Rows of a results table as dicts of text: every metric column holds numbers or
+    empty cells, and the header has the columns in ``needs`` (a tuple in it: one of those)."""
     header, rows = read_rows(path)
     missing = [c for c in needs if not (set(c) & set(header) if isinstance(c, tuple) else c in header)]
     if missing:
         names = [" or ".join(map(repr, c)) if isinstance(c, tuple) else repr(c) for c in missing]
         raise BadFile(f"{path}:1: no column {', '.join(names)} in the header ({', '.join(header)})")
-    metric_cols = [j for j, name in enumerate(header) if is_metric_column(name)]
     for line, cells in rows:
-        for j in metric_cols:
-            _number(path, line, header[j], cells[j])
+        for j, name in enumerate(header):
+            if name in NUMERIC_COLUMNS:
+                _number(path, line, name, cells[j])
     return [dict(zip(header, cells)) for _, cells in rows]
 
 
 def read_columns(path: Path) -> dict[str, np.ndarray]:
-    """A ``timeseries.csv``: header line, then numbers; empty cells are NaN.  The sample
-    times ``t`` are finite and increasing."""
-    path = Path(path)
+    """A time series: header line, then numbers (empty cells are NaN); the sample times
+    ``t`` are finite and increasing."""
     header, rows = read_rows(path)
     if "t" not in header:
         raise BadFile(f"{path}:1: no column 't' (the sample times) in the header ({', '.join(header[:8])}"
                       f"{', ...' if len(header) > 8 else ''})")
     if not rows:
         raise BadFile(f"{path}: no samples (a header line only)")
-    data = np.empty((len(rows), len(header)))
-    for i, (line, cells) in enumerate(rows):
-        for j, cell in enumerate(cells):
-            data[i, j] = _number(path, line, header[j], cell)
+    data = np.array([[_number(path, line, header[j], c) for j, c in enumerate(cells)] for line, cells in rows])
     t = data[:, header.index("t")].tolist()
     for i, (line, _) in enumerate(rows):
         if not math.isfinite(t[i]) or (i and not t[i] > t[i - 1]):
@@ -318,20 +357,14 @@ def read_columns(path: Path) -> dict[str, np.ndarray]:
     return {name: data[:, j].copy() for j, name in enumerate(header)}
 
 
-# -- YAML copies -----------------------------------------------------------------------------
-
-def read_yaml(path: Path) -> dict | None:
-    """A YAML copy of a results folder (``config.yaml``, ``scenario-*.yaml``) as data, or
-    ``None`` if the folder has none; read by the one YAML reader, so its errors name the
-    line."""
+def read_yaml(path: Path, required: bool = False) -> dict | None:
+    """A YAML copy of a results folder as data (``None`` if absent and not ``required``),
+    read by the config reader, so its errors name the line."""
     from ..scenario import loader
 
-    path = Path(path)
-    if not os.path.lexists(path):
+    if not required and not os.path.lexists(path):
         return None
-    why = _why_not_readable(path)
-    if why is not None:
-        raise BadFile(f"{path}: {why}")
+    present(path)
     try:
         doc = loader.read(path)
     except loader.ConfigError as exc:
@@ -341,5 +374,131 @@ def read_yaml(path: Path) -> dict | None:
     return doc.data
 
 
-__all__ = ["RESULTS_FORMAT", "KINDS", "NotARun", "BadFile", "check_folder", "read_manifest", "command_of",
-           "read_table", "read_columns", "read_yaml", "read_text"]
+# -- a whole folder --------------------------------------------------------------------------
+
+def slug(label: str) -> str:
+    """File-name form of a run label (``nndsc k,c x2`` -> ``nndsc_k_c_x2``)."""
+    return re.sub(r"[^A-Za-z0-9._-]+", "_", label).strip("_") or "run"
+
+
+_OUTCOME = ("outcome", "status")   # status: the column's name in folders of before the outcomes
+TABLES = {"simulate": ("metrics.csv", ("run", _OUTCOME)), "compare": ("metrics.csv", ("run", _OUTCOME)),
+          "reproduce": ("metrics.csv", ("experiment", "run", _OUTCOME)), "sweep": ("summary.csv", ("job", _OUTCOME)),
+          "tune": ("comparison.csv", ("member", "gains", _OUTCOME)), "falsify": ("worst-case/metrics.csv", ("run", _OUTCOME))}
+"""The results table every folder of a command has (plot has none), and the columns it needs."""
+
+
+@dataclass
+class Series:
+    """A run of a folder with its time series: its label, the file, its row, its folder
+    and the file of its scenario (if the command writes one)."""
+
+    label: str
+    path: Path
+    row: dict[str, str]
+    folder: Path
+    scenario: Path | None = None
+
+
+@dataclass
+class Saved:
+    """A results folder as read: manifest, kind, results table, config, runs with a time series."""
+
+    folder: Path
+    manifest: dict
+    kind: str
+    rows: list[dict[str, str]] = field(default_factory=list)
+    config: dict | None = None
+    series: list[Series] = field(default_factory=list)
+
+    @property
+    def label_of(self):
+        """The label of each row: the run, the job, or ``member base``/``member best`` of a tune."""
+        if self.kind == "tune":
+            return lambda r: f"{r['member']} {r['gains']}"
+        if self.kind == "reproduce":
+            return lambda r: f"{r['experiment']}/{r['run']}"
+        return lambda r: r.get("run") or r.get("job") or "?"
+
+
+def _table(folder: Path, kind: str, name: str, needs: tuple) -> list[dict[str, str]]:
+    p = folder / name
+    rows = read_table(p, needs) if os.path.lexists(p) else []
+    if not rows:
+        raise BadFile(f"{p}: missing or without rows (every {kind} folder has one)")
+    return rows
+
+
+def _count(path: Path, what: str, declared: int, found: int) -> None:
+    if declared != found:
+        raise BadFile(f"{path}: {found} row(s), the manifest declares {declared} {what} (the file may be cut off)")
+
+
+def read_folder(folder: Path) -> Saved:
+    """Read and check a results folder: its manifest, its results table against what the
+    manifest declares, its ``config.yaml``, and that every run the table lists has its
+    time series (read by :func:`read_columns` when needed)."""
+    folder = Path(folder)
+    m = read_manifest(folder)
+    kind = command_of(m)
+    if kind == "?":
+        raise BadFile(f"{folder / 'manifest.json'}: says neither which command wrote the folder (kind) nor a command "
+                      "line that names one (command)")
+    s = Saved(folder, m, kind, config=read_yaml(folder / "config.yaml"))
+    if kind == "plot":
+        return s
+    name, needs = TABLES[kind]
+    s.rows = _table(folder, kind, name, needs)
+    if kind == "simulate":
+        if len(s.rows) != 1:
+            raise BadFile(f"{folder / name}: {len(s.rows)} rows; a simulate folder has one run")
+        s.series = [Series(s.rows[0]["run"], folder / "timeseries.csv", s.rows[0], folder)]
+    elif kind == "compare":
+        if isinstance(m.get("noise_seed"), dict):
+            _count(folder / name, "runs (noise_seed)", len(m["noise_seed"]), len(s.rows))
+        s.series = [Series(r["run"], folder / f"timeseries-{slug(r['run'])}.csv", r, folder,
+                           folder / f"scenario-{slug(r['run'])}.yaml") for r in s.rows]
+    elif kind == "sweep":
+        if "job_count" in m:
+            _count(folder / name, "jobs (job_count)", m["job_count"], len(s.rows))
+        ts = folder / "timeseries"                # saved with --save-timeseries only
+        if os.path.lexists(ts) and not ts.is_dir():
+            raise BadFile(f"{ts}: is a file, expected the folder of the jobs' time series")
+        if ts.is_dir():                           # a failed job has no trajectory
+            s.series = [Series(r["job"], ts / f"{slug(r['job'])}.csv", r, folder)
+                        for r in s.rows if r.get("outcome") != "failed"]
+    elif kind == "reproduce":
+        for exp in dict.fromkeys(r["experiment"] for r in s.rows):
+            sub = folder / exp
+            runs = [r["run"] for r in s.rows if r["experiment"] == exp]
+            sub_rows = _table(sub, kind, "metrics.csv", ("run", _OUTCOME))
+            if [r["run"] for r in sub_rows] != runs:
+                raise BadFile(f"{sub / 'metrics.csv'}: runs {', '.join(r['run'] for r in sub_rows)}; "
+                              f"{folder / name} lists {', '.join(runs)} for {exp}")
+            s.series += [Series(f"{exp}/{r['run']}", sub / f"timeseries-{slug(r['run'])}.csv", {"experiment": exp, **r},
+                                sub) for r in sub_rows]
+        s.rows = [x.row for x in s.series]
+    elif kind == "falsify":
+        s.series = [Series("worst-case", folder / "worst-case" / "timeseries.csv", s.rows[0], folder / "worst-case",
+                           folder / "worst-case.yaml")]
+    for p in [q for x in s.series for q in (x.path, x.scenario) if q is not None]:
+        if not os.path.lexists(p):
+            raise BadFile(f"{p}: missing (the results table lists its run)")
+        present(p)
+    return s
+
+
+COMPARABLE = {"simulate": "runs", "compare": "runs", "sweep": "sweep", "reproduce": "reproduce", "tune": "tune",
+              "falsify": "falsify"}
+"""Folder kinds ``diff`` and ``plot`` set side by side: a simulate run beside a compare's runs."""
+
+
+def comparable(kinds: list[str], what: str) -> None:
+    """A :class:`NotARun` in one line when folders of these kinds cannot be set side by side."""
+    if len({COMPARABLE.get(k, k) for k in kinds}) > 1 or "plot" in kinds:
+        raise NotARun(f"{what} cannot set {' and '.join(f'a {k} folder' for k in dict.fromkeys(kinds))} side by side; "
+                      "give folders of one kind (simulate and compare folders go together)")
+
+
+__all__ = ["RESULTS_FORMAT", "KINDS", "NotARun", "BadFile", "Saved", "Series", "read_folder", "check_folder",
+           "read_manifest", "command_of", "comparable", "read_table", "read_columns", "read_yaml", "read_text", "slug"]
