@@ -4,16 +4,13 @@ The file format and its expansion into scenarios live in :mod:`wmrctl.scenario.c
 """
 from __future__ import annotations
 
-import sys
 import time
-from datetime import datetime
 from pathlib import Path
 from typing import Optional
 
 from ..outputs import folders as results
-from ..outputs.catalog import run_name
 from ..outputs.saved import slug
-from ..scenario import loader as yamlio
+from ..scenario import loader
 from ..scenario.compare import CompareConfig, scenarios
 from ..scenario.compare import resolved as resolved_compare
 from ..scenario.formats import load_compare as load
@@ -47,11 +44,11 @@ def write_compare(folder: Path, cfg: CompareConfig, controllers, scs, labels, ru
 
     t0 = time.perf_counter()
     cfg = _with_controllers(cfg, controllers)
-    results.write_text(folder / "config.yaml", yamlio.dump(resolved_compare(cfg)))
+    results.write_text(folder / "config.yaml", loader.dump(resolved_compare(cfg)))
     for lab, s in zip(labels, scs):
-        results.write_text(folder / f"scenario-{_slug(lab)}.yaml", yamlio.dump(resolved(s)))
+        results.write_text(folder / f"scenario-{slug(lab)}.yaml", loader.dump(resolved(s)))
     for r in runs:
-        results.write_columns(folder / f"timeseries-{_slug(r.label)}.csv", r.ts)
+        results.write_columns(folder / f"timeseries-{slug(r.label)}.csv", r.ts)
     varied = list(dict.fromkeys(k for v in cfg.variants for k in v.set))
     rows = []
     for row, run in zip(metrics_rows(runs), runs):
@@ -73,32 +70,23 @@ def compare_to_folder(cfg: CompareConfig, results_dir: Path, controllers: Option
                       path: Path | None = None, command: list[str] | None = None, plots: bool = True,
                       overrides: list[str] | None = None, formats=("png",), drawer=None):
     """Run a compare and write its complete folder; return ``(folder, runs, timings)``."""
-    from .simulate import Timings, manifest_extra
+    from .simulate import results_folder
 
-    started = datetime.now()
-    t_start = time.perf_counter()
-    tm = Timings()
     cfg = _with_controllers(cfg, controllers)
-    scs, labels = scenarios(cfg, path)  # config errors before any folder exists
+    scenarios(cfg, path)  # config errors before any folder exists
     resolved_compare(cfg, path)
-    overrides = list(overrides or [])
-    with results.staging(Path(results_dir), run_name(cfg.name, overrides), started) as (tmp, holder):
-        scs, labels, runs = run_compare(cfg, controllers, path, tm)
+    with results_folder(results_dir, "compare", cfg.name, overrides or [], command) as w:
+        scs, labels, runs = run_compare(cfg, controllers, path, w.timings)
         from ..outputs.figures.sets import overrides_text
 
-        figs = write_compare(tmp, cfg, controllers, scs, labels, runs, plots, tm, formats, drawer,
-                             overrides_text(command or sys.argv))
+        figs = write_compare(w.tmp, cfg, controllers, scs, labels, runs, plots, w.timings, formats, drawer,
+                             overrides_text(w.command))
         if figs:
             from ..outputs.html_report import write_html
 
-            write_html(tmp, f"wmrctl compare: {cfg.name}", figs, command=command or sys.argv,
-                       intro=cfg.description or "")
-        tm.total_s = time.perf_counter() - t_start
-        seeds = {lab: sc.sensors.noise.seed for lab, sc in zip(labels, scs)}  # the noise seed of every run
-        results.write_json(tmp / "manifest.json", results.manifest(command or sys.argv, started, tm.as_dict(),
-                                                                     extra={**manifest_extra("compare", cfg.name, overrides),
-                                                                            "noise_seed": seeds}))
-    return holder["path"], runs, tm
+            write_html(w.tmp, f"wmrctl compare: {cfg.name}", figs, command=w.command, intro=cfg.description or "")
+        w.extra["noise_seed"] = {lab: sc.sensors.noise.seed for lab, sc in zip(labels, scs)}  # of every run
+    return w.path, runs, w.timings
 
 
 def _with_controllers(cfg: CompareConfig, controllers: Optional[list[str]]) -> CompareConfig:
@@ -121,10 +109,6 @@ def _value_at(data: dict, key: str):
         else:
             cur = None
     return "null" if cur is None else cur
-
-
-def _slug(label: str) -> str:
-    return slug(label)
 
 
 def write_figures(cfg: CompareConfig, runs, folder: Path, formats=("png",), drawer=None,

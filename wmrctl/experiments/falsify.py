@@ -10,10 +10,8 @@ it is a search, not a proof.
 from __future__ import annotations
 
 import math
-import sys
 import time
 from dataclasses import dataclass
-from datetime import datetime
 from pathlib import Path
 
 from ..engine.evaluate import Evaluator
@@ -23,7 +21,7 @@ from ..scenario import loader
 from ..scenario.search import FalsifyConfig, resolve_base
 from ..scenario.search import load as load_search
 from ..scenario.sweep import apply
-from .search import Evaluation, history_header, history_rows, members, run_search
+from .search import Evaluation, members, run_search, search_folder
 
 EXTRA = ["worst_member"]
 
@@ -116,26 +114,21 @@ def falsify_to_folder(cfg: FalsifyConfig, path: Path | None, results_dir: Path, 
     from ..scenario.schema import Scenario
     from .simulate import METRICS_HEADER, measure, metrics_rows, run_scenarios
 
-    started = datetime.now()
     results.verify_destination(results_dir)   # before the search: an unusable folder is known now, not after it
     res = falsify(cfg, path, jobs, executor, scheduler, progress)
-    with results.staging(Path(results_dir), cfg.name, started) as (tmp, holder):
-        resolved = cfg.model_dump(mode="json")
-        resolved["base"], _ = resolve_base(cfg, path)
-        results.write_text(tmp / "config.yaml", loader.dump(resolved))
-        results.write_csv(tmp / "history.csv", history_header(res.trace, EXTRA), history_rows(res.trace, EXTRA))
-        t_plot = 0.0
+    with search_folder("falsify", cfg, path, results_dir, res, EXTRA, command, jobs, executor) as w:
         data = counterexample(cfg, path, res)
-        results.write_text(tmp / "worst-case.yaml",
-            "# Worst case of `wmrctl falsify`; rerun with `wmrctl simulate worst-case.yaml`.\n" + loader.dump(data))
+        results.write_text(w.tmp / "worst-case.yaml",
+                           "# Worst case of `wmrctl falsify`; rerun with `wmrctl simulate worst-case.yaml`.\n" +
+                           loader.dump(data))
         sc = Scenario.model_validate(data)
         run = run_scenarios([sc])[0]
         measure([run])
         if res.violated and cfg.requirement.outcome_ok and run.outcome != "ok":
             # the rerun of the worst case names its outcome (the search only knew "not ok")
             res.detail = f"the run is {run.outcome} at t = {run.outcome_t:.4g} s ({run.reason})"
-        results.write_text(tmp / "verdict.txt", verdict(res) + "\n")
-        sub = tmp / "worst-case"
+        results.write_text(w.tmp / "verdict.txt", verdict(res) + "\n")
+        sub = w.tmp / "worst-case"
         sub.mkdir()
         results.write_columns(sub / "timeseries.csv", run.ts)
         results.write_csv(sub / "metrics.csv", METRICS_HEADER, metrics_rows([run]))
@@ -144,17 +137,13 @@ def falsify_to_folder(cfg: FalsifyConfig, path: Path | None, results_dir: Path, 
             from ..outputs import figures as P
             from ..outputs.search_figures import convergence
 
-            overrides = P.overrides_text(command or sys.argv)
+            overrides = P.overrides_text(w.command)
             convergence(res.trace.generations, r"robustness $\rho$ (negative: violated)",
-                        f"falsify {cfg.name}: robustness per generation", tmp / "robustness.png", threshold=0.0,
+                        f"falsify {cfg.name}: robustness per generation", w.tmp / "robustness.png", threshold=0.0,
                         subtitle=overrides, formats=formats)
             P.draw(P.standard([run], sub, sc.name, "; ".join(t for t in ("worst case found by falsify", overrides) if t)),
                    formats)
-            t_plot = time.perf_counter() - t1
-        timings = {"total_s": round(res.wall_s + t_plot, 6), "search_s": round(res.wall_s, 6), "plot_s": round(t_plot, 6),
-                   "evaluations": res.evaluations, "evaluations_per_s": round(res.evaluations / res.wall_s, 1),
-                   "workers": jobs, "executor": executor}
-        extra = {"kind": "falsify", "name": cfg.name, "seed": cfg.search.seed, "violated": res.violated,
-                 "robustness": res.rho, "worst": res.worst, "worst_member": res.worst_member, "verdict": verdict(res)}
-        results.write_json(tmp / "manifest.json", results.manifest(command or sys.argv, started, timings, extra=extra))
-    return holder["path"], res
+            w.plot_s = time.perf_counter() - t1
+        w.extra.update(violated=res.violated, robustness=res.rho, worst=res.worst, worst_member=res.worst_member,
+                       verdict=verdict(res))
+    return w.path, res

@@ -5,16 +5,14 @@ engine does not run (the manifest records ``engine_s = 0``).
 """
 from __future__ import annotations
 
-import sys
 import time
-from datetime import datetime
 from pathlib import Path
 
 from ..outputs import folders as results
 from ..outputs.reopen import open_saved
 from ..outputs.saved import comparable, read_folder
 from ..outputs.result import Result, check_signals, figure_run
-from .simulate import manifest_extra
+from .simulate import results_folder
 
 
 def collect(folders: list[Path]) -> tuple[dict[str, Result], list[str]]:
@@ -47,7 +45,6 @@ NO_SERIES = {"sweep": "a sweep saved without --save-timeseries holds no time ser
 def plot_folders(folders: list[Path], results_dir: Path, out: Path | None = None,
                  signals: tuple[str, ...] | None = None, command: list[str] | None = None, formats=("png",)):
     """Draw the runs of ``folders`` overlaid; return ``(folder, n_figures, timings)``."""
-    started = datetime.now()
     t0 = time.perf_counter()
     runs, names = collect(folders)
     if signals:
@@ -76,13 +73,11 @@ def plot_folders(folders: list[Path], results_dir: Path, out: Path | None = None
         tm["plot_s"] = round(time.perf_counter() - t1, 6)
         return out, n, tm
     names = "-vs-".join(dict.fromkeys(names))[:60]
-    with results.staging(Path(results_dir), f"plot-{names}", started) as (tmp, holder):
+    with results_folder(results_dir, "plot", names, command=command, folder=f"plot-{names}") as w:
         t1 = time.perf_counter()
-        n = draw(tmp)
+        n = draw(w.tmp)
         tm["plot_s"] = round(time.perf_counter() - t1, 6)
         tm["total_s"] = round(time.perf_counter() - t0, 6)
-        extra = manifest_extra("plot", names, [])
-        extra["sources"] = [str(f) for f in folders]
-        results.write_json(tmp / "manifest.json", results.manifest(command or sys.argv, started, tm, extra=extra))
-    return holder["path"], n, tm
-
+        w.timings = tm
+        w.extra["sources"] = [str(f) for f in folders]
+    return w.path, n, tm

@@ -11,9 +11,7 @@ row per number, for CI to track.  All numbers come from :mod:`wmrctl.outputs.met
 from __future__ import annotations
 
 import math
-import sys
 import time
-from datetime import datetime
 from pathlib import Path
 
 from ..outputs import folders as results
@@ -178,41 +176,32 @@ def _figures_and_html(folder: Path, done, formats, drawer, command, tm, where: t
     from ..outputs.html_report import write_html
 
     t0 = time.perf_counter()
-    figs = figure_jobs(done, folder, CLAIMS, P.overrides_text(command or sys.argv))
+    figs = figure_jobs(done, folder, CLAIMS, P.overrides_text(command))
     P.draw(figs, formats, drawer)
     notes = [f"{what}: {'holds' if ok else 'does not hold'} ({ev})." for what, ok, ev in orderings(done)]
     write_html(folder, "Reproduction of Luo, Wu, Liu, Guan (2014), Section 5", figs, claims_table(done), notes,
-               command or sys.argv, intro=f"Every number is measured by wmrctl on {where[0]}. {where[1]}".replace("`", "") + "Ratio = ours / paper. "
+               command, intro=f"Every number is measured by wmrctl on {where[0]}. {where[1]}".replace("`", "") + "Ratio = ours / paper. "
                "Dotted lines and shaded bands in the figures are the paper's reported values (runs are solid or dashed).")
     tm.plot_s += time.perf_counter() - t0
 
 
 def reproduce_to_folder(config_dir: Path, results_dir: Path, overrides: list[str] | None = None,
                         command: list[str] | None = None, plots: bool = True, formats=("png",), drawer=None):
-    from ..outputs.catalog import run_name
-    from .simulate import METRICS_HEADER, Timings, manifest_extra, metrics_rows
+    from .simulate import METRICS_HEADER, metrics_rows, results_folder
 
-    started = datetime.now()
-    t_start = time.perf_counter()
-    tm = Timings()
     for cfg, path in load_all(config_dir, overrides).values():  # config errors before any folder exists
         scenarios(cfg, path)
-    with results.staging(Path(results_dir), run_name("paper-reproduction", overrides or []), started) as (tmp, holder):
-        done = run_all(config_dir, overrides, tm)
+    with results_folder(results_dir, "reproduce", "paper-reproduction", overrides or [], command) as w:
+        done = run_all(config_dir, overrides, w.timings)
         all_runs = []
         for name, (cfg, scs, labels, runs) in done.items():
-            sub = tmp / name
-            sub.mkdir()
-            write_compare(sub, cfg, None, scs, labels, runs, False, tm)
-            for r in runs:
-                all_runs.append((name, r))
+            (w.tmp / name).mkdir()
+            write_compare(w.tmp / name, cfg, None, scs, labels, runs, False, w.timings)
+            all_runs += [(name, r) for r in runs]
         rows = [[name] + row for (name, _), row in zip(all_runs, metrics_rows([r for _, r in all_runs]))]
-        results.write_csv(tmp / "metrics.csv", ["experiment"] + METRICS_HEADER, rows)
-        results.write_csv(tmp / "claims.csv", CLAIMS_CSV, claims_csv_rows(done))
+        results.write_csv(w.tmp / "metrics.csv", ["experiment"] + METRICS_HEADER, rows)
+        results.write_csv(w.tmp / "claims.csv", CLAIMS_CSV, claims_csv_rows(done))
         if plots:
-            _figures_and_html(tmp, done, formats, drawer, command, tm, provenance(config_dir, overrides))
-        write_report(tmp, done, config_dir, overrides)
-        tm.total_s = time.perf_counter() - t_start
-        results.write_json(tmp / "manifest.json", results.manifest(command or sys.argv, started, tm.as_dict(),
-                           extra=manifest_extra("reproduce", "paper-reproduction", overrides or [])))
-    return holder["path"], done, tm
+            _figures_and_html(w.tmp, done, formats, drawer, w.command, w.timings, provenance(config_dir, overrides))
+        write_report(w.tmp, done, config_dir, overrides)
+    return w.path, done, w.timings

@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 import re
 import statistics
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from collections.abc import Callable
@@ -24,7 +25,7 @@ from ..outputs.objectives import PENALTY
 from ..scenario import loader
 from ..scenario.schema import Scenario
 from ..scenario.bases import member_document, options
-from ..scenario.search import Bound, base_doc
+from ..scenario.search import Bound, base_doc, resolve_base
 from ..scenario.sweep import apply
 
 
@@ -254,15 +255,33 @@ def run_search(cfg, members_: list[Member], ev: Evaluator, score: Callable[[Eval
     return trace, res
 
 
-def history_header(trace: Trace, extra: list[str]) -> list[str]:
-    return ["generation", "candidate"] + trace.keys + ["score"] + extra + ["invalid", "generation_best", "generation_median", "best_so_far"]
-
-
-def history_rows(trace: Trace, extra: list[str]) -> list[list]:
+def _history(trace: Trace, extra: list[str]) -> tuple[list[str], list[list]]:
+    """``history.csv``: every candidate, with its generation's best, median and best so far."""
     gen = {g["generation"]: g for g in trace.generations}
-    rows = []
-    for r in trace.rows:
-        g = gen[r["generation"]]
-        rows.append([r["generation"], r["candidate"]] + [r[k] for k in trace.keys] + [r["score"]] +
-                    [r.get(k, math.nan) for k in extra] + [r["invalid"]] + [g["best"], g["median"], g["best_so_far"]])
-    return rows
+    head = ["generation", "candidate"] + trace.keys + ["score"] + extra + ["invalid", "generation_best",
+                                                                          "generation_median", "best_so_far"]
+    rows = [[r["generation"], r["candidate"]] + [r[k] for k in trace.keys] + [r["score"]] +
+            [r.get(k, math.nan) for k in extra] + [r["invalid"]] +
+            [gen[r["generation"]][k] for k in ("best", "median", "best_so_far")] for r in trace.rows]
+    return head, rows
+
+
+@contextmanager
+def search_folder(kind: str, cfg, path: Path | None, results_dir: Path, res, extra: list[str], command, jobs: int,
+                  executor: str):
+    """The folder of a tune or falsify: ``config.yaml`` (the base inline), ``history.csv``,
+    what the caller writes into ``w.tmp`` (its drawing time in ``w.plot_s``), the manifest
+    with the seed and the search's timings."""
+    from ..outputs import folders as results
+    from .simulate import results_folder
+
+    with results_folder(results_dir, kind, cfg.name, (), command) as w:
+        resolved = cfg.model_dump(mode="json")
+        resolved["base"], _ = resolve_base(cfg, path)
+        results.write_text(w.tmp / "config.yaml", loader.dump(resolved))
+        results.write_csv(w.tmp / "history.csv", *_history(res.trace, extra))
+        w.extra["seed"], w.plot_s = cfg.search.seed, 0.0
+        yield w
+        w.timings = {"total_s": round(res.wall_s + w.plot_s, 6), "search_s": round(res.wall_s, 6),
+                     "plot_s": round(w.plot_s, 6), "evaluations": res.evaluations,
+                     "evaluations_per_s": round(res.evaluations / res.wall_s, 1), "workers": jobs, "executor": executor}

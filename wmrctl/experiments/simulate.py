@@ -7,18 +7,18 @@ from __future__ import annotations
 
 import sys
 import time
+from contextlib import contextmanager
 from datetime import datetime
 from pathlib import Path
 
-from ..engine.runner import TS_COLUMNS, Run, Timings, run_scenarios
+from ..engine.runner import Run, Timings, run_scenarios
 from ..outputs import folders as results
 from ..outputs import metrics, outcomes
 from ..outputs.catalog import run_name
-from ..scenario import loader as yamlio
+from ..scenario import loader
 from ..scenario.metric_names import OUTCOME_COLUMNS
 from ..scenario.schema import Scenario
 
-__all__ = ["Run", "Timings", "run_scenarios", "measure", "simulate_to_folder", "TS_COLUMNS"]
 METRICS_HEADER = ["run", "controller", *OUTCOME_COLUMNS] + list(metrics.METRIC_COLUMNS)
 
 
@@ -61,8 +61,33 @@ def resolved(scenario: Scenario) -> dict:
     return data
 
 
-def write_timeseries(path: Path, run: Run) -> None:
-    results.write_columns(path, run.ts)
+class Writing:
+    """A results folder being written (:func:`results_folder`): ``tmp`` is where its files
+    go, ``extra`` the manifest's keys besides versions and timings, ``timings`` a
+    :class:`Timings` or a dict; ``path`` is the published folder once it is complete."""
+
+    def __init__(self, command, extra: dict):
+        self.started, self.t0 = datetime.now(), time.perf_counter()
+        self.command, self.extra, self.timings = list(command or sys.argv), extra, Timings()
+        self.tmp = self.path = None
+
+
+@contextmanager
+def results_folder(results_dir: Path, kind: str, name: str, overrides=(), command=None, folder: str | None = None):
+    """Write one results folder: files into ``w.tmp``, then the manifest (the command
+    ``kind``, the scenario or file ``name``, the ``overrides`` as Hydra's overrides.yaml,
+    versions, timings), then the folder under its final name, ``folder`` or the name with
+    its overrides (nothing under a final name is ever incomplete)."""
+    w = Writing(command, {"kind": kind, "name": name, "overrides": list(overrides)})
+    with results.staging(Path(results_dir), folder or run_name(name, list(overrides)), w.started) as (tmp, holder):
+        w.tmp = tmp
+        yield w
+        tm = w.timings
+        if isinstance(tm, Timings):
+            tm.total_s = time.perf_counter() - w.t0
+            tm = tm.as_dict()
+        results.write_json(tmp / "manifest.json", results.manifest(w.command, w.started, tm, extra=w.extra))
+    w.path = holder["path"]
 
 
 def simulate_to_folder(scenario: Scenario, results_dir: Path, command: list[str] | None = None,
@@ -72,11 +97,8 @@ def simulate_to_folder(scenario: Scenario, results_dir: Path, command: list[str]
 
     ``overrides`` (the ``--set`` assignments already applied to ``scenario``) name the
     folder and are recorded in the manifest."""
-    started = datetime.now()
-    t_start = time.perf_counter()
-    tm = Timings()
-    overrides = list(overrides or [])
-    with results.staging(Path(results_dir), run_name(scenario.name, overrides), started) as (tmp, holder):
+    with results_folder(results_dir, "simulate", scenario.name, overrides or [], command) as w:
+        tm, tmp = w.timings, w.tmp
         run = run_scenarios([scenario], timings=tm)[0]
         measure([run], tm)
         ticket = None
@@ -86,25 +108,16 @@ def simulate_to_folder(scenario: Scenario, results_dir: Path, command: list[str]
 
             # the workers draw while this process writes the other files
             d = drawer or P.Drawer(0, formats)
-            ticket = d.submit(P.standard([run], tmp, scenario.name, P.overrides_text(command or sys.argv)), formats)
+            ticket = d.submit(P.standard([run], tmp, scenario.name, P.overrides_text(w.command)), formats)
             tm.plot_s += time.perf_counter() - t0
         t0 = time.perf_counter()
-        results.write_text(tmp / "config.yaml", yamlio.dump(resolved(scenario)))
-        write_timeseries(tmp / "timeseries.csv", run)
+        results.write_text(tmp / "config.yaml", loader.dump(resolved(scenario)))
+        results.write_columns(tmp / "timeseries.csv", run.ts)
         results.write_csv(tmp / "metrics.csv", METRICS_HEADER, metrics_rows([run]))
         tm.write_s += time.perf_counter() - t0
         if ticket is not None:
             t0 = time.perf_counter()
             d.result(ticket)
             tm.plot_s += time.perf_counter() - t0
-        tm.total_s = time.perf_counter() - t_start
-        results.write_json(tmp / "manifest.json", results.manifest(command or sys.argv, started, tm.as_dict(),
-                                                                     extra={**manifest_extra("simulate", scenario.name, overrides),
-                                                                            "noise_seed": scenario.sensors.noise.seed}))
-    return holder["path"], run, tm
-
-
-def manifest_extra(kind: str, name: str, overrides: list[str]) -> dict:
-    """What every manifest records of the run besides versions and timings: the command
-    (``kind``), the scenario or file name, and the overrides, as Hydra's overrides.yaml."""
-    return {"kind": kind, "name": name, "overrides": list(overrides)}
+        w.extra["noise_seed"] = scenario.sensors.noise.seed
+    return w.path, run, tm

@@ -10,9 +10,7 @@ the plots.  Nothing is written under a final name before everything is complete.
 from __future__ import annotations
 
 import math
-import sys
 import time
-from datetime import datetime
 from pathlib import Path
 
 from ..engine import executor as ex
@@ -20,12 +18,11 @@ from ..outputs import folders as results
 from ..outputs import metrics
 from ..outputs import outcomes as oc
 from ..outputs.saved import slug
-from ..outputs.catalog import run_name
-from ..scenario import loader as yamlio
+from ..scenario import loader
 from ..scenario.limits import EXPAND_WINDOW
 from ..scenario.metric_names import OUTCOME_COLUMNS
 from ..scenario.sweep import SweepConfig, base_data, expand, keys
-from .simulate import manifest_extra
+from .simulate import results_folder
 
 
 def summary_header(cfg: SweepConfig) -> list[str]:
@@ -145,47 +142,38 @@ def sweep_to_folder(cfg: SweepConfig, path: Path | None, results_dir: Path, jobs
                     progress=None, expanded=None, expand_s: float = 0.0, pool=None,
                     stop_on: frozenset[str] | None = None, overrides: list[str] | None = None, formats=("png",)):
     """Run a sweep and write its folder; return ``(folder, jobs, outcomes, timings)``."""
-    started = datetime.now()
     t_start = time.perf_counter()
     job_list = expanded if expanded is not None else expand(cfg, path)
     t_expand = time.perf_counter() - t_start + expand_s
     outcomes = [ex.Outcome() for _ in job_list]
-    overrides = list(overrides or [])
-    with results.staging(Path(results_dir), run_name(cfg.name, overrides), started) as (tmp, holder):
+    with results_folder(results_dir, "sweep", cfg.name, overrides or [], command) as w:
+        tmp = w.tmp
         ts_dir = None
         if save_timeseries:
             ts_dir = tmp / "timeseries"
             ts_dir.mkdir()
         totals = dict(pack_s=0.0, n_steps=0)
-        tasks = window_tasks(job_list, jobs, ts_dir, totals)
         t0 = time.perf_counter()
-        wt = ex.execute(tasks, outcomes, executor=executor, jobs=jobs, scheduler=scheduler,
-                        on_done=progress, fail_fast=fail_fast, job_ids=_Ids(job_list), pool=pool,
+        wt = ex.execute(window_tasks(job_list, jobs, ts_dir, totals), outcomes, executor=executor, jobs=jobs,
+                        scheduler=scheduler, on_done=progress, fail_fast=fail_fast, job_ids=_Ids(job_list), pool=pool,
                         stop_on=stop_on)
-        t_pack = totals["pack_s"]
-        t_run = time.perf_counter() - t0 - t_pack
+        t_run = time.perf_counter() - t0 - totals["pack_s"]
         t0 = time.perf_counter()
-        results.write_text(tmp / "config.yaml", yamlio.dump(resolved(cfg, path)))
+        results.write_text(tmp / "config.yaml", loader.dump(resolved(cfg, path)))
         results.write_csv(tmp / "summary.csv", summary_header(cfg), summary_rows(cfg, job_list, outcomes))
         t_write = time.perf_counter() - t0
-        t_plot = 0.0
+        t0 = time.perf_counter()
         if plots:
-            t0 = time.perf_counter()
-            write_plots(cfg, job_list, outcomes, tmp, formats, min(jobs, 2), overrides)
-            t_plot = time.perf_counter() - t0
-        n_steps = totals["n_steps"]
-        timings = dict(
-            expand_s=round(t_expand, 6), pack_s=round(t_pack, 6), run_s=round(t_run, 6),
-            engine_s=round(wt["engine_s"], 6), metrics_s=round(wt["metrics_s"], 6),
-            timeseries_write_s=round(wt["write_s"], 6), write_s=round(t_write, 6), plot_s=round(t_plot, 6),
-            total_s=round(time.perf_counter() - t_start, 6), n_scenarios=len(job_list), n_steps=n_steps,
-            workers=jobs, executor=executor, peak_rss_mb_parent=round(ex.peak_rss_mb(), 1),
-        )
-        results.write_json(tmp / "manifest.json", results.manifest(command or sys.argv, started, timings,
-                                                                     extra={**manifest_extra("sweep", cfg.name, overrides),
-                                                                            "job_count": len(job_list),
-                                                                            "outcomes": outcome_counts(job_list, outcomes)}))
-    return holder["path"], job_list, outcomes, timings
+            write_plots(cfg, job_list, outcomes, tmp, formats, min(jobs, 2), w.extra["overrides"])
+        w.timings = dict(
+            expand_s=t_expand, pack_s=totals["pack_s"], run_s=t_run, engine_s=wt["engine_s"],
+            metrics_s=wt["metrics_s"], timeseries_write_s=wt["write_s"], write_s=t_write,
+            plot_s=time.perf_counter() - t0 if plots else 0.0, total_s=time.perf_counter() - t_start)
+        w.timings = {k: round(v, 6) for k, v in w.timings.items()}
+        w.timings.update(n_scenarios=len(job_list), n_steps=totals["n_steps"], workers=jobs, executor=executor,
+                         peak_rss_mb_parent=round(ex.peak_rss_mb(), 1))
+        w.extra.update(job_count=len(job_list), outcomes=outcome_counts(job_list, outcomes))
+    return w.path, job_list, outcomes, w.timings
 
 
 def estimate_wall(cfg: SweepConfig, path: Path | None, n: int, workers: int, steps: int = 20_000) -> dict:

@@ -9,10 +9,8 @@ reported metrics (tested).
 from __future__ import annotations
 
 import math
-import sys
 import time
 from dataclasses import dataclass
-from datetime import datetime
 from pathlib import Path
 
 from ..engine.evaluate import Evaluator
@@ -22,7 +20,7 @@ from ..scenario import loader
 from ..scenario.search import TuneConfig, resolve_base
 from ..scenario.search import load as load_search
 from ..scenario.sweep import apply
-from .search import Evaluation, evaluate, history_header, history_rows, members, run_search
+from .search import Evaluation, evaluate, members, run_search, search_folder
 
 EXTRA = ["objective_raw", "feasible"]
 
@@ -121,43 +119,30 @@ def tune_to_folder(cfg: TuneConfig, path: Path | None, results_dir: Path, jobs: 
                    scheduler: str | None = None, command: list[str] | None = None, progress=None,
                    plots: bool = True, formats=("png",)):
     """Run the search and write its folder; return ``(folder, TuneResult)``."""
-    started = datetime.now()
     results.verify_destination(results_dir)   # before the search: an unusable folder is known now, not after it
     res = tune(cfg, path, jobs, executor, scheduler, progress)
     metric_keys = list(dict.fromkeys(list(cfg.objective.terms) + [t.metric for t in cfg.objective.targets] +
                                      [b.metric for b in cfg.constraints.bounds]))
-    with results.staging(Path(results_dir), cfg.name, started) as (tmp, holder):
-        resolved = cfg.model_dump(mode="json")
-        resolved["base"], _ = resolve_base(cfg, path)
-        results.write_text(tmp / "config.yaml", loader.dump(resolved))
-        results.write_text(tmp / "best-scenario.yaml",
-            "# Best gains of `wmrctl tune`; rerun with `wmrctl simulate best-scenario.yaml`.\n" +
-            loader.dump(best_scenario(cfg, path, res.best)))
-        results.write_csv(tmp / "history.csv", history_header(res.trace, EXTRA), history_rows(res.trace, EXTRA))
-        head = ["member", "gains", "outcome", "t_end"] + metric_keys
-        results.write_csv(tmp / "comparison.csv", head,
-                          [[r["member"], r["gains"], "ok" if r["ok"] else "not ok", r["t_end"]] + [r.get(k, math.nan) for k in metric_keys]
-                           for r in res.table])
+    with search_folder("tune", cfg, path, results_dir, res, EXTRA, command, jobs, executor) as w:
+        results.write_text(w.tmp / "best-scenario.yaml",
+                           "# Best gains of `wmrctl tune`; rerun with `wmrctl simulate best-scenario.yaml`.\n" +
+                           loader.dump(best_scenario(cfg, path, res.best)))
+        results.write_csv(w.tmp / "comparison.csv", ["member", "gains", "outcome", "t_end"] + metric_keys,
+                          [[r["member"], r["gains"], "ok" if r["ok"] else "not ok", r["t_end"]] +
+                           [r.get(k, math.nan) for k in metric_keys] for r in res.table])
         trows = target_rows(cfg, res)
         if trows:
-            results.write_csv(tmp / "targets.csv", list(trows[0]), [list(r.values()) for r in trows])
-            results.write_text(tmp / "conclusion.txt", fit_conclusion(trows) + "\n")
-        t_plot = 0.0
+            results.write_csv(w.tmp / "targets.csv", list(trows[0]), [list(r.values()) for r in trows])
+            results.write_text(w.tmp / "conclusion.txt", fit_conclusion(trows) + "\n")
         if plots:
             t1 = time.perf_counter()
+            from ..outputs.figures.sets import overrides_text
             from ..outputs.search_figures import convergence
 
-            from ..outputs.figures.sets import overrides_text
-
             convergence(res.trace.generations, "objective (lower is better)", f"tune {cfg.name}: convergence",
-                        tmp / "convergence.png", reference=res.reference_score if math.isfinite(res.reference_score) else None,
-                        log=True, subtitle=overrides_text(command or sys.argv), formats=formats)
-            t_plot = time.perf_counter() - t1
-        timings = {"total_s": round(res.wall_s + t_plot, 6), "search_s": round(res.wall_s, 6), "plot_s": round(t_plot, 6),
-                   "evaluations": res.evaluations, "evaluations_per_s": round(res.evaluations / res.wall_s, 1),
-                   "workers": jobs, "executor": executor}
-        extra = {"kind": "tune", "name": cfg.name, "seed": cfg.search.seed, "best": res.best,
-                 "conclusion": fit_conclusion(trows) or None,      # None: a search without targets to match
-                 "best_objective": res.best_score, "reference_objective": res.reference_score, "feasible": res.feasible}
-        results.write_json(tmp / "manifest.json", results.manifest(command or sys.argv, started, timings, extra=extra))
-    return holder["path"], res
+                        w.tmp / "convergence.png", reference=res.reference_score if math.isfinite(res.reference_score) else None,
+                        log=True, subtitle=overrides_text(w.command), formats=formats)
+            w.plot_s = time.perf_counter() - t1
+        w.extra.update(best=res.best, conclusion=fit_conclusion(trows) or None,   # None: no targets to match
+                       best_objective=res.best_score, reference_objective=res.reference_score, feasible=res.feasible)
+    return w.path, res
