@@ -221,3 +221,27 @@ def test_runs_since_a_time_with_a_zone(five, since, count):
     res = invoke("runs", five, "--json", "--since", since)
     assert res.exit_code == 0, res.output
     assert len(json.loads(res.stdout)) == count
+
+
+def test_diff_and_plot_refuse_folders_of_kinds_they_cannot_set_side_by_side(five, tmp_path):
+    """A simulate folder against a sweep exited 0 with "83 difference(s)", one of them with an
+    empty field name; now one line naming both kinds, exit 2."""
+    sim = next(p for p in five.iterdir() if "nominal-dsc" in p.name)
+    swept = next(p for p in five.iterdir() if "robustness" in p.name)
+    for cmd in (["diff", sim, swept], ["plot", sim, swept, "-o", tmp_path]):
+        res = invoke(*cmd)
+        assert res.exit_code == 2, res.output
+        assert res.output.strip().splitlines() == [
+            f"error: {cmd[0]} cannot set a simulate folder and a sweep folder side by side; give folders of one kind "
+            "(simulate and compare folders go together)"]
+    assert list(tmp_path.iterdir()) == []
+    compared = next(p for p in five.iterdir() if "compare" in p.name)
+    assert invoke("diff", sim, compared).exit_code == 0
+
+
+def test_runs_never_wraps_a_folder_name(five, monkeypatch):
+    monkeypatch.setenv("COLUMNS", "80")
+    out = invoke("runs", five).output
+    names = [p.name for p in five.iterdir()]
+    assert all(n in out for n in names), out          # each whole, on one line, to copy
+    assert "controllers" not in out and "controllers" in invoke("runs", five, "--wide").output

@@ -195,3 +195,14 @@ def test_variant_columns_say_what_each_run_ran_with(runner, tmp_path):
     assert json.loads(rows["dsc nominal"]["sensors.encoders"]) == {"ticks_per_rev": hw["ticks_per_rev"]}
     assert float(rows["dsc nominal"]["controller.rate_hz"]) == hw["rate_hz"]
     assert rows["dsc ideal"]["sensors.encoders"] == "null" and rows["dsc ideal"]["controller.rate_hz"] == "null"
+
+
+def test_a_controller_named_twice_is_refused(tmp_path):
+    """``compare nndsc nndsc`` ran one run without a word."""
+    from typer.testing import CliRunner
+
+    from wmrctl.cli import app
+
+    res = CliRunner().invoke(app, ["compare", "nndsc", "dsc", "nndsc", "-o", str(tmp_path), "--no-plots"])
+    assert res.exit_code == 2 and "controllers: nndsc given more than once" in res.output, res.output
+    assert list(tmp_path.iterdir()) == []

@@ -160,6 +160,14 @@ def test_tune_improves_on_the_base_and_its_best_file_reruns_exactly(tmp_path):
     hist = (folder / "history.csv").read_text().splitlines()
     assert hist[0].startswith("generation,candidate,controller.k1,controller.k3,score")
     assert len(hist) - 1 == 3 * 8  # (generations + initial) x population
+    # diff labels every row, member x base/best (was: one run "?", 3 of 4 rows dropped); runs shows the best's errors
+    diffed = json.loads(runner.invoke(app, ["diff", str(folder), str(folder), "--json"]).output)
+    assert {d["run"] for d in diffed["metrics"]} == {"nominal base", "nominal best", "kc2 base", "kc2 best"}
+    (listed,) = json.loads(runner.invoke(app, ["runs", str(folder.parent), "--json"]).output)
+    best = [r for r in rows if r["gains"] == "best"]
+    assert listed["metrics"]["ss_max_abs_error_v"] == max(float(r["ss_max_abs_error_v"]) for r in best)
+    res = runner.invoke(app, ["plot", str(folder), "-o", str(tmp_path / "p")])
+    assert res.exit_code == 2 and "a tune folder holds no time series; draw its best gains with wmrctl simulate" in res.output
 
 
 def test_same_seed_same_best_with_one_and_two_workers_and_dask(tmp_path):

@@ -5,52 +5,32 @@ import math
 import os
 import sys
 from pathlib import Path
-from typing import Annotated, Optional
+from typing import Annotated
 
 import typer
 
-from .app import EXIT_CONFIG, EXIT_FAILED, ResultsDir, SetOpt, app, console, err, guarded
+from .app import EXIT_FAILED, ResultsDir, SetOpt, app, console, guarded
 from .run import FormatOpt
-
-Jobs = Annotated[Optional[int], typer.Option("--jobs", "-j", min=1, help="Worker processes (default: all cores).")]
-Executor = Annotated[str, typer.Option("--executor", help="local (processes) or dask.", autocompletion=lambda: ["local", "dask"])]
-Scheduler = Annotated[Optional[str], typer.Option("--scheduler", help="Dask scheduler address (default: a local cluster on loopback).")]
-NoPlots = Annotated[bool, typer.Option("--no-plots", help="Skip the figures.")]
-
-
-def _progress(title: str, total: int):
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
-
-    prog = Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
-                    TextColumn("best {task.fields[best]}"), TimeElapsedColumn(), console=console, transient=False)
-    task = prog.add_task(title, total=total, best="-")
-
-    def step(gen: int, best: float):
-        prog.update(task, completed=gen + 1, best=f"{best:.5g}")
-
-    return prog, step
-
-
-def _check_executor(executor: str) -> None:
-    if executor not in ("local", "dask"):
-        err.print(f"error: --executor must be local or dask, got {executor!r}")
-        raise typer.Exit(EXIT_CONFIG)
-
+from .sweep import Executor, Jobs, NoPlots, Scheduler
 
 def _start(kind: str, cfg, config: Path, jobs, executor: str, results_dir: Path):
     """What tune and falsify do before searching: check the scenario set and the searched
     fields (a config error before anything starts), then the results directory (exit 3
     before anything starts), pick the workers, make the progress bar.  Returns
     ``(workers, progress, step)``."""
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
     from ..experiments.search import members
     from ..outputs.folders import verify_destination
 
     members(cfg, config)
     verify_destination(results_dir)
     workers = jobs or (os.cpu_count() or 1)
-    prog, step = _progress(f"{kind} {cfg.name} ({executor}, {workers} worker{'s' if workers > 1 else ''})",
-                           cfg.search.generations + 1)
-    return workers, prog, step
+    prog = Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
+                    TextColumn("best {task.fields[best]}"), TimeElapsedColumn(), console=console, transient=False)
+    task = prog.add_task(f"{kind} {cfg.name} ({executor}, {workers} worker{'s' if workers > 1 else ''})",
+                         total=cfg.search.generations + 1, best="-")
+    return workers, prog, lambda gen, best: prog.update(task, completed=gen + 1, best=f"{best:.5g}")
 
 
 @app.command(epilog="Example: wmrctl tune configs/search/tune-nndsc-obs-friction.yaml --jobs 2")
@@ -66,7 +46,6 @@ def tune(
 ):
     """Find the gains that minimise an objective over a scenario set, within constraints
     (differential evolution, one batched engine call per generation)."""
-    _check_executor(executor)
     with guarded():
         from rich.table import Table
 
@@ -124,7 +103,6 @@ def falsify(
 ):
     """Search the uncertain fields for the run that most violates a requirement; exit 1 if
     one violates it (the worst case is written as a scenario file)."""
-    _check_executor(executor)
     with guarded():
         from ..experiments.falsify import falsify_to_folder, load, verdict
 

@@ -12,6 +12,20 @@ from .app import EXIT_CONFIG, EXIT_FAILED, ResultsDir, app, console, err, guarde
 from .run import FormatOpt
 
 
+def _executor(value: str) -> str:
+    if value not in ("local", "dask"):
+        err.print(f"error: --executor must be local or dask, got {value!r}")
+        raise typer.Exit(EXIT_CONFIG)
+    return value
+
+
+Jobs = Annotated[Optional[int], typer.Option("--jobs", "-j", min=1, help="Worker processes (default: all cores).")]
+Executor = Annotated[str, typer.Option("--executor", help="local (processes) or dask.", callback=_executor,
+                                       autocompletion=lambda: ["local", "dask"])]
+Scheduler = Annotated[Optional[str], typer.Option("--scheduler", help="Dask scheduler address (default: a local cluster on loopback).")]
+NoPlots = Annotated[bool, typer.Option("--no-plots", help="Skip the figures.")]
+
+
 @app.command(epilog="Example: wmrctl sweep configs/sweeps/robustness-kc.yaml --jobs 2 --dry-run   |   "
                      "wmrctl sweep configs/example.yaml --axis controller.k1=[5,10,20]")
 def sweep(
@@ -20,11 +34,9 @@ def sweep(
         "Replace or add an axis: key=values, e.g. plant.k_scale='linspace(0.5, 3, 6)' or controller.k1=[5,10,20].")
     )] = None,
     set_: Annotated[Optional[list[str]], typer.Option("--set", "-s", help="Set a field of the base scenario: dotted.key=value (as in simulate).")] = None,
-    base_set: Annotated[Optional[list[str]], typer.Option("--base-set", hidden=True, help="Old name of --set.")] = None,
-    jobs: Annotated[Optional[int], typer.Option("--jobs", "-j", min=1, help="Worker processes (default: all cores).")] = None,
-    executor: Annotated[str, typer.Option("--executor", help="local (processes) or dask.",
-                                          autocompletion=lambda: ["local", "dask"])] = "local",
-    scheduler: Annotated[Optional[str], typer.Option("--scheduler", help="Dask scheduler address (default: a local cluster on loopback).")] = None,
+    jobs: Jobs = None,
+    executor: Executor = "local",
+    scheduler: Scheduler = None,
     dry_run: Annotated[bool, typer.Option("--dry-run", help="Print the job table and count; run and write nothing.")] = False,
     fail_on: Annotated[Optional[str], typer.Option(
         "--fail-on", metavar="OUTCOME[,OUTCOME]",
@@ -35,7 +47,7 @@ def sweep(
     save_timeseries: Annotated[bool, typer.Option("--save-timeseries", help="Also write each job's time series.")] = False,
     results_dir: ResultsDir = Path("results"),
     yes: Annotated[bool, typer.Option("--yes", "-y", help="Run even a very large sweep.")] = False,
-    no_plots: Annotated[bool, typer.Option("--no-plots", help="Skip the PNG figures.")] = False,
+    no_plots: NoPlots = False,
     format_: FormatOpt = None,
 ):
     """Run a grid, paired or random sweep over any scenario field, on every core or on Dask.
@@ -48,10 +60,7 @@ def sweep(
     with guarded():
         from ..scenario.sweep import MAX_JOBS_WITHOUT_YES, count, load
 
-        if executor not in ("local", "dask"):
-            err.print(f"error: --executor must be local or dask, got {executor!r}")
-            raise typer.Exit(EXIT_CONFIG)
-        fields = list(set_ or []) + list(base_set or [])
+        fields = list(set_ or [])
         cfg = load(config, axis, fields)
         n = count(cfg)
         if n > MAX_JOBS_WITHOUT_YES and not yes and not dry_run:

@@ -13,9 +13,21 @@ from ..outputs.saved import slug
 from ..scenario import loader
 from ..scenario.compare import CompareConfig, scenarios
 from ..scenario.compare import resolved as resolved_compare
-from ..scenario.formats import load_compare as load
+from ..scenario.formats import load_compare
+from ..scenario.loader import ConfigError
 
 __all__ = ["CompareConfig", "load", "scenarios", "run_compare", "write_compare", "compare_to_folder"]
+
+
+def load(path: Path | None, overrides: list[str] | None = None, controllers: Optional[list[str]] = None) -> CompareConfig:
+    """The compare file (or the paper's nominal case) with the command line's
+    ``controllers`` and overrides (:func:`wmrctl.scenario.formats.load_compare`); a
+    controller named twice is refused: it would run once."""
+    twice = [c for c in dict.fromkeys(controllers or []) if controllers.count(c) > 1]
+    if twice:
+        raise ConfigError(None, [f"controllers: {', '.join(twice)} given more than once; each controller runs once "
+                                 "(to compare gain sets of one controller, give them as variants in a compare file)"])
+    return load_compare(path, overrides, controllers)
 
 
 def run_compare(cfg: CompareConfig, controllers: Optional[list[str]] = None, path: Path | None = None,
