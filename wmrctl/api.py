@@ -31,14 +31,17 @@ def _shown(value) -> str:
     return text if len(text) <= 60 else text[:57] + "..."
 
 
+def _got(value) -> str:
+    return f"{type(value).__name__} {_shown(value)}"
+
+
 def _path(name: str, value, optional: bool = False) -> Path | None:
     """An argument that names a file or folder: a ``str`` or ``os.PathLike``, not empty;
     ``~`` is the user's home, as on the command line."""
     if value is None and optional:
         return None
     if isinstance(value, bytes) or not isinstance(value, (str, os.PathLike)):
-        raise TypeError(f"{name}: expected a path (str or pathlib.Path){' or None' if optional else ''}, "
-                        f"got {type(value).__name__} {_shown(value)}")
+        raise TypeError(f"{name}: expected a path (str or pathlib.Path){' or None' if optional else ''}, got {_got(value)}")
     if os.fspath(value) == "":
         raise ValueError(f"{name}: an empty path")
     return Path(value).expanduser()
@@ -55,30 +58,27 @@ def _texts(name: str, value, what: str) -> list[str]:
         hint = f"; write {[f'{k}={v}' for k, v in value.items()]!r}" if what.startswith("'") else ""
         raise TypeError(f"{name}: expected a list of {what}, got a {type(value).__name__}{hint}")
     if not isinstance(value, Iterable):
-        raise TypeError(f"{name}: expected a list of {what}, got {type(value).__name__} {_shown(value)}")
+        raise TypeError(f"{name}: expected a list of {what}, got {_got(value)}")
     items = list(value)
     for i, x in enumerate(items):
         if not isinstance(x, str):
-            raise TypeError(f"{name}[{i}]: expected a string, got {type(x).__name__} {_shown(x)}")
+            raise TypeError(f"{name}[{i}]: expected a string, got {_got(x)}")
     return items
 
 
 def _flag(name: str, value, optional: bool = False):
-    if value is None and optional:
-        return None
-    if not isinstance(value, bool):   # numpy's bool_ included by name below
-        if type(value).__name__ == "bool_":
-            return bool(value)
-        raise TypeError(f"{name}: expected True or False{' or None' if optional else ''}, got {type(value).__name__} "
-                        f"{_shown(value)}")
-    return value
+    if (value is None and optional) or isinstance(value, bool):
+        return value
+    if type(value).__name__ == "bool_":   # numpy's
+        return bool(value)
+    raise TypeError(f"{name}: expected True or False{' or None' if optional else ''}, got {_got(value)}")
 
 
 def _jobs(value) -> int:
     import numbers
 
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        raise TypeError(f"jobs: expected a whole number of worker processes, got {type(value).__name__} {_shown(value)}")
+        raise TypeError(f"jobs: expected a whole number of worker processes, got {_got(value)}")
     if value < 1:
         raise ValueError(f"jobs: expected at least 1 worker process, got {value}")
     return int(value)
@@ -101,7 +101,7 @@ def _scenario(s: ScenarioLike, overrides: Iterable[str]) -> Scenario:
     overrides = _texts("overrides", overrides, _OVERRIDES)
     if not isinstance(s, (Scenario, Mapping, str, os.PathLike)):
         raise TypeError(f"scenario: expected a Scenario, a path to a YAML file (str or pathlib.Path) or a mapping "
-                        f"of settings, got {type(s).__name__} {_shown(s)}")
+                        f"of settings, got {_got(s)}")
     if isinstance(s, Scenario):
         # validated again: the documented way to change a loaded scenario is to assign its
         # fields (sc.controller.k1 = 8), which pydantic does not check (k1 = -5 ran and diverged)
@@ -116,20 +116,9 @@ def _scenario(s: ScenarioLike, overrides: Iterable[str]) -> Scenario:
     return load_scenario(_path("scenario", s), overrides)
 
 
-def _outcome(run) -> tuple[str, float]:
-    return run.outcome, float(run.outcome_t)
-
-
 def _result(run, folder: Path | None = None) -> Result:
-    outcome, t_out = _outcome(run)
-    return Result.from_columns(run.label, run.ts, metrics=dict(run.metrics), outcome=outcome,
-                               outcome_time=t_out, scenario=run.scenario, folder=folder)
-
-
-def _row(run) -> dict:
-    outcome, t_out = _outcome(run)
-    return {"run": run.label, "controller": run.scenario.controller.type, "outcome": outcome,
-            "outcome_t": t_out, "reason": run.reason, **run.metrics}
+    return Result.from_columns(run.label, run.ts, metrics=dict(run.metrics), outcome=run.outcome,
+                               outcome_time=float(run.outcome_t), scenario=run.scenario, folder=folder)
 
 
 def simulate(scenario: ScenarioLike, overrides: Iterable[str] = (), save_to: str | Path | None = None,
@@ -180,7 +169,9 @@ def compare(controllers: Iterable[str] | None = None, config: str | Path | None 
     else:
         folder = None
         _, _, runs = C.run_compare(cfg, None, path)
-    return Results("compare", [_result(r, folder) for r in runs], [_row(r) for r in runs], folder)
+    rows = [{"run": r.label, "controller": r.scenario.controller.type, "outcome": r.outcome,
+             "outcome_t": float(r.outcome_t), "reason": r.reason, **r.metrics} for r in runs]
+    return Results("compare", [_result(r, folder) for r in runs], rows, folder)
 
 
 def sweep(config: str | Path, axes: Iterable[str] = (), overrides: Iterable[str] = (), jobs: int = 1,
@@ -188,9 +179,8 @@ def sweep(config: str | Path, axes: Iterable[str] = (), overrides: Iterable[str]
     """Run a sweep file.  ``axes`` replace or add axes (``key=values``); ``overrides`` set
     fields of the base scenario.  Without ``save_to`` nothing is written and the summary
     rows are returned; ``.summary`` is them as a DataFrame."""
-    from .engine import executor as ex
-    from .experiments.sweep import summary_header, summary_rows, sweep_to_folder
-    from .scenario.sweep import expand, load
+    from .experiments.sweep import run_jobs, summary_header, summary_rows, sweep_to_folder
+    from .scenario.sweep import load
 
     path = _path("config", config)
     axes, overrides = _texts("axes", axes, "'key=values' strings"), _texts("overrides", overrides, _OVERRIDES)
@@ -201,13 +191,9 @@ def sweep(config: str | Path, axes: Iterable[str] = (), overrides: Iterable[str]
         folder, _, _, _ = sweep_to_folder(cfg, path, Path(save_to), jobs=jobs, plots=plots,
                                           save_timeseries=save_timeseries, command=["wmrctl.sweep"])
         return open_folder(folder)
-    job_list = expand(cfg, path)
-    outcomes = [ex.Outcome() for _ in job_list]
-    tasks = ex.make_tasks([j.scenario for j in job_list], [j.job_id for j in job_list], jobs, None)
-    ex.execute(tasks, outcomes, jobs=jobs)
+    job_list, outcomes = run_jobs(cfg, path, jobs)
     header = summary_header(cfg)
-    rows = [dict(zip(header, row)) for row in summary_rows(cfg, job_list, outcomes)]
-    return Results("sweep", [], rows, None)
+    return Results("sweep", [], [dict(zip(header, row)) for row in summary_rows(cfg, job_list, outcomes)], None)
 
 
 def open_run(folder: str | Path) -> Result | Results:
@@ -222,7 +208,7 @@ def find_runs(results_dir: str | Path = "results", name: str | None = None, sinc
     A folder that cannot be read is skipped with a warning naming its file and line."""
     for arg, v in (("name", name), ("since", since), ("outcome", outcome), ("command", command)):
         if v is not None and not isinstance(v, str):
-            raise TypeError(f"{arg}: expected a string or None, got {type(v).__name__} {_shown(v)}")
+            raise TypeError(f"{arg}: expected a string or None, got {_got(v)}")
     import warnings
 
     from .outputs.catalog import NotARun, check_filters

@@ -127,23 +127,18 @@ def _run_scenarios_kind(path: Path, kind: str):
 
 
 def _run_sweep_kind(path: Path):
-    from ..engine import executor as ex
     from ..scenario.sweep import expand, load
-    from .sweep import summary_header, summary_rows
+    from .sweep import run_jobs, summary_header, summary_rows
 
     cfg = load(path)
     jobs = expand(cfg, path)
-    hashes = []
-    measured = None
+    hashes, measured = [], None
     for workers in (1, 2):
-        outcomes = [ex.Outcome() for _ in jobs]
-        tasks = ex.make_tasks([j.scenario for j in jobs], [j.job_id for j in jobs], workers, None)
-        ex.execute(tasks, outcomes, jobs=workers)
+        _, outcomes = run_jobs(cfg, path, workers, jobs)
         with tempfile.TemporaryDirectory() as tmp:
             results.write_csv(Path(tmp) / "summary.csv", summary_header(cfg), summary_rows(cfg, jobs, outcomes))
             hashes.append(_hash_dir(Path(tmp)))
-        if measured is None:
-            measured = {j.job_id: dict(o.metrics) for j, o in zip(jobs, outcomes)}
+        measured = measured or {j.job_id: dict(o.metrics) for j, o in zip(jobs, outcomes)}
     return measured, hashes
 
 

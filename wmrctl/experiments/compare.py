@@ -65,7 +65,8 @@ def write_compare(folder: Path, cfg: CompareConfig, controllers, scs, labels, ru
     rows = []
     for row, run in zip(metrics_rows(runs), runs):
         ran = resolved(run.scenario)     # 'preset' and the default k_hat bounds as the numbers that ran
-        rows.append(row[:2] + [_value_at(ran, k) for k in varied] + row[2:])
+        # a variant's field as the run had it: "null" where the section is absent
+        rows.append(row[:2] + ["null" if (v := value_at(ran, k)) is None else v for k in varied] + row[2:])
     results.write_csv(folder / "metrics.csv", METRICS_HEADER[:2] + varied + METRICS_HEADER[2:], rows)
     if timings is not None:
         timings.write_s += time.perf_counter() - t0
@@ -108,10 +109,8 @@ def _with_controllers(cfg: CompareConfig, controllers: Optional[list[str]]) -> C
     return cfg.model_copy(update={"controllers": list(dict.fromkeys(controllers))})
 
 
-def _value_at(data: dict, key: str):
-    """The value at a dotted path (a variant's field) of a run's resolved scenario, for a
-    column; ``null`` where the section is absent (a list or a section is written as JSON
-    by the CSV writer), so that every run's cell says what it ran with."""
+def value_at(data, key: str):
+    """The value at a dotted path (``disturbances.0.fc``) of plain data, or ``None``."""
     cur = data
     for part in key.split("."):
         if isinstance(cur, list) and part.lstrip("-").isdigit() and -len(cur) <= int(part) < len(cur):
@@ -119,8 +118,8 @@ def _value_at(data: dict, key: str):
         elif isinstance(cur, dict):
             cur = cur.get(part)
         else:
-            cur = None
-    return "null" if cur is None else cur
+            return None
+    return cur
 
 
 def write_figures(cfg: CompareConfig, runs, folder: Path, formats=("png",), drawer=None,

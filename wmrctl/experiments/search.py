@@ -136,21 +136,10 @@ def check_params(cfg, member: Member, path: Path | None) -> None:
 
 def current_values(member: Member, keys: list[str]) -> dict:
     """The values the member's scenario has for ``keys`` (defaults filled in)."""
+    from .compare import value_at
+
     data = Scenario.model_validate(member.data).model_dump(mode="json")
-    out = {}
-    for key in keys:
-        cur = data
-        for part in key.split("."):
-            if isinstance(cur, list) and part.isdigit() and int(part) < len(cur):
-                cur = cur[int(part)]
-            elif isinstance(cur, dict) and part in cur:
-                cur = cur[part]
-            else:
-                cur = None
-                break
-        if cur is not None:
-            out[key] = cur
-    return out
+    return {k: v for k in keys if (v := value_at(data, k)) is not None}
 
 
 def scenario_for(member: Member, values: dict) -> Scenario:

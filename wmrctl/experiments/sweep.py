@@ -38,6 +38,14 @@ def summary_rows(cfg: SweepConfig, jobs, outcomes) -> list[list]:
     return out
 
 
+def run_jobs(cfg: SweepConfig, path: Path | None, jobs: int = 1, job_list=None):
+    """Run every job of a sweep in memory, nothing written; ``(jobs, outcomes)``."""
+    job_list = job_list if job_list is not None else expand(cfg, path)
+    outcomes = [ex.Outcome() for _ in job_list]
+    ex.execute(ex.make_tasks([j.scenario for j in job_list], [j.job_id for j in job_list], jobs, None), outcomes, jobs=jobs)
+    return job_list, outcomes
+
+
 def outcome_counts(jobs, outcomes) -> dict[str, dict[str, int]]:
     """Jobs per controller and outcome, every outcome listed (zeros included), in the
     order of :data:`wmrctl.outputs.outcomes.JOB_OUTCOMES`; also ``pending`` if any job
