@@ -15,7 +15,8 @@ from typer.testing import CliRunner
 
 import wmrctl
 from wmrctl.cli import app
-from wmrctl.outputs.saved import MAX_JSON_BYTES, MAX_JSON_DEPTH, RESULTS_FORMAT, BadFile, NotARun
+from wmrctl.outputs.readers import MAX_JSON_BYTES, MAX_JSON_DEPTH, BadFile, NotARun
+from wmrctl.outputs.saved import RESULTS_FORMAT
 
 ROOT = Path(__file__).resolve().parent.parent
 DSC = str(ROOT / "configs" / "paper" / "nominal-dsc.yaml")

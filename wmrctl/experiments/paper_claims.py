@@ -121,7 +121,7 @@ def k_hat_drift(done, experiment: str = "5.1-tracking", run: str = "nndsc") -> l
     return [(a, metrics.sample_at(t, r.ts["k_hat"], a)) for a in edges]
 
 
-def _window_label(a: float, b: float, t_end: float) -> str:
+def window_label(a: float, b: float, t_end: float) -> str:
     return f"[{a:g}, {b:g}) s" if b != math.inf else f"[{a:g}, {t_end:g}] s"
 
 
@@ -139,7 +139,7 @@ def claims_csv_rows(done) -> list[list]:
         c = row["claim"]
         for a, b, value, ratio in row["cells"]:
             b_ = row["t_end"] if b == math.inf else b
-            out.append(["window", f"{c.section} {c.what} on {_window_label(a, b, row['t_end'])}", c.paper, value,
+            out.append(["window", f"{c.section} {c.what} on {window_label(a, b, row['t_end'])}", c.paper, value,
                         c.unit, ratio, verdict(ratio), c.section, c.experiment, c.run, c.metric, a, b_])
     return out
 

@@ -17,10 +17,8 @@ from pathlib import Path
 from ..outputs import folders as results
 from .compare import load as load_compare
 from .compare import run_compare, scenarios, write_compare
-from .paper_claims import (  # noqa: F401 - the claims are part of this module's interface
-    BANDS, CLAIMS, CLAIMS_CSV, ERRORS, HOW, WINDOW_S, Claim, _by_label, _window_label, band_table, claims_csv_rows,
-    claims_table, k_hat_drift, orderings, verdict, window_table, windows,
-)
+from .paper_claims import (CLAIMS, CLAIMS_CSV, band_table, claims_csv_rows, claims_table, k_hat_drift, orderings,
+                           window_label, window_table)
 
 EXPERIMENTS = ("5.1-tracking", "5.2-robustness", "5.3-friction")
 
@@ -93,7 +91,7 @@ def _window_section(done) -> list[str]:
     rows = window_table(done)
     if not rows:
         return []
-    cols = [_window_label(a, b, rows[0]["t_end"]) for a, b, _, _ in rows[0]["cells"]]
+    cols = [window_label(a, b, rows[0]["t_end"]) for a, b, _, _ in rows[0]["cells"]]
     lines = ["## Steady-state numbers by window", "",
              "Each steady-state number above is a maximum over t >= the window start to the end of the "
              "run. Over consecutive windows (largest \\|e\\| in each, and its ratio to the paper's number):", "",

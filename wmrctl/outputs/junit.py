@@ -10,8 +10,11 @@ import math
 import xml.etree.ElementTree as ET
 
 
-def _num(v) -> str:
-    return "NaN" if v is None or (isinstance(v, float) and math.isnan(v)) else repr(float(v))
+def number(v, form: str = ".10g") -> str:
+    """A compared value as text (``form`` ``"r"``: its repr, every digit); ``NaN`` for an undefined one."""
+    if v is None or (isinstance(v, float) and math.isnan(v)):
+        return "NaN"
+    return repr(float(v)) if form == "r" else format(float(v), form)
 
 
 def junit_xml(reports, seconds: dict | None = None) -> str:
@@ -33,7 +36,7 @@ def junit_xml(reports, seconds: dict | None = None) -> str:
             n += 1
             if r.verdict != "pass":
                 f += 1
-                msg = f"{r.verdict}: expected {_num(r.expected)}, measured {_num(r.measured)} (tolerance {r.tolerance})"
+                msg = f"{r.verdict}: expected {number(r.expected, 'r')}, measured {number(r.measured, 'r')} (tolerance {r.tolerance})"
                 ET.SubElement(case, "failure", message=msg, type=r.verdict).text = msg
         for what, ok, detail in rep.determinism:
             case = ET.SubElement(suite, "testcase", classname=str(rep.path), name=f"determinism: {what}")

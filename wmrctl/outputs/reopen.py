@@ -11,7 +11,8 @@ from pathlib import Path
 
 from .catalog import number
 from .result import Result, Results
-from .saved import NotARun, Saved, read_columns, read_folder, read_yaml
+from .readers import NotARun, read_columns, read_yaml
+from .saved import Saved, read_folder
 
 TEXT = {"run", "job", "controller", "status", "outcome", "reason", "label", "experiment", "member", "gains"}
 

@@ -26,16 +26,12 @@ SHOWN = (
 
 
 def _cell(x: float) -> str:
-    if x is None or (isinstance(x, float) and math.isnan(x)):
-        return "-"
-    return f"{x:.4g}"
+    return "-" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x:.4g}"
 
 
 def outcome_cell(outcome: str, t: float) -> str:
     """``ok``, or the outcome and the time of its event in red."""
-    if outcome == "ok":
-        return "ok"
-    return f"[bold red]{outcome}[/]" + ("" if t is None or math.isnan(t) else f"[red] at {t:.4g} s[/]")
+    return "ok" if outcome == "ok" else f"[bold red]{outcome}[/]" + ("" if t is None or math.isnan(t) else f"[red] at {t:.4g} s[/]")
 
 
 def print_metrics(console, runs, mark_best: bool = False) -> None:
@@ -69,8 +65,6 @@ def print_metrics(console, runs, mark_best: bool = False) -> None:
 def print_dry_run(console, cfg, config, n, estimate: dict | None = None) -> None:
     """The first jobs of a sweep, its job count (``--dry-run``) and, when given, the wall
     time estimated from a calibration run of the engine."""
-    from rich.table import Table
-
     from ..scenario.sweep import expand, keys
 
     shown = expand(cfg, config, limit=min(n, 20))
@@ -109,10 +103,6 @@ def print_outcome_counts(console, counts: dict[str, dict[str, int]]) -> None:
 def print_sweep(console, cfg, jobs_list, outcomes, tm, counts=None) -> None:
     """Outcomes per controller, best and worst jobs (that are ok) by the first plotted
     metric, the first jobs that are not ok, and where the time went."""
-    import math
-
-    from rich.table import Table
-
     metric = cfg.plot_metrics[0]
     by_ctrl: dict[str, list] = {}
     for j, o in zip(jobs_list, outcomes):
@@ -148,16 +138,11 @@ def print_sweep(console, cfg, jobs_list, outcomes, tm, counts=None) -> None:
 
 def print_check(console, err, reports, verbose: bool) -> list:
     """The drift table of ``wmrctl check``; returns the failing reports."""
-    import math
-
-    from rich.table import Table
-
     table = Table(title="wmrctl check", header_style="bold")
     for col in ("config", "run", "metric", "expected", "measured", "tolerance", "verdict"):
         table.add_column(col, justify="right" if col in ("expected", "measured") else "left", overflow="fold")
 
-    def num(v):
-        return "NaN" if v is None or (isinstance(v, float) and math.isnan(v)) else f"{v:.10g}"
+    from .junit import number as num
 
     n_rows = n_bad = 0
     for rep in reports:
