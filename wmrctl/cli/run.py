@@ -21,6 +21,7 @@ def _formats(value: Optional[str]):
 
 FormatOpt = Annotated[Optional[str], typer.Option(
     "--format", callback=_formats, help="Figure formats, comma-separated: png (150 dpi), svg, pdf. Default png.")]
+NoPlots = Annotated[bool, typer.Option("--no-plots", help="Skip the figures.")]
 
 
 @app.command(epilog="Example: wmrctl simulate configs/paper/nominal-nndsc.yaml controller.k1=8 --set simulation.duration=5")
@@ -29,7 +30,7 @@ def simulate(
     overrides: Annotated[Optional[list[str]], typer.Argument(metavar="KEY=VALUE", help="Overrides, as --set takes them (Hydra style).")] = None,
     results_dir: ResultsDir = Path("results"),
     set_: SetOpt = None,
-    no_plots: Annotated[bool, typer.Option("--no-plots", help="Skip the PNG figures.")] = False,
+    no_plots: NoPlots = False,
     as_json: JsonOpt = False,
     format_: FormatOpt = None,
 ):
@@ -104,7 +105,7 @@ def compare(
     config: Annotated[Optional[Path], typer.Option("--config", "-c", help="Compare or scenario file (default: the paper's nominal case).")] = None,
     results_dir: ResultsDir = Path("results"),
     set_: SetOpt = None,
-    no_plots: Annotated[bool, typer.Option("--no-plots", help="Skip the PNG figures.")] = False,
+    no_plots: NoPlots = False,
     as_json: JsonOpt = False,
     format_: FormatOpt = None,
 ):
@@ -115,13 +116,11 @@ def compare(
     controllers = [w for w in words if "=" not in w] or None
     with guarded(), new_drawer(0 if no_plots else 2, format_) as drawer:
         set_ = positional_overrides([w for w in words if "=" in w]) + list(set_ or [])
-        from ..experiments.compare import compare_to_folder, load
+        from ..experiments.compare import compare_to_folder, load, scenarios
         from ..outputs.tables import print_metrics
 
         cfg = load(config, set_, controllers)
-        from ..experiments.compare import scenarios as expand_compare
-
-        _advise(expand_compare(cfg, config)[0], config or Path("(paper nominal case)"))
+        _advise(scenarios(cfg, config)[0], config or Path("(paper nominal case)"))
         with quiet_status(as_json, f"comparing {', '.join(cfg.controllers)}"):
             folder, runs, tm = compare_to_folder(cfg, results_dir, None, config, sys.argv, not no_plots,
                                                  overrides=set_, formats=format_, drawer=drawer)
@@ -142,7 +141,7 @@ def reproduce(
         "(default: ./configs/paper if it holds them, else the shipped ones)."))] = None,
     results_dir: ResultsDir = Path("results"),
     set_: SetOpt = None,
-    no_plots: Annotated[bool, typer.Option("--no-plots", help="Skip the PNG figures.")] = False,
+    no_plots: NoPlots = False,
     format_: FormatOpt = None,
 ):
     """Run the paper's Section 5 experiments and write report.md with its numbers beside ours.

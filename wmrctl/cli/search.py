@@ -10,8 +10,8 @@ from typing import Annotated
 import typer
 
 from .app import EXIT_FAILED, ResultsDir, SetOpt, app, console, guarded
-from .run import FormatOpt
-from .sweep import Executor, Jobs, NoPlots, Scheduler
+from .run import FormatOpt, NoPlots
+from .sweep import Executor, Jobs, Scheduler
 
 def _start(kind: str, cfg, config: Path, jobs, executor: str, results_dir: Path):
     """What tune and falsify do before searching: check the scenario set and the searched

@@ -9,7 +9,7 @@ import typer
 
 from ..scenario.limits import EXPAND_WINDOW
 from .app import EXIT_CONFIG, EXIT_FAILED, ResultsDir, app, console, err, guarded
-from .run import FormatOpt
+from .run import FormatOpt, NoPlots
 
 
 def _executor(value: str) -> str:
@@ -23,7 +23,6 @@ Jobs = Annotated[Optional[int], typer.Option("--jobs", "-j", min=1, help="Worker
 Executor = Annotated[str, typer.Option("--executor", help="local (processes) or dask.", callback=_executor,
                                        autocompletion=lambda: ["local", "dask"])]
 Scheduler = Annotated[Optional[str], typer.Option("--scheduler", help="Dask scheduler address (default: a local cluster on loopback).")]
-NoPlots = Annotated[bool, typer.Option("--no-plots", help="Skip the figures.")]
 
 
 @app.command(epilog="Example: wmrctl sweep configs/sweeps/robustness-kc.yaml --jobs 2 --dry-run   |   "

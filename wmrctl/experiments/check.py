@@ -76,16 +76,8 @@ def has_expect(path: Path) -> bool:
     return isinstance(doc.data, dict) and "expect" in doc.data
 
 
-def _sha(path: Path) -> str:
-    return hashlib.sha256(path.read_bytes()).hexdigest()
-
-
 def _hash_dir(d: Path) -> dict[str, str]:
-    return {p.name: _sha(p) for p in sorted(d.glob("*.csv"))}
-
-
-def _metric_dict(runs) -> dict[str, dict[str, float]]:
-    return {r.label: {k: r.metrics[k] for k in metrics.METRIC_COLUMNS} for r in runs}
+    return {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in sorted(d.glob("*.csv"))}
 
 
 def _run_scenarios_kind(path: Path, kind: str):
@@ -100,8 +92,7 @@ def _run_scenarios_kind(path: Path, kind: str):
     else:
         cfg = load_compare(path)
         scs, labels = expand_compare(cfg, path)
-    hashes = []
-    first = None
+    hashes, first = [], None
     for _ in range(2):
         runs = run_scenarios(scs, labels)
         measure(runs)
@@ -111,8 +102,7 @@ def _run_scenarios_kind(path: Path, kind: str):
                 results.write_columns(Path(tmp) / f"timeseries-{r.label}.csv", r.ts)
             results.write_csv(Path(tmp) / "metrics.csv", METRICS_HEADER, metrics_rows(runs))
             hashes.append(_hash_dir(Path(tmp)))
-    same_batch = True
-    detail = "single scenario"
+    same_batch, detail = True, "single scenario"
     if len(scs) > 1:
         mismatched = []
         for sc, lab, r in zip(scs, labels, first):
@@ -123,7 +113,7 @@ def _run_scenarios_kind(path: Path, kind: str):
                     break
         same_batch = not mismatched
         detail = f"{len(scs)} runs batched = run alone" if same_batch else f"differ: {', '.join(mismatched)}"
-    return _metric_dict(first), hashes, (same_batch, detail)
+    return {r.label: {k: r.metrics[k] for k in metrics.METRIC_COLUMNS} for r in first}, hashes, (same_batch, detail)
 
 
 def _run_sweep_kind(path: Path):

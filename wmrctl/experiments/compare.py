@@ -73,7 +73,10 @@ def write_compare(folder: Path, cfg: CompareConfig, controllers, scs, labels, ru
     jobs = []
     if plots:
         t0 = time.perf_counter()
-        jobs = write_figures(cfg, runs, folder, formats, drawer, subtitle)
+        from ..outputs import figures as P
+
+        jobs = P.compare(runs, folder, cfg.name, subtitle, "velocity_error_variants" in cfg.figures)
+        P.draw(jobs, formats, drawer)
         if timings is not None:
             timings.plot_s += time.perf_counter() - t0
     return jobs
@@ -120,13 +123,3 @@ def value_at(data, key: str):
         else:
             return None
     return cur
-
-
-def write_figures(cfg: CompareConfig, runs, folder: Path, formats=("png",), drawer=None,
-                  subtitle: str = "") -> list:
-    """Draw the compare figures (:func:`wmrctl.outputs.figures.sets.compare`); return the jobs."""
-    from ..outputs import figures as P
-
-    jobs = P.compare(runs, folder, cfg.name, subtitle, "velocity_error_variants" in cfg.figures)
-    P.draw(jobs, formats, drawer)
-    return jobs
