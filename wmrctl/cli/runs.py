@@ -75,15 +75,10 @@ def runs(
 
 def _defaults_for(command: str) -> dict:
     """The shipped defaults of the format a folder's config.yaml is written in."""
-    if command == "simulate":
-        from ..scenario.schema import Scenario
+    from ..scenario.formats import MODELS
 
-        return Scenario().model_dump(mode="json")
-    if command == "compare":
-        from ..scenario.compare import CompareConfig
-
-        return CompareConfig().model_dump(mode="json")
-    return {}
+    kind = {"simulate": "scenario", "compare": "compare"}.get(command)
+    return MODELS[kind]()().model_dump(mode="json") if kind else {}
 
 
 @app.command(epilog="Example: wmrctl show 20261213-101150-example   |   wmrctl show results/<folder> --json")
