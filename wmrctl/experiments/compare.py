@@ -4,21 +4,30 @@ The file format and its expansion into scenarios live in :mod:`wmrctl.scenario.c
 """
 from __future__ import annotations
 
-import sys
 import time
-from datetime import datetime
 from pathlib import Path
 from typing import Optional
 
 from ..outputs import folders as results
-from ..outputs.catalog import run_name
-from ..outputs.reopen import slug
-from ..scenario import loader as yamlio
+from ..outputs.saved import slug
+from ..scenario import loader
 from ..scenario.compare import CompareConfig, scenarios
 from ..scenario.compare import resolved as resolved_compare
-from ..scenario.formats import load_compare as load
+from ..scenario.formats import load_compare
+from ..scenario.loader import ConfigError
 
 __all__ = ["CompareConfig", "load", "scenarios", "run_compare", "write_compare", "compare_to_folder"]
+
+
+def load(path: Path | None, overrides: list[str] | None = None, controllers: Optional[list[str]] = None) -> CompareConfig:
+    """The compare file (or the paper's nominal case) with the command line's
+    ``controllers`` and overrides (:func:`wmrctl.scenario.formats.load_compare`); a
+    controller named twice is refused: it would run once."""
+    twice = [c for c in dict.fromkeys(controllers or []) if controllers.count(c) > 1]
+    if twice:
+        raise ConfigError(None, [f"controllers: {', '.join(twice)} given more than once; each controller runs once "
+                                 "(to compare gain sets of one controller, give them as variants in a compare file)"])
+    return load_compare(path, overrides, controllers)
 
 
 def run_compare(cfg: CompareConfig, controllers: Optional[list[str]] = None, path: Path | None = None,
@@ -47,23 +56,27 @@ def write_compare(folder: Path, cfg: CompareConfig, controllers, scs, labels, ru
 
     t0 = time.perf_counter()
     cfg = _with_controllers(cfg, controllers)
-    results.write_text(folder / "config.yaml", yamlio.dump(resolved_compare(cfg)))
+    results.write_text(folder / "config.yaml", loader.dump(resolved_compare(cfg)))
     for lab, s in zip(labels, scs):
-        results.write_text(folder / f"scenario-{_slug(lab)}.yaml", yamlio.dump(resolved(s)))
+        results.write_text(folder / f"scenario-{slug(lab)}.yaml", loader.dump(resolved(s)))
     for r in runs:
-        results.write_columns(folder / f"timeseries-{_slug(r.label)}.csv", r.ts)
+        results.write_columns(folder / f"timeseries-{slug(r.label)}.csv", r.ts)
     varied = list(dict.fromkeys(k for v in cfg.variants for k in v.set))
     rows = []
     for row, run in zip(metrics_rows(runs), runs):
         ran = resolved(run.scenario)     # 'preset' and the default k_hat bounds as the numbers that ran
-        rows.append(row[:2] + [_value_at(ran, k) for k in varied] + row[2:])
+        # a variant's field as the run had it: "null" where the section is absent
+        rows.append(row[:2] + ["null" if (v := value_at(ran, k)) is None else v for k in varied] + row[2:])
     results.write_csv(folder / "metrics.csv", METRICS_HEADER[:2] + varied + METRICS_HEADER[2:], rows)
     if timings is not None:
         timings.write_s += time.perf_counter() - t0
     jobs = []
     if plots:
         t0 = time.perf_counter()
-        jobs = write_figures(cfg, runs, folder, formats, drawer, subtitle)
+        from ..outputs import figures as P
+
+        jobs = P.compare(runs, folder, cfg.name, subtitle, "velocity_error_variants" in cfg.figures)
+        P.draw(jobs, formats, drawer)
         if timings is not None:
             timings.plot_s += time.perf_counter() - t0
     return jobs
@@ -73,32 +86,23 @@ def compare_to_folder(cfg: CompareConfig, results_dir: Path, controllers: Option
                       path: Path | None = None, command: list[str] | None = None, plots: bool = True,
                       overrides: list[str] | None = None, formats=("png",), drawer=None):
     """Run a compare and write its complete folder; return ``(folder, runs, timings)``."""
-    from .simulate import Timings, manifest_extra
+    from .simulate import results_folder
 
-    started = datetime.now()
-    t_start = time.perf_counter()
-    tm = Timings()
     cfg = _with_controllers(cfg, controllers)
-    scs, labels = scenarios(cfg, path)  # config errors before any folder exists
+    scenarios(cfg, path)  # config errors before any folder exists
     resolved_compare(cfg, path)
-    overrides = list(overrides or [])
-    with results.staging(Path(results_dir), run_name(cfg.name, overrides), started) as (tmp, holder):
-        scs, labels, runs = run_compare(cfg, controllers, path, tm)
+    with results_folder(results_dir, "compare", cfg.name, overrides or [], command) as w:
+        scs, labels, runs = run_compare(cfg, controllers, path, w.timings)
         from ..outputs.figures.sets import overrides_text
 
-        figs = write_compare(tmp, cfg, controllers, scs, labels, runs, plots, tm, formats, drawer,
-                             overrides_text(command or sys.argv))
+        figs = write_compare(w.tmp, cfg, controllers, scs, labels, runs, plots, w.timings, formats, drawer,
+                             overrides_text(w.command))
         if figs:
             from ..outputs.html_report import write_html
 
-            write_html(tmp, f"wmrctl compare: {cfg.name}", figs, command=command or sys.argv,
-                       intro=cfg.description or "")
-        tm.total_s = time.perf_counter() - t_start
-        seeds = {lab: sc.sensors.noise.seed for lab, sc in zip(labels, scs)}  # the noise seed of every run
-        results.write_json(tmp / "manifest.json", results.manifest(command or sys.argv, started, tm.as_dict(),
-                                                                     extra={**manifest_extra("compare", cfg.name, overrides),
-                                                                            "noise_seed": seeds}))
-    return holder["path"], runs, tm
+            write_html(w.tmp, f"wmrctl compare: {cfg.name}", figs, command=w.command, intro=cfg.description or "")
+        w.extra["noise_seed"] = {lab: sc.sensors.noise.seed for lab, sc in zip(labels, scs)}  # of every run
+    return w.path, runs, w.timings
 
 
 def _with_controllers(cfg: CompareConfig, controllers: Optional[list[str]]) -> CompareConfig:
@@ -108,10 +112,8 @@ def _with_controllers(cfg: CompareConfig, controllers: Optional[list[str]]) -> C
     return cfg.model_copy(update={"controllers": list(dict.fromkeys(controllers))})
 
 
-def _value_at(data: dict, key: str):
-    """The value at a dotted path (a variant's field) of a run's resolved scenario, for a
-    column; ``null`` where the section is absent (a list or a section is written as JSON
-    by the CSV writer), so that every run's cell says what it ran with."""
+def value_at(data, key: str):
+    """The value at a dotted path (``disturbances.0.fc``) of plain data, or ``None``."""
     cur = data
     for part in key.split("."):
         if isinstance(cur, list) and part.lstrip("-").isdigit() and -len(cur) <= int(part) < len(cur):
@@ -119,19 +121,5 @@ def _value_at(data: dict, key: str):
         elif isinstance(cur, dict):
             cur = cur.get(part)
         else:
-            cur = None
-    return "null" if cur is None else cur
-
-
-def _slug(label: str) -> str:
-    return slug(label)
-
-
-def write_figures(cfg: CompareConfig, runs, folder: Path, formats=("png",), drawer=None,
-                  subtitle: str = "") -> list:
-    """Draw the compare figures (:func:`wmrctl.outputs.figures.sets.compare`); return the jobs."""
-    from ..outputs import figures as P
-
-    jobs = P.compare(runs, folder, cfg.name, subtitle, "velocity_error_variants" in cfg.figures)
-    P.draw(jobs, formats, drawer)
-    return jobs
+            return None
+    return cur
