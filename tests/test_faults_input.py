@@ -521,7 +521,7 @@ def test_extreme_values_end_as_an_error_or_an_honest_run():
 
     from wmrctl.engine.runner import run_scenarios
     from wmrctl.experiments.simulate import measure
-    from wmrctl.scenario import loader as yamlio
+    from wmrctl.scenario import loader, overrides
     from wmrctl.scenario.schema import Scenario
 
     valid, refused = [], 0
@@ -531,10 +531,10 @@ def test_extreme_values_end_as_an_error_or_an_honest_run():
         data = {"name": f"x{i}", "controller": {"type": "nndsc-obs"}, "disturbances": [{"type": "friction"}],
                 "references": {"v": {"type": "constant", "value": 1.0}, "phi": {"type": "sine"}},
                 "simulation": {"duration": 0.2, "divergence_limit": limit}, "metrics": {"steady_state_start": 0.1}}
-        yamlio.set_path(data, key, v)
+        overrides.set_path(data, key, v)
         try:
-            valid.append(yamlio.validate(yamlio.Document(None, data, {}), Scenario))
-        except yamlio.ConfigError as exc:
+            valid.append(loader.validate(loader.Document(None, data, {}), Scenario))
+        except loader.ConfigError as exc:
             refused += 1
             assert key.split(".")[-1] in exc.lines[0], (key, v, exc.lines)
     assert refused and valid

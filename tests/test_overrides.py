@@ -15,7 +15,7 @@ import pytest
 import yaml
 
 from wmrctl.cli import app
-from wmrctl.scenario import bases, loader
+from wmrctl.scenario import base_scenario, loader, messages, overrides
 from wmrctl.scenario.search import TuneConfig
 
 CFG = "error: invalid configuration"
@@ -188,11 +188,11 @@ def test_a_type_axis_keeps_what_reaches_every_type(runner, tmp_path):
 
 def test_a_key_into_a_mapping_of_dotted_names_is_one_entry():
     data = {"params": {"controller.k1": {"low": 1, "high": 2}}, "scenarios": [{"label": "a", "set": {}}]}
-    assert loader.key_loc("params.controller.k1.low", TuneConfig, data) == ("params", "controller.k1", "low")
-    assert loader.key_loc("params.plant.M", TuneConfig, data) == ("params", "plant.M")  # a new entry: the rest of the key
-    assert loader.key_loc("scenarios.0.set.sensors.noise.seed", TuneConfig, data) == ("scenarios", 0, "set", "sensors.noise.seed")
-    assert loader.key_loc("base.sensors.noise.seed", TuneConfig, data) == ("base", "sensors", "noise", "seed")
-    loader.set_dotted(data, "scenarios.0.set.sensors.noise.seed=4", TuneConfig)
+    assert overrides.key_loc("params.controller.k1.low", TuneConfig, data) == ("params", "controller.k1", "low")
+    assert overrides.key_loc("params.plant.M", TuneConfig, data) == ("params", "plant.M")  # a new entry: the rest of the key
+    assert overrides.key_loc("scenarios.0.set.sensors.noise.seed", TuneConfig, data) == ("scenarios", 0, "set", "sensors.noise.seed")
+    assert overrides.key_loc("base.sensors.noise.seed", TuneConfig, data) == ("base", "sensors", "noise", "seed")
+    overrides.set_dotted(data, "scenarios.0.set.sensors.noise.seed=4", TuneConfig)
     assert data["scenarios"][0]["set"] == {"sensors.noise.seed": 4}
 
 
@@ -200,10 +200,10 @@ def test_a_document_built_on_another_keeps_the_options_of_its_source():
     """A member's data (``base`` of the search file, at the top) keep the option that set
     ``base.foo`` in the file; a path that the member maps itself wins."""
     src = loader.Document(Path("t.yaml"), {}, {("base",): 3}, {}, {("base", "foo"): ("--set base.foo",), ("base", "k"): ("--set base.k",)})
-    doc = bases.in_file(src, {"foo": 1, "k": 2}, {(): ("base",), ("k",): ("scenarios", 0, "set", "k")})
+    doc = base_scenario.in_file(src, {"foo": 1, "k": 2}, {(): ("base",), ("k",): ("scenarios", 0, "set", "k")})
     assert doc.source(("foo",)) == (("--set base.foo",), 1)
     assert doc.source(("k",)) == (("scenarios", 0, "set", "k"), 1)
-    assert loader.messages.shown(doc, ("foo",)) == "--set base.foo"
+    assert messages.shown(doc, ("foo",)) == "--set base.foo"
     assert doc.line_of(("other",)) == 3  # the rest: where the base was written
 
 

@@ -6,7 +6,8 @@ import pytest
 import yaml
 
 from wmrctl.cli import app
-from wmrctl.scenario.sweep import SweepConfig, count, expand, parse_values, value_rows
+from wmrctl.scenario.axes import parse_values
+from wmrctl.scenario.sweep import SweepConfig, count, expand, value_rows
 
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -7,40 +7,40 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from wmrctl.experiments.compare import CompareConfig
-from wmrctl.scenario import loader as yamlio
+from wmrctl.scenario import loader, overrides
 from wmrctl.scenario.controllers import CONTROLLER_MODELS
 from wmrctl.scenario.schema import Scenario
 from wmrctl.scenario.sweep import SweepConfig
 
 
 def _load_text(text, model=Scenario):
-    return yamlio.validate(yamlio.parse(text), model)
+    return loader.validate(loader.parse(text), model)
 
 
 def test_lines_and_columns_of_invalid_yaml():
-    with pytest.raises(yamlio.ConfigError) as e:
-        yamlio.parse("a: 1\nb: [1, 2\nc: 3\n")
+    with pytest.raises(loader.ConfigError) as e:
+        loader.parse("a: 1\nb: [1, 2\nc: 3\n")
     assert "invalid YAML" in e.value.lines[0] and ":3:" in e.value.lines[0]
 
 
 def test_nested_field_path_and_line():
     text = "name: x\ndisturbances:\n  - type: friction\n  - type: step\n    amplitude: abc\n"
-    with pytest.raises(yamlio.ConfigError) as e:
+    with pytest.raises(loader.ConfigError) as e:
         _load_text(text)
     assert e.value.lines == ["<input>:5: disturbances[1].amplitude: Input should be a valid number (got 'abc')"]
 
 
 def test_safe_loader_refuses_python_tags():
-    with pytest.raises(yamlio.ConfigError, match="tag refused"):
-        yamlio.parse("x: !!python/object/apply:os.system ['true']\n")
+    with pytest.raises(loader.ConfigError, match="tag refused"):
+        loader.parse("x: !!python/object/apply:os.system ['true']\n")
 
 
 def test_set_dotted_reads_values_as_yaml_not_code():
     data = {}
-    yamlio.set_dotted(data, "controller.k1=__import__('os')")
+    overrides.set_dotted(data, "controller.k1=__import__('os')")
     assert data == {"controller": {"k1": "__import__('os')"}}
-    with pytest.raises(yamlio.ConfigError):
-        yamlio.set_dotted(data, "controller.k1=.inf")
+    with pytest.raises(loader.ConfigError):
+        overrides.set_dotted(data, "controller.k1=.inf")
 
 
 scalars = st.one_of(st.none(), st.booleans(), st.integers(), st.floats(allow_nan=True, allow_infinity=True),
@@ -60,7 +60,7 @@ def test_arbitrary_documents_never_crash_the_loader(doc):
     for model in (Scenario, CompareConfig, SweepConfig):
         try:
             _load_text(text, model)
-        except yamlio.ConfigError as exc:
+        except loader.ConfigError as exc:
             assert exc.lines and all(isinstance(x, str) and x for x in exc.lines)
 
 
@@ -68,10 +68,10 @@ def test_arbitrary_documents_never_crash_the_loader(doc):
 @given(field=st.sampled_from(FIELDS), value=documents)
 def test_arbitrary_field_values_never_crash_the_loader(field, value):
     data = {}
-    yamlio.set_path(data, field, value)
+    overrides.set_path(data, field, value)
     try:
         sc = _load_text(yaml.safe_dump(data))
-    except yamlio.ConfigError as exc:
+    except loader.ConfigError as exc:
         assert exc.lines
     else:
         assert sc.simulation.dt > 0 and math.isfinite(sc.simulation.dt)
@@ -81,8 +81,8 @@ def test_arbitrary_field_values_never_crash_the_loader(field, value):
 @given(text=st.text(max_size=200))
 def test_arbitrary_text_never_crashes_the_parser(text):
     try:
-        yamlio.parse(text)
-    except yamlio.ConfigError as exc:
+        loader.parse(text)
+    except loader.ConfigError as exc:
         assert exc.lines
 
 
@@ -92,30 +92,30 @@ def test_arbitrary_text_never_crashes_the_parser(text):
 ])
 def test_numbers_in_exponent_form_are_numbers(text, value):
     """PyYAML (YAML 1.1) takes 1e-3 for a string; the loader reads it as YAML 1.2 does."""
-    got = yamlio.parse(f"x: {text}\n").data["x"]
+    got = loader.parse(f"x: {text}\n").data["x"]
     assert got == value and type(got) is type(value)
 
 
 @pytest.mark.parametrize("text", ["'1e-3'", '"20"', "e5", "1e", "1.2.3e4", "0x1p3"])
 def test_quoted_or_malformed_numbers_stay_strings(text):
-    assert isinstance(yamlio.parse(f"x: {text}\n").data["x"], str)
+    assert isinstance(loader.parse(f"x: {text}\n").data["x"], str)
 
 
 def test_a_merge_key_is_not_a_duplicate():
-    doc = yamlio.parse("base: &b {k1: 4, k2: 4}\ncontroller:\n  <<: *b\n  k1: 5\n")
+    doc = loader.parse("base: &b {k1: 4, k2: 4}\ncontroller:\n  <<: *b\n  k1: 5\n")
     assert doc.data["controller"] == {"k1": 5, "k2": 4}
 
 
 def test_shared_aliases_within_the_limit_are_read():
     """An anchor used many times is fine while the expanded document stays within the limit."""
-    doc = yamlio.parse("a: &a [1, 2, 3]\nb: [*a, *a, *a, *a]\n")
+    doc = loader.parse("a: &a [1, 2, 3]\nb: [*a, *a, *a, *a]\n")
     assert doc.data["b"] == [[1, 2, 3]] * 4
 
 
 @pytest.mark.parametrize("dt", ["5.0e-324", "1.0e-310", "1.0e-12"])
 def test_a_step_count_beyond_any_float_or_the_cap_is_a_config_error(dt):
     """20 s / 5e-324 is inf steps (it crashed the step-count check with OverflowError)."""
-    with pytest.raises(yamlio.ConfigError) as e:
+    with pytest.raises(loader.ConfigError) as e:
         _load_text(f"name: x\nsimulation: {{dt: {dt}}}\n")
     assert any("steps is more than 5e7" in line for line in e.value.lines)
 
@@ -124,7 +124,7 @@ def test_a_step_count_beyond_any_float_or_the_cap_is_a_config_error(dt):
 
 
 def _errors(text, model=Scenario):
-    with pytest.raises(yamlio.ConfigError) as e:
+    with pytest.raises(loader.ConfigError) as e:
         _load_text(text, model)
     return e.value.lines
 
@@ -180,8 +180,8 @@ def test_unknown_keys_are_never_suggested_as_themselves():
                 continue  # the top level holds sections
             data: dict = {}
             for path, tag in tags:
-                yamlio.set_path(data, ".".join(path), tag)
-            yamlio.set_path(data, ".".join(loc + (name,)), 1)
+                overrides.set_path(data, ".".join(path), tag)
+            overrides.set_path(data, ".".join(loc + (name,)), 1)
             lines = _errors_once(yaml.safe_dump(data))
             mine = [ln for ln in lines if f" {'.'.join(loc)}.{name}:" in ln]
             assert mine, (loc, name, lines)
@@ -244,8 +244,8 @@ def test_a_field_of_another_section_is_named_where_it_lives():
                 continue
             data: dict = {}
             for path, tag in tags:
-                yamlio.set_path(data, ".".join(path), tag)
-            yamlio.set_path(data, ".".join(loc + (name,)), 1)
+                overrides.set_path(data, ".".join(path), tag)
+            overrides.set_path(data, ".".join(loc + (name,)), 1)
             mine = [ln for ln in _errors_once(yaml.safe_dump(data)) if f" {'.'.join(loc + (name,))}:" in ln]
             assert mine, (loc, name)
             said = mine[0].partition(": ")[2]
@@ -268,16 +268,16 @@ def test_a_field_of_another_section_is_named_where_it_lives():
     ({"plant": {"M": 3}}, "plant.M.x", "k: plant.M is a value, not a section"),
 ])
 def test_set_path_says_how_many_entries_a_list_has(data, key, message):
-    with pytest.raises(yamlio.ConfigError) as e:
-        yamlio.set_path(data, key, 1, origin="k")
+    with pytest.raises(loader.ConfigError) as e:
+        overrides.set_path(data, key, 1, origin="k")
     assert message in e.value.lines[0], e.value.lines
 
 
 def test_set_path_sets_list_items_and_makes_missing_sections():
     data = {"disturbances": [{"type": "friction"}, {"type": "step"}]}
-    yamlio.set_path(data, "disturbances.1.amplitude", 2.0)
-    yamlio.set_path(data, "disturbances.-1.start", 1.0)  # Python's counting from the end, as before
-    yamlio.set_path(data, "plant.motor.km", 0.5)
+    overrides.set_path(data, "disturbances.1.amplitude", 2.0)
+    overrides.set_path(data, "disturbances.-1.start", 1.0)  # Python's counting from the end, as before
+    overrides.set_path(data, "plant.motor.km", 0.5)
     assert data == {"disturbances": [{"type": "friction"}, {"type": "step", "amplitude": 2.0, "start": 1.0}],
                     "plant": {"motor": {"km": 0.5}}}
 
@@ -292,7 +292,7 @@ def test_values_through_aliases_are_at_the_line_of_their_use():
             "items:\n"                              # 7
             "  - *l\n"                              # 8
             "  - 3\n")                              # 9
-    doc = yamlio.parse(text)
+    doc = loader.parse(text)
     assert doc.lines[("c1",)] == 3 and doc.lines[("c1", "k1")] == 3 and doc.lines[("c1", "rbf", "nodes")] == 3
     assert doc.notes[("c1",)] == "through the alias *a, anchor &a at line 1"
     assert doc.lines[("c2", "k1")] == 6 and ("c2", "k1") not in doc.notes  # the explicit key wins over the merged one
@@ -302,10 +302,10 @@ def test_values_through_aliases_are_at_the_line_of_their_use():
 
 
 def test_keys_that_are_not_text_have_their_lines():
-    doc = yamlio.parse("name: a\n1: x\n1.5: z\nnull: w\nc: {2: v}\n")
+    doc = loader.parse("name: a\n1: x\n1.5: z\nnull: w\nc: {2: v}\n")
     assert doc.lines == {("name",): 1, (1,): 2, (1.5,): 3, (None,): 4, ("c",): 5, ("c", 2): 5}
     assert set(doc.data) == {"name", 1, 1.5, None, "c"}
-    doc = yamlio.parse("name: a\ntrue: y\n")  # True == 1 as a key of Python: a document of its own
+    doc = loader.parse("name: a\ntrue: y\n")  # True == 1 as a key of Python: a document of its own
     assert doc.lines == {("name",): 1, (True,): 2} and list(doc.data)[1] is True
 
 
@@ -331,8 +331,8 @@ def test_a_symbolic_link_loop_is_not_a_missing_file(tmp_path, kind):
         p = tmp_path / "d" / "a.yaml"
         expected = "a symbolic link loop in its path"
     assert guards.missing(p) == expected
-    with pytest.raises(yamlio.ConfigError) as e:
-        yamlio.read(p)
+    with pytest.raises(loader.ConfigError) as e:
+        loader.read(p)
     assert e.value.lines == [f"{p}: {expected}"]
 
 
@@ -372,8 +372,8 @@ def test_a_bad_value_of_a_union_field_is_one_line(loc, tags):
     """A value that no member takes (a mapping): one line, at the field, no member labels."""
     data: dict = {}
     for path, tag in tags:
-        yamlio.set_path(data, ".".join(path), tag)
-    yamlio.set_path(data, ".".join(loc), {"x": 1})
+        overrides.set_path(data, ".".join(path), tag)
+    overrides.set_path(data, ".".join(loc), {"x": 1})
     mine = [ln for ln in _errors(yaml.safe_dump(data)) if ".".join(loc) in ln]
     assert len(mine) == 1, mine
     assert mine[0].partition(f" {'.'.join(loc)}: ")[2].startswith("'preset'") or " or " in mine[0], mine
@@ -402,12 +402,12 @@ def test_a_number_yaml_1_1_and_1_2_read_differently_is_refused_saying_why(runner
 
 @pytest.mark.parametrize("text, value", [("0", 0), ("-0", 0), ("10", 10), ("0x10", 16), ("0.5", 0.5), ("00.5", 0.5)])
 def test_numbers_both_yamls_agree_on_are_still_numbers(text, value):
-    got = yamlio.parse(f"x: {text}\n").data["x"]
+    got = loader.parse(f"x: {text}\n").data["x"]
     assert got == value and type(got) is type(value)
 
 
 def test_a_leading_zero_is_kept_as_text_where_text_is_meant():
-    assert yamlio.parse("name: 007\n").data["name"] == "007"       # was the integer 7, refused as a name
+    assert loader.parse("name: 007\n").data["name"] == "007"       # was the integer 7, refused as a name
 
 
 @pytest.mark.parametrize("line, message", [
@@ -424,7 +424,7 @@ def test_a_value_yaml_types_otherwise_than_meant_says_what_it_was_read_as(line, 
     or ``no``, an octal ``0o17`` (was: ``Input should be a valid string (got
     datetime.date(2026, 12, 13))``, ``(got False)``, ``Input should be a valid number (got
     '0o17')``).  Reliability row 197."""
-    with pytest.raises(yamlio.ConfigError) as info:
+    with pytest.raises(loader.ConfigError) as info:
         _load_text(line + "\n")
     assert any(m.endswith(message) or message in m for m in info.value.lines), info.value.lines
 

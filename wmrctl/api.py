@@ -108,10 +108,11 @@ def _scenario(s: ScenarioLike, overrides: Iterable[str]) -> Scenario:
         s = s.model_dump(mode="json", warnings=False)
     if isinstance(s, Mapping):
         from .scenario import loader
+        from .scenario.overrides import set_dotted
 
         data = dict(s)
         for a in overrides:
-            loader.set_dotted(data, a)
+            set_dotted(data, a)
         return loader.validate(loader.Document(None, data, {}), Scenario)
     return load_scenario(_path("scenario", s), overrides)
 

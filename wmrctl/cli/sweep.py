@@ -7,7 +7,7 @@ from typing import Annotated, Optional
 
 import typer
 
-from ..scenario.limits import EXPAND_WINDOW
+from ..scenario.limits import EXPAND_WINDOW, MAX_JOBS_WITHOUT_YES
 from .app import EXIT_CONFIG, EXIT_FAILED, ResultsDir, app, console, err, guarded
 from .run import FormatOpt
 
@@ -46,7 +46,7 @@ def sweep(
     import os
 
     with guarded():
-        from ..scenario.sweep import MAX_JOBS_WITHOUT_YES, count, load
+        from ..scenario.sweep import count, load
 
         if executor not in ("local", "dask"):
             err.print(f"error: --executor must be local or dask, got {executor!r}")

@@ -26,7 +26,7 @@ import numpy as np
 from ..outputs import folders as results
 from ..outputs import metrics
 from ..outputs.atomic import atomic_write_text
-from ..scenario import loader as yamlio
+from ..scenario import loader
 from ..scenario.formats import MODELS, detect
 
 
@@ -70,8 +70,8 @@ def find_configs(paths: list[Path]) -> list[Path]:
 
 def has_expect(path: Path) -> bool:
     try:
-        doc = yamlio.read(path)
-    except yamlio.ConfigError:
+        doc = loader.read(path)
+    except loader.ConfigError:
         return True  # let check report the error
     return isinstance(doc.data, dict) and "expect" in doc.data
 
@@ -95,7 +95,7 @@ def _run_scenarios_kind(path: Path, kind: str):
     from .simulate import METRICS_HEADER, measure, metrics_rows, run_scenarios
 
     if kind == "scenario":
-        sc = yamlio.load(path, MODELS["scenario"]())
+        sc = loader.load(path, MODELS["scenario"]())
         scs, labels = [sc], [sc.name]
     else:
         cfg = load_compare(path)
@@ -159,10 +159,10 @@ def check_one(path: Path) -> ConfigReport:
     """Run every check on one config file."""
     rep = ConfigReport(path=path, kind="?")
     try:
-        doc = yamlio.read(path)
+        doc = loader.read(path)
         rep.kind = kind = detect(doc.data)
         model = MODELS[kind]()
-        cfg = yamlio.validate(doc, model)
+        cfg = loader.validate(doc, model)
         if kind == "sweep":
             measured, hashes = _run_sweep_kind(path)
             rep.determinism.append(("summary.csv with 1 and 2 workers", hashes[0] == hashes[1],
@@ -173,7 +173,7 @@ def check_one(path: Path) -> ConfigReport:
             rep.determinism.append((f"{len(hashes[0])} CSV files, two runs", not diff,
                                     "identical sha256" if not diff else f"differ: {', '.join(diff)}"))
             rep.determinism.append(("batched = single", same, detail))
-    except yamlio.ConfigError as exc:
+    except loader.ConfigError as exc:
         rep.error = "; ".join(exc.lines)
         return rep
     rep.measured = measured
@@ -239,7 +239,7 @@ def update_file(path: Path, measured: dict[str, dict[str, float]], runs: list[st
     import yaml
 
     text = path.read_text(encoding="utf-8")
-    doc = yamlio.parse(text, path)
+    doc = loader.parse(text, path)
     text_lines = text.splitlines(keepends=True)
     old = doc.data.get("expect") or {}
     old_vals = old.get("values") or {}
@@ -274,7 +274,7 @@ def update_file(path: Path, measured: dict[str, dict[str, float]], runs: list[st
     block_text = yaml.safe_dump(block, sort_keys=False, default_flow_style=False)
     if kept_text:  # put back the old text of every value that stayed within tolerance
         blines = block_text.splitlines(keepends=True)
-        where = yamlio.parse(block_text).lines
+        where = loader.parse(block_text).lines
         for (run, k), src in kept_text.items():
             i = where[("expect", "values", run, k)] - 1
             head = blines[i][: blines[i].index(f"{k}:") + len(k) + 1]

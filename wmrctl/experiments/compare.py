@@ -13,7 +13,7 @@ from typing import Optional
 from ..outputs import folders as results
 from ..outputs.catalog import run_name
 from ..outputs.reopen import slug
-from ..scenario import loader as yamlio
+from ..scenario import loader
 from ..scenario.compare import CompareConfig, scenarios
 from ..scenario.compare import resolved as resolved_compare
 from ..scenario.formats import load_compare as load
@@ -47,9 +47,9 @@ def write_compare(folder: Path, cfg: CompareConfig, controllers, scs, labels, ru
 
     t0 = time.perf_counter()
     cfg = _with_controllers(cfg, controllers)
-    results.write_text(folder / "config.yaml", yamlio.dump(resolved_compare(cfg)))
+    results.write_text(folder / "config.yaml", loader.dump(resolved_compare(cfg)))
     for lab, s in zip(labels, scs):
-        results.write_text(folder / f"scenario-{_slug(lab)}.yaml", yamlio.dump(resolved(s)))
+        results.write_text(folder / f"scenario-{_slug(lab)}.yaml", loader.dump(resolved(s)))
     for r in runs:
         results.write_columns(folder / f"timeseries-{_slug(r.label)}.csv", r.ts)
     varied = list(dict.fromkeys(k for v in cfg.variants for k in v.set))

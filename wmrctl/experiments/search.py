@@ -21,9 +21,9 @@ from pydantic import ValidationError
 
 from ..engine.evaluate import Evaluator
 from ..outputs.objectives import PENALTY
-from ..scenario import loader
+from ..scenario import loader, messages
 from ..scenario.schema import Scenario
-from ..scenario.bases import member_document, options
+from ..scenario.base_scenario import member_document, options
 from ..scenario.search import Bound, base_doc
 from ..scenario.sweep import apply
 
@@ -76,13 +76,13 @@ def members(cfg, path: Path | None) -> list[Member]:
         try:
             Scenario.model_validate(base)
         except ValidationError as exc:
-            lines = loader.validation_lines(exc, bdoc, Scenario)
+            lines = messages.validation_lines(exc, bdoc, Scenario)
             raise loader.ConfigError(bdoc.path, [f"base: {ln}" for ln in lines]) from None
     out = []
     for i, m in enumerate(cfg.scenarios or [None]):
         label = m.label if m is not None else "base"
         src = cfg._source if cfg._source is not None else loader.Document(path, {})
-        origins = {k: f"{loader.messages.where(path, src.line_of(('scenarios', i, 'set', k)))}: scenarios[{i}].set.{k}"
+        origins = {k: f"{messages.where(path, src.line_of(('scenarios', i, 'set', k)))}: scenarios[{i}].set.{k}"
                    for k in (m.set if m is not None else ())}
         data = apply(base, dict(m.set), origins) if m is not None else dict(base)
         data["name"] = re.sub(r"[^A-Za-z0-9._-]+", "_", f"{cfg.name}-{label}")[:80]
@@ -90,7 +90,7 @@ def members(cfg, path: Path | None) -> list[Member]:
             Scenario.model_validate(data)
         except ValidationError as exc:  # reported as a config error
             doc = member_document(cfg, path, base, data, i if m is not None else None, opts)
-            raise loader.ConfigError(path, [f"scenarios[{label}]: {ln}" for ln in loader.validation_lines(exc, doc, Scenario)]) from None
+            raise loader.ConfigError(path, [f"scenarios[{label}]: {ln}" for ln in messages.validation_lines(exc, doc, Scenario)]) from None
         out.append(Member(label, data))
     check_params(cfg, out[0], path)
     return out
@@ -108,7 +108,7 @@ def check_params(cfg, member: Member, path: Path | None) -> None:
     def at(key: str, msg: str) -> str:  # file:line: params.KEY (a --set params.KEY: the option)
         if cfg._source is None:
             return f"{path}: params.{key}: {msg}" if path else f"params.{key}: {msg}"
-        return loader.messages.line(cfg._source, ("params", key), msg)
+        return messages.line(cfg._source, ("params", key), msg)
 
     for key, b in cfg.params.items():
         if key not in current:

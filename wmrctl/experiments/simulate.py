@@ -14,7 +14,7 @@ from ..engine.runner import TS_COLUMNS, Run, Timings, run_scenarios
 from ..outputs import folders as results
 from ..outputs import metrics, outcomes
 from ..outputs.catalog import run_name
-from ..scenario import loader as yamlio
+from ..scenario import loader
 from ..scenario.metric_names import OUTCOME_COLUMNS
 from ..scenario.schema import Scenario
 
@@ -89,7 +89,7 @@ def simulate_to_folder(scenario: Scenario, results_dir: Path, command: list[str]
             ticket = d.submit(P.standard([run], tmp, scenario.name, P.overrides_text(command or sys.argv)), formats)
             tm.plot_s += time.perf_counter() - t0
         t0 = time.perf_counter()
-        results.write_text(tmp / "config.yaml", yamlio.dump(resolved(scenario)))
+        results.write_text(tmp / "config.yaml", loader.dump(resolved(scenario)))
         write_timeseries(tmp / "timeseries.csv", run)
         results.write_csv(tmp / "metrics.csv", METRICS_HEADER, metrics_rows([run]))
         tm.write_s += time.perf_counter() - t0

@@ -21,10 +21,11 @@ from ..outputs import metrics
 from ..outputs import outcomes as oc
 from ..outputs.reopen import slug
 from ..outputs.catalog import run_name
-from ..scenario import loader as yamlio
+from ..scenario import loader
 from ..scenario.limits import EXPAND_WINDOW
 from ..scenario.metric_names import OUTCOME_COLUMNS
-from ..scenario.sweep import SweepConfig, base_data, expand, keys
+from ..scenario.base_scenario import base_data
+from ..scenario.sweep import SweepConfig, expand, keys
 from .simulate import manifest_extra
 
 
@@ -165,7 +166,7 @@ def sweep_to_folder(cfg: SweepConfig, path: Path | None, results_dir: Path, jobs
         t_pack = totals["pack_s"]
         t_run = time.perf_counter() - t0 - t_pack
         t0 = time.perf_counter()
-        results.write_text(tmp / "config.yaml", yamlio.dump(resolved(cfg, path)))
+        results.write_text(tmp / "config.yaml", loader.dump(resolved(cfg, path)))
         results.write_csv(tmp / "summary.csv", summary_header(cfg), summary_rows(cfg, job_list, outcomes))
         t_write = time.perf_counter() - t0
         t_plot = 0.0

@@ -25,9 +25,10 @@ from typing import Any, ClassVar, Optional
 
 from pydantic import BaseModel, Field, PrivateAttr, ValidationError, model_validator
 
-from . import loader as yamlio
+from . import loader, messages
 from . import misplaced
 from .schema import CONTROLLER_MODELS, CONTROLLER_TYPES, NAME_RE, Expect, Scenario, Strict
+from .overrides import map_key, set_dotted, set_path
 
 
 class Variant(Strict):
@@ -167,9 +168,9 @@ def apply_overrides(cfg: CompareConfig, overrides: list[str] | None, strict: boo
     set_by: dict[tuple, str] = {}
     for a in overrides or []:
         if misplaced.compare(a):  # a key of the compare file (scenario.K, gains.T.K, variants, ...)
-            raise yamlio.ConfigError(None, [misplaced.compare(a)])
+            raise loader.ConfigError(None, [misplaced.compare(a)])
         holder: dict = {}
-        yamlio.set_dotted(holder, a)  # parses key=value, with its errors
+        set_dotted(holder, a)  # parses key=value, with its errors
         key = a.partition("=")[0].strip()
         parts = key.split(".")
         value: Any = holder
@@ -179,36 +180,36 @@ def apply_overrides(cfg: CompareConfig, overrides: list[str] | None, strict: boo
         origin = f"--set {key}"
         if head == "controller" or head in CONTROLLER_TYPES:
             if not rest:
-                raise yamlio.ConfigError(None, [f"{origin}: give a field, e.g. {head}.k1=8"])
+                raise loader.ConfigError(None, [f"{origin}: give a field, e.g. {head}.k1=8"])
             field = ".".join(rest)
             if head == "controller" and rest[0] == "type":
-                raise yamlio.ConfigError(None, [f"{origin}: compare chooses its controllers by name "
+                raise loader.ConfigError(None, [f"{origin}: compare chooses its controllers by name "
                                                 f"(wmrctl compare dsc nndsc ... or `controllers:`), not by controller.type"])
             if head == "controller":
                 targets = [c for c in ctrls if has_field(c, rest)]
                 if not targets:
                     if strict or not any(has_field(c, rest) for c in CONTROLLER_TYPES):
-                        raise yamlio.ConfigError(None, [_no_such_field(origin, field, ctrls)])
+                        raise loader.ConfigError(None, [_no_such_field(origin, field, ctrls)])
             else:
                 if not has_field(head, rest):
                     guess = difflib.get_close_matches(field, _field_names(head), n=1, cutoff=0.6)
-                    raise yamlio.ConfigError(None, [f"{origin}: controller {head} has no field {field}"
+                    raise loader.ConfigError(None, [f"{origin}: controller {head} has no field {field}"
                                                     + (f"; did you mean {head}.{guess[0]}?" if guess else "")])
                 targets = [head] if head in ctrls else []
                 if not targets and strict:
-                    raise yamlio.ConfigError(None, [f"{origin}: {head} is not among the compared controllers ({', '.join(ctrls)})"])
+                    raise loader.ConfigError(None, [f"{origin}: {head} is not among the compared controllers ({', '.join(ctrls)})"])
             if targets and misplaced.variant_wins(origin, f"controller.{field}", cfg.variants):
-                raise yamlio.ConfigError(None, [misplaced.variant_wins(origin, f"controller.{field}", cfg.variants)])
+                raise loader.ConfigError(None, [misplaced.variant_wins(origin, f"controller.{field}", cfg.variants)])
             for c in targets:
                 block = gains.setdefault(c, {})
-                yamlio.map_key(set_by.setdefault(("gains", c), {}), block, field, (origin,))
-                yamlio.set_path(block, field, copy.deepcopy(value), origin=origin)
+                map_key(set_by.setdefault(("gains", c), {}), block, field, (origin,))
+                set_path(block, field, copy.deepcopy(value), origin=origin)
             applied[a] = targets
         else:
             if misplaced.variant_wins(origin, key, cfg.variants, value=value):   # dropped there: in both modes
-                raise yamlio.ConfigError(None, [misplaced.variant_wins(origin, key, cfg.variants, value=value)])
-            yamlio.map_key(set_by.setdefault(("scenario",), {}), scenario, key, (origin,))
-            yamlio.set_path(scenario, key, value, origin=origin)
+                raise loader.ConfigError(None, [misplaced.variant_wins(origin, key, cfg.variants, value=value)])
+            map_key(set_by.setdefault(("scenario",), {}), scenario, key, (origin,))
+            set_path(scenario, key, value, origin=origin)
             applied[a] = ["scenario"]
     out = cfg.model_copy(update={"scenario": scenario, "gains": gains})
     out._overrides = {k: {**cfg._overrides.get(k, {}), **v} for k, v in {**cfg._overrides, **set_by}.items()}
@@ -228,8 +229,8 @@ def controller_block(cfg: CompareConfig, c: str, path: Path | None = None) -> di
                 block[k] = copy.deepcopy(v)
             elif not any(has_field(x, [k]) for x in cfg.controllers):
                 at = _file_document(cfg, path, {"controller": base}, {(): ("scenario",)})
-                where = f"{yamlio.messages.where(path, at.line_of(('controller', k)))}: {yamlio.messages.shown(at, ('controller', k))}"
-                raise yamlio.ConfigError(path, [_no_such_field(where, k, list(cfg.controllers))])
+                where = f"{messages.where(path, at.line_of(('controller', k)))}: {messages.shown(at, ('controller', k))}"
+                raise loader.ConfigError(path, [_no_such_field(where, k, list(cfg.controllers))])
     _merge(block, cfg.gains.get(c, {}))
     block["type"] = c
     return block
@@ -240,7 +241,7 @@ def scenarios(cfg: CompareConfig, path: Path | None = None, controllers: Optiona
     ctrls = controllers or cfg.controllers
     for c in ctrls:
         if c not in CONTROLLER_TYPES:
-            raise yamlio.ConfigError(path, [f"controller {c!r} is unknown; choose from {', '.join(CONTROLLER_TYPES)}"])
+            raise loader.ConfigError(path, [f"controller {c!r} is unknown; choose from {', '.join(CONTROLLER_TYPES)}"])
     if controllers:
         cfg = cfg.model_copy(update={"controllers": list(controllers)})
     variants = cfg.variants or [Variant(label="", set={})]
@@ -254,14 +255,14 @@ def scenarios(cfg: CompareConfig, path: Path | None = None, controllers: Optiona
             before = copy.deepcopy(data) if v.set else data
             for key, value in v.set.items():
                 at = cfg._source.line_of(("variants", vi, "set", key)) if cfg._source is not None and cfg.variants else None
-                yamlio.set_path(data, key, value, origin=f"{yamlio.messages.where(path, at)}: variants[{vi}].set.{key}")
+                set_path(data, key, value, origin=f"{messages.where(path, at)}: variants[{vi}].set.{key}")
             label = c if not v.label else f"{c} {v.label}"
             doc = _run_document(cfg, path, before, data, c, vi if cfg.variants else None)
             try:
                 out.append(Scenario.model_validate(data))
             except ValidationError as exc:
-                lines = [f"[{label}] {ln}" for ln in yamlio.validation_lines(exc, doc, Scenario)]
-                raise yamlio.ConfigError(path, lines) from None
+                lines = [f"[{label}] {ln}" for ln in messages.validation_lines(exc, doc, Scenario)]
+                raise loader.ConfigError(path, lines) from None
             labels.append(label)
     return out, labels
 
@@ -274,11 +275,11 @@ def _paths(block, prefix: tuple) -> list[tuple]:
     return out
 
 
-def _run_document(cfg: CompareConfig, path: Path | None, before: dict, data: dict, c: str, variant: int | None) -> yamlio.Document:
+def _run_document(cfg: CompareConfig, path: Path | None, before: dict, data: dict, c: str, variant: int | None) -> loader.Document:
     """The document of one run for its errors: each part of the run's data mapped to where
     the compare file wrote it (the base under ``scenario``, the controller block under
     ``gains.<type>`` field by field, a variant's ``set`` keys, set on ``before``), later entries winning."""
-    src = cfg._source if cfg._source is not None else yamlio.Document(path, {})
+    src = cfg._source if cfg._source is not None else loader.Document(path, {})
     remap: dict[tuple, tuple] = {(): ("scenario",), ("controller",): ("scenario", "controller")}
     if c in cfg.controllers and "controllers" in (src.data or {}):
         remap[("controller", "type")] = ("controllers", cfg.controllers.index(c))
@@ -291,21 +292,21 @@ def _run_document(cfg: CompareConfig, path: Path | None, before: dict, data: dic
     for loc, origin in cfg._overrides.get(("gains", c), {}).items():
         remap[("controller",) + loc] = origin
     for key in cfg.variants[variant].set if variant is not None else ():
-        yamlio.map_key(remap, before, key, ("variants", variant, "set", key))
+        map_key(remap, before, key, ("variants", variant, "set", key))
     return _file_document(cfg, path, data, remap)
 
 
-def _file_document(cfg: CompareConfig, path: Path | None, data: dict, remap: dict[tuple, tuple]) -> yamlio.Document:
+def _file_document(cfg: CompareConfig, path: Path | None, data: dict, remap: dict[tuple, tuple]) -> loader.Document:
     """A document of ``data`` whose paths ``remap`` maps to paths of the compare, and on
     to the file's (a scenario file used as a compare has no `scenario:` of its own)."""
-    src = cfg._source if cfg._source is not None else yamlio.Document(path, {})
+    src = cfg._source if cfg._source is not None else loader.Document(path, {})
     file_remap = {}
     for k, t in remap.items():
         if cfg._source is None and not t[0].startswith("--set"):
             continue  # no file: the run's own paths
         prefix, n = src.source(t)
         file_remap[k] = prefix + t[n:]
-    return yamlio.Document(path, data, src.lines, src.notes, file_remap)
+    return loader.Document(path, data, src.lines, src.notes, file_remap)
 
 
 def resolved(cfg: CompareConfig, path: Path | None = None) -> dict:

@@ -6,7 +6,7 @@ from typing import Annotated, Literal, Optional, Union
 
 from pydantic import Field, model_validator
 
-from .base import NonNeg, Pos, Strict
+from .strict import NonNeg, Pos, Strict
 
 
 EXP_RANGE = 708.0  # -ln of the smallest normal double (2.2e-308), rounded down

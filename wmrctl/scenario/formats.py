@@ -4,9 +4,9 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Optional
 
+from . import loader
 from . import compare
 from .detect import detect  # noqa: F401 - part of this module's interface
-from . import loader as yamlio
 
 
 def _scenario():
@@ -41,7 +41,7 @@ def validate_any(doc) -> str:
     of more than ``limits.MAX_JOBS_WITHOUT_YES`` jobs has its first window and its last job
     validated (the name then says so); ``wmrctl sweep`` validates every job before it runs."""
     kind = detect(doc.data)
-    cfg = yamlio.validate(doc, MODELS[kind]())
+    cfg = loader.validate(doc, MODELS[kind]())
     if kind == "compare":
         compare.scenarios(cfg, doc.path)
     elif kind == "sweep":
@@ -70,19 +70,19 @@ def load_compare(path: Optional[Path], overrides: list[str] | None = None, contr
     if path is None:
         cfg = compare.CompareConfig(name="compare")
     else:
-        doc = yamlio.read(path)
-        yamlio.expect_kind(doc, ("compare", "scenario"))
+        doc = loader.read(path)
+        loader.expect_kind(doc, ("compare", "scenario"))
         if detect(doc.data) == "scenario":
             data = {"name": doc.data.get("name", "compare"), "scenario": doc.data}
         else:
             data = doc.data
         # a scenario file as the base: its paths are the compare's scenario.*
-        cfg = yamlio.validate(doc if data is doc.data else yamlio.Document(path, data, doc.lines, doc.notes, {("scenario",): ()}),
+        cfg = loader.validate(doc if data is doc.data else loader.Document(path, data, doc.lines, doc.notes, {("scenario",): ()}),
                               compare.CompareConfig)
     if controllers:
         bad = [c for c in controllers if c not in compare.CONTROLLER_TYPES]
         if bad:
-            raise yamlio.ConfigError(path, [_unknown_controller(c) for c in bad])
+            raise loader.ConfigError(path, [_unknown_controller(c) for c in bad])
         cfg = cfg.model_copy(update={"controllers": list(dict.fromkeys(controllers))})
     cfg, _ = compare.apply_overrides(cfg, overrides, strict=strict)
     return cfg

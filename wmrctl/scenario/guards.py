@@ -4,8 +4,9 @@ read or built.  Every limit is in :mod:`limits`.
 - :func:`read_regular`: only a regular file, opened without blocking (a FIFO would block
   for ever, a character device such as /dev/zero would never end), its kind checked on the
   open descriptor (no race with a swapped path), and at most ``MAX_YAML_BYTES`` read.
-- :func:`check_depth`: nesting depth on PyYAML's event stream (its parser keeps its own
-  stack and never recurses), before any node is composed.
+- :func:`load`: the one parse of a text: nesting depth checked as each node is composed
+  (before the composer would recurse deeper), then :func:`check_nodes`, then the data built
+  from the same nodes.
 - :func:`blocked_by` (also for the writers: a results folder, ``plot --out``, ``init``):
   which part of a path to be created is at fault.
 - :func:`check_nodes`: on the composed node graph, linear in the text: the size after
@@ -31,19 +32,26 @@ class Loader(yaml.SafeLoader):
     ``1e-3``, ``2e5`` or ``1.5e8`` (no dot or no exponent sign) for strings, which strict
     models would then refuse as quoted numbers.  Only plain (unquoted) scalars are resolved.
 
-    While composing, every use of an alias is recorded in ``alias_uses`` (when it is a
-    dict): ``(id(parent node), id(key node) or index) -> (alias name, mark of the use)``,
-    since the node graph itself shares the anchored node and keeps only the anchor's mark."""
+    While composing, the nesting depth is checked, and every use of an alias is recorded in
+    ``alias_uses`` (when it is a dict): ``(id(parent node), id(key node) or index) -> (alias
+    name, mark of the use)``, since the node graph itself shares the anchored node and keeps
+    only the anchor's mark."""
 
     alias_uses: dict | None = None
+    depth = 0
 
     def compose_node(self, parent, index):
-        if self.alias_uses is not None and parent is not None and index is not None and self.check_event(yaml.AliasEvent):
-            event = self.peek_event()
-            node = super().compose_node(parent, index)
+        event = self.peek_event()
+        if self.alias_uses is not None and parent is not None and index is not None and isinstance(event, yaml.AliasEvent):
             self.alias_uses[(id(parent), index if isinstance(index, int) else id(index))] = (event.anchor, event.start_mark)
-            return node
-        return super().compose_node(parent, index)
+        opens = isinstance(event, yaml.CollectionStartEvent)
+        self.depth += opens
+        if self.depth > limits.MAX_YAML_DEPTH:
+            raise Refused(f"nested more than {limits.MAX_YAML_DEPTH} levels deep (the limit of a config)", event.start_mark.line + 1)
+        try:
+            return super().compose_node(parent, index)
+        finally:
+            self.depth -= opens
 
 
 Loader.yaml_implicit_resolvers = {
@@ -68,20 +76,22 @@ Loader.add_implicit_resolver(
     list("-+0123456789."))
 
 
-def compose(text: str, aliases: dict | None = None):
-    """The node graph of ``text`` (``None`` if empty), once depth, size after alias
-    expansion, recursive aliases and duplicate keys have been checked; the uses of aliases
-    go into ``aliases`` if given (see :class:`Loader`)."""
-    check_depth(text)
+def load(text: str, walk=None):
+    """``(walk(nodes, alias uses), data)`` of ``text`` (``(None, None)`` if empty), parsed
+    once: depth, size after alias expansion, recursive aliases and duplicate keys are
+    checked on the node graph, ``walk`` reads it (see :class:`Loader` for the alias uses),
+    then the data are built from it (which merges ``<<`` keys into the nodes)."""
     loader = Loader(text)
-    loader.alias_uses = aliases
+    loader.alias_uses = {}
     try:
         node = loader.get_single_node()
+        if node is None:
+            return None, None
+        check_nodes(node)
+        seen = walk(node, loader.alias_uses) if walk is not None else None
+        return seen, loader.construct_document(node)
     finally:
         loader.dispose()
-    if node is not None:
-        check_nodes(node)
-    return node
 
 
 class Refused(Exception):
@@ -190,20 +200,6 @@ def _chain(p: Path, limit: int = 8) -> str:
     else:
         names.append("...")
     return " -> ".join(names)
-
-
-def check_depth(text: str) -> None:
-    """Nesting depth, checked on the event stream (PyYAML's parser keeps its own stack, so
-    this never recurses) before any node is composed."""
-    depth = 0
-    for ev in yaml.parse(text, Loader=yaml.SafeLoader):
-        if isinstance(ev, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
-            depth += 1
-            if depth > limits.MAX_YAML_DEPTH:
-                raise Refused(f"nested more than {limits.MAX_YAML_DEPTH} levels deep (the limit of a config)",
-                              ev.start_mark.line + 1)
-        elif isinstance(ev, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
-            depth -= 1
 
 
 def check_nodes(root) -> None:

@@ -6,7 +6,7 @@ from typing import Annotated, Literal, Optional, Union
 
 from pydantic import Field, model_validator
 
-from .base import NonNeg, Pos, Strict
+from .strict import NonNeg, Pos, Strict
 
 SEED_LIMIT = 2**53  # the seed travels in the float64 parameter vector
 

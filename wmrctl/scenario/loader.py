@@ -10,6 +10,7 @@ as numbers, as YAML 1.2 does (:class:`guards.Loader`).
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -17,13 +18,53 @@ import yaml
 from pydantic import BaseModel, ValidationError
 
 from . import guards, limits, messages, nodes
-from .document import ConfigError, Document
-from .overrides import key_loc, map_key, override, parse_value, refuse_expect, set_dotted, set_path  # noqa: F401 (re-exported)
 
 
-_where = messages.where
-_dotted = messages.dotted
-validation_lines = messages.validation_lines
+class ConfigError(Exception):
+    """A configuration problem; ``lines`` are the one-per-field messages."""
+
+    def __init__(self, path: Path | str | None, lines: list[str]):
+        self.path = Path(path) if path is not None else None
+        self.lines = lines
+        super().__init__("\n".join(lines))
+
+
+@dataclass
+class Document:
+    """Parsed data, and where their fields were written.  ``lines`` and ``notes`` (how a
+    value was reached, e.g. through an alias) are keyed by field paths of the *file*;
+    ``remap`` maps a data path prefix to the file's path of it, for data built from several
+    places (a compare's run: its controller block from ``gains.<type>``; a sweep's job)."""
+
+    path: Path | None
+    data: Any
+    lines: dict[tuple, int] = field(default_factory=dict)  # field path -> 1-based line
+    notes: dict[tuple, str] = field(default_factory=dict)
+    remap: dict[tuple, tuple] = field(default_factory=dict)
+
+    def source(self, loc: tuple) -> tuple[tuple, int]:
+        """``(file path of the longest remapped prefix of loc, its length)``; ``((), 0)``
+        without a remap."""
+        loc = tuple(loc)
+        for n in range(len(loc), -1, -1):
+            if loc[:n] in self.remap:
+                return self.remap[loc[:n]], n
+        return (), 0
+
+    def _up(self, table: dict, loc: tuple):
+        prefix, n = self.source(loc)
+        loc = prefix + tuple(loc)[n:]
+        while loc:
+            if loc in table:
+                return table[loc]
+            loc = loc[:-1]
+        return table.get(())
+
+    def line_of(self, loc: tuple) -> int | None:
+        return self._up(self.lines, loc)
+
+    def note_of(self, loc: tuple) -> str | None:
+        return self._up(self.notes, loc)
 
 
 def parse(text: str, path: Path | None = None) -> Document:
@@ -32,18 +73,16 @@ def parse(text: str, path: Path | None = None) -> Document:
     Bounded before anything is built (see :mod:`limits`): the text's size, the nesting
     depth, the number of values after alias expansion; keys given twice are an error."""
     if len(text) > limits.MAX_YAML_BYTES:
-        raise ConfigError(path, [f"{_where(path, None)}: larger than {limits.MAX_YAML_BYTES:,} bytes (the limit of a config)"])
+        raise ConfigError(path, [f"{messages.where(path, None)}: larger than {limits.MAX_YAML_BYTES:,} bytes (the limit of a config)"])
     text = text.removeprefix("\ufeff")  # a UTF-8 byte-order mark is not part of the YAML
     for n, line in enumerate(text.splitlines(), start=1):
         stripped = line.lstrip(" ")
         if stripped.startswith("\t"):
-            raise ConfigError(path, [f"{_where(path, n, len(line) - len(stripped) + 1)}: tab used for indentation; YAML needs spaces"])
-    aliases: dict = {}
+            raise ConfigError(path, [f"{messages.where(path, n, len(line) - len(stripped) + 1)}: tab used for indentation; YAML needs spaces"])
     try:
-        node = guards.compose(text, aliases)
-        data = yaml.load(text, Loader=guards.Loader)  # noqa: S506 - a SafeLoader
+        found, data = guards.load(text, nodes.lines_of)
     except guards.Refused as exc:
-        raise ConfigError(path, [f"{_where(path, exc.line)}: {exc}"]) from None
+        raise ConfigError(path, [f"{messages.where(path, exc.line)}: {exc}"]) from None
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line = mark.line + 1 if mark else None
@@ -51,20 +90,20 @@ def parse(text: str, path: Path | None = None) -> Document:
         what = exc.problem or exc.context or "invalid YAML"
         if "could not determine a constructor" in str(exc):
             what = f"tag refused ({what.strip()}): only plain YAML is read, with a safe loader"
-        raise ConfigError(path, [f"{_where(path, line, col)}: invalid YAML: {what}"]) from None
+        raise ConfigError(path, [f"{messages.where(path, line, col)}: invalid YAML: {what}"]) from None
     except yaml.reader.ReaderError as exc:  # a control character: no mark, a position
         line = text.count("\n", 0, exc.position) + 1
         col = exc.position - (text.rfind("\n", 0, exc.position) + 1) + 1
-        raise ConfigError(path, [f"{_where(path, line, col)}: invalid YAML: control character #x{exc.character:04x} "
+        raise ConfigError(path, [f"{messages.where(path, line, col)}: invalid YAML: control character #x{exc.character:04x} "
                                  "is not allowed in YAML text"]) from None
     except (yaml.YAMLError, ValueError, OverflowError, TypeError) as exc:
         # plain YAML with values no Python object can hold: a timestamp out of range, ...
-        raise ConfigError(path, [f"{_where(path, None)}: invalid YAML: {exc}"]) from None
+        raise ConfigError(path, [f"{messages.where(path, None)}: invalid YAML: {exc}"]) from None
     if data is None:
-        raise ConfigError(path, [f"{_where(path, None)}: the file is empty; expected a mapping of settings"])
+        raise ConfigError(path, [f"{messages.where(path, None)}: the file is empty; expected a mapping of settings"])
     if not isinstance(data, dict):
-        raise ConfigError(path, [f"{_where(path, 1)}: expected a mapping of settings at the top level, found {type(data).__name__}"])
-    lines, notes = nodes.lines_of(node, aliases) if node is not None else ({}, {})
+        raise ConfigError(path, [f"{messages.where(path, 1)}: expected a mapping of settings at the top level, found {type(data).__name__}"])
+    lines, notes = found or ({}, {})
     doc = Document(path=path, data=data, lines=lines, notes=notes)
     bad = _non_finite(data, ())
     if bad:
@@ -105,7 +144,7 @@ def expect_kind(doc: Document, kinds: tuple[str, ...]) -> None:
         return  # a search file may leave out its kind (the command says which)
     if kind not in kinds:
         key = evidence(doc.data, kind)
-        raise ConfigError(doc.path, [f"{_where(doc.path, doc.line_of((key,)) if key else None)}: {key}: this is a {kind} file "
+        raise ConfigError(doc.path, [f"{messages.where(doc.path, doc.line_of((key,)) if key else None)}: {key}: this is a {kind} file "
                                      f"(it has {KIND_KEYS[kind]}), not a {' or '.join(kinds)} file; run it with "
                                      f"{COMMANDS[kind]} {doc.path}"])
 
@@ -119,7 +158,7 @@ def read_base(ref: str, path: Path | None, owner: Document | None = None, field:
     p = Path(ref)
     if not p.is_absolute():
         p = (path.parent if path is not None else Path.cwd()) / p
-    at = f"{_where(path, owner.line_of(field) if owner is not None else None)}: {_dotted(field)}"
+    at = f"{messages.where(path, owner.line_of(field) if owner is not None else None)}: {messages.dotted(field)}"
     try:
         text = read_text(p)
     except ConfigError as exc:  # missing, a link loop, not a regular file, ...: say who refers to it
@@ -168,7 +207,7 @@ def validate(doc: Document, model: type[BaseModel]):
     try:
         obj = model.model_validate(doc.data)
     except ValidationError as exc:
-        raise ConfigError(doc.path, validation_lines(exc, doc, model)) from None
+        raise ConfigError(doc.path, messages.validation_lines(exc, doc, model)) from None
     if "_source" in getattr(model, "__private_attributes__", {}):
         obj._source = doc  # where its parts were written, for errors found when it is expanded
     return obj
@@ -185,6 +224,8 @@ def load(path: Path | str, model: type[BaseModel], overrides: list[str] | None =
     file whose base is read from another file (a search's ``base: other.yaml``) is kept
     for that file's fields (``_base_set``), applied when it is read, so that its own
     errors keep its lines."""
+    from .overrides import override, set_dotted
+
     doc = read(path)
     if model.__name__ in _KIND_OF:
         expect_kind(doc, (_KIND_OF[model.__name__],))

@@ -8,7 +8,7 @@ against the fields of the section it is in, and of the other types of that secti
 sections of the format (``freeze_adaptation`` under ``controller`` is a field of
 ``actuator``), never suggested as itself.  The errors of a plain union's members are one
 line saying what the field takes (:mod:`accepts`); a check across fields
-(:class:`base.CrossFieldError`) is shown at the field the data give.  One line per field
+(:class:`strict.CrossFieldError`) is shown at the field the data give.  One line per field
 path.
 """
 from __future__ import annotations
@@ -21,7 +21,7 @@ from pathlib import Path
 from pydantic import BaseModel, ValidationError
 
 from . import accepts, guards
-from .base import CrossFieldError
+from .strict import CrossFieldError
 from .sections import _all_fields, _choices, _numbered, _same_place, _tag, homes, section  # noqa: F401 (_choices, _tag: tests)
 
 

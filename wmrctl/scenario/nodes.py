@@ -30,7 +30,7 @@ def _key(k, loader):
 
 def lines_of(root, aliases: dict) -> tuple[dict[tuple, int], dict[tuple, str]]:
     """``(lines, notes)`` of the node graph ``root``: 1-based line per field path, and a note
-    for every path reached through an alias; ``aliases`` as :func:`guards.compose` records
+    for every path reached through an alias; ``aliases`` as :class:`guards.Loader` records
     them, ``(id(parent node), id(key node) or index) -> (alias name, mark of its use)``.
     The walk visits an aliased tree once per use: bounded by the guards' limit on the size
     after alias expansion."""

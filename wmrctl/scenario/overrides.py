@@ -1,7 +1,6 @@
 """Command-line overrides (``--set dotted.key=value``): read, applied to a document's data,
 and mapped in its ``remap`` to the option, so that an error of an overridden field (or of
-a section the override made) is named ``--set KEY``, not by a line of the file.  Used
-through :mod:`loader`, which re-exports these functions."""
+a section the override made) is named ``--set KEY``, not by a line of the file."""
 from __future__ import annotations
 
 import math
@@ -11,7 +10,7 @@ import yaml
 from pydantic import BaseModel
 
 from . import guards, limits, sections
-from .document import ConfigError, Document
+from .loader import ConfigError, Document
 
 
 def parse_value(raw: str):
@@ -19,8 +18,7 @@ def parse_value(raw: str):
     (size, depth, alias expansion); raises ``yaml.YAMLError`` or ``guards.Refused``."""
     if len(raw) > limits.MAX_YAML_BYTES:
         raise guards.Refused(f"larger than {limits.MAX_YAML_BYTES:,} bytes")
-    guards.compose(raw)
-    return yaml.load(raw, Loader=guards.Loader)  # noqa: S506 - a SafeLoader
+    return guards.load(raw)[1]
 
 
 def set_dotted(data: dict, assignment: str, root: type[BaseModel] | None = None) -> None:

@@ -5,7 +5,7 @@ from typing import Literal, Optional
 
 from pydantic import Field, model_validator
 
-from .base import Pos, Strict
+from .strict import Pos, Strict
 
 
 # --- plant ------------------------------------------------------------------------

@@ -12,7 +12,7 @@ from typing import Annotated, Literal, Optional
 
 from pydantic import Field, model_validator
 
-from .base import NAME_RE, CrossFieldError, NonNeg, Pos, Strict
+from .strict import NAME_RE, CrossFieldError, NonNeg, Pos, Strict
 from .controllers import (
     CONTROLLER_MODELS, CONTROLLER_TYPES, DSC, NNDSC, Controller, DSCObs, KProjection, NNDSCObs, Observer, Rbf,
 )

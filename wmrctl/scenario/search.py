@@ -18,7 +18,7 @@ from typing import Any, ClassVar, Literal, Optional, Union
 
 from pydantic import Field, PrivateAttr, field_validator, model_validator
 
-from .base import NAME_RE, Strict
+from .strict import NAME_RE, Strict
 from .metric_names import METRIC_COLUMNS
 from .schema import Scenario
 
@@ -71,7 +71,7 @@ class Requirement(Strict):
 class Member(Strict):
     """One scenario of the set: the base with these overrides."""
 
-    DOTTED: ClassVar[tuple] = ("set",)  # mappings keyed by dotted field names (loader.key_loc)
+    DOTTED: ClassVar[tuple] = ("set",)  # mappings keyed by dotted field names (overrides.key_loc)
 
     label: str = Field(description="Label in tables.")
     set: dict[str, Any] = Field(default_factory=dict, description="dotted.key: value overrides of the base scenario.")
@@ -145,7 +145,7 @@ class Search(Strict):
 
 class _SearchFile(Strict):
     HOLDS: ClassVar[dict] = {"base": Scenario}  # for the messages: the fields under an inline `base:`
-    DOTTED: ClassVar[tuple] = ("params",)  # mappings keyed by dotted field names (loader.key_loc)
+    DOTTED: ClassVar[tuple] = ("params",)  # mappings keyed by dotted field names (overrides.key_loc)
     name: str = Field("search", description="Name of the results folder.")
     description: str = Field("", description="Free text.")
     base: Union[str, dict[str, Any]] = Field(default_factory=dict, description="Base scenario: inline, or a path relative to this file.")
@@ -153,7 +153,7 @@ class _SearchFile(Strict):
     params: dict[str, Bound] = Field(description="Searched fields: dotted.field -> interval.")
     search: Search = Field(default_factory=Search, description="Optimiser budget and seed.")
     _source: Any = PrivateAttr(None)  # the loader's Document: the line of `base:` for its errors
-    _base_set: list = PrivateAttr(default_factory=list)  # --set base.KEY of a base file, applied where it is read (bases.py)
+    _base_set: list = PrivateAttr(default_factory=list)  # --set base.KEY of a base file, applied where it is read (base_scenario.py)
 
     @model_validator(mode="after")
     def _check(self):
@@ -207,8 +207,8 @@ def model_for(data: dict):
 def base_doc(cfg, path: Path | None):
     """The base scenario of a search as a document: read (relative to the search file) if
     it is a path (a scenario file: see :func:`loader.read_base`), with its ``--set base.KEY``
-    overrides (:func:`bases.base_document`); without ``expect:``."""
-    from .bases import base_document
+    overrides (:func:`base_scenario.base_document`); without ``expect:``."""
+    from .base_scenario import base_document
 
     owner = cfg._source
     holder = SimpleNamespace(base=cfg.base, _source=owner, _base_set=cfg._base_set)
@@ -227,6 +227,7 @@ def load(path: Path, model, overrides: list[str] | None = None):
     """A search file through the one YAML entry point, overrides applied; a scenario field
     given at the top (``--set plant.M=3``) is an error saying it goes under ``base.``."""
     from . import loader, misplaced
+    from .overrides import parse_value
 
     kind = model.model_fields["kind"].default
     for a in overrides or []:
@@ -237,7 +238,7 @@ def load(path: Path, model, overrides: list[str] | None = None):
     cfg = loader.load(path, model, overrides)
     for a in overrides or []:
         key = a.partition("=")[0].strip()
-        value = loader.parse_value(a.partition("=")[2]) if a.partition("=")[2].strip() else None  # read by loader.load above
+        value = parse_value(a.partition("=")[2]) if a.partition("=")[2].strip() else None  # read by loader.load above
         why = misplaced.variant_wins(f"--set {key}", key[len("base."):], cfg.scenarios, kind, value) if key.startswith("base.") else None
         if why:
             raise loader.ConfigError(None, [why])

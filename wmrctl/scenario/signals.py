@@ -5,7 +5,7 @@ from typing import Annotated, Literal, Union
 
 from pydantic import Field
 
-from .base import NonNeg, Strict
+from .strict import NonNeg, Strict
 
 
 # --- references -------------------------------------------------------------------

@@ -20,14 +20,12 @@ from typing import Any, ClassVar, Literal, Optional, Union
 
 from pydantic import Field, PrivateAttr, ValidationError, field_validator, model_validator
 
-from . import limits
-from . import loader as yamlio
+from . import guards, limits, loader, messages
 from .axes import Lazy, Rows, axis_length, parse_values
-from .bases import base_data, base_document, in_file, job_context, options, set_base
+from .base_scenario import base_document, in_file, job_context, options, set_base
 from .schema import NAME_RE, Expect, Scenario, Strict
+from .overrides import map_key, parse_value, refuse_expect, set_path
 
-MAX_JOBS_WITHOUT_YES = limits.MAX_JOBS_WITHOUT_YES
-__all__ = ["parse_values", "axis_length", "Rows", "base_data", "base_document"]  # re-exported: value forms in axes.py, bases in bases.py
 
 
 ValueSpec = Union[list[Any], str]
@@ -68,7 +66,7 @@ class RandomAxes(Strict):
 class Axes(Strict):
     """The swept fields."""
 
-    DOTTED: ClassVar[tuple] = ("grid", "zip")  # mappings keyed by dotted field names (loader.key_loc)
+    DOTTED: ClassVar[tuple] = ("grid", "zip")  # mappings keyed by dotted field names (overrides.key_loc)
 
     grid: dict[str, ValueSpec] = Field(default_factory=dict, description="Cartesian product: dotted.field -> values.")
     zip: dict[str, ValueSpec] = Field(default_factory=dict, description="Paired axes of equal length: dotted.field -> values.")
@@ -108,7 +106,7 @@ class SweepConfig(Strict):
                                     description="Metrics drawn against each axis (and as heatmaps for two-axis grids).")
     expect: Optional[Expect] = Field(None, description="Expected metrics for `wmrctl check` (run labels: job ids such as job-00003).")
     _source: Any = PrivateAttr(None)  # the loader's Document: the lines of the file, for the jobs' errors
-    _base_set: list = PrivateAttr(default_factory=list)  # --set of the base scenario, applied where it is read (bases.py)
+    _base_set: list = PrivateAttr(default_factory=list)  # --set of the base scenario, applied where it is read (base_scenario.py)
 
     @model_validator(mode="after")
     def _check(self):
@@ -144,17 +142,17 @@ class Job:
             self._data["name"] = f"{name}-{self.job_id}"
         return self._data
 
-    def _document(self) -> yamlio.Document:
+    def _document(self) -> loader.Document:
         """The job's data for its errors: each swept field mapped to its axis in the sweep
         file, every other field to the base (inline: where it was written; a base file: the
         line of `base:`)."""
         if self._doc is None:
-            return yamlio.Document(self._path, self.data, {})
+            return loader.Document(self._path, self.data, {})
         src, locs = self._doc[0], self._doc[2]
         remap: dict[tuple, tuple] = {(): ("base",)} | self._doc[3]  # the base's --set options, then the axes
         for k in self.values:
             if k in locs:
-                yamlio.map_key(remap, self._base[0], k, locs[k])
+                map_key(remap, self._base[0], k, locs[k])
         return in_file(src, self.data, remap)
 
     @property
@@ -163,8 +161,8 @@ class Job:
             try:
                 self._scenario = Scenario.model_validate(self.data)
             except ValidationError as exc:
-                lines = [f"{self.job_id} {self.values}: {ln}" for ln in yamlio.validation_lines(exc, self._document(), Scenario)]
-                raise yamlio.ConfigError(self._path, lines) from None
+                lines = [f"{self.job_id} {self.values}: {ln}" for ln in messages.validation_lines(exc, self._document(), Scenario)]
+                raise loader.ConfigError(self._path, lines) from None
         return self._scenario
 
     @property
@@ -221,9 +219,9 @@ def apply(base: dict, values: dict[str, Any], origins: dict[str, str] | None = N
                 data["controller"]["k_projection"] = copy.deepcopy(ctrl["k_projection"])
     for key, value in values.items():
         origin = (origins or {}).get(key, f"axis {key}")
-        yamlio.refuse_expect(key.split("."), origin)
+        refuse_expect(key.split("."), origin)
         if key != "controller.type":
-            yamlio.set_path(data, key, value, origin=origin)
+            set_path(data, key, value, origin=origin)
         else:
             data.setdefault("controller", {})["type"] = value
     return data
@@ -277,8 +275,8 @@ def expand(cfg: SweepConfig, path: Path | None = None, limit: int | None = None,
     try:
         Scenario.model_validate(doc.data)
     except ValidationError as exc:
-        lines = yamlio.validation_lines(exc, doc, Scenario)
-        raise yamlio.ConfigError(doc.path, lines if doc.path == path else ["base: " + ln for ln in lines]) from None
+        lines = messages.validation_lines(exc, doc, Scenario)
+        raise loader.ConfigError(doc.path, lines if doc.path == path else ["base: " + ln for ln in lines]) from None
     jobs = Jobs(cfg, path, doc.data, limit, options(doc))
     return jobs.validate() if check else jobs
 
@@ -297,37 +295,37 @@ def load(path: Path, axis_overrides: list[str] | None = None, base_overrides: li
     """Read a sweep file; ``--axis key=values`` replaces (or adds) a grid or zip axis, and
     ``--set key=value`` sets a field of the base scenario.  A plain scenario file is swept
     directly, as Hydra's multirun does: it becomes the base, the axes come from ``--axis``."""
-    doc = yamlio.read(path)
-    yamlio.expect_kind(doc, ("sweep", "scenario"))
+    doc = loader.read(path)
+    loader.expect_kind(doc, ("sweep", "scenario"))
     if is_scenario_file(doc.data):
         name = doc.data.get("name") if isinstance(doc.data.get("name"), str) else _name_of(Path(path))
         base = {k: v for k, v in doc.data.items() if k != "expect"}
-        doc = yamlio.Document(doc.path, {"name": name, "base": base, "axes": {}}, doc.lines, doc.notes, {("base",): ()})
+        doc = loader.Document(doc.path, {"name": name, "base": base, "axes": {}}, doc.lines, doc.notes, {("base",): ()})
         if not axis_overrides:
-            raise yamlio.ConfigError(path, [f"{path}: a scenario file swept directly needs at least one --axis key=values"])
+            raise loader.ConfigError(path, [f"{path}: a scenario file swept directly needs at least one --axis key=values"])
     data = doc.data
     for a in axis_overrides or []:
         key, sep, raw = a.partition("=")
         if not sep or not key.strip():
-            raise yamlio.ConfigError(None, [f"--axis {a!r}: expected key=values"])
+            raise loader.ConfigError(None, [f"--axis {a!r}: expected key=values"])
         import yaml
 
         try:
-            spec = yamlio.parse_value(raw)
+            spec = parse_value(raw)
         except yaml.YAMLError:
             spec = raw
-        except (yamlio.guards.Refused, ValueError, OverflowError, TypeError) as exc:
-            raise yamlio.ConfigError(None, [f"--axis {a!r}: {exc}"]) from None
+        except (guards.Refused, ValueError, OverflowError, TypeError) as exc:
+            raise loader.ConfigError(None, [f"--axis {a!r}: {exc}"]) from None
         try:      # the values' form is checked here, where the option is still known
             axis_length(spec, key.strip())
         except ValueError as exc:
-            raise yamlio.ConfigError(None, [f"--axis {key.strip()}: {str(exc).removeprefix(key.strip() + ': ')}"]) from None
+            raise loader.ConfigError(None, [f"--axis {key.strip()}: {str(exc).removeprefix(key.strip() + ': ')}"]) from None
         axes = data.setdefault("axes", {})
         where = "zip" if key.strip() in (axes.get("zip") or {}) else "grid"
         axes.setdefault(where, {})[key.strip()] = spec
         doc.lines.pop(("axes", where, key.strip()), None)  # no longer the file's axis
         doc.remap[("axes", where, key.strip())] = (f"--axis {key.strip()}",)  # its errors are the option's
-    cfg = yamlio.validate(doc, SweepConfig)
+    cfg = loader.validate(doc, SweepConfig)
     return set_base(cfg, path, base_overrides) if base_overrides else cfg
 
 

@@ -7,8 +7,9 @@ from __future__ import annotations
 import copy
 from pathlib import Path
 
-from . import loader as yamlio
+from . import loader, messages
 from .detect import detect
+from .overrides import map_key, override, parse_value, set_dotted
 
 
 def base_data(cfg, path: Path | None) -> tuple[dict, Path | None]:
@@ -17,11 +18,11 @@ def base_data(cfg, path: Path | None) -> tuple[dict, Path | None]:
     return doc.data, doc.path
 
 
-def _source(cfg, path: Path | None) -> yamlio.Document:
-    return cfg._source if cfg._source is not None else yamlio.Document(path, {})
+def _source(cfg, path: Path | None) -> loader.Document:
+    return cfg._source if cfg._source is not None else loader.Document(path, {})
 
 
-def in_file(src: yamlio.Document, data, remap: dict[tuple, tuple]) -> yamlio.Document:
+def in_file(src: loader.Document, data, remap: dict[tuple, tuple]) -> loader.Document:
     """A document of ``data`` whose paths ``remap`` maps to paths of the sweep (or search),
     and on to the file's (a scenario file swept directly has no `base:` of its own).  What
     the source maps below a target (a ``--set base.KEY`` of a search file) is mapped below
@@ -36,30 +37,30 @@ def in_file(src: yamlio.Document, data, remap: dict[tuple, tuple]) -> yamlio.Doc
             if len(s) > len(t) and s[:len(t)] == t and sub not in out and not any(
                     len(k) < len(r) <= len(sub) and sub[:len(r)] == r for r in remap):
                 out[sub] = u
-    return yamlio.Document(src.path, data, src.lines, src.notes, out)
+    return loader.Document(src.path, data, src.lines, src.notes, out)
 
 
-def options(doc: yamlio.Document) -> dict[tuple, tuple]:
+def options(doc: loader.Document) -> dict[tuple, tuple]:
     """The paths of ``doc`` that command-line options set (``--set KEY``)."""
     return {k: t for k, t in doc.remap.items() if t and isinstance(t[0], str) and t[0].startswith("--")}
 
 
-def base_document(cfg, path: Path | None, of: str = "a sweep file", head: str = "") -> yamlio.Document:
+def base_document(cfg, path: Path | None, of: str = "a sweep file", head: str = "") -> loader.Document:
     """The base scenario (a copy of its data) with the lines where it was written: its
     own file's, or the sweep file's for an inline base; then the ``--set`` overrides of
     the base (``cfg._base_set``), each mapped to its option (``--set HEAD.KEY``, as given).  A base must be a scenario: a
     sweep or compare file (or an inline base with their keys) is an error at `base:`."""
     src = _source(cfg, path)
     if isinstance(cfg.base, str):
-        got = yamlio.read_base(cfg.base, path, src, of=of)
-        doc = yamlio.Document(got.path, copy.deepcopy(got.data), got.lines, got.notes)
+        got = loader.read_base(cfg.base, path, src, of=of)
+        doc = loader.Document(got.path, copy.deepcopy(got.data), got.lines, got.notes)
     elif detect(cfg.base) != "scenario":
-        at = yamlio.messages.where(path, src.line_of(("base",)))
-        raise yamlio.ConfigError(path, [f"{at}: base: an inline {detect(cfg.base)} (it has "
-                                        f"{yamlio.KIND_KEYS[detect(cfg.base)]}); the base of {of} must be a scenario"])
+        at = messages.where(path, src.line_of(("base",)))
+        raise loader.ConfigError(path, [f"{at}: base: an inline {detect(cfg.base)} (it has "
+                                        f"{loader.KIND_KEYS[detect(cfg.base)]}); the base of {of} must be a scenario"])
     else:
         doc = in_file(src, copy.deepcopy(cfg.base), {(): ("base",)})
-    return yamlio.override(doc, getattr(cfg, "_base_set", None), head=head)
+    return override(doc, getattr(cfg, "_base_set", None), head=head)
 
 
 def set_base(cfg, path: Path | None, overrides: list[str]):
@@ -73,20 +74,20 @@ def set_base(cfg, path: Path | None, overrides: list[str]):
     for a in overrides:
         why = misplaced.sweep(a)
         if why:
-            raise yamlio.ConfigError(None, [why])
-        yamlio.set_dotted({}, a)  # key=value, with its errors
+            raise loader.ConfigError(None, [why])
+        set_dotted({}, a)  # key=value, with its errors
         key, _, text = (x.strip() for x in a.partition("="))
         try:
-            value = yamlio.parse_value(text) if text else None
+            value = parse_value(text) if text else None
         except Exception:  # noqa: BLE001 - set_dotted above reported a bad value
             value = None
         if text.startswith(("linspace(", "range(")) or (
                 isinstance(value, list) and value and all(isinstance(v, (int, float, str)) for v in value)):
-            raise yamlio.ConfigError(None, [f"--set {a!r}: --set sets one value of the base scenario; "
+            raise loader.ConfigError(None, [f"--set {a!r}: --set sets one value of the base scenario; "
                                             f"to sweep over these values use --axis {a}"])
         why = misplaced.axis_wins(f"--set {key}", key, [*ax.grid, *ax.zip], list(ax.random.params if ax.random else ()))
         if why:
-            raise yamlio.ConfigError(None, [why])
+            raise loader.ConfigError(None, [why])
     out = cfg.model_copy()
     out._base_set = list(getattr(cfg, "_base_set", None) or []) + list(overrides)
     base = base_document(out, path).data  # a key into a list that is not there, a value that is not a section: now
@@ -114,11 +115,11 @@ def _type_axis(ax, base: dict, overrides: list[str]) -> None:
         missed = [t for t in others if field and has_field(t, field)
                   and not (field[0] == "k_projection" and t.startswith("nndsc"))]  # kept for every NNDSC type
         if missed:
-            raise yamlio.ConfigError(None, [misplaced.type_axis(key, raw, own, missed)])
+            raise loader.ConfigError(None, [misplaced.type_axis(key, raw, own, missed)])
 
 
 def job_context(cfg, path: Path | None, opts: dict[tuple, tuple] | None = None
-                ) -> tuple[yamlio.Document, dict[str, str], dict[str, tuple], dict[tuple, tuple]]:
+                ) -> tuple[loader.Document, dict[str, str], dict[str, tuple], dict[tuple, tuple]]:
     """``(the sweep's document, origins, paths, options)``: for each swept key its path in the sweep
     file (``axes.grid.KEY``) and ``file:line: axes.grid.KEY``, where its errors point
     (``--axis KEY`` for an axis given on the command line); the base's paths that ``--set``
@@ -130,17 +131,17 @@ def job_context(cfg, path: Path | None, opts: dict[tuple, tuple] | None = None
         prefix, n = src.source(loc)
         if prefix + loc[n:] not in src.lines:  # given with --axis: no line of a file
             locs[k] = (f"--axis {k}",)
-    origins = {k: f"{yamlio.messages.where(path, src.line_of(loc))}: {yamlio.messages.dotted(loc)}" if len(loc) > 1 else loc[0]
+    origins = {k: f"{messages.where(path, src.line_of(loc))}: {messages.dotted(loc)}" if len(loc) > 1 else loc[0]
                for k, loc in locs.items()}
     return src, origins, locs, dict(opts or {})
 
 
 def member_document(cfg, path: Path | None, base: dict, data: dict, index: int | None,
-                    opts: dict[tuple, tuple] | None = None) -> yamlio.Document:
+                    opts: dict[tuple, tuple] | None = None) -> loader.Document:
     """A search member's data (``base`` with its ``set``) for its errors: its keys at their lines in the search
     file (``scenarios[i].set.KEY``), the paths ``--set`` options set at the options (``opts``: of a base
     read from its file), the rest where the base was written (inline: its own line; a base file: the line of `base:`)."""
     remap = {(): ("base",)} | dict(opts or {})
     for key in cfg.scenarios[index].set if index is not None else ():
-        yamlio.map_key(remap, base, key, ("scenarios", index, "set", key))
+        map_key(remap, base, key, ("scenarios", index, "set", key))
     return in_file(_source(cfg, path), data, remap)
