@@ -29,7 +29,7 @@ import yaml
 
 from wmrctl.engine.runner import run_scenarios
 from wmrctl.experiments.simulate import measure
-from wmrctl.scenario.plant import PRESET_NAMES
+from wmrctl.scenario.schema import PRESETS
 from wmrctl.scenario.schema import Scenario
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -72,7 +72,7 @@ def main() -> None:
     args = ap.parse_args()
     rows = []
     scenarios = []
-    for preset in PRESET_NAMES:
+    for preset in PRESETS:
         for case, extra in CASES.items():
             for ctl in ("nndsc", "nndsc-obs"):
                 for law, enabled in (("printed", False), ("safeguard", True)):

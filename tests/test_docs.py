@@ -38,7 +38,7 @@ def test_config_reference_covers_every_field_of_every_format():
 def test_stale_reference_is_detected_and_write_repairs_it(tmp_path, monkeypatch):
     """A changed field description makes the shipped page stale (the test above would
     fail); ``--check`` exits 1 on it and ``--write`` brings it back in step."""
-    from wmrctl.scenario.plant import Plant
+    from wmrctl.scenario.schema import Plant
 
     page = tmp_path / "config-reference.md"
     page.write_text(fieldref.markdown(), encoding="utf-8")

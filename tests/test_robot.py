@@ -11,7 +11,7 @@ from wmrctl.engine import rk4 as engine
 from wmrctl.physics import sensors
 from wmrctl.physics.jit import get_num_threads, set_num_threads
 from wmrctl.physics.slots import OUT_COLUMNS
-from wmrctl.scenario.plant import HARDWARE
+from wmrctl.scenario.schema import HARDWARE
 
 C = {c: i for i, c in enumerate(OUT_COLUMNS)}
 

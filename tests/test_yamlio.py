@@ -8,8 +8,7 @@ from hypothesis import strategies as st
 
 from wmrctl.experiments.compare import CompareConfig
 from wmrctl.scenario import loader, overrides
-from wmrctl.scenario.controllers import CONTROLLER_MODELS
-from wmrctl.scenario.schema import Scenario
+from wmrctl.scenario.schema import CONTROLLER_MODELS, Scenario
 from wmrctl.scenario.sweep import SweepConfig
 
 
@@ -157,11 +156,28 @@ def test_a_field_of_another_controller_type_is_named_as_such(ctype):
                          "(choose one of them as type, or remove the key)"], (ctype, name)
 
 
+def _choices(tp):
+    """The models a value of annotation ``tp`` can be (a union's members)."""
+    import typing
+
+    from pydantic import BaseModel
+
+    if isinstance(tp, type) and issubclass(tp, BaseModel):
+        return [tp]
+    if typing.get_origin(tp) not in (typing.Union, typing.Annotated):
+        return []
+    args = typing.get_args(tp)
+    return [m for a in (args[:1] if typing.get_origin(tp) is typing.Annotated else args) for m in _choices(a)]
+
+
+def _tag(model):
+    f = model.model_fields.get("type")
+    return f.default if f is not None and isinstance(f.default, str) else None
+
+
 def _sections(model, prefix=(), tags=()):
     """(path, model, tags) of every section of the schema reached through model fields
     (not list items); ``tags`` are the ``type`` values the path needs on the way."""
-    from wmrctl.scenario.messages import _choices, _tag
-
     yield prefix, model, tags
     for name, f in model.model_fields.items():
         for sub in _choices(f.annotation):
@@ -336,27 +352,39 @@ def test_a_symbolic_link_loop_is_not_a_missing_file(tmp_path, kind):
     assert e.value.lines == [f"{p}: {expected}"]
 
 
-def test_a_union_is_said_in_words_from_its_members():
-    """The words follow the members and their bounds, in order, null last."""
-    from typing import Annotated, Literal, Optional, Union
+@pytest.mark.parametrize("annotation, good, value, words", [
+    ("PresetOr[Annotated[float, Field(ge=0, lt=1)], None]", None, 2, "'preset', a number >= 0 and < 1 or null"),
+    ("PresetOr[Annotated[int, Field(ge=1, le=10)]]", 10, 0, "'preset' or a whole number from 1 to 10"),
+    ("PresetOr[Annotated[int, Field(ge=1, le=10)]]", 1, None, "'preset' or a whole number from 1 to 10"),
+])
+def test_a_preset_or_number_field_says_in_words_what_it_takes(annotation, good, value, words):
+    """The words follow the type and its bounds, in order, null last; one error at the field."""
+    from typing import Annotated  # noqa: F401 - in the annotation
 
-    from pydantic import Field
+    from pydantic import Field, ValidationError, create_model  # noqa: F401
 
-    from wmrctl.scenario.accepts import accepts
+    from wmrctl.scenario.strict import PresetOr, Strict  # noqa: F401
 
-    assert accepts(Optional[Union[Literal["a", "b"], Annotated[float, Field(ge=0, lt=1)]]]) == "'a' or 'b', a number >= 0 and < 1 or null"
-    assert accepts(Union[Literal["preset"], Annotated[int, Field(ge=1, le=10)]]) == "'preset' or a whole number from 1 to 10"
-    assert accepts(Union[str, dict, list]) == "text, a mapping or a list"
+    model = create_model("M", __base__=Strict, x=(eval(annotation), "preset"))  # noqa: S307 - a literal of this test
+    assert model(x="preset").x == "preset" and model(x=good).x == good
+    with pytest.raises(ValidationError) as e:
+        model(x=value)
+    assert [(err["loc"], err["msg"]) for err in e.value.errors()] == [(("x",), words)]
 
 
 def _plain_unions():
     """Every field of the scenario format whose annotation is a union of plain kinds, with
     the data path that reaches it (its section's types set)."""
-    from wmrctl.scenario.accepts import is_plain_union
+    import typing
+
+    def plain(tp):
+        tp = typing.get_args(tp)[0] if typing.get_origin(tp) is typing.Annotated else tp
+        members = [m for m in typing.get_args(tp) if m is not type(None)] if typing.get_origin(tp) is typing.Union else []
+        return len(members) > 1 and not any(_choices(m) for m in members)
 
     for loc, model, tags in _sections(Scenario):
         for name, f in model.model_fields.items():
-            if is_plain_union(f.annotation):
+            if plain(f.annotation):
                 yield loc + (name,), tags
 
 

@@ -27,7 +27,9 @@ from pydantic import BaseModel, Field, PrivateAttr, ValidationError, model_valid
 
 from . import loader, messages
 from . import misplaced
-from .schema import CONTROLLER_MODELS, CONTROLLER_TYPES, NAME_RE, Expect, Scenario, Strict
+from .controllers import CONTROLLER_MODELS, CONTROLLER_TYPES
+from .schema import Expect, Scenario
+from .strict import NAME_RE, Strict
 from .overrides import map_key, set_dotted, set_path
 
 

@@ -6,7 +6,7 @@ from typing import Annotated, Literal, Optional, Union
 
 from pydantic import Field, model_validator
 
-from .strict import NonNeg, Pos, Strict
+from .strict import NonNeg, Pos, PresetOr, Strict
 
 
 EXP_RANGE = 708.0  # -ln of the smallest normal double (2.2e-308), rounded down
@@ -83,7 +83,7 @@ class KProjection(Strict):
         return lo, hi
 
 
-RateHz = Optional[Union[Literal["preset"], Pos]]
+RateHz = PresetOr[Pos, None]
 RATE_DESCRIPTION = ("Controller rate (Hz) of sampled-data control (project's addition): the controller, its filter, "
                     "the RBF adaptation and the observer run every 1/rate_hz s, their outputs held between samples "
                     "(zero-order hold), the plant stays RK4 at dt, which must divide the period; 'preset': the "
@@ -144,6 +144,6 @@ class NNDSCObs(NNDSC):
     observer: Observer = Field(default_factory=Observer, description="Disturbance observer.")
 
 
-Controller = Annotated[Union[DSC, DSCObs, NNDSC, NNDSCObs], Field(discriminator="type")]
-CONTROLLER_TYPES = ("dsc", "dsc-obs", "nndsc", "nndsc-obs")
-CONTROLLER_MODELS = {"dsc": DSC, "dsc-obs": DSCObs, "nndsc": NNDSC, "nndsc-obs": NNDSCObs}
+CONTROLLER_MODELS = {m.model_fields["type"].default: m for m in (DSC, DSCObs, NNDSC, NNDSCObs)}
+CONTROLLER_TYPES = tuple(CONTROLLER_MODELS)
+Controller = Annotated[Union[tuple(CONTROLLER_MODELS.values())], Field(discriminator="type")]

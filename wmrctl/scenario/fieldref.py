@@ -70,7 +70,7 @@ def _type(tp) -> str:
 
 
 def _default(f, model=None, name=None) -> str:
-    from .schema import PRESETS, Plant
+    from .plant import PRESETS, Plant
 
     if model is Plant and f.default is None and name in PRESETS["lab-10kg"]:
         return "from `preset`"
@@ -139,7 +139,7 @@ def markdown() -> str:
 
 def _presets() -> list[str]:
     """The values each ``plant.preset`` fills in, read from :data:`PRESETS`."""
-    from .schema import DEFAULT_PRESET, PRESETS, Plant
+    from .plant import DEFAULT_PRESET, PRESETS, Plant
 
     names = list(PRESETS)
     out = ["## Plant presets", "",

@@ -2,11 +2,11 @@
 actuator saturation and the sensors of sampled-data control."""
 from __future__ import annotations
 
-from typing import Annotated, Literal, Optional, Union
+from typing import Annotated, Optional
 
 from pydantic import Field, model_validator
 
-from .strict import NonNeg, Pos, Strict
+from .strict import NonNeg, Pos, PresetOr, Strict
 
 SEED_LIMIT = 2**53  # the seed travels in the float64 parameter vector
 
@@ -28,7 +28,7 @@ class Actuator(Strict):
     """Saturation (A1) of the wheel voltages at the plant input; the controller computes
     the unsaturated values, the time series shows both (u_r_cmd, u_l_cmd and u_r, u_l)."""
 
-    u_max: Optional[Union[Literal["preset"], Pos]] = Field(
+    u_max: PresetOr[Pos, None] = Field(
         None, description="Voltage limit of both wheels (V), |u| <= u_max; 'preset': the robot preset's motor "
                           "voltage; null: no limit (the paper).")
     u_min: Optional[float] = Field(None, description="Lower limit of both wheels (V); null: -u_max (symmetric).")
@@ -77,7 +77,7 @@ class Noise(Strict):
 class Encoders(Strict):
     """Wheel encoders (S3): v and omega from quantised wheel angles by backward differences."""
 
-    ticks_per_rev: Union[Literal["preset"], Annotated[int, Field(ge=1, le=10**9)]] = Field(
+    ticks_per_rev: PresetOr[Annotated[int, Field(ge=1, le=10**9)]] = Field(
         "preset", description="Encoder counts per wheel revolution; 'preset': the robot preset's encoders.")
 
 

@@ -1,15 +1,15 @@
 """The words of a validation error: one line per error, ``file:line: field.path: message``.
 
-Used by :mod:`loader` only (it re-exports :func:`validation_lines`).  The field path is the
-path in the file (a document built from several places, such as a compare's run or a
-sweep's job, maps its paths back through ``Document.remap``); an unknown key is checked
-against the fields of the section it is in, and of the other types of that section
+The field path is the path in the file (a document built from several places, such as a
+compare's run or a sweep's job, maps its paths back through ``Document.remap``).  The
+structure comes from pydantic's error: its location names the type of a tagged section
+(``controller.dsc.kk1``), which gives the model a key was checked against; an unknown key
+is then checked against the fields of that section, of the other types of that section
 (``rbf`` under a ``dsc`` controller belongs to nndsc and nndsc-obs), and of the other
 sections of the format (``freeze_adaptation`` under ``controller`` is a field of
-``actuator``), never suggested as itself.  The errors of a plain union's members are one
-line saying what the field takes (:mod:`accepts`); a check across fields
-(:class:`strict.CrossFieldError`) is shown at the field the data give.  One line per field
-path.
+``actuator``), never suggested as itself.  A field of several kinds says what it takes in
+one line (:func:`strict.one_of`); a check across fields (:class:`strict.CrossFieldError`)
+is shown at the field the data give.  One line per field path.
 """
 from __future__ import annotations
 
@@ -20,9 +20,9 @@ from pathlib import Path
 
 from pydantic import BaseModel, ValidationError
 
-from . import accepts, guards
+from . import guards
+from .controllers import CONTROLLER_MODELS
 from .strict import CrossFieldError
-from .sections import _all_fields, _choices, _numbered, _same_place, _tag, homes, section  # noqa: F401 (_choices, _tag: tests)
 
 
 def where(path: Path | None, line: int | None, col: int | None = None) -> str:
@@ -54,89 +54,160 @@ def dotted(loc, data=None, skip: int = 0, head: str = "") -> str:
     return out or "(top level)"
 
 
-def _data_loc(data, loc) -> tuple:
-    """Drop the entries of a pydantic error location that are not in the data
-    (discriminator tags such as ``controller.nndsc.k1`` -> ``controller.k1``); a key that
-    pydantic gives as text (``'None'``, ``'1.5'``) is mapped back to the key of the data."""
-    cur = data
-    out = []
+def _choices(tp) -> list[type[BaseModel]]:
+    """The models a value of annotation ``tp`` can be (a union's members; not the items
+    of a list or a mapping)."""
+    if isinstance(tp, type) and issubclass(tp, BaseModel):
+        return [tp]
+    if typing.get_origin(tp) in (typing.Union, typing.Annotated) or type(tp).__name__ == "UnionType":
+        args = typing.get_args(tp)
+        return [m for a in (args[:1] if typing.get_origin(tp) is typing.Annotated else args) for m in _choices(a)]
+    return []
+
+
+def _tag(model: type[BaseModel]) -> str | None:
+    f = model.model_fields.get("type")
+    return f.default if f is not None and isinstance(f.default, str) else None
+
+
+def tags(tp) -> list[str]:
+    """The ``type`` values of a tagged union annotation (none for anything else)."""
+    return [t for t in map(_tag, _choices(tp)) if t] if len(_choices(tp)) > 1 else []
+
+
+def _walk(root: type[BaseModel], data, loc) -> tuple[tuple, type[BaseModel] | None, object, object, int | None]:
+    """``(data path, model of the section holding its last part, that section's
+    annotation, annotation of the value, length of the data path at a plain union's
+    member)`` of a pydantic error location.  The location names the member of a union
+    (``controller.dsc.k1``, ``base.dict[str,any].1``): a tag chooses the model; neither is
+    in the data, nor are validator labels (``function-after[...]``) and ``[key]``; a key
+    pydantic gives as text (``'None'``, ``'1.5'``) is the key of the data."""
+    tp, cur, out, model, holder, member = root, data, [], None, None, None
     for part in loc:
-        if part == "[key]":  # the key itself is the error's place, whatever its value
+        if isinstance(part, str) and (part == "[key]" or part.startswith("function-")):
             continue
-        if isinstance(cur, dict) and part not in cur and isinstance(part, str):
+        ms = _choices(tp)
+        if isinstance(part, str) and part in tags(tp):
+            holder, tp = tp, next(m for m in ms if _tag(m) == part)
+            continue
+        if isinstance(part, str) and typing.get_origin(tp) is typing.Union and not (isinstance(cur, dict) and part in cur):
+            tp, member = None, len(out)  # a plain union's member (str, dict[str,any]): free data from here
+            continue
+        if isinstance(cur, dict) and isinstance(part, str) and part not in cur:
             part = next((k for k in cur if not isinstance(k, str) and part in (str(k), repr(k))), part)
-        if isinstance(cur, dict) and part in cur:
-            out.append(part)
-            cur = cur[part]
-        elif isinstance(cur, list) and isinstance(part, int) and 0 <= part < len(cur):
-            out.append(part)
-            cur = cur[part]
-        elif isinstance(cur, dict) or isinstance(cur, list):
-            if isinstance(part, str) and (part.startswith(("function-", "tagged-union")) or part == "[key]"):
-                continue
-            if isinstance(cur, dict) and isinstance(part, str) and part not in cur and _is_tag(part):
-                continue
-            out.append(part)
-            cur = None
-        else:
-            out.append(part)
-            cur = None
-    return tuple(out)
+        out.append(part)
+        model, holder = (ms[0], holder if holder is not None else tp) if len(ms) == 1 else (None, None)
+        origin, args = typing.get_origin(tp), typing.get_args(tp)
+        tp = (model.model_fields[part].annotation if part in model.model_fields else None) if model is not None else (
+            args[0] if origin is list else args[1] if origin is dict and len(args) == 2 else None)
+        cur = cur.get(part) if isinstance(cur, dict) else (
+            cur[part] if isinstance(cur, list) and isinstance(part, int) and 0 <= part < len(cur) else None)
+    return tuple(out), model, holder, tp, member
 
 
-def _tags_for(loc: tuple) -> str:
-    """The types a tagged section takes, when pydantic does not say (a missing tag)."""
-    from .schema import CONTROLLER_TYPES
-
-    names = [p for p in loc if isinstance(p, str)]
-    if names and names[-1] == "controller":
-        return ", ".join(f"'{t}'" for t in CONTROLLER_TYPES)
-    if "disturbances" in names:
-        return "'friction', 'step', 'sine'"
-    return "'constant', 'step', 'ramp', 'sine'"
-
-
-def _shape_needed(kind: str, loc: tuple, value) -> str:
+def _shape_needed(kind: str, tp, value) -> str:
     """A single value where a section (or a list) belongs, and what to write instead."""
-    names = [p for p in loc if isinstance(p, str)][-2:]
     if kind == "list_type":
-        eg = "; for example [{type: friction, Fc: 1.5, B: 0.8}]" if names[-1:] == ["disturbances"] else ""
-        return "a list is needed here (lines starting with '- ', or [a, b, ...])" + eg
+        item = typing.get_args(tp)[0] if typing.get_origin(tp) is list else None
+        first = _choices(item)[0] if tags(item) else None
+        eg = ", ".join([f"type: {_tag(first)}"] + [f"{n}: {f.default}" for n, f in list(first.model_fields.items())[1:3]]) if first else ""
+        return "a list is needed here (lines starting with '- ', or [a, b, ...])" + (f"; for example [{{{eg}}}]" if eg else "")
     msg = "a section of fields is needed here (key: value lines, or {key: value, ...}), not a single value"
-    if names[-1:] in (["controller"], ["disturbances"]) or names[-2:-1] == ["references"]:
-        eg = (f"{{type: constant, value: {value!r}}}" if names[-2:-1] == ["references"] and type(value) in (int, float)
-              else f"{{type: {value}}}" if isinstance(value, str) and _is_tag(value) else "")
-        msg += f"; its 'type' is one of {_tags_for(loc)}" + (f", for example {eg}" if eg else "")
+    if tags(tp):
+        one = [m for m in _choices(tp) if [n for n, f in m.model_fields.items() if f.is_required()] != []]
+        eg = (f"{{type: {value}}}" if value in tags(tp) else
+              f"{{type: {_tag(one[0])}, {next(n for n, f in one[0].model_fields.items() if f.is_required())}: {value!r}}}"
+              if one and type(value) in (int, float) else "")
+        msg += f"; its 'type' is one of {', '.join(map(repr, tags(tp)))}" + (f", for example {eg}" if eg else "")
     return msg
 
 
-def _is_tag(part: str) -> bool:
-    from .schema import CONTROLLER_TYPES
+def _close(word: str, names) -> str | None:
+    """The name closest to ``word``, letter case aside (``K1`` -> ``k1``, ``fc`` -> ``Fc``, ``DSC`` -> ``dsc``)."""
+    by_lower = {str(n).lower(): n for n in names}
+    guess = difflib.get_close_matches(str(word).lower(), by_lower, n=1, cutoff=0.6)
+    return by_lower[guess[0]] if guess else None
 
-    return part in CONTROLLER_TYPES or part in {"constant", "step", "ramp", "sine", "friction"}
+
+def all_fields(model: type[BaseModel], seen=None) -> set[str]:
+    """Every field name of ``model`` and the sections below it."""
+    seen = set() if seen is None else seen
+    if model in seen:
+        return set()
+    seen.add(model)
+    names = set(model.model_fields)
+    for f in model.model_fields.values():
+        for sub in _models_in(f.annotation):
+            names |= all_fields(sub, seen)
+    return names
 
 
-def unknown_key(root: type[BaseModel], data, loc: tuple, doc=None) -> str:
+def _models_in(tp) -> list[type[BaseModel]]:
+    if isinstance(tp, type) and issubclass(tp, BaseModel):
+        return [tp]
+    return [m for a in typing.get_args(tp) for m in _models_in(a)]
+
+
+def homes(root: type[BaseModel], key: str) -> list[tuple[str, list[str]]]:
+    """Where a field named ``key`` lives in the format of ``root``: ``(dotted path, types)``,
+    shortest path first; ``types`` are the types of a tagged section that have the field
+    (empty: every type, or an untagged section).  A list's items are shown as ``[i]``; the
+    free mappings (``dict``) hold no fields, except those a model's class attribute
+    ``HOLDS`` (field name -> model) says hold a model: a compare's ``scenario``, a
+    sweep's ``base``."""
+    found: dict[str, list[str]] = {}
+
+    def walk(tp, path: str, seen: frozenset) -> None:
+        origin = typing.get_origin(tp)
+        if origin is list:
+            walk(typing.get_args(tp)[0], path + "[i]", seen)
+            return
+        if origin is dict:
+            return
+        models = [m for m in _choices(tp) if m not in seen]
+        if not models:
+            for a in typing.get_args(tp) if origin is not typing.Literal else ():
+                walk(a, path, seen)
+            return
+        having = [m for m in models if key in m.model_fields]
+        if having:
+            types = [_tag(m) for m in having] if len(having) < len(models) else []
+            found.setdefault(f"{path}.{key}" if path else key, [t for t in types if t])
+        for m in models:
+            for name, f in m.model_fields.items():
+                held = getattr(m, "HOLDS", {}).get(name)
+                walk(f.annotation if held is None else held, f"{path}.{name}" if path else name, seen | {m})
+
+    walk(root, "", frozenset())
+    return sorted(found.items(), key=lambda kv: (kv[0].count(".") + kv[0].count("["), kv[0]))
+
+
+def _numbered(key: str, names) -> str:
+    """For a numbered key the section lacks (``m4``, ``k5``: too short for a close match),
+    the section's fields of the same name and another number."""
+    m = re.fullmatch(r"([A-Za-z_]+?)(\d+)", key)
+    kin = sorted(n for n in names if m and re.fullmatch(re.escape(m.group(1)) + r"\d+", n))
+    return f"the section has {', '.join(kin)}" if kin else ""
+
+
+def unknown_key(root: type[BaseModel], data, loc: tuple, model, holder, doc=None) -> str:
     """The message of a key that its section does not have: a field of another type of
     the section (``rbf`` under dsc), a field of another section of the format (with its
     path in the file, through ``doc``), or the closest name of the section."""
     key = loc[-1] if loc else ""
-    model, tp = section(root, data, loc[:-1])
-    names = sorted(_all_fields(root) - {key})
+    names = sorted(all_fields(root) - {key})
     if model is not None:
         tag = _tag(model)
-        owners = [_tag(m) for m in _choices(tp) if m is not model and key in m.model_fields and _tag(m)]
+        owners = [_tag(m) for m in _choices(holder) if m is not model and key in m.model_fields and _tag(m)]
         if tag and owners:
-            from .controllers import CONTROLLER_MODELS
-
             noun = f"the {tag} controller" if model in CONTROLLER_MODELS.values() else f"type {tag!r}"
             return (f"not a field of {noun}; {', '.join(owners)} {'has' if len(owners) == 1 else 'have'} it "
                     "(choose one of them as type, or remove the key)")
         names = [n for n in model.model_fields if n != key]
-    guess = difflib.get_close_matches(str(key), names, n=1, cutoff=0.6)
-    mean = f"did you mean '{guess[0]}'?" if guess else _numbered(str(key), names)
-    own = dotted(loc, data).replace("[", ".[")
-    places = [(p, t) for p, t in homes(root, key) if not _same_place(p, own)] if model is not None else []
+    guess = _close(key, names)
+    mean = f"did you mean '{guess}'?" if guess else _numbered(str(key), names)
+    own = re.sub(r"\[\d+\]", "[i]", dotted(loc, data))  # disturbances[i].Fc is the place of disturbances[0].Fc
+    places = [(p, t) for p, t in homes(root, key) if p != own] if model is not None else []
     if not places:
         return "unknown key" + (f"; {mean}" if mean else "")
     prefix, _ = doc.source(()) if doc is not None else ((), 0)
@@ -147,7 +218,7 @@ def unknown_key(root: type[BaseModel], data, loc: tuple, doc=None) -> str:
     sec = full[:-len(str(key)) - 1] if full.endswith(f".{key}") and not full.startswith("--") else dotted(loc[:-1], data)
     where_ = f"not a field of {sec}" if loc[:-1] else "not a top-level field"
     also = f"; also {', '.join(shown_places[1:])}" if len(shown_places) > 1 else ""
-    return f"{where_}; it is a field of {parent}: {shown_places[0]}{also}" + (f" (or did you mean '{guess[0]}'?)" if guess else "")
+    return f"{where_}; it is a field of {parent}: {shown_places[0]}{also}" + (f" (or did you mean '{guess}'?)" if guess else "")
 
 
 _KINDS = {bool: "a boolean", int: "an integer", float: "a number"}
@@ -156,72 +227,6 @@ _KINDS = {bool: "a boolean", int: "an integer", float: "a number"}
 def _bad_key(key) -> str:
     kind = "null" if key is None else f"{_KINDS.get(type(key), 'a ' + type(key).__name__)} ({key})"
     return f"a key must be a name (text), not {kind}; quote it if a name is meant"
-
-
-def _annotation(root: type[BaseModel], data, loc: tuple):
-    """The annotation of the value at data path ``loc``: a model's field, an item of a
-    list or a value of a mapping (None where the schema holds free data)."""
-    model, tp = section(root, data, loc[:-1]) if loc else (None, None)
-    if model is not None:
-        f = model.model_fields.get(loc[-1])
-        return f.annotation if f is not None else None
-    origin, args = typing.get_origin(tp), typing.get_args(tp)
-    return args[-1] if (origin is dict and len(args) == 2) or (origin is list and args) else None
-
-
-def _at(data, loc: tuple):
-    for part in loc:
-        data = data.get(part) if isinstance(data, dict) else (
-            data[part] if isinstance(data, list) and isinstance(part, int) and 0 <= part < len(data) else None)
-    return data
-
-
-def _union_member(root, data, loc: tuple) -> int | None:
-    """The index in ``loc`` of a plain union's member label (``actuator.u_max.constrained-float``: 2)."""
-    for i in range(len(loc) - 1, 0, -1):
-        here = _at(data, loc[:i])
-        if isinstance(loc[i], str) and not (isinstance(here, dict) and loc[i] in here):
-            tp = _annotation(root, data, loc[:i])
-            if tp is not None and accepts.is_plain_union(tp):
-                return i
-    return None
-
-
-def _errors(exc: ValidationError, data, model) -> list[tuple[dict, tuple]]:
-    """``(error, data path)`` of every error; the errors of a plain union's members become
-    one error of its field, ``type`` ``union_plain`` (a member that failed inside, such as a
-    mapping with a bad key, keeps its own errors instead)."""
-    out, groups = [], {}
-    for err in exc.errors(include_url=False):
-        loc = _data_loc(data, err["loc"])
-        i = _union_member(model, data, loc)
-        if i is None:
-            out.append((err, loc))
-            continue
-        if loc[:i] not in groups:
-            groups[loc[:i]] = []
-            out.append((None, loc[:i]))
-        raw = tuple(err["loc"])
-        j = raw.index(loc[i]) if loc[i] in raw else len(raw)
-        groups[loc[:i]].append((err, _data_loc(data, raw[:j] + raw[j + 1:]), len(loc) > i + 1))
-    merged = []
-    for err, loc in out:
-        if err is not None:
-            merged.append((err, loc))
-            continue
-        group = groups[loc]
-        inside = [(e, lc) for e, lc, deeper in group if deeper]
-        if inside:
-            merged += inside
-            continue
-        quoted = any(e["type"] in ("float_type", "int_type") and isinstance(e.get("input"), str) and guards.is_number(e["input"])
-                     for e, _, _ in group)
-        text = group[0][0].get("input")
-        if quoted and isinstance(text, str) and guards.yaml11_number(text):   # 012: not quoted, read as text
-            quoted = guards.yaml11_number(text).split("; ", 1)[0].replace("a number is needed, and ", "")
-        what = accepts.accepts(_annotation(model, data, loc))
-        merged.append(({"type": "union_plain", "msg": what, "input": group[0][0].get("input"), "quoted": quoted}, loc))
-    return merged
 
 
 def _typed_scalar(value) -> str | None:
@@ -240,46 +245,49 @@ def _typed_scalar(value) -> str | None:
 def validation_lines(exc: ValidationError, doc, model: type[BaseModel]) -> list[str]:
     """One line per error: ``file:line: field.path: message``."""
     found: list[tuple[tuple, str]] = []
-    for err, loc in _errors(exc, doc.data, model):
-        msg = err["msg"]
-        is_key = err["type"] == "invalid_key" or (err["type"] == "string_type" and err["loc"][-1:] == ("[key]",))
-        if err["type"] == "extra_forbidden":
-            msg = unknown_key(model, doc.data, loc, doc)
+    walked = [(err, *_walk(model, doc.data, err["loc"])) for err in exc.errors(include_url=False)]
+    inside = {w[1][:w[5]] for w in walked if w[5] is not None and len(w[1]) > w[5]}  # a member that failed inside
+    for err, loc, section, holder, tp, member in walked:
+        if member == len(loc) and loc in inside:   # the other members of that union: not what the data meant
+            continue
+        msg, kind, value = err["msg"], err["type"], err.get("input")
+        is_key = kind == "invalid_key" or (kind == "string_type" and err["loc"][-1:] == ("[key]",))
+        if kind == "extra_forbidden":
+            msg = unknown_key(model, doc.data, loc, section, holder, doc)
         elif is_key:  # a key that is not text (1:, true:, null:)
-            loc = loc[:-1] + (err["input"],) if err["type"] == "invalid_key" else loc
-            msg = _bad_key(err["input"])
-        elif err["type"] == "missing":
+            loc = loc[:-1] + (value,) if kind == "invalid_key" else loc
+            msg = _bad_key(value)
+        elif kind == "missing":
             msg = "required field is missing"
-        elif err["type"] == "union_tag_invalid":
-            loc = loc + ("type",)
-            ctx = err.get("ctx", {})
-            msg = f"unknown type {ctx.get('tag')!r}; expected one of {ctx.get('expected_tags')}"
-        elif err["type"] in ("model_type", "model_attributes_type", "dict_type", "list_type") and not \
-                isinstance(err.get("input"), list if err["type"] == "list_type" else (dict, list)):  # controller: nndsc
-            msg = _shape_needed(err["type"], loc, err.get("input"))
-        elif err["type"] == "union_tag_not_found":
-            tags = err.get("ctx", {}).get("expected_tags") or _tags_for(loc)
-            msg = f"'type' is missing; expected one of {tags}"
-        elif err["type"] == "string_type" and _typed_scalar(err.get("input")):   # name: no, name: 2026-12-13
-            found.append((loc, f"text is needed, and YAML reads this value as {_typed_scalar(err['input'])}; "
+        elif kind == "union_tag_invalid":
+            loc, tag = loc + ("type",), err.get("ctx", {}).get("tag")
+            guess = _close(tag, tags(tp))
+            msg = f"unknown type {tag!r}; expected one of {err['ctx']['expected_tags']}" + (f"; did you mean {guess!r}?" if guess else "")
+        elif kind in ("model_type", "model_attributes_type", "dict_type", "list_type") and not \
+                isinstance(value, list if kind == "list_type" else (dict, list)):  # controller: nndsc
+            msg = _shape_needed(kind, tp, value)
+        elif kind == "union_tag_not_found":
+            msg = f"'type' is missing; expected one of {', '.join(map(repr, tags(tp)))}"
+        elif kind == "string_type" and _typed_scalar(value):   # name: no, name: 2026-12-13
+            found.append((loc, f"text is needed, and YAML reads this value as {_typed_scalar(value)}; "
                                "put it in quotes to mean text"))
             continue
-        elif err["type"] in ("float_type", "int_type", "bool_type") and isinstance(err.get("input"), str) \
-                and guards.yaml11_number(err["input"]):   # 010, 1:20: read as text (YAML 1.1 and 1.2 differ)
-            found.append((loc, guards.yaml11_number(err["input"])))
+        elif isinstance(value, str) and guards.yaml11_number(value) and (
+                kind in ("float_type", "int_type", "bool_type") or (kind == "one_of" and guards.is_number(value))):
+            # 010, 1:20: read as text (YAML 1.1 and 1.2 differ)
+            found.append((loc, guards.yaml11_number(value) if kind != "one_of" else
+                          f"{msg} (got {value!r}); {guards.yaml11_number(value).split('; ', 1)[0].replace('a number is needed, and ', '')}: "
+                          "write the number without the leading zero"))
             continue
-        elif err["type"] in ("float_type", "int_type", "bool_type") and isinstance(err.get("input"), str) \
-                and guards.is_number(err["input"]):
-            msg = f"a number given as a quoted string; write it without quotes (got {err['input']!r})"
-            found.append((loc, msg))
+        elif kind in ("float_type", "int_type", "bool_type") and isinstance(value, str) and guards.is_number(value):
+            found.append((loc, f"a number given as a quoted string; write it without quotes (got {value!r})"))
             continue
         elif isinstance(err.get("ctx", {}).get("error"), CrossFieldError):  # shown at the field the data give
             exc_ = err["ctx"]["error"]
             at, loc, msg = loc, loc + tuple(exc_.subject.split(".")), exc_.render()
             opts = [f"{p} from {_option(doc, at + tuple(p.split('.')))}" for p in exc_.fields
                     if p != exc_.subject and _option(doc, at + tuple(p.split(".")))]
-            msg += f" ({'; '.join(opts)})" if opts else ""
-            found.append((loc, msg))
+            found.append((loc, msg + (f" ({'; '.join(opts)})" if opts else "")))
             continue
         elif msg.startswith("Value error, "):
             msg = msg[len("Value error, "):]
@@ -287,12 +295,9 @@ def validation_lines(exc: ValidationError, doc, model: type[BaseModel]) -> list[
             if named:  # a cross-field check that names its field: point at that field
                 loc = loc + tuple(named[1].split("."))
                 msg = msg[len(named[1]):].lstrip()
-        if "input" in err and not is_key and err["type"] not in ("missing", "extra_forbidden") \
-                and not isinstance(err["input"], (dict, list)):
-            msg += f" (got {err['input']!r})"
-        if isinstance(err.get("quoted"), str):
-            msg += f"; {err['quoted']}: write the number without the leading zero"
-        elif err.get("quoted"):
+        if "input" in err and not is_key and kind not in ("missing", "extra_forbidden") and not isinstance(value, (dict, list)):
+            msg += f" (got {value!r})"
+        if kind == "one_of" and isinstance(value, str) and guards.is_number(value):
             msg += "; a number given as a quoted string: write it without quotes"
         found.append((loc, msg))
     return _one_per_path(doc, found)

@@ -4,12 +4,13 @@ a section the override made) is named ``--set KEY``, not by a line of the file."
 from __future__ import annotations
 
 import math
+import typing
 from typing import Any
 
 import yaml
 from pydantic import BaseModel
 
-from . import guards, limits, sections
+from . import guards, limits
 from .loader import ConfigError, Document
 
 
@@ -107,8 +108,7 @@ def key_loc(key: str, root: type[BaseModel] | None = None, data: Any = None) -> 
         i += 1
         if root is None or i == len(parts):
             continue
-        model, _ = sections.section(root, data, tuple(out[:-1]))
-        if model is None or part not in getattr(model, "DOTTED", ()):
+        if part not in getattr(_model_at(root, out[:-1]), "DOTTED", ()):
             continue
         held = _at(data, tuple(out))
         names = held if isinstance(held, dict) else {}
@@ -116,6 +116,19 @@ def key_loc(key: str, root: type[BaseModel] | None = None, data: Any = None) -> 
         out.append(".".join(parts[i:j]))
         i = j
     return tuple(out)
+
+
+def _model_at(root: type[BaseModel], loc) -> type[BaseModel] | None:
+    """The model of the section at data path ``loc``, through model fields, list items and
+    mapping values (the models of ``DOTTED`` fields are in no tagged union)."""
+    tp = root
+    for part in loc:
+        origin, args = typing.get_origin(tp), typing.get_args(tp)
+        if isinstance(tp, type) and issubclass(tp, BaseModel):
+            tp = tp.model_fields[part].annotation if part in tp.model_fields else None
+        else:
+            tp = args[0] if origin is list else args[1] if origin is dict and len(args) == 2 else None
+    return tp if isinstance(tp, type) and issubclass(tp, BaseModel) else None
 
 
 def _at(data, loc: tuple):

@@ -25,7 +25,6 @@ PRESETS: dict[str, dict[str, float]] = {
                           "k": 0.12613, "c": 0.23454},
 }
 DEFAULT_PRESET = "lab-10kg"
-PRESET_NAMES = ("lab-10kg", "pioneer-3dx", "turtlebot3-burger")
 
 # Hardware of the real robots (docs/robots.md): motor voltage limit (V), typical controller
 # rate (Hz), encoder ticks per wheel revolution.  Used where a scenario says "preset".
@@ -46,7 +45,7 @@ class Motor(Strict):
 class Plant(Strict):
     """Physical parameters of (1).  Unset values come from ``preset``."""
 
-    preset: Literal["lab-10kg", "pioneer-3dx", "turtlebot3-burger"] = Field(
+    preset: Literal[tuple(PRESETS)] = Field(
         DEFAULT_PRESET, description="Named parameter set that fills every value not given here.")
     M: Pos = Field(None, ge=1e-3, le=1e5, description=(
         "Mass of the robot (kg); 1e-3 to 1e5 (a gram-scale robot to a 100-tonne vehicle: outside, "

@@ -5,7 +5,8 @@ from __future__ import annotations
 
 from ..physics.coefficients import coefficients
 from ..physics.slots import N_OUT
-from .schema import NNDSC, Scenario
+from .controllers import NNDSC
+from .schema import Scenario
 
 RK4_REAL_AXIS_LIMIT = 2.785  # |lambda * dt| at which classical RK4 becomes unstable on the real axis
 ACCURACY = 0.5               # warn when dt exceeds 0.5 / lambda_max

@@ -14,11 +14,11 @@ from __future__ import annotations
 
 from pathlib import Path
 from types import SimpleNamespace
-from typing import Any, ClassVar, Literal, Optional, Union
+from typing import Any, ClassVar, Literal, Optional
 
 from pydantic import Field, PrivateAttr, field_validator, model_validator
 
-from .strict import NAME_RE, Strict
+from .strict import NAME_RE, BaseRef, Strict
 from .metric_names import METRIC_COLUMNS
 from .schema import Scenario
 
@@ -148,7 +148,7 @@ class _SearchFile(Strict):
     DOTTED: ClassVar[tuple] = ("params",)  # mappings keyed by dotted field names (overrides.key_loc)
     name: str = Field("search", description="Name of the results folder.")
     description: str = Field("", description="Free text.")
-    base: Union[str, dict[str, Any]] = Field(default_factory=dict, description="Base scenario: inline, or a path relative to this file.")
+    base: BaseRef = Field(default_factory=dict, description="Base scenario: inline, or a path relative to this file.")
     scenarios: list[Member] = Field(default_factory=list, description="The scenario set (none: the base alone).")
     params: dict[str, Bound] = Field(description="Searched fields: dotted.field -> interval.")
     search: Search = Field(default_factory=Search, description="Optimiser budget and seed.")

@@ -4,9 +4,11 @@ is an error, not silently converted (pydantic's strict mode; an integer is still
 from __future__ import annotations
 
 import re
-from typing import Annotated
+import typing
+from typing import Annotated, Literal, Union
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, WrapValidator
+from pydantic_core import PydanticCustomError
 
 NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]{0,79}$")
 
@@ -17,6 +19,51 @@ class Strict(BaseModel):
 
 Pos = Annotated[float, Field(gt=0)]
 NonNeg = Annotated[float, Field(ge=0)]
+
+
+def one_of(tp, words: str):
+    """Annotation ``tp`` (a union of plain kinds) whose value, when no member takes it, is
+    one error at the field (type ``one_of``), worded ``words``, instead of one error per
+    member under pydantic's member labels; a member that failed inside its value (a
+    mapping with a bad key) keeps its own errors."""
+    def one(value, handler):
+        try:
+            return handler(value)
+        except ValidationError as exc:
+            if any(len(e["loc"]) > 1 for e in exc.errors()):
+                raise
+            raise PydanticCustomError("one_of", words) from None
+    return Annotated[tp, WrapValidator(one)]
+
+
+_KINDS = {int: "a whole number", float: "a number"}
+_BOUNDS = (("gt", ">"), ("ge", ">="), ("lt", "<"), ("le", "<="))
+
+
+def _said(tp) -> str:
+    """A number type in words, from its constraints: ``a number > 0``, ``a whole number from 1 to 10``."""
+    tp, *meta = typing.get_args(tp) if typing.get_origin(tp) is Annotated else (tp,)
+    bounds = {n: getattr(m, n) for f in meta for m in (getattr(f, "metadata", None) or [f]) for n, _ in _BOUNDS
+              if getattr(m, n, None) is not None}
+    num = {k: str(v) if isinstance(v, int) else f"{v:g}" for k, v in bounds.items()}
+    if set(bounds) == {"ge", "le"}:
+        return f"{_KINDS[tp]} from {num['ge']} to {num['le']}"
+    return " ".join([_KINDS[tp], " and ".join(f"{op} {num[n]}" for n, op in _BOUNDS if n in bounds)]).strip()
+
+
+BaseRef = one_of(Union[str, dict[str, typing.Any]], "text or a mapping")
+"""A base scenario: a path to its file (relative to the file that names it), or inline."""
+
+
+class PresetOr:
+    """``PresetOr[Pos]``: ``'preset'`` (the robot preset's value) or a number of that type;
+    ``PresetOr[Pos, None]``: or null.  A value neither takes is one error saying what the
+    field takes: ``'preset', a number > 0 or null``."""
+
+    def __class_getitem__(cls, args):
+        tp, *null = args if isinstance(args, tuple) else (args,)
+        words = ["'preset'", _said(tp)] + ["null"] * bool(null)
+        return one_of(Union[(Literal["preset"], tp, *null)], ", ".join(words[:-1]) + " or " + words[-1])
 
 
 class CrossFieldError(ValueError):

@@ -23,12 +23,13 @@ from pydantic import Field, PrivateAttr, ValidationError, field_validator, model
 from . import guards, limits, loader, messages
 from .axes import Lazy, Rows, axis_length, parse_values
 from .base_scenario import base_document, in_file, job_context, options, set_base
-from .schema import NAME_RE, Expect, Scenario, Strict
+from .schema import Expect, Scenario
+from .strict import NAME_RE, BaseRef, Strict, one_of
 from .overrides import map_key, parse_value, refuse_expect, set_path
 
 
 
-ValueSpec = Union[list[Any], str]
+ValueSpec = one_of(Union[list[Any], str], "a list or text")
 
 
 class Dist(Strict):
@@ -100,7 +101,7 @@ class SweepConfig(Strict):
 
     name: str = Field("sweep", description="Name of the results folder.")
     description: str = Field("", description="Free text.")
-    base: Union[str, dict[str, Any]] = Field(default_factory=dict, description="Base scenario: inline, or a path relative to the sweep file.")
+    base: BaseRef = Field(default_factory=dict, description="Base scenario: inline, or a path relative to the sweep file.")
     axes: Axes = Field(description="Swept fields.")
     plot_metrics: list[str] = Field(default_factory=lambda: ["ss_max_abs_error_phi", "ss_max_abs_error_v", "settling_time_v"],
                                     description="Metrics drawn against each axis (and as heatmaps for two-axis grids).")
