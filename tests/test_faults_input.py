@@ -220,27 +220,29 @@ CASES = {
     "msg-sweep-base-is-a-sweep": ({"s.yaml": "name: s\ndescription: x\nbase: inner.yaml\naxes: {grid: {controller.k1: [1, 2]}}\n",
                                    "inner.yaml": "name: i\nbase: c.yaml\naxes: {grid: {controller.k2: [1]}}\n", "c.yaml": "name: x\n"},
                                   ["sweep", "{d}/s.yaml"], 2, CFG,
-                                  "s.yaml:3: base: inner.yaml is a sweep file (it has axes or base); the base of a sweep file must be a scenario file", 0),
+                                  "s.yaml:3: base: inner.yaml is a sweep file (it has base, axes or plot_metrics); "
+                                  "the base of a sweep file must be a scenario file", 0),
     "msg-sweep-base-is-a-compare": ({"s.yaml": "name: s\nbase: cmp.yaml\naxes: {grid: {controller.k1: [1, 2]}}\n", "cmp.yaml": "controllers: [dsc]\n"},
                                     ["validate", "{d}/s.yaml"], 2, "invalid {d}/s.yaml", "s.yaml:2: base: cmp.yaml is a compare file", 0),
     "msg-sweep-inline-base-is-a-sweep": ({"s.yaml": "name: s\nbase:\n  base: c.yaml\n  axes: {}\naxes: {grid: {controller.k1: [1]}}\n",
                                          "c.yaml": "name: x\n"}, ["sweep", "{d}/s.yaml"], 2, CFG,
-                                        "s.yaml:2: base: an inline sweep (it has axes or base); the base of a sweep file must be a scenario", 0),
+                                        "s.yaml:2: base: an inline sweep (it has base, axes or plot_metrics); the base of a sweep file must be a scenario", 0),
     "msg-tune-base-is-a-sweep": ({"t.yaml": "kind: tune\nname: t\nbase: inner.yaml\nparams:\n  controller.k1: {low: 1, high: 5}\n"
                                             "objective: {terms: {ss_max_abs_error_phi: 1}}\nsearch: {generations: 1, population: 5}\n",
                                   "inner.yaml": "name: i\nbase: c.yaml\naxes: {grid: {controller.k2: [1]}}\n", "c.yaml": "name: x\n"},
                                  ["tune", "{d}/t.yaml", "-o", "{d}/../results"], 2, CFG,
-                                 "t.yaml:3: base: inner.yaml is a sweep file (it has axes or base); the base of a tune file must be a scenario file", 0),
+                                 "t.yaml:3: base: inner.yaml is a sweep file (it has base, axes or plot_metrics); "
+                                 "the base of a tune file must be a scenario file", 0),
     # a file of another kind given to a command: said so, with the command that runs it
     "msg-simulate-a-sweep-file": ({"s.yaml": "name: s\nbase: {controller: {type: dsc}}\naxes: {grid: {controller.k1: [1, 2]}}\n"},
-                                  ["simulate", "{d}/s.yaml"], 2, CFG, "s.yaml:2: base: this is a sweep file (it has axes or base), "
+                                  ["simulate", "{d}/s.yaml"], 2, CFG, "s.yaml:2: base: this is a sweep file (it has base, axes or plot_metrics), "
                                   "not a scenario file; run it with wmrctl sweep {d}/s.yaml", 0),
     "msg-sweep-a-compare-file": ({"c.yaml": "name: c\ncontrollers: [dsc]\n"}, ["sweep", "{d}/c.yaml"], 2, CFG,
-                                 "c.yaml:2: controllers: this is a compare file (it has controllers, variants, gains or scenario), "
+                                 "c.yaml:2: controllers: this is a compare file (it has scenario, controllers, gains, variants or figures), "
                                  "not a sweep or scenario file; run it with wmrctl compare --config {d}/c.yaml", 0),
     "msg-compare-a-sweep-file": ({"s.yaml": "name: s\naxes: {grid: {controller.k1: [1, 2]}}\n"},
                                  ["compare", "--config", "{d}/s.yaml", "-o", "{d}/../results"], 2, CFG,
-                                 "s.yaml:2: axes: this is a sweep file (it has axes or base), not a compare or scenario file", 0),
+                                 "s.yaml:2: axes: this is a sweep file (it has base, axes or plot_metrics), not a compare or scenario file", 0),
     "msg-falsify-a-tune-file": ({"t.yaml": "kind: tune\nname: t\nbase: {}\nparams:\n  controller.k1: {low: 1, high: 5}\n"
                                            "objective: {terms: {ss_max_abs_error_phi: 1}}\n"}, ["falsify", "{d}/t.yaml", "-o", "{d}/../results"],
                                 2, CFG, "t.yaml:1: kind: this is a tune file (it has kind: tune), not a falsify file; run it with wmrctl tune", 0),

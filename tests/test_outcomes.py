@@ -373,7 +373,7 @@ def test_every_run_of_the_shipped_configs_is_ok(path):
 
     kind = detect(read(path).data)
     if kind == "scenario":
-        runs = run_scenarios([load(path, MODELS["scenario"]())])
+        runs = run_scenarios([load(path, MODELS["scenario"])])
         measure(runs)
         got = {r.label: (r.outcome, r.reason) for r in runs}
     elif kind == "compare":

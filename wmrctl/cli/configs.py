@@ -73,7 +73,7 @@ def schema(
     if kind not in MODELS:
         err.print(f"error: unknown schema {kind!r}; choose one of {', '.join(MODELS)}")
         raise typer.Exit(EXIT_CONFIG)
-    typer.echo(json.dumps(MODELS[kind]().model_json_schema(), indent=2))
+    typer.echo(json.dumps(MODELS[kind].model_json_schema(), indent=2))
 
 
 @app.command(epilog="Example: wmrctl init my-configs && wmrctl simulate my-configs/example.yaml")

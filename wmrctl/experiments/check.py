@@ -95,7 +95,7 @@ def _run_scenarios_kind(path: Path, kind: str):
     from .simulate import METRICS_HEADER, measure, metrics_rows, run_scenarios
 
     if kind == "scenario":
-        sc = loader.load(path, MODELS["scenario"]())
+        sc = loader.load(path, MODELS["scenario"])
         scs, labels = [sc], [sc.name]
     else:
         cfg = load_compare(path)
@@ -161,7 +161,7 @@ def check_one(path: Path) -> ConfigReport:
     try:
         doc = loader.read(path)
         rep.kind = kind = detect(doc.data)
-        model = MODELS[kind]()
+        model = MODELS[kind]
         cfg = loader.validate(doc, model)
         if kind == "sweep":
             measured, hashes = _run_sweep_kind(path)

@@ -8,8 +8,7 @@ import copy
 from pathlib import Path
 
 from . import loader, messages
-from .detect import detect
-from .overrides import map_key, override, parse_value, set_dotted
+from .overrides import map_key, override, parse_value, refuse_misplaced, refuse_overwritten, set_dotted
 
 
 def base_data(cfg, path: Path | None) -> tuple[dict, Path | None]:
@@ -54,11 +53,10 @@ def base_document(cfg, path: Path | None, of: str = "a sweep file", head: str = 
     if isinstance(cfg.base, str):
         got = loader.read_base(cfg.base, path, src, of=of)
         doc = loader.Document(got.path, copy.deepcopy(got.data), got.lines, got.notes)
-    elif detect(cfg.base) != "scenario":
-        at = messages.where(path, src.line_of(("base",)))
-        raise loader.ConfigError(path, [f"{at}: base: an inline {detect(cfg.base)} (it has "
-                                        f"{loader.KIND_KEYS[detect(cfg.base)]}); the base of {of} must be a scenario"])
     else:
+        from .formats import not_a_base
+
+        not_a_base(cfg.base, path, f"{messages.where(path, src.line_of(('base',)))}: base", None, of)
         doc = in_file(src, copy.deepcopy(cfg.base), {(): ("base",)})
     return override(doc, getattr(cfg, "_base_set", None), head=head)
 
@@ -68,13 +66,12 @@ def set_base(cfg, path: Path | None, overrides: list[str]):
     by :func:`base_document`, so that a base read from its file keeps its lines).  A key of
     the sweep file (``axes.grid.K``, ``base.K``) or a list of values is refused, saying
     what to write instead; a bad form is an error now, before anything is read."""
-    from . import misplaced
-
     ax = cfg.axes
+    axes = [(f"the axis {k}", [k], f"change the axis with --axis {k}=VALUES, or leave out the --set") for k in [*ax.grid, *ax.zip]]
+    axes += [(f"the random axis {k}", [k], "change its distribution in the sweep file (axes.random.params)")
+             for k in (ax.random.params if ax.random else ())]
     for a in overrides:
-        why = misplaced.sweep(a)
-        if why:
-            raise loader.ConfigError(None, [why])
+        refuse_misplaced(a, type(cfg), "base")
         set_dotted({}, a)  # key=value, with its errors
         key, _, text = (x.strip() for x in a.partition("="))
         try:
@@ -85,9 +82,8 @@ def set_base(cfg, path: Path | None, overrides: list[str]):
                 isinstance(value, list) and value and all(isinstance(v, (int, float, str)) for v in value)):
             raise loader.ConfigError(None, [f"--set {a!r}: --set sets one value of the base scenario; "
                                             f"to sweep over these values use --axis {a}"])
-        why = misplaced.axis_wins(f"--set {key}", key, [*ax.grid, *ax.zip], list(ax.random.params if ax.random else ()))
-        if why:
-            raise loader.ConfigError(None, [why])
+        refuse_overwritten(f"--set {key}", key, [*axes, ("the sweep", ["name"], "every job is named after the sweep (its name, "
+                                                       "then the job), so the base's name is never used")])
     out = cfg.model_copy()
     out._base_set = list(getattr(cfg, "_base_set", None) or []) + list(overrides)
     base = base_document(out, path).data  # a key into a list that is not there, a value that is not a section: now
@@ -99,7 +95,6 @@ def _type_axis(ax, base: dict, overrides: list[str]) -> None:
     """A ``--set controller.FIELD`` of a sweep whose axis ``controller.type`` starts other
     types from their own gains (see :func:`sweep.apply`) would reach only the jobs of the
     base's type: an error, naming a one-value axis that reaches them all."""
-    from . import misplaced
     from .axes import parse_values
     from .compare import CONTROLLER_TYPES, has_field
 
@@ -115,7 +110,10 @@ def _type_axis(ax, base: dict, overrides: list[str]) -> None:
         missed = [t for t in others if field and has_field(t, field)
                   and not (field[0] == "k_projection" and t.startswith("nndsc"))]  # kept for every NNDSC type
         if missed:
-            raise loader.ConfigError(None, [misplaced.type_axis(key, raw, own, missed)])
+            raise loader.ConfigError(None, [
+                f"--set {key}: the axis controller.type starts {', '.join(missed)} from {'its' if len(missed) == 1 else 'their'} "
+                f"own gains (only jobs of the base's type, {own}, keep its controller block), so this --set would reach the "
+                f"{own} jobs only; to set it in every job give a one-value axis: --axis {key}=[{raw or 'VALUE'}]"])
 
 
 def job_context(cfg, path: Path | None, opts: dict[tuple, tuple] | None = None

@@ -26,11 +26,10 @@ from typing import Any, ClassVar, Optional
 from pydantic import BaseModel, Field, PrivateAttr, ValidationError, model_validator
 
 from . import loader, messages
-from . import misplaced
 from .controllers import CONTROLLER_MODELS, CONTROLLER_TYPES
 from .schema import Expect, Scenario
 from .strict import NAME_RE, Strict
-from .overrides import map_key, set_dotted, set_path
+from .overrides import map_key, refuse_misplaced, refuse_overwritten, set_dotted, set_path
 
 
 class Variant(Strict):
@@ -168,9 +167,9 @@ def apply_overrides(cfg: CompareConfig, overrides: list[str] | None, strict: boo
     ctrls = list(cfg.controllers)
     applied: dict[str, list[str]] = {}
     set_by: dict[tuple, str] = {}
+    variants = [(f"variant {v.label!r}", list(v.set), "change it in the compare file") for v in cfg.variants]
     for a in overrides or []:
-        if misplaced.compare(a):  # a key of the compare file (scenario.K, gains.T.K, variants, ...)
-            raise loader.ConfigError(None, [misplaced.compare(a)])
+        refuse_misplaced(a, CompareConfig, "scenario")  # a key of the compare file (scenario.K, gains.T.K, variants, ...)
         holder: dict = {}
         set_dotted(holder, a)  # parses key=value, with its errors
         key = a.partition("=")[0].strip()
@@ -200,16 +199,15 @@ def apply_overrides(cfg: CompareConfig, overrides: list[str] | None, strict: boo
                 targets = [head] if head in ctrls else []
                 if not targets and strict:
                     raise loader.ConfigError(None, [f"{origin}: {head} is not among the compared controllers ({', '.join(ctrls)})"])
-            if targets and misplaced.variant_wins(origin, f"controller.{field}", cfg.variants):
-                raise loader.ConfigError(None, [misplaced.variant_wins(origin, f"controller.{field}", cfg.variants)])
+            if targets:
+                refuse_overwritten(origin, f"controller.{field}", variants)
             for c in targets:
                 block = gains.setdefault(c, {})
                 map_key(set_by.setdefault(("gains", c), {}), block, field, (origin,))
                 set_path(block, field, copy.deepcopy(value), origin=origin)
             applied[a] = targets
         else:
-            if misplaced.variant_wins(origin, key, cfg.variants, value=value):   # dropped there: in both modes
-                raise loader.ConfigError(None, [misplaced.variant_wins(origin, key, cfg.variants, value=value)])
+            refuse_overwritten(origin, key, variants, value)   # dropped there: in both modes
             map_key(set_by.setdefault(("scenario",), {}), scenario, key, (origin,))
             set_path(scenario, key, value, origin=origin)
             applied[a] = ["scenario"]

@@ -129,31 +129,11 @@ def read(path: Path | str) -> Document:
     return parse(read_text(path), Path(path))
 
 
-KIND_KEYS = {"sweep": "axes or base", "compare": "controllers, variants, gains or scenario", "tune": "kind: tune",
-             "falsify": "kind: falsify"}
-_KIND_OF = {"Scenario": "scenario", "CompareConfig": "compare", "SweepConfig": "sweep", "TuneConfig": "tune", "FalsifyConfig": "falsify"}
-
-
-def expect_kind(doc: Document, kinds: tuple[str, ...]) -> None:
-    """A file given to a command of another kind (``wmrctl simulate sweep.yaml``) is an
-    error at the key that makes it that kind, naming the command that runs it."""
-    from .detect import COMMANDS, detect, evidence
-
-    kind = detect(doc.data)
-    if kinds in (("tune",), ("falsify",)) and doc.data.get("kind") is None and "params" in doc.data:
-        return  # a search file may leave out its kind (the command says which)
-    if kind not in kinds:
-        key = evidence(doc.data, kind)
-        raise ConfigError(doc.path, [f"{messages.where(doc.path, doc.line_of((key,)) if key else None)}: {key}: this is a {kind} file "
-                                     f"(it has {KIND_KEYS[kind]}), not a {' or '.join(kinds)} file; run it with "
-                                     f"{COMMANDS[kind]} {doc.path}"])
-
-
 def read_base(ref: str, path: Path | None, owner: Document | None = None, field: tuple = ("base",), of: str = "a sweep file") -> Document:
     """The scenario file that ``field`` of the file at ``path`` names (relative to that
     file).  A base that is itself a sweep, compare or search file is an error at the line
     of ``field``: a base must be a scenario."""
-    from .detect import detect
+    from .formats import not_a_base
 
     p = Path(ref)
     if not p.is_absolute():
@@ -164,10 +144,7 @@ def read_base(ref: str, path: Path | None, owner: Document | None = None, field:
     except ConfigError as exc:  # missing, a link loop, not a regular file, ...: say who refers to it
         raise ConfigError(p, [f"{at}: {ln}" for ln in exc.lines]) from None
     doc = parse(text, p)
-    kind = detect(doc.data)
-    if kind != "scenario":
-        raise ConfigError(path, [f"{at}: {ref} is a {kind} file (it has {KIND_KEYS[kind]}); the base of {of} "
-                                 "must be a scenario file"])
+    not_a_base(doc.data, path, at, ref, of)
     return doc
 
 
@@ -224,11 +201,12 @@ def load(path: Path | str, model: type[BaseModel], overrides: list[str] | None =
     file whose base is read from another file (a search's ``base: other.yaml``) is kept
     for that file's fields (``_base_set``), applied when it is read, so that its own
     errors keep its lines."""
+    from .formats import expect_kind, kind_of
     from .overrides import override, set_dotted
 
     doc = read(path)
-    if model.__name__ in _KIND_OF:
-        expect_kind(doc, (_KIND_OF[model.__name__],))
+    if kind_of(model):
+        expect_kind(doc, (kind_of(model),))
     held = []
     for assignment in overrides or []:
         key = assignment.partition("=")[0].strip()

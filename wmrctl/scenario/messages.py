@@ -122,7 +122,7 @@ def _shape_needed(kind: str, tp, value) -> str:
     return msg
 
 
-def _close(word: str, names) -> str | None:
+def close(word: str, names) -> str | None:
     """The name closest to ``word``, letter case aside (``K1`` -> ``k1``, ``fc`` -> ``Fc``, ``DSC`` -> ``dsc``)."""
     by_lower = {str(n).lower(): n for n in names}
     guess = difflib.get_close_matches(str(word).lower(), by_lower, n=1, cutoff=0.6)
@@ -204,7 +204,7 @@ def unknown_key(root: type[BaseModel], data, loc: tuple, model, holder, doc=None
             return (f"not a field of {noun}; {', '.join(owners)} {'has' if len(owners) == 1 else 'have'} it "
                     "(choose one of them as type, or remove the key)")
         names = [n for n in model.model_fields if n != key]
-    guess = _close(key, names)
+    guess = close(key, names)
     mean = f"did you mean '{guess}'?" if guess else _numbered(str(key), names)
     own = re.sub(r"\[\d+\]", "[i]", dotted(loc, data))  # disturbances[i].Fc is the place of disturbances[0].Fc
     places = [(p, t) for p, t in homes(root, key) if p != own] if model is not None else []
@@ -261,7 +261,7 @@ def validation_lines(exc: ValidationError, doc, model: type[BaseModel]) -> list[
             msg = "required field is missing"
         elif kind == "union_tag_invalid":
             loc, tag = loc + ("type",), err.get("ctx", {}).get("tag")
-            guess = _close(tag, tags(tp))
+            guess = close(tag, tags(tp))
             msg = f"unknown type {tag!r}; expected one of {err['ctx']['expected_tags']}" + (f"; did you mean {guess!r}?" if guess else "")
         elif kind in ("model_type", "model_attributes_type", "dict_type", "list_type") and not \
                 isinstance(value, list if kind == "list_type" else (dict, list)):  # controller: nndsc

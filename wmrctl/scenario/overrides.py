@@ -162,3 +162,63 @@ def override(doc: Document, overrides: list[str] | None, root: type[BaseModel] |
             map_key(doc.remap, doc.data, key, (f"--set {head}{key}",), root)
         set_dotted(doc.data, assignment, root)
     return doc
+
+
+# a key of the file whose scenario --set sets, and what takes it instead of --set
+_INSTEAD = {"axes": "replace or add a grid or zip axis with --axis KEY=VALUES (random axes: in the sweep file)",
+            "controllers": "the controllers are chosen by name: wmrctl compare dsc nndsc --config FILE"}
+
+
+def refuse_misplaced(assignment: str, model: type[BaseModel], into: str | None) -> None:
+    """Refuse a ``--set`` key that the command's file format (``model``) places elsewhere,
+    saying what to write instead.  ``into`` is the field of the file whose scenario
+    ``--set`` sets (a sweep's ``base``, a compare's ``scenario``): a key of the file there
+    is either inside a mapping of it (``base.plant.M`` -> ``plant.M``) or changed in the
+    file; ``None``: ``--set`` sets the file itself (a search), and a scenario field goes
+    under ``base.``."""
+    from .formats import kind_of
+    from .schema import Scenario
+
+    key, _, raw = (x.strip() for x in assignment.partition("="))
+    head, _, rest = key.partition(".")
+    kind, value = kind_of(model), raw or "VALUE"
+    if into is None:
+        if head not in model.model_fields and head in Scenario.model_fields and head != "expect":  # expect: refused as such
+            raise ConfigError(None, [f"--set {key}: --set in {kind} sets a key of the {kind} file; {head} is a field of its "
+                                     f"base scenario: write --set base.{key}={value}"])
+        return
+    if head not in model.model_fields or head in Scenario.model_fields:
+        return
+    does = f"--set {key}: --set in {kind} sets a field of the scenario under {into}:, and {head} is a key of the {kind} file"
+    mapping = head == into or typing.get_origin(model.model_fields[head].annotation) is dict
+    raise ConfigError(None, [f"{does}: write --set {rest}={value}" if rest and mapping
+                             else f"{does}: {_INSTEAD.get(head, 'change it in the file')}"])
+
+
+def refuse_overwritten(option: str, path: str, setters, value=None) -> None:
+    """Refuse a ``--set`` of the base scenario's ``path`` that ``setters`` (``(who, the keys
+    it sets, what to do instead)``: an axis, a variant, a search's member) set themselves
+    in every run: the option would be dropped there without a word.  So is a ``value`` that
+    is not a section where a setter sets a field inside ``path``, or a mapping that gives
+    a setter's key."""
+    for who, keys, instead in setters:
+        hit = next((k for k in keys if path == k or path.startswith(k + ".")), None)
+        inside = next((k for k in keys if k.startswith(path + ".")), None)
+        given = next((k for k in keys if k.startswith(path + ".") and _holds(value, k[len(path) + 1:])), None)
+        if hit is not None:
+            raise ConfigError(None, [f"{option}: {who} sets {hit} itself, and its value wins over --set; {instead}"])
+        if inside is not None and not isinstance(value, dict):
+            raise ConfigError(None, [f"{option}: {who} sets {inside}, inside {path}, so {path} must stay a section: "
+                                     "give a mapping or one of its fields"])
+        if given is not None:
+            raise ConfigError(None, [f"{option}: {who} sets {given} itself, and its value wins over the "
+                                     f"{given[len(path) + 1:]} this --set gives; {instead}"])
+
+
+def _holds(value, dotted: str) -> bool:
+    """Whether the mapping ``value`` gives the dotted key (``{k_scale: 2}`` gives ``k_scale``)."""
+    for part in dotted.split("."):
+        if not isinstance(value, dict) or part not in value:
+            return False
+        value = value[part]
+    return True

@@ -194,16 +194,6 @@ class FalsifyConfig(_SearchFile):
         return self
 
 
-SEARCH_MODELS = {"tune": TuneConfig, "falsify": FalsifyConfig}
-
-
-def model_for(data: dict):
-    kind = data.get("kind") if isinstance(data, dict) else None
-    if kind not in SEARCH_MODELS:
-        return None
-    return SEARCH_MODELS[kind]
-
-
 def base_doc(cfg, path: Path | None):
     """The base scenario of a search as a document: read (relative to the search file) if
     it is a path (a scenario file: see :func:`loader.read_base`), with its ``--set base.KEY``
@@ -226,20 +216,18 @@ def resolve_base(cfg, path: Path | None) -> tuple[dict, Path | None]:
 def load(path: Path, model, overrides: list[str] | None = None):
     """A search file through the one YAML entry point, overrides applied; a scenario field
     given at the top (``--set plant.M=3``) is an error saying it goes under ``base.``."""
-    from . import loader, misplaced
-    from .overrides import parse_value
+    from . import loader
+    from .overrides import parse_value, refuse_misplaced, refuse_overwritten
 
     kind = model.model_fields["kind"].default
     for a in overrides or []:
-        why = misplaced.search(a, kind, model.model_fields, Scenario.model_fields)
-        why = why or (misplaced.unused_name("base.name", "member", kind) if a.partition("=")[0].strip() == "base.name" else None)
-        if why:
-            raise loader.ConfigError(None, [why])
+        refuse_misplaced(a, model, None)
     cfg = loader.load(path, model, overrides)
+    setters = [(f"the {kind}", ["name"], f"every member is named after the {kind} (its name, then the member), so the "
+                "base's name is never used")]
+    setters += [(f"member of scenarios {m.label!r}", list(m.set), f"change it in the {kind} file") for m in cfg.scenarios]
     for a in overrides or []:
-        key = a.partition("=")[0].strip()
-        value = parse_value(a.partition("=")[2]) if a.partition("=")[2].strip() else None  # read by loader.load above
-        why = misplaced.variant_wins(f"--set {key}", key[len("base."):], cfg.scenarios, kind, value) if key.startswith("base.") else None
-        if why:
-            raise loader.ConfigError(None, [why])
+        key, _, raw = (x.strip() for x in a.partition("="))
+        if key.startswith("base."):   # the value was read by loader.load above
+            refuse_overwritten(f"--set {key}", key[len("base."):], setters, parse_value(raw) if raw else None)
     return cfg

@@ -297,7 +297,9 @@ def load(path: Path, axis_overrides: list[str] | None = None, base_overrides: li
     ``--set key=value`` sets a field of the base scenario.  A plain scenario file is swept
     directly, as Hydra's multirun does: it becomes the base, the axes come from ``--axis``."""
     doc = loader.read(path)
-    loader.expect_kind(doc, ("sweep", "scenario"))
+    from .formats import expect_kind
+
+    expect_kind(doc, ("sweep", "scenario"))
     if is_scenario_file(doc.data):
         name = doc.data.get("name") if isinstance(doc.data.get("name"), str) else _name_of(Path(path))
         base = {k: v for k, v in doc.data.items() if k != "expect"}
@@ -332,6 +334,6 @@ def load(path: Path, axis_overrides: list[str] | None = None, base_overrides: li
 
 def is_scenario_file(data) -> bool:
     """A document that is a scenario (no sweep, compare or search keys)."""
-    from .detect import detect
+    from .formats import detect
 
     return isinstance(data, dict) and detect(data) == "scenario"
