@@ -475,3 +475,47 @@ def test_a_results_folder_given_as_a_config_points_to_its_config(runner, tmp_pat
         assert f"is a directory, expected a YAML file (a results folder: the config it ran is {folder / 'config.yaml'})" \
             in " ".join(res.output.split()), res.output
     assert len(list((tmp_path / "r").iterdir())) == 1
+
+
+@pytest.mark.parametrize("text, expected", [
+    ("controller: {type: dsc, K1: 3}\n", "<input>:1: controller.K1: unknown key; did you mean 'k1'?"),
+    ("disturbances:\n  - {type: friction, fc: 1}\n", "<input>:2: disturbances[0].fc: unknown key; did you mean 'Fc'?"),
+    ("controller: {type: DSC}\n", "<input>:1: controller.type: unknown type 'DSC'; expected one of 'dsc', 'dsc-obs', 'nndsc', "
+                                  "'nndsc-obs'; did you mean 'dsc'?"),
+    ("controller: {type: NNDSC-Obs}\n", "<input>:1: controller.type: unknown type 'NNDSC-Obs'; expected one of 'dsc', 'dsc-obs', "
+                                        "'nndsc', 'nndsc-obs'; did you mean 'nndsc-obs'?"),
+])
+def test_suggestions_ignore_letter_case(text, expected):
+    """A key or a type that differs from the schema's in letter case only is suggested as
+    the schema writes it (issue 30)."""
+    assert _errors(text) == [expected]
+
+
+def test_a_controller_word_in_capitals_is_suggested_in_lower_case(runner):
+    from wmrctl.cli import app
+
+    res = runner.invoke(app, ["compare", "DSC"])
+    assert res.exit_code == 2, res.output
+    assert "controller 'DSC' is unknown" in res.output and "did you mean 'dsc'?" in res.output, res.output
+
+
+@pytest.mark.parametrize("given, near", [
+    ("example.yml", "configs/example.yaml"),          # another suffix, one folder down
+    ("configs/Example.yaml", "configs/example.yaml"),  # letter case
+    ("configs/paper/nominal-ds.yaml", "configs/paper/nominal-dsc.yaml"),   # a letter missing
+])
+def test_a_missing_file_names_a_file_with_a_near_name(tmp_path, monkeypatch, given, near):
+    for name in ("configs/example.yaml", "configs/paper/nominal-dsc.yaml", "configs/paper/nominal-nndsc.yaml"):
+        (tmp_path / name).parent.mkdir(parents=True, exist_ok=True)
+        (tmp_path / name).write_text("name: x\n")
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(loader.ConfigError) as e:
+        loader.read(given)
+    assert e.value.lines == [f"{given}: no such file; did you mean {near}?"]
+
+
+def test_a_missing_file_with_no_near_name_is_only_missing(tmp_path):
+    (tmp_path / "other.yaml").write_text("name: x\n")
+    with pytest.raises(loader.ConfigError) as e:
+        loader.read(tmp_path / "scenario.yaml")
+    assert e.value.lines == [f"{tmp_path / 'scenario.yaml'}: no such file"]

@@ -19,7 +19,6 @@ An override that no compared controller can take is a config error, never droppe
 from __future__ import annotations
 
 import copy
-import difflib
 from pathlib import Path
 from typing import Any, ClassVar, Optional
 
@@ -135,8 +134,8 @@ def _no_such_field(origin: str, field: str, ctrls: list[str]) -> str:
         owners = [c for c in CONTROLLER_TYPES if has_field(c, nested[0].split("."))]
         return msg + f"; did you mean {nested[0]} ({', '.join(owners)})?"
     names = sorted({n for c in ctrls for n in _field_names(c)})
-    guess = difflib.get_close_matches(field, names, n=1, cutoff=0.6)
-    return msg + (f"; did you mean {guess[0]}?" if guess else "")
+    guess = messages.close(field, names)
+    return msg + (f"; did you mean {guess}?" if guess else "")
 
 
 def _merge(dst: dict, src: dict) -> dict:
@@ -193,9 +192,9 @@ def apply_overrides(cfg: CompareConfig, overrides: list[str] | None, strict: boo
                         raise loader.ConfigError(None, [_no_such_field(origin, field, ctrls)])
             else:
                 if not has_field(head, rest):
-                    guess = difflib.get_close_matches(field, _field_names(head), n=1, cutoff=0.6)
+                    guess = messages.close(field, _field_names(head))
                     raise loader.ConfigError(None, [f"{origin}: controller {head} has no field {field}"
-                                                    + (f"; did you mean {head}.{guess[0]}?" if guess else "")])
+                                                    + (f"; did you mean {head}.{guess}?" if guess else "")])
                 targets = [head] if head in ctrls else []
                 if not targets and strict:
                     raise loader.ConfigError(None, [f"{origin}: {head} is not among the compared controllers ({', '.join(ctrls)})"])

@@ -157,7 +157,8 @@ def read_text(path: Path | str) -> str:
     p = Path(path)
     why = guards.missing(p)
     if why is not None:
-        raise ConfigError(p, [f"{p}: {why}"])
+        near = _near(p) if why == "no such file" else None
+        raise ConfigError(p, [f"{p}: {why}" + (f"; did you mean {near}?" if near else "")])
     if p.is_dir():
         hint = (f" (a results folder: the config it ran is {p / 'config.yaml'})"
                 if (p / "manifest.json").exists() and (p / "config.yaml").is_file() else "")
@@ -175,6 +176,21 @@ def read_text(path: Path | str) -> str:
     if not text.strip().lstrip("\ufeff").strip():
         raise ConfigError(p, [f"{p}: the file is empty; expected a mapping of settings"])
     return text
+
+
+def _near(p: Path, most: int = 2000) -> str | None:
+    """A YAML file whose name is close to missing ``p``'s, beside it or one folder down
+    (``example.yml`` -> ``configs/example.yaml``), letter case and ``.yml``/``.yaml`` aside."""
+    def name(q) -> str:
+        return q.name.lower().replace(".yml", ".yaml")
+
+    try:
+        found = [q for _, q in zip(range(most), (*p.parent.glob("*.y*ml"), *p.parent.glob("*/*.y*ml"))) if q.is_file()]
+    except OSError:
+        return None
+    same = [q for q in found if name(q) == name(p)]
+    guess = same[0].name if same else messages.close(name(p), [q.name for q in found])
+    return next((str(q) for q in (same or found) if q.name == guess), None)
 
 
 def validate(doc: Document, model: type[BaseModel]):
