@@ -108,7 +108,7 @@ def _type_axis(ax, base: dict, overrides: list[str]) -> None:
         key, _, raw = (x.strip() for x in a.partition("="))
         field = key.split(".")[1:] if key.startswith("controller.") else []
         missed = [t for t in others if field and has_field(t, field)
-                  and not (field[0] == "k_projection" and t.startswith("nndsc"))]  # kept for every NNDSC type
+                  and not field[0] == "k_projection"]  # kept for every type that has it (sweep.apply)
         if missed:
             raise loader.ConfigError(None, [
                 f"--set {key}: the axis controller.type starts {', '.join(missed)} from {'its' if len(missed) == 1 else 'their'} "

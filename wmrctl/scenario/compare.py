@@ -19,6 +19,7 @@ An override that no compared controller can take is a config error, never droppe
 from __future__ import annotations
 
 import copy
+import typing
 from pathlib import Path
 from typing import Any, ClassVar, Optional
 
@@ -89,39 +90,18 @@ class CompareConfig(Strict):
 # --- controller fields --------------------------------------------------------------
 
 
-def _submodel(model: type[BaseModel], name: str) -> type[BaseModel] | None:
-    """The model of field ``name`` of ``model`` if it is a section (observer, rbf, ...)."""
-    import typing
-
-    tp = model.model_fields[name].annotation
-    for t in (tp, *typing.get_args(tp)):
-        if isinstance(t, type) and issubclass(t, BaseModel):
-            return t
-    return None
+def _field_names(ctype: str) -> list[str]:
+    """The dotted fields of controller type ``ctype`` (``k1``, ``observer.c2``), its ``type`` aside."""
+    def walk(model, prefix):
+        for name, f in model.model_fields.items():
+            sub = [m for m in (f.annotation, *typing.get_args(f.annotation)) if isinstance(m, type) and issubclass(m, BaseModel)]
+            yield from [prefix + name] * (name != "type") + (list(walk(sub[0], f"{prefix}{name}.")) if sub else [])
+    return list(walk(CONTROLLER_MODELS[ctype], ""))
 
 
 def has_field(ctype: str, path: list[str]) -> bool:
     """Whether controller type ``ctype`` has the (dotted) field ``path``, e.g. ``["observer", "c2"]``."""
-    model: type[BaseModel] | None = CONTROLLER_MODELS[ctype]
-    for i, part in enumerate(path):
-        if model is None or part not in model.model_fields or part == "type":
-            return False
-        if i < len(path) - 1:
-            model = _submodel(model, part)
-    return bool(path)
-
-
-def _field_names(ctype: str, prefix: str = "", model: type[BaseModel] | None = None) -> list[str]:
-    model = model or CONTROLLER_MODELS[ctype]
-    out = []
-    for name in model.model_fields:
-        if name == "type":
-            continue
-        out.append(prefix + name)
-        sub = _submodel(model, name)
-        if sub is not None:
-            out += _field_names(ctype, f"{prefix}{name}.", sub)
-    return out
+    return ".".join(path) in _field_names(ctype)
 
 
 def _no_such_field(origin: str, field: str, ctrls: list[str]) -> str:

@@ -23,6 +23,7 @@ from pydantic import Field, PrivateAttr, ValidationError, field_validator, model
 from . import guards, limits, loader, messages
 from .axes import Lazy, Rows, axis_length, parse_values
 from .base_scenario import base_document, in_file, job_context, options, set_base
+from .controllers import CONTROLLER_MODELS
 from .schema import Expect, Scenario
 from .strict import NAME_RE, BaseRef, Strict, one_of
 from .overrides import map_key, parse_value, refuse_expect, set_path
@@ -215,8 +216,8 @@ def apply(base: dict, values: dict[str, Any], origins: dict[str, str] | None = N
         if ctrl.get("type", "nndsc") != new_type:
             data["controller"] = {"type": new_type}
             # the k_hat law is a choice of law, not a gain: a base that pins it keeps it
-            # for every NNDSC type (DSC has no k_hat)
-            if "k_projection" in ctrl and new_type.startswith("nndsc"):
+            # for every type that has it (DSC has no k_hat)
+            if "k_projection" in ctrl and "k_projection" in getattr(CONTROLLER_MODELS.get(new_type), "model_fields", {}):
                 data["controller"]["k_projection"] = copy.deepcopy(ctrl["k_projection"])
     for key, value in values.items():
         origin = (origins or {}).get(key, f"axis {key}")
