@@ -15,7 +15,7 @@ import pytest
 import yaml
 
 from wmrctl.cli import app
-from wmrctl.scenario import base_scenario, loader, messages, overrides
+from wmrctl.scenario import loader, messages, overrides
 from wmrctl.scenario.search import TuneConfig
 
 CFG = "error: invalid configuration"
@@ -201,7 +201,7 @@ def test_a_document_built_on_another_keeps_the_options_of_its_source():
     """A member's data (``base`` of the search file, at the top) keep the option that set
     ``base.foo`` in the file; a path that the member maps itself wins."""
     src = loader.Document(Path("t.yaml"), {}, {("base",): 3}, {}, {("base", "foo"): ("--set base.foo",), ("base", "k"): ("--set base.k",)})
-    doc = base_scenario.in_file(src, {"foo": 1, "k": 2}, {(): ("base",), ("k",): ("scenarios", 0, "set", "k")})
+    doc = src.within({"foo": 1, "k": 2}, {(): ("base",), ("k",): ("scenarios", 0, "set", "k")})
     assert doc.source(("foo",)) == (("--set base.foo",), 1)
     assert doc.source(("k",)) == (("scenarios", 0, "set", "k"), 1)
     assert messages.shown(doc, ("foo",)) == "--set base.foo"

@@ -21,24 +21,6 @@ def _source(cfg, path: Path | None) -> loader.Document:
     return cfg._source if cfg._source is not None else loader.Document(path, {})
 
 
-def in_file(src: loader.Document, data, remap: dict[tuple, tuple]) -> loader.Document:
-    """A document of ``data`` whose paths ``remap`` maps to paths of the sweep (or search),
-    and on to the file's (a scenario file swept directly has no `base:` of its own).  What
-    the source maps below a target (a ``--set base.KEY`` of a search file) is mapped below
-    its path here too, unless a longer path of ``remap`` covers it (set later)."""
-    out = {}
-    for k, t in remap.items():
-        prefix, n = src.source(t)
-        out[k] = prefix + t[n:]
-    for k, t in remap.items():
-        for s, u in src.remap.items():
-            sub = k + s[len(t):]
-            if len(s) > len(t) and s[:len(t)] == t and sub not in out and not any(
-                    len(k) < len(r) <= len(sub) and sub[:len(r)] == r for r in remap):
-                out[sub] = u
-    return loader.Document(src.path, data, src.lines, src.notes, out)
-
-
 def options(doc: loader.Document) -> dict[tuple, tuple]:
     """The paths of ``doc`` that command-line options set (``--set KEY``)."""
     return {k: t for k, t in doc.remap.items() if t and isinstance(t[0], str) and t[0].startswith("--")}
@@ -57,7 +39,7 @@ def base_document(cfg, path: Path | None, of: str = "a sweep file", head: str = 
         from .formats import not_a_base
 
         not_a_base(cfg.base, path, f"{messages.where(path, src.line_of(('base',)))}: base", None, of)
-        doc = in_file(src, copy.deepcopy(cfg.base), {(): ("base",)})
+        doc = src.within(copy.deepcopy(cfg.base), {(): ("base",)})
     return override(doc, getattr(cfg, "_base_set", None), head=head)
 
 
@@ -142,4 +124,4 @@ def member_document(cfg, path: Path | None, base: dict, data: dict, index: int |
     remap = {(): ("base",)} | dict(opts or {})
     for key in cfg.scenarios[index].set if index is not None else ():
         map_key(remap, base, key, ("scenarios", index, "set", key))
-    return in_file(_source(cfg, path), data, remap)
+    return _source(cfg, path).within(data, remap)

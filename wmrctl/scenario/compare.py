@@ -276,16 +276,11 @@ def _run_document(cfg: CompareConfig, path: Path | None, before: dict, data: dic
 
 
 def _file_document(cfg: CompareConfig, path: Path | None, data: dict, remap: dict[tuple, tuple]) -> loader.Document:
-    """A document of ``data`` whose paths ``remap`` maps to paths of the compare, and on
-    to the file's (a scenario file used as a compare has no `scenario:` of its own)."""
-    src = cfg._source if cfg._source is not None else loader.Document(path, {})
-    file_remap = {}
-    for k, t in remap.items():
-        if cfg._source is None and not t[0].startswith("--set"):
-            continue  # no file: the run's own paths
-        prefix, n = src.source(t)
-        file_remap[k] = prefix + t[n:]
-    return loader.Document(path, data, src.lines, src.notes, file_remap)
+    """A document of ``data`` whose paths ``remap`` maps to paths of the compare file (no
+    file: the run's own paths, but those the command line's options set)."""
+    if cfg._source is None:
+        return loader.Document(path, {}).within(data, {k: t for k, t in remap.items() if t[0].startswith("--set")})
+    return cfg._source.within(data, remap)
 
 
 def resolved(cfg: CompareConfig, path: Path | None = None) -> dict:

@@ -60,6 +60,23 @@ class Document:
             loc = loc[:-1]
         return table.get(())
 
+    def within(self, data, remap: dict[tuple, tuple]) -> Document:
+        """A document of ``data`` (a sweep's base or job, a compare's run, a search's member)
+        whose paths ``remap`` maps to paths of this one, and on to the file's.  What this one
+        maps below a target (a ``--set base.KEY`` of a search file) is mapped below its path
+        there too, unless a longer path of ``remap`` covers it (set later)."""
+        out = {}
+        for k, t in remap.items():
+            prefix, n = self.source(t)
+            out[k] = prefix + t[n:]
+        for k, t in remap.items():
+            for s, u in self.remap.items():
+                sub = k + s[len(t):]
+                if len(s) > len(t) and s[:len(t)] == t and sub not in out and not any(
+                        len(k) < len(r) <= len(sub) and sub[:len(r)] == r for r in remap):
+                    out[sub] = u
+        return Document(self.path, data, self.lines, self.notes, out)
+
     def line_of(self, loc: tuple) -> int | None:
         return self._up(self.lines, loc)
 

@@ -22,7 +22,7 @@ from pydantic import Field, PrivateAttr, ValidationError, field_validator, model
 
 from . import guards, limits, loader, messages
 from .axes import Lazy, Rows, axis_length, parse_values
-from .base_scenario import base_document, in_file, job_context, options, set_base
+from .base_scenario import base_document, job_context, options, set_base
 from .controllers import CONTROLLER_MODELS
 from .schema import Expect, Scenario
 from .strict import NAME_RE, BaseRef, Strict, one_of
@@ -155,7 +155,7 @@ class Job:
         for k in self.values:
             if k in locs:
                 map_key(remap, self._base[0], k, locs[k])
-        return in_file(src, self.data, remap)
+        return src.within(self.data, remap)
 
     @property
     def scenario(self) -> Scenario:
