@@ -363,7 +363,7 @@ def test_a_preset_or_number_field_says_in_words_what_it_takes(annotation, good, 
 
     from pydantic import Field, ValidationError, create_model  # noqa: F401
 
-    from wmrctl.scenario.strict import PresetOr, Strict  # noqa: F401
+    from wmrctl.scenario.schema import PresetOr, Strict  # noqa: F401
 
     model = create_model("M", __base__=Strict, x=(eval(annotation), "preset"))  # noqa: S307 - a literal of this test
     assert model(x="preset").x == "preset" and model(x=good).x == good

@@ -70,7 +70,7 @@ def _tag(model: type[BaseModel]) -> str | None:
     return f.default if f is not None and isinstance(f.default, str) else None
 
 
-def tags(tp) -> list[str]:
+def _tags(tp) -> list[str]:
     """The ``type`` values of a tagged union annotation (none for anything else)."""
     return [t for t in map(_tag, _choices(tp)) if t] if len(_choices(tp)) > 1 else []
 
@@ -87,7 +87,7 @@ def _walk(root: type[BaseModel], data, loc) -> tuple[tuple, type[BaseModel] | No
         if isinstance(part, str) and (part == "[key]" or part.startswith("function-")):
             continue
         ms = _choices(tp)
-        if isinstance(part, str) and part in tags(tp):
+        if isinstance(part, str) and part in _tags(tp):
             holder, tp = tp, next(m for m in ms if _tag(m) == part)
             continue
         if isinstance(part, str) and typing.get_origin(tp) is typing.Union and not (isinstance(cur, dict) and part in cur):
@@ -109,16 +109,16 @@ def _shape_needed(kind: str, tp, value) -> str:
     """A single value where a section (or a list) belongs, and what to write instead."""
     if kind == "list_type":
         item = typing.get_args(tp)[0] if typing.get_origin(tp) is list else None
-        first = _choices(item)[0] if tags(item) else None
+        first = _choices(item)[0] if _tags(item) else None
         eg = ", ".join([f"type: {_tag(first)}"] + [f"{n}: {f.default}" for n, f in list(first.model_fields.items())[1:3]]) if first else ""
         return "a list is needed here (lines starting with '- ', or [a, b, ...])" + (f"; for example [{{{eg}}}]" if eg else "")
     msg = "a section of fields is needed here (key: value lines, or {key: value, ...}), not a single value"
-    if tags(tp):
+    if _tags(tp):
         one = [m for m in _choices(tp) if [n for n, f in m.model_fields.items() if f.is_required()] != []]
-        eg = (f"{{type: {value}}}" if value in tags(tp) else
+        eg = (f"{{type: {value}}}" if value in _tags(tp) else
               f"{{type: {_tag(one[0])}, {next(n for n, f in one[0].model_fields.items() if f.is_required())}: {value!r}}}"
               if one and type(value) in (int, float) else "")
-        msg += f"; its 'type' is one of {', '.join(map(repr, tags(tp)))}" + (f", for example {eg}" if eg else "")
+        msg += f"; its 'type' is one of {', '.join(map(repr, _tags(tp)))}" + (f", for example {eg}" if eg else "")
     return msg
 
 
@@ -129,7 +129,7 @@ def close(word: str, names) -> str | None:
     return by_lower[guess[0]] if guess else None
 
 
-def all_fields(model: type[BaseModel], seen=None) -> set[str]:
+def _all_fields(model: type[BaseModel], seen=None) -> set[str]:
     """Every field name of ``model`` and the sections below it."""
     seen = set() if seen is None else seen
     if model in seen:
@@ -138,7 +138,7 @@ def all_fields(model: type[BaseModel], seen=None) -> set[str]:
     names = set(model.model_fields)
     for f in model.model_fields.values():
         for sub in _models_in(f.annotation):
-            names |= all_fields(sub, seen)
+            names |= _all_fields(sub, seen)
     return names
 
 
@@ -195,7 +195,7 @@ def unknown_key(root: type[BaseModel], data, loc: tuple, model, holder, doc=None
     the section (``rbf`` under dsc), a field of another section of the format (with its
     path in the file, through ``doc``), or the closest name of the section."""
     key = loc[-1] if loc else ""
-    names = sorted(all_fields(root) - {key})
+    names = sorted(_all_fields(root) - {key})
     if model is not None:
         tag = _tag(model)
         owners = [_tag(m) for m in _choices(holder) if m is not model and key in m.model_fields and _tag(m)]
@@ -261,13 +261,13 @@ def validation_lines(exc: ValidationError, doc, model: type[BaseModel]) -> list[
             msg = "required field is missing"
         elif kind == "union_tag_invalid":
             loc, tag = loc + ("type",), err.get("ctx", {}).get("tag")
-            guess = close(tag, tags(tp))
+            guess = close(tag, _tags(tp))
             msg = f"unknown type {tag!r}; expected one of {err['ctx']['expected_tags']}" + (f"; did you mean {guess!r}?" if guess else "")
         elif kind in ("model_type", "model_attributes_type", "dict_type", "list_type") and not \
                 isinstance(value, list if kind == "list_type" else (dict, list)):  # controller: nndsc
             msg = _shape_needed(kind, tp, value)
         elif kind == "union_tag_not_found":
-            msg = f"'type' is missing; expected one of {', '.join(map(repr, tags(tp)))}"
+            msg = f"'type' is missing; expected one of {', '.join(map(repr, _tags(tp)))}"
         elif kind == "string_type" and _typed_scalar(value):   # name: no, name: 2026-12-13
             found.append((loc, f"text is needed, and YAML reads this value as {_typed_scalar(value)}; "
                                "put it in quotes to mean text"))

@@ -12,7 +12,7 @@ from typing import Annotated, Literal, Optional
 
 from pydantic import Field, model_validator
 
-from .strict import NAME_RE, CrossFieldError, NonNeg, Pos, Strict
+from .strict import NAME_RE, CrossFieldError, NonNeg, Pos, PresetOr, Strict
 from .controllers import (
     CONTROLLER_MODELS, CONTROLLER_TYPES, DSC, NNDSC, Controller, DSCObs, KProjection, NNDSCObs, Observer, Rbf,
 )
@@ -21,7 +21,7 @@ from .plant import DEFAULT_PRESET, HARDWARE, PRESETS, InitialState, Motor, Plant
 from .signals import ConstantRef, Disturbance, Friction, RampRef, References, SineDist, SineRef, StepDist, StepRef
 
 __all__ = [
-    "NAME_RE", "Strict", "Pos", "NonNeg", "PRESETS", "DEFAULT_PRESET", "Motor", "Plant", "InitialState",
+    "NAME_RE", "Strict", "Pos", "NonNeg", "PresetOr", "PRESETS", "DEFAULT_PRESET", "Motor", "Plant", "InitialState",
     "ConstantRef", "StepRef", "RampRef", "SineRef", "References", "Friction", "StepDist", "SineDist",
     "Disturbance", "Observer", "Rbf", "KProjection", "DSC", "DSCObs", "NNDSC", "NNDSCObs", "Controller",
     "CONTROLLER_TYPES", "CONTROLLER_MODELS", "HARDWARE", "Actuator", "WheelLimit", "Noise", "Encoders",
