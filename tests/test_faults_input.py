@@ -524,6 +524,7 @@ def test_extreme_values_end_as_an_error_or_an_honest_run():
     from wmrctl.engine.runner import run_scenarios
     from wmrctl.experiments.simulate import measure
     from wmrctl.scenario import loader, overrides
+    from wmrctl.scenario.document import ConfigError, Document
     from wmrctl.scenario.schema import Scenario
 
     valid, refused = [], 0
@@ -535,8 +536,8 @@ def test_extreme_values_end_as_an_error_or_an_honest_run():
                 "simulation": {"duration": 0.2, "divergence_limit": limit}, "metrics": {"steady_state_start": 0.1}}
         overrides.set_path(data, key, v)
         try:
-            valid.append(loader.validate(loader.Document(None, data, {}), Scenario))
-        except loader.ConfigError as exc:
+            valid.append(loader.validate(Document(None, data, {}), Scenario))
+        except ConfigError as exc:
             refused += 1
             assert key.split(".")[-1] in exc.lines[0], (key, v, exc.lines)
     assert refused and valid

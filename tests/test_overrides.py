@@ -15,7 +15,8 @@ import pytest
 import yaml
 
 from wmrctl.cli import app
-from wmrctl.scenario import loader, messages, overrides
+from wmrctl.scenario import messages, overrides
+from wmrctl.scenario.document import Document
 from wmrctl.scenario.search import TuneConfig
 
 CFG = "error: invalid configuration"
@@ -200,7 +201,7 @@ def test_a_key_into_a_mapping_of_dotted_names_is_one_entry():
 def test_a_document_built_on_another_keeps_the_options_of_its_source():
     """A member's data (``base`` of the search file, at the top) keep the option that set
     ``base.foo`` in the file; a path that the member maps itself wins."""
-    src = loader.Document(Path("t.yaml"), {}, {("base",): 3}, {}, {("base", "foo"): ("--set base.foo",), ("base", "k"): ("--set base.k",)})
+    src = Document(Path("t.yaml"), {}, {("base",): 3}, {}, {("base", "foo"): ("--set base.foo",), ("base", "k"): ("--set base.k",)})
     doc = src.within({"foo": 1, "k": 2}, {(): ("base",), ("k",): ("scenarios", 0, "set", "k")})
     assert doc.source(("foo",)) == (("--set base.foo",), 1)
     assert doc.source(("k",)) == (("scenarios", 0, "set", "k"), 1)

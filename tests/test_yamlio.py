@@ -8,6 +8,7 @@ from hypothesis import strategies as st
 
 from wmrctl.experiments.compare import CompareConfig
 from wmrctl.scenario import loader, overrides
+from wmrctl.scenario.document import ConfigError
 from wmrctl.scenario.schema import CONTROLLER_MODELS, Scenario
 from wmrctl.scenario.sweep import SweepConfig
 
@@ -17,20 +18,20 @@ def _load_text(text, model=Scenario):
 
 
 def test_lines_and_columns_of_invalid_yaml():
-    with pytest.raises(loader.ConfigError) as e:
+    with pytest.raises(ConfigError) as e:
         loader.parse("a: 1\nb: [1, 2\nc: 3\n")
     assert "invalid YAML" in e.value.lines[0] and ":3:" in e.value.lines[0]
 
 
 def test_nested_field_path_and_line():
     text = "name: x\ndisturbances:\n  - type: friction\n  - type: step\n    amplitude: abc\n"
-    with pytest.raises(loader.ConfigError) as e:
+    with pytest.raises(ConfigError) as e:
         _load_text(text)
     assert e.value.lines == ["<input>:5: disturbances[1].amplitude: Input should be a valid number (got 'abc')"]
 
 
 def test_safe_loader_refuses_python_tags():
-    with pytest.raises(loader.ConfigError, match="tag refused"):
+    with pytest.raises(ConfigError, match="tag refused"):
         loader.parse("x: !!python/object/apply:os.system ['true']\n")
 
 
@@ -38,7 +39,7 @@ def test_set_dotted_reads_values_as_yaml_not_code():
     data = {}
     overrides.set_dotted(data, "controller.k1=__import__('os')")
     assert data == {"controller": {"k1": "__import__('os')"}}
-    with pytest.raises(loader.ConfigError):
+    with pytest.raises(ConfigError):
         overrides.set_dotted(data, "controller.k1=.inf")
 
 
@@ -59,7 +60,7 @@ def test_arbitrary_documents_never_crash_the_loader(doc):
     for model in (Scenario, CompareConfig, SweepConfig):
         try:
             _load_text(text, model)
-        except loader.ConfigError as exc:
+        except ConfigError as exc:
             assert exc.lines and all(isinstance(x, str) and x for x in exc.lines)
 
 
@@ -70,7 +71,7 @@ def test_arbitrary_field_values_never_crash_the_loader(field, value):
     overrides.set_path(data, field, value)
     try:
         sc = _load_text(yaml.safe_dump(data))
-    except loader.ConfigError as exc:
+    except ConfigError as exc:
         assert exc.lines
     else:
         assert sc.simulation.dt > 0 and math.isfinite(sc.simulation.dt)
@@ -81,7 +82,7 @@ def test_arbitrary_field_values_never_crash_the_loader(field, value):
 def test_arbitrary_text_never_crashes_the_parser(text):
     try:
         loader.parse(text)
-    except loader.ConfigError as exc:
+    except ConfigError as exc:
         assert exc.lines
 
 
@@ -114,7 +115,7 @@ def test_shared_aliases_within_the_limit_are_read():
 @pytest.mark.parametrize("dt", ["5.0e-324", "1.0e-310", "1.0e-12"])
 def test_a_step_count_beyond_any_float_or_the_cap_is_a_config_error(dt):
     """20 s / 5e-324 is inf steps (it crashed the step-count check with OverflowError)."""
-    with pytest.raises(loader.ConfigError) as e:
+    with pytest.raises(ConfigError) as e:
         _load_text(f"name: x\nsimulation: {{dt: {dt}}}\n")
     assert any("steps is more than 5e7" in line for line in e.value.lines)
 
@@ -123,7 +124,7 @@ def test_a_step_count_beyond_any_float_or_the_cap_is_a_config_error(dt):
 
 
 def _errors(text, model=Scenario):
-    with pytest.raises(loader.ConfigError) as e:
+    with pytest.raises(ConfigError) as e:
         _load_text(text, model)
     return e.value.lines
 
@@ -284,7 +285,7 @@ def test_a_field_of_another_section_is_named_where_it_lives():
     ({"plant": {"M": 3}}, "plant.M.x", "k: plant.M is a value, not a section"),
 ])
 def test_set_path_says_how_many_entries_a_list_has(data, key, message):
-    with pytest.raises(loader.ConfigError) as e:
+    with pytest.raises(ConfigError) as e:
         overrides.set_path(data, key, 1, origin="k")
     assert message in e.value.lines[0], e.value.lines
 
@@ -347,7 +348,7 @@ def test_a_symbolic_link_loop_is_not_a_missing_file(tmp_path, kind):
         p = tmp_path / "d" / "a.yaml"
         expected = "a symbolic link loop in its path"
     assert guards.missing(p) == expected
-    with pytest.raises(loader.ConfigError) as e:
+    with pytest.raises(ConfigError) as e:
         loader.read(p)
     assert e.value.lines == [f"{p}: {expected}"]
 
@@ -452,7 +453,7 @@ def test_a_value_yaml_types_otherwise_than_meant_says_what_it_was_read_as(line, 
     or ``no``, an octal ``0o17`` (was: ``Input should be a valid string (got
     datetime.date(2026, 12, 13))``, ``(got False)``, ``Input should be a valid number (got
     '0o17')``).  Reliability row 197."""
-    with pytest.raises(loader.ConfigError) as info:
+    with pytest.raises(ConfigError) as info:
         _load_text(line + "\n")
     assert any(m.endswith(message) or message in m for m in info.value.lines), info.value.lines
 
@@ -509,13 +510,13 @@ def test_a_missing_file_names_a_file_with_a_near_name(tmp_path, monkeypatch, giv
         (tmp_path / name).parent.mkdir(parents=True, exist_ok=True)
         (tmp_path / name).write_text("name: x\n")
     monkeypatch.chdir(tmp_path)
-    with pytest.raises(loader.ConfigError) as e:
+    with pytest.raises(ConfigError) as e:
         loader.read(given)
     assert e.value.lines == [f"{given}: no such file; did you mean {near}?"]
 
 
 def test_a_missing_file_with_no_near_name_is_only_missing(tmp_path):
     (tmp_path / "other.yaml").write_text("name: x\n")
-    with pytest.raises(loader.ConfigError) as e:
+    with pytest.raises(ConfigError) as e:
         loader.read(tmp_path / "scenario.yaml")
     assert e.value.lines == [f"{tmp_path / 'scenario.yaml'}: no such file"]

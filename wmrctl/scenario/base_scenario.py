@@ -8,6 +8,7 @@ import copy
 from pathlib import Path
 
 from . import loader, messages
+from .document import ConfigError, Document
 from .overrides import map_key, override, parse_value, refuse_misplaced, refuse_overwritten, set_dotted
 
 
@@ -17,16 +18,16 @@ def base_data(cfg, path: Path | None) -> tuple[dict, Path | None]:
     return doc.data, doc.path
 
 
-def _source(cfg, path: Path | None) -> loader.Document:
-    return cfg._source if cfg._source is not None else loader.Document(path, {})
+def _source(cfg, path: Path | None) -> Document:
+    return cfg._source if cfg._source is not None else Document(path, {})
 
 
-def options(doc: loader.Document) -> dict[tuple, tuple]:
+def options(doc: Document) -> dict[tuple, tuple]:
     """The paths of ``doc`` that command-line options set (``--set KEY``)."""
     return {k: t for k, t in doc.remap.items() if t and isinstance(t[0], str) and t[0].startswith("--")}
 
 
-def base_document(cfg, path: Path | None, of: str = "a sweep file", head: str = "") -> loader.Document:
+def base_document(cfg, path: Path | None, of: str = "a sweep file", head: str = "") -> Document:
     """The base scenario (a copy of its data) with the lines where it was written: its
     own file's, or the sweep file's for an inline base; then the ``--set`` overrides of
     the base (``cfg._base_set``), each mapped to its option (``--set HEAD.KEY``, as given).  A base must be a scenario: a
@@ -34,11 +35,9 @@ def base_document(cfg, path: Path | None, of: str = "a sweep file", head: str = 
     src = _source(cfg, path)
     if isinstance(cfg.base, str):
         got = loader.read_base(cfg.base, path, src, of=of)
-        doc = loader.Document(got.path, copy.deepcopy(got.data), got.lines, got.notes)
+        doc = Document(got.path, copy.deepcopy(got.data), got.lines, got.notes)
     else:
-        from .formats import not_a_base
-
-        not_a_base(cfg.base, path, f"{messages.where(path, src.line_of(('base',)))}: base", None, of)
+        loader.not_a_base(cfg.base, path, f"{messages.where(path, src.line_of(('base',)))}: base", None, of)
         doc = src.within(copy.deepcopy(cfg.base), {(): ("base",)})
     return override(doc, getattr(cfg, "_base_set", None), head=head)
 
@@ -62,7 +61,7 @@ def set_base(cfg, path: Path | None, overrides: list[str]):
             value = None
         if text.startswith(("linspace(", "range(")) or (
                 isinstance(value, list) and value and all(isinstance(v, (int, float, str)) for v in value)):
-            raise loader.ConfigError(None, [f"--set {a!r}: --set sets one value of the base scenario; "
+            raise ConfigError(None, [f"--set {a!r}: --set sets one value of the base scenario; "
                                             f"to sweep over these values use --axis {a}"])
         refuse_overwritten(f"--set {key}", key, [*axes, ("the sweep", ["name"], "every job is named after the sweep (its name, "
                                                        "then the job), so the base's name is never used")])
@@ -92,14 +91,14 @@ def _type_axis(ax, base: dict, overrides: list[str]) -> None:
         missed = [t for t in others if field and has_field(t, field)
                   and not field[0] == "k_projection"]  # kept for every type that has it (sweep.apply)
         if missed:
-            raise loader.ConfigError(None, [
+            raise ConfigError(None, [
                 f"--set {key}: the axis controller.type starts {', '.join(missed)} from {'its' if len(missed) == 1 else 'their'} "
                 f"own gains (only jobs of the base's type, {own}, keep its controller block), so this --set would reach the "
                 f"{own} jobs only; to set it in every job give a one-value axis: --axis {key}=[{raw or 'VALUE'}]"])
 
 
 def job_context(cfg, path: Path | None, opts: dict[tuple, tuple] | None = None
-                ) -> tuple[loader.Document, dict[str, str], dict[str, tuple], dict[tuple, tuple]]:
+                ) -> tuple[Document, dict[str, str], dict[str, tuple], dict[tuple, tuple]]:
     """``(the sweep's document, origins, paths, options)``: for each swept key its path in the sweep
     file (``axes.grid.KEY``) and ``file:line: axes.grid.KEY``, where its errors point
     (``--axis KEY`` for an axis given on the command line); the base's paths that ``--set``
@@ -117,7 +116,7 @@ def job_context(cfg, path: Path | None, opts: dict[tuple, tuple] | None = None
 
 
 def member_document(cfg, path: Path | None, base: dict, data: dict, index: int | None,
-                    opts: dict[tuple, tuple] | None = None) -> loader.Document:
+                    opts: dict[tuple, tuple] | None = None) -> Document:
     """A search member's data (``base`` with its ``set``) for its errors: its keys at their lines in the search
     file (``scenarios[i].set.KEY``), the paths ``--set`` options set at the options (``opts``: of a base
     read from its file), the rest where the base was written (inline: its own line; a base file: the line of `base:`)."""

@@ -25,7 +25,8 @@ from typing import Any, ClassVar, Optional
 
 from pydantic import BaseModel, Field, PrivateAttr, ValidationError, model_validator
 
-from . import loader, messages
+from . import messages
+from .document import ConfigError, Document
 from .controllers import CONTROLLER_MODELS, CONTROLLER_TYPES
 from .schema import Expect, Scenario
 from .strict import NAME_RE, Strict
@@ -42,6 +43,8 @@ class Variant(Strict):
 class CompareConfig(Strict):
     """Several controllers (and variants) on one scenario."""
 
+    KIND: ClassVar[str] = "compare"
+    COMMAND: ClassVar[str] = "wmrctl compare --config"
     HOLDS: ClassVar[dict] = {"scenario": Scenario}  # for the messages: the fields under `scenario:`
 
     name: str = Field("compare", description="Name of the results folder.")
@@ -136,7 +139,7 @@ def apply_overrides(cfg: CompareConfig, overrides: list[str] | None, strict: boo
     ``controller.FIELD=V`` goes to ``gains`` of every compared controller that has
     ``FIELD``; ``<type>.FIELD=V`` to that controller's ``gains``; anything else to the
     base scenario.  With ``strict`` an override that applies to no compared controller
-    is a :class:`~wmrctl.scenario.loader.ConfigError`; without it (``reproduce``, where
+    is a :class:`~wmrctl.scenario.ConfigError`; without it (``reproduce``, where
     each experiment compares different controllers) it is only absent from the result.
     A field that the named controller type does not have, and a scenario field that a
     variant sets itself (its ``set:`` would win), are errors in both modes.
@@ -160,24 +163,24 @@ def apply_overrides(cfg: CompareConfig, overrides: list[str] | None, strict: boo
         origin = f"--set {key}"
         if head == "controller" or head in CONTROLLER_TYPES:
             if not rest:
-                raise loader.ConfigError(None, [f"{origin}: give a field, e.g. {head}.k1=8"])
+                raise ConfigError(None, [f"{origin}: give a field, e.g. {head}.k1=8"])
             field = ".".join(rest)
             if head == "controller" and rest[0] == "type":
-                raise loader.ConfigError(None, [f"{origin}: compare chooses its controllers by name "
+                raise ConfigError(None, [f"{origin}: compare chooses its controllers by name "
                                                 f"(wmrctl compare dsc nndsc ... or `controllers:`), not by controller.type"])
             if head == "controller":
                 targets = [c for c in ctrls if has_field(c, rest)]
                 if not targets:
                     if strict or not any(has_field(c, rest) for c in CONTROLLER_TYPES):
-                        raise loader.ConfigError(None, [_no_such_field(origin, field, ctrls)])
+                        raise ConfigError(None, [_no_such_field(origin, field, ctrls)])
             else:
                 if not has_field(head, rest):
                     guess = messages.close(field, _field_names(head))
-                    raise loader.ConfigError(None, [f"{origin}: controller {head} has no field {field}"
+                    raise ConfigError(None, [f"{origin}: controller {head} has no field {field}"
                                                     + (f"; did you mean {head}.{guess}?" if guess else "")])
                 targets = [head] if head in ctrls else []
                 if not targets and strict:
-                    raise loader.ConfigError(None, [f"{origin}: {head} is not among the compared controllers ({', '.join(ctrls)})"])
+                    raise ConfigError(None, [f"{origin}: {head} is not among the compared controllers ({', '.join(ctrls)})"])
             if targets:
                 refuse_overwritten(origin, f"controller.{field}", variants)
             for c in targets:
@@ -209,7 +212,7 @@ def controller_block(cfg: CompareConfig, c: str, path: Path | None = None) -> di
             elif not any(has_field(x, [k]) for x in cfg.controllers):
                 at = _file_document(cfg, path, {"controller": base}, {(): ("scenario",)})
                 where = f"{messages.where(path, at.line_of(('controller', k)))}: {messages.shown(at, ('controller', k))}"
-                raise loader.ConfigError(path, [_no_such_field(where, k, list(cfg.controllers))])
+                raise ConfigError(path, [_no_such_field(where, k, list(cfg.controllers))])
     _merge(block, cfg.gains.get(c, {}))
     block["type"] = c
     return block
@@ -220,7 +223,7 @@ def scenarios(cfg: CompareConfig, path: Path | None = None, controllers: Optiona
     ctrls = controllers or cfg.controllers
     for c in ctrls:
         if c not in CONTROLLER_TYPES:
-            raise loader.ConfigError(path, [f"controller {c!r} is unknown; choose from {', '.join(CONTROLLER_TYPES)}"])
+            raise ConfigError(path, [f"controller {c!r} is unknown; choose from {', '.join(CONTROLLER_TYPES)}"])
     if controllers:
         cfg = cfg.model_copy(update={"controllers": list(controllers)})
     variants = cfg.variants or [Variant(label="", set={})]
@@ -241,7 +244,7 @@ def scenarios(cfg: CompareConfig, path: Path | None = None, controllers: Optiona
                 out.append(Scenario.model_validate(data))
             except ValidationError as exc:
                 lines = [f"[{label}] {ln}" for ln in messages.validation_lines(exc, doc, Scenario)]
-                raise loader.ConfigError(path, lines) from None
+                raise ConfigError(path, lines) from None
             labels.append(label)
     return out, labels
 
@@ -254,11 +257,11 @@ def _paths(block, prefix: tuple) -> list[tuple]:
     return out
 
 
-def _run_document(cfg: CompareConfig, path: Path | None, before: dict, data: dict, c: str, variant: int | None) -> loader.Document:
+def _run_document(cfg: CompareConfig, path: Path | None, before: dict, data: dict, c: str, variant: int | None) -> Document:
     """The document of one run for its errors: each part of the run's data mapped to where
     the compare file wrote it (the base under ``scenario``, the controller block under
     ``gains.<type>`` field by field, a variant's ``set`` keys, set on ``before``), later entries winning."""
-    src = cfg._source if cfg._source is not None else loader.Document(path, {})
+    src = cfg._source if cfg._source is not None else Document(path, {})
     remap: dict[tuple, tuple] = {(): ("scenario",), ("controller",): ("scenario", "controller")}
     if c in cfg.controllers and "controllers" in (src.data or {}):
         remap[("controller", "type")] = ("controllers", cfg.controllers.index(c))
@@ -275,11 +278,11 @@ def _run_document(cfg: CompareConfig, path: Path | None, before: dict, data: dic
     return _file_document(cfg, path, data, remap)
 
 
-def _file_document(cfg: CompareConfig, path: Path | None, data: dict, remap: dict[tuple, tuple]) -> loader.Document:
+def _file_document(cfg: CompareConfig, path: Path | None, data: dict, remap: dict[tuple, tuple]) -> Document:
     """A document of ``data`` whose paths ``remap`` maps to paths of the compare file (no
     file: the run's own paths, but those the command line's options set)."""
     if cfg._source is None:
-        return loader.Document(path, {}).within(data, {k: t for k, t in remap.items() if t[0].startswith("--set")})
+        return Document(path, {}).within(data, {k: t for k, t in remap.items() if t[0].startswith("--set")})
     return cfg._source.within(data, remap)
 
 

@@ -10,7 +10,6 @@ as numbers, as YAML 1.2 does (:class:`guards.Loader`).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -18,70 +17,8 @@ import yaml
 from pydantic import BaseModel, ValidationError
 
 from . import guards, limits, messages, nodes
-
-
-class ConfigError(Exception):
-    """A configuration problem; ``lines`` are the one-per-field messages."""
-
-    def __init__(self, path: Path | str | None, lines: list[str]):
-        self.path = Path(path) if path is not None else None
-        self.lines = lines
-        super().__init__("\n".join(lines))
-
-
-@dataclass
-class Document:
-    """Parsed data, and where their fields were written.  ``lines`` and ``notes`` (how a
-    value was reached, e.g. through an alias) are keyed by field paths of the *file*;
-    ``remap`` maps a data path prefix to the file's path of it, for data built from several
-    places (a compare's run: its controller block from ``gains.<type>``; a sweep's job)."""
-
-    path: Path | None
-    data: Any
-    lines: dict[tuple, int] = field(default_factory=dict)  # field path -> 1-based line
-    notes: dict[tuple, str] = field(default_factory=dict)
-    remap: dict[tuple, tuple] = field(default_factory=dict)
-
-    def source(self, loc: tuple) -> tuple[tuple, int]:
-        """``(file path of the longest remapped prefix of loc, its length)``; ``((), 0)``
-        without a remap."""
-        loc = tuple(loc)
-        for n in range(len(loc), -1, -1):
-            if loc[:n] in self.remap:
-                return self.remap[loc[:n]], n
-        return (), 0
-
-    def _up(self, table: dict, loc: tuple):
-        prefix, n = self.source(loc)
-        loc = prefix + tuple(loc)[n:]
-        while loc:
-            if loc in table:
-                return table[loc]
-            loc = loc[:-1]
-        return table.get(())
-
-    def within(self, data, remap: dict[tuple, tuple]) -> Document:
-        """A document of ``data`` (a sweep's base or job, a compare's run, a search's member)
-        whose paths ``remap`` maps to paths of this one, and on to the file's.  What this one
-        maps below a target (a ``--set base.KEY`` of a search file) is mapped below its path
-        there too, unless a longer path of ``remap`` covers it (set later)."""
-        out = {}
-        for k, t in remap.items():
-            prefix, n = self.source(t)
-            out[k] = prefix + t[n:]
-        for k, t in remap.items():
-            for s, u in self.remap.items():
-                sub = k + s[len(t):]
-                if len(s) > len(t) and s[:len(t)] == t and sub not in out and not any(
-                        len(k) < len(r) <= len(sub) and sub[:len(r)] == r for r in remap):
-                    out[sub] = u
-        return Document(self.path, data, self.lines, self.notes, out)
-
-    def line_of(self, loc: tuple) -> int | None:
-        return self._up(self.lines, loc)
-
-    def note_of(self, loc: tuple) -> str | None:
-        return self._up(self.notes, loc)
+from .document import ConfigError, Document
+from .strict import FILE_KINDS
 
 
 def parse(text: str, path: Path | None = None) -> Document:
@@ -146,12 +83,62 @@ def read(path: Path | str) -> Document:
     return parse(read_text(path), Path(path))
 
 
+def keys(kind: str) -> tuple[str, ...]:
+    """The top-level keys that make a document of ``kind``: ``kind`` for a search file,
+    otherwise the fields of its model that a scenario does not have."""
+    fields = FILE_KINDS[kind].model_fields
+    return ("kind",) if "kind" in fields else tuple(k for k in fields if k not in FILE_KINDS["scenario"].model_fields)
+
+
+def _has(kind: str) -> str:
+    """What makes a document of ``kind``, in words: ``kind: tune``, ``base, axes or plot_metrics``."""
+    if "kind" in FILE_KINDS[kind].model_fields:
+        return f"kind: {kind}"
+    *most, last = keys(kind)
+    return f"{', '.join(most)} or {last}" if most else last
+
+
+def detect(data) -> str:
+    """The kind of a parsed document, from its top-level keys (``scenario`` for anything else)."""
+    ranked = sorted(FILE_KINDS, key=lambda k: "kind" not in FILE_KINDS[k].model_fields)  # a search file by its kind first
+    for kind in ranked if isinstance(data, dict) else ():
+        if kind != "scenario" and (data.get("kind") == kind if keys(kind) == ("kind",) else any(k in data for k in keys(kind))):
+            return kind
+    return "scenario"
+
+
+def evidence(data: dict, kind: str):
+    """The first top-level key of ``data`` that makes it a ``kind`` document."""
+    return next((k for k in data if k in keys(kind)), None) if isinstance(data, dict) and kind != "scenario" else None
+
+
+def expect_kind(doc: Document, kinds: tuple[str, ...]) -> None:
+    """A file given to a command of another kind (``wmrctl simulate sweep.yaml``) is an
+    error at the key that makes it that kind, naming the command that runs it."""
+    kind = detect(doc.data)
+    if kinds in (("tune",), ("falsify",)) and doc.data.get("kind") is None and "params" in doc.data:
+        return  # a search file may leave out its kind (the command says which)
+    if kind not in kinds:
+        key = evidence(doc.data, kind)
+        raise ConfigError(doc.path, [
+            f"{messages.where(doc.path, doc.line_of((key,)) if key else None)}: {key}: this is a {kind} file (it has "
+            f"{_has(kind)}), not a {' or '.join(kinds)} file; run it with {FILE_KINDS[kind].COMMAND} {doc.path}"])
+
+
+def not_a_base(data, path: Path | None, at: str, ref: str | None, of: str) -> None:
+    """A base scenario (read from file ``ref``, or inline: ``None``) that is a sweep,
+    compare or search file: an error at ``at`` (``file:line: base``) of the file at ``path``."""
+    kind = detect(data)
+    if kind != "scenario":
+        said = f"an inline {kind}" if ref is None else f"{ref} is a {kind} file"
+        raise ConfigError(path, [f"{at}: {said} (it has {_has(kind)}); the base of {of} must be a scenario"
+                                        + " file" * (ref is not None)])
+
+
 def read_base(ref: str, path: Path | None, owner: Document | None = None, field: tuple = ("base",), of: str = "a sweep file") -> Document:
     """The scenario file that ``field`` of the file at ``path`` names (relative to that
     file).  A base that is itself a sweep, compare or search file is an error at the line
     of ``field``: a base must be a scenario."""
-    from .formats import not_a_base
-
     p = Path(ref)
     if not p.is_absolute():
         p = (path.parent if path is not None else Path.cwd()) / p
@@ -234,12 +221,11 @@ def load(path: Path | str, model: type[BaseModel], overrides: list[str] | None =
     file whose base is read from another file (a search's ``base: other.yaml``) is kept
     for that file's fields (``_base_set``), applied when it is read, so that its own
     errors keep its lines."""
-    from .formats import expect_kind, kind_of
     from .overrides import override, set_dotted
 
     doc = read(path)
-    if kind_of(model):
-        expect_kind(doc, (kind_of(model),))
+    if "COMMAND" in model.__dict__:
+        expect_kind(doc, (model.KIND,))
     held = []
     for assignment in overrides or []:
         key = assignment.partition("=")[0].strip()

@@ -11,7 +11,7 @@ import yaml
 from pydantic import BaseModel
 
 from . import guards, limits
-from .loader import ConfigError, Document
+from .document import ConfigError, Document
 
 
 def parse_value(raw: str):
@@ -176,12 +176,12 @@ def refuse_misplaced(assignment: str, model: type[BaseModel], into: str | None) 
     is either inside a mapping of it (``base.plant.M`` -> ``plant.M``) or changed in the
     file; ``None``: ``--set`` sets the file itself (a search), and a scenario field goes
     under ``base.``."""
-    from .formats import kind_of
-    from .schema import Scenario
+    from .strict import FILE_KINDS
 
+    Scenario = FILE_KINDS["scenario"]
     key, _, raw = (x.strip() for x in assignment.partition("="))
     head, _, rest = key.partition(".")
-    kind, value = kind_of(model), raw or "VALUE"
+    kind, value = model.KIND, raw or "VALUE"
     if into is None:
         if head not in model.model_fields and head in Scenario.model_fields and head != "expect":  # expect: refused as such
             raise ConfigError(None, [f"--set {key}: --set in {kind} sets a key of the {kind} file; {head} is a field of its "

@@ -175,7 +175,7 @@ def advise(scenarios: list[Scenario], path, ts_copies: int = 1) -> list[str]:
     """Step-size, controller-rate and gain-cap warnings of ``scenarios``, each once (one
     per message, whatever run it names: a sweep's jobs share it); raise a :class:`ConfigError` naming
     ``path`` if the time series to write would be too large."""
-    from .loader import ConfigError
+    from .document import ConfigError
 
     seen, out = set(), []
     for sc in scenarios:

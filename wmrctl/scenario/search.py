@@ -175,6 +175,8 @@ class _SearchFile(Strict):
 class TuneConfig(_SearchFile):
     """``wmrctl tune``: the gains that minimise an objective over a scenario set."""
 
+    KIND: ClassVar[str] = "tune"
+    COMMAND: ClassVar[str] = "wmrctl tune"
     kind: Literal["tune"] = Field("tune", description="File kind.")
     objective: Objective = Field(description="What is minimised.")
     constraints: Requirement = Field(default_factory=Requirement, description="Every member must satisfy these; an infeasible "
@@ -184,6 +186,8 @@ class TuneConfig(_SearchFile):
 class FalsifyConfig(_SearchFile):
     """``wmrctl falsify``: the scenario within bounds that most violates a requirement."""
 
+    KIND: ClassVar[str] = "falsify"
+    COMMAND: ClassVar[str] = "wmrctl falsify"
     kind: Literal["falsify"] = Field("falsify", description="File kind.")
     requirement: Requirement = Field(description="What every run should satisfy.")
 

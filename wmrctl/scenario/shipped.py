@@ -13,7 +13,7 @@ import uuid
 from importlib import resources
 from pathlib import Path
 
-from . import loader
+from .document import ConfigError
 
 MARKER = ("paper", "5.1-tracking.yaml")  # a file every copy of the shipped configs has
 SUFFIXES = (".yaml", ".yml")
@@ -32,7 +32,7 @@ def shipped_dir() -> Path:
     source = Path(str(resources.files("wmrctl"))).parent / "configs"
     if _is_configs(source):
         return source
-    raise loader.ConfigError(None, [f"the configs shipped with wmrctl are missing (looked in {packaged} and {source}); "
+    raise ConfigError(None, [f"the configs shipped with wmrctl are missing (looked in {packaged} and {source}); "
                                     "reinstall wmrctl, or give the folder explicitly"])
 
 
@@ -46,19 +46,19 @@ def init_configs(dest: Path) -> list[Path]:
     r"""Copy the shipped configs (example, ``paper/``, ``sweeps/``) into ``dest``.
 
     Refuses, before writing anything, when any of the files already exists (a
-    :class:`~wmrctl.scenario.loader.ConfigError` listing them), so a user's edited file is
+    :class:`~wmrctl.scenario.ConfigError` listing them), so a user's edited file is
     never overwritten.  Each file is written under a temporary name and renamed; if any
     copy fails, the files copied so far are removed again.  Returns the written paths.
     """
     dest = Path(dest)
     if dest.exists() and not dest.is_dir():
-        raise loader.ConfigError(dest, [f"{dest}: exists and is not a folder"])
+        raise ConfigError(dest, [f"{dest}: exists and is not a folder"])
     root = shipped_dir()
     rel = shipped_files()
     existing = [dest / r for r in rel if (dest / r).exists() or (dest / r).is_symlink()]
     if existing:
         lines = [f"{p}: exists (wmrctl init never overwrites; move it away or choose another folder)" for p in existing]
-        raise loader.ConfigError(dest, lines)
+        raise ConfigError(dest, lines)
     made_dirs: list[Path] = []
     written: list[Path] = []
     try:
@@ -79,7 +79,7 @@ def init_configs(dest: Path) -> list[Path]:
                 try:
                     os.link(tmp, target)  # fails if the name was taken meanwhile: never overwrites
                 except FileExistsError:
-                    raise loader.ConfigError(dest, [f"{target}: appeared while copying; it was left alone"]) from None
+                    raise ConfigError(dest, [f"{target}: appeared while copying; it was left alone"]) from None
                 except OSError:  # a file system without hard links
                     os.replace(tmp, target)
             finally:

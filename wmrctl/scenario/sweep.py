@@ -21,6 +21,7 @@ from typing import Any, ClassVar, Literal, Optional, Union
 from pydantic import Field, PrivateAttr, ValidationError, field_validator, model_validator
 
 from . import guards, limits, loader, messages
+from .document import ConfigError, Document
 from .axes import Lazy, Rows, axis_length, parse_values
 from .base_scenario import base_document, job_context, options, set_base
 from .controllers import CONTROLLER_MODELS
@@ -98,6 +99,8 @@ class Axes(Strict):
 class SweepConfig(Strict):
     """A base scenario and the axes swept over it."""
 
+    KIND: ClassVar[str] = "sweep"
+    COMMAND: ClassVar[str] = "wmrctl sweep"
     HOLDS: ClassVar[dict] = {"base": Scenario}  # for the messages: the fields under an inline `base:`
 
     name: str = Field("sweep", description="Name of the results folder.")
@@ -144,12 +147,12 @@ class Job:
             self._data["name"] = f"{name}-{self.job_id}"
         return self._data
 
-    def _document(self) -> loader.Document:
+    def _document(self) -> Document:
         """The job's data for its errors: each swept field mapped to its axis in the sweep
         file, every other field to the base (inline: where it was written; a base file: the
         line of `base:`)."""
         if self._doc is None:
-            return loader.Document(self._path, self.data, {})
+            return Document(self._path, self.data, {})
         src, locs = self._doc[0], self._doc[2]
         remap: dict[tuple, tuple] = {(): ("base",)} | self._doc[3]  # the base's --set options, then the axes
         for k in self.values:
@@ -164,7 +167,7 @@ class Job:
                 self._scenario = Scenario.model_validate(self.data)
             except ValidationError as exc:
                 lines = [f"{self.job_id} {self.values}: {ln}" for ln in messages.validation_lines(exc, self._document(), Scenario)]
-                raise loader.ConfigError(self._path, lines) from None
+                raise ConfigError(self._path, lines) from None
         return self._scenario
 
     @property
@@ -278,7 +281,7 @@ def expand(cfg: SweepConfig, path: Path | None = None, limit: int | None = None,
         Scenario.model_validate(doc.data)
     except ValidationError as exc:
         lines = messages.validation_lines(exc, doc, Scenario)
-        raise loader.ConfigError(doc.path, lines if doc.path == path else ["base: " + ln for ln in lines]) from None
+        raise ConfigError(doc.path, lines if doc.path == path else ["base: " + ln for ln in lines]) from None
     jobs = Jobs(cfg, path, doc.data, limit, options(doc))
     return jobs.validate() if check else jobs
 
@@ -298,20 +301,18 @@ def load(path: Path, axis_overrides: list[str] | None = None, base_overrides: li
     ``--set key=value`` sets a field of the base scenario.  A plain scenario file is swept
     directly, as Hydra's multirun does: it becomes the base, the axes come from ``--axis``."""
     doc = loader.read(path)
-    from .formats import expect_kind
-
-    expect_kind(doc, ("sweep", "scenario"))
+    loader.expect_kind(doc, ("sweep", "scenario"))
     if is_scenario_file(doc.data):
         name = doc.data.get("name") if isinstance(doc.data.get("name"), str) else _name_of(Path(path))
         base = {k: v for k, v in doc.data.items() if k != "expect"}
-        doc = loader.Document(doc.path, {"name": name, "base": base, "axes": {}}, doc.lines, doc.notes, {("base",): ()})
+        doc = Document(doc.path, {"name": name, "base": base, "axes": {}}, doc.lines, doc.notes, {("base",): ()})
         if not axis_overrides:
-            raise loader.ConfigError(path, [f"{path}: a scenario file swept directly needs at least one --axis key=values"])
+            raise ConfigError(path, [f"{path}: a scenario file swept directly needs at least one --axis key=values"])
     data = doc.data
     for a in axis_overrides or []:
         key, sep, raw = a.partition("=")
         if not sep or not key.strip():
-            raise loader.ConfigError(None, [f"--axis {a!r}: expected key=values"])
+            raise ConfigError(None, [f"--axis {a!r}: expected key=values"])
         import yaml
 
         try:
@@ -319,11 +320,11 @@ def load(path: Path, axis_overrides: list[str] | None = None, base_overrides: li
         except yaml.YAMLError:
             spec = raw
         except (guards.Refused, ValueError, OverflowError, TypeError) as exc:
-            raise loader.ConfigError(None, [f"--axis {a!r}: {exc}"]) from None
+            raise ConfigError(None, [f"--axis {a!r}: {exc}"]) from None
         try:      # the values' form is checked here, where the option is still known
             axis_length(spec, key.strip())
         except ValueError as exc:
-            raise loader.ConfigError(None, [f"--axis {key.strip()}: {str(exc).removeprefix(key.strip() + ': ')}"]) from None
+            raise ConfigError(None, [f"--axis {key.strip()}: {str(exc).removeprefix(key.strip() + ': ')}"]) from None
         axes = data.setdefault("axes", {})
         where = "zip" if key.strip() in (axes.get("zip") or {}) else "grid"
         axes.setdefault(where, {})[key.strip()] = spec
@@ -335,6 +336,4 @@ def load(path: Path, axis_overrides: list[str] | None = None, base_overrides: li
 
 def is_scenario_file(data) -> bool:
     """A document that is a scenario (no sweep, compare or search keys)."""
-    from .formats import detect
-
-    return isinstance(data, dict) and detect(data) == "scenario"
+    return isinstance(data, dict) and loader.detect(data) == "scenario"
