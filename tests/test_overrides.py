@@ -15,7 +15,8 @@ import pytest
 import yaml
 
 from wmrctl.cli import app
-from wmrctl.scenario import bases, loader
+from wmrctl.scenario import messages, overrides
+from wmrctl.scenario.document import Document
 from wmrctl.scenario.search import TuneConfig
 
 CFG = "error: invalid configuration"
@@ -75,20 +76,21 @@ CASES = {
                        ["--set metrics.steady_state_start: 0.1 must be before the end of the run",
                         "(simulation.duration from --axis simulation.duration)"], ("inline.yaml", "base")),
     "sweep-random-axis": (["sweep", "{d}/inline.yaml", "--set", "axes.random.n=60"],
-                          ["--set axes.random.n: --set sets a field of the base scenario, and axes is not one",
-                           "random axes are changed in the sweep file"], ("inline.yaml", "base")),
+                          ["--set axes.random.n: --set in sweep sets a field of the scenario under base:, and axes is a key of the sweep file",
+                           "random axes: in the sweep file"], ("inline.yaml", "base")),
     "sweep-grid-axis": (["sweep", "{d}/inline.yaml", "--set", "axes.grid.controller.k2=[1, 2]"],
-                        ["--set axes.grid.controller.k2:", "replace or add an axis with --axis controller.k2=[1, 2]"], ("inline.yaml", "base")),
+                        ["--set axes.grid.controller.k2:", "replace or add a grid or zip axis with --axis KEY=VALUES"], ("inline.yaml", "base")),
     "sweep-base-head": (["sweep", "{d}/inline.yaml", "--set", "base.plant.M=3"],
                         ["--set base.plant.M:", "write --set plant.M=3"], ("inline.yaml", "base")),
     "sweep-plot-metrics": (["sweep", "{d}/inline.yaml", "--set", "plot_metrics=[settling_time_v]"],
-                           ["--set plot_metrics:", "it is a key of the sweep file"], None),
+                           ["--set plot_metrics:", "plot_metrics is a key of the sweep file: change it in the file"], None),
     "sweep-swept-key": (["sweep", "{d}/inline.yaml", "--set", "controller.k1=3"],
-                        ["--set controller.k1: the axis controller.k1 sets it in every job", "--axis controller.k1=VALUES"], None),
+                        ["--set controller.k1: the axis controller.k1 sets controller.k1 itself, and its value wins over --set",
+                         "--axis controller.k1=VALUES"], None),
     "sweep-random-key": (["sweep", "{d}/random.yaml", "--set", "plant.M=3"],
-                         ["--set plant.M: the axis plant.M sets it in every job", "axes.random.params"], None),
+                         ["--set plant.M: the random axis plant.M sets plant.M itself", "axes.random.params"], None),
     "sweep-name": (["sweep", "{d}/inline.yaml", "--set", "name=x"],
-                   ["--set name: every job is named after the sweep", "so the base's name is never used"], None),
+                   ["--set name: the sweep sets name itself", "every job is named after the sweep", "so the base's name is never used"], None),
     "sweep-type-axis": (["sweep", "{d}/types.yaml", "--set", "controller.k1=8"],
                         ["--set controller.k1: the axis controller.type starts dsc, nndsc-obs from their own gains",
                          "--axis controller.k1=[8]"], ("types.yaml", "base")),
@@ -105,7 +107,7 @@ CASES = {
                                  ["bad.yaml:5: plant.M: Input should be greater", "bad.yaml: --set base.foo: unknown key"],
                                  ("tune-onbad.yaml", "base")),
     "tune-base-name": (["tune", "{d}/tune.yaml", "--set", "base.name=x"],
-                       ["--set base.name: every member is named after the tune", "so the base's name is never used"], None),
+                       ["--set base.name: the tune sets name itself", "every member is named after the tune", "so the base's name is never used"], None),
     "tune-member-set": (["tune", "{d}/tune.yaml", "--set", "scenarios.1.set.controller.k2=-3"],
                         ["tune.yaml: --set scenarios.1.set.controller.k2: Input should be greater than 0 (got -3)"], ("tune.yaml", "scenarios")),
     "tune-member-wins": (["tune", "{d}/tune.yaml", "--set", "base.controller.k2=1"],
@@ -128,7 +130,7 @@ CASES = {
     "compare-controllers": (["compare", "-c", "{d}/compare.yaml", "--set", "controllers=[dsc]"],
                             ["--set controllers:", "the controllers are chosen by name"], None),
     "compare-variants": (["compare", "-c", "{d}/compare.yaml", "--set", "variants.0.set.plant.k_scale=3"],
-                         ["--set variants.0.set.plant.k_scale:", "a variant's own set: is changed in the compare file"], None),
+                         ["--set variants.0.set.plant.k_scale:", "variants is a key of the compare file: change it in the file"], None),
     "compare-variant-wins": (["compare", "-c", "{d}/compare.yaml", "--set", "plant.k_scale=3"],
                              ["--set plant.k_scale: variant 'a' sets plant.k_scale itself"], None),
     "compare-value-under-a-variant": (["compare", "-c", "{d}/compare.yaml", "--set", "plant=3"],
@@ -188,22 +190,22 @@ def test_a_type_axis_keeps_what_reaches_every_type(runner, tmp_path):
 
 def test_a_key_into_a_mapping_of_dotted_names_is_one_entry():
     data = {"params": {"controller.k1": {"low": 1, "high": 2}}, "scenarios": [{"label": "a", "set": {}}]}
-    assert loader.key_loc("params.controller.k1.low", TuneConfig, data) == ("params", "controller.k1", "low")
-    assert loader.key_loc("params.plant.M", TuneConfig, data) == ("params", "plant.M")  # a new entry: the rest of the key
-    assert loader.key_loc("scenarios.0.set.sensors.noise.seed", TuneConfig, data) == ("scenarios", 0, "set", "sensors.noise.seed")
-    assert loader.key_loc("base.sensors.noise.seed", TuneConfig, data) == ("base", "sensors", "noise", "seed")
-    loader.set_dotted(data, "scenarios.0.set.sensors.noise.seed=4", TuneConfig)
+    assert overrides.key_loc("params.controller.k1.low", TuneConfig, data) == ("params", "controller.k1", "low")
+    assert overrides.key_loc("params.plant.M", TuneConfig, data) == ("params", "plant.M")  # a new entry: the rest of the key
+    assert overrides.key_loc("scenarios.0.set.sensors.noise.seed", TuneConfig, data) == ("scenarios", 0, "set", "sensors.noise.seed")
+    assert overrides.key_loc("base.sensors.noise.seed", TuneConfig, data) == ("base", "sensors", "noise", "seed")
+    overrides.set_dotted(data, "scenarios.0.set.sensors.noise.seed=4", TuneConfig)
     assert data["scenarios"][0]["set"] == {"sensors.noise.seed": 4}
 
 
 def test_a_document_built_on_another_keeps_the_options_of_its_source():
     """A member's data (``base`` of the search file, at the top) keep the option that set
     ``base.foo`` in the file; a path that the member maps itself wins."""
-    src = loader.Document(Path("t.yaml"), {}, {("base",): 3}, {}, {("base", "foo"): ("--set base.foo",), ("base", "k"): ("--set base.k",)})
-    doc = bases.in_file(src, {"foo": 1, "k": 2}, {(): ("base",), ("k",): ("scenarios", 0, "set", "k")})
+    src = Document(Path("t.yaml"), {}, {("base",): 3}, {}, {("base", "foo"): ("--set base.foo",), ("base", "k"): ("--set base.k",)})
+    doc = src.within({"foo": 1, "k": 2}, {(): ("base",), ("k",): ("scenarios", 0, "set", "k")})
     assert doc.source(("foo",)) == (("--set base.foo",), 1)
     assert doc.source(("k",)) == (("scenarios", 0, "set", "k"), 1)
-    assert loader.messages.shown(doc, ("foo",)) == "--set base.foo"
+    assert messages.shown(doc, ("foo",)) == "--set base.foo"
     assert doc.line_of(("other",)) == 3  # the rest: where the base was written
 
 

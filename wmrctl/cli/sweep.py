@@ -7,7 +7,7 @@ from typing import Annotated, Optional
 
 import typer
 
-from ..scenario.limits import EXPAND_WINDOW
+from ..scenario.limits import EXPAND_WINDOW, MAX_JOBS_WITHOUT_YES
 from .app import EXIT_CONFIG, EXIT_FAILED, ResultsDir, app, console, err, guarded
 from .run import FormatOpt, NoPlots
 
@@ -57,7 +57,7 @@ def sweep(
     import os
 
     with guarded():
-        from ..scenario.sweep import MAX_JOBS_WITHOUT_YES, count, load
+        from ..scenario.sweep import count, load
 
         fields = list(set_ or [])
         cfg = load(config, axis, fields)

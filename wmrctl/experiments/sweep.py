@@ -21,7 +21,8 @@ from ..outputs.saved import slug
 from ..scenario import loader
 from ..scenario.limits import EXPAND_WINDOW
 from ..scenario.metric_names import OUTCOME_COLUMNS
-from ..scenario.sweep import SweepConfig, base_data, expand, keys
+from ..scenario.base_scenario import base_data
+from ..scenario.sweep import SweepConfig, expand, keys
 from .simulate import results_folder
 
 

@@ -19,15 +19,18 @@ An override that no compared controller can take is a config error, never droppe
 from __future__ import annotations
 
 import copy
-import difflib
+import typing
 from pathlib import Path
 from typing import Any, ClassVar, Optional
 
 from pydantic import BaseModel, Field, PrivateAttr, ValidationError, model_validator
 
-from . import loader as yamlio
-from . import misplaced
-from .schema import CONTROLLER_MODELS, CONTROLLER_TYPES, NAME_RE, Expect, Scenario, Strict
+from . import messages
+from .document import ConfigError, Document
+from .controllers import CONTROLLER_MODELS, CONTROLLER_TYPES
+from .schema import Expect, Scenario
+from .strict import NAME_RE, Strict
+from .overrides import map_key, refuse_misplaced, refuse_overwritten, set_dotted, set_path
 
 
 class Variant(Strict):
@@ -40,6 +43,8 @@ class Variant(Strict):
 class CompareConfig(Strict):
     """Several controllers (and variants) on one scenario."""
 
+    KIND: ClassVar[str] = "compare"
+    COMMAND: ClassVar[str] = "wmrctl compare --config"
     HOLDS: ClassVar[dict] = {"scenario": Scenario}  # for the messages: the fields under `scenario:`
 
     name: str = Field("compare", description="Name of the results folder.")
@@ -88,39 +93,18 @@ class CompareConfig(Strict):
 # --- controller fields --------------------------------------------------------------
 
 
-def _submodel(model: type[BaseModel], name: str) -> type[BaseModel] | None:
-    """The model of field ``name`` of ``model`` if it is a section (observer, rbf, ...)."""
-    import typing
-
-    tp = model.model_fields[name].annotation
-    for t in (tp, *typing.get_args(tp)):
-        if isinstance(t, type) and issubclass(t, BaseModel):
-            return t
-    return None
+def _field_names(ctype: str) -> list[str]:
+    """The dotted fields of controller type ``ctype`` (``k1``, ``observer.c2``), its ``type`` aside."""
+    def walk(model, prefix):
+        for name, f in model.model_fields.items():
+            sub = [m for m in (f.annotation, *typing.get_args(f.annotation)) if isinstance(m, type) and issubclass(m, BaseModel)]
+            yield from [prefix + name] * (name != "type") + (list(walk(sub[0], f"{prefix}{name}.")) if sub else [])
+    return list(walk(CONTROLLER_MODELS[ctype], ""))
 
 
 def has_field(ctype: str, path: list[str]) -> bool:
     """Whether controller type ``ctype`` has the (dotted) field ``path``, e.g. ``["observer", "c2"]``."""
-    model: type[BaseModel] | None = CONTROLLER_MODELS[ctype]
-    for i, part in enumerate(path):
-        if model is None or part not in model.model_fields or part == "type":
-            return False
-        if i < len(path) - 1:
-            model = _submodel(model, part)
-    return bool(path)
-
-
-def _field_names(ctype: str, prefix: str = "", model: type[BaseModel] | None = None) -> list[str]:
-    model = model or CONTROLLER_MODELS[ctype]
-    out = []
-    for name in model.model_fields:
-        if name == "type":
-            continue
-        out.append(prefix + name)
-        sub = _submodel(model, name)
-        if sub is not None:
-            out += _field_names(ctype, f"{prefix}{name}.", sub)
-    return out
+    return ".".join(path) in _field_names(ctype)
 
 
 def _no_such_field(origin: str, field: str, ctrls: list[str]) -> str:
@@ -133,8 +117,8 @@ def _no_such_field(origin: str, field: str, ctrls: list[str]) -> str:
         owners = [c for c in CONTROLLER_TYPES if has_field(c, nested[0].split("."))]
         return msg + f"; did you mean {nested[0]} ({', '.join(owners)})?"
     names = sorted({n for c in ctrls for n in _field_names(c)})
-    guess = difflib.get_close_matches(field, names, n=1, cutoff=0.6)
-    return msg + (f"; did you mean {guess[0]}?" if guess else "")
+    guess = messages.close(field, names)
+    return msg + (f"; did you mean {guess}?" if guess else "")
 
 
 def _merge(dst: dict, src: dict) -> dict:
@@ -155,7 +139,7 @@ def apply_overrides(cfg: CompareConfig, overrides: list[str] | None, strict: boo
     ``controller.FIELD=V`` goes to ``gains`` of every compared controller that has
     ``FIELD``; ``<type>.FIELD=V`` to that controller's ``gains``; anything else to the
     base scenario.  With ``strict`` an override that applies to no compared controller
-    is a :class:`~wmrctl.scenario.loader.ConfigError`; without it (``reproduce``, where
+    is a :class:`~wmrctl.scenario.ConfigError`; without it (``reproduce``, where
     each experiment compares different controllers) it is only absent from the result.
     A field that the named controller type does not have, and a scenario field that a
     variant sets itself (its ``set:`` would win), are errors in both modes.
@@ -165,11 +149,11 @@ def apply_overrides(cfg: CompareConfig, overrides: list[str] | None, strict: boo
     ctrls = list(cfg.controllers)
     applied: dict[str, list[str]] = {}
     set_by: dict[tuple, str] = {}
+    variants = [(f"variant {v.label!r}", list(v.set), "change it in the compare file") for v in cfg.variants]
     for a in overrides or []:
-        if misplaced.compare(a):  # a key of the compare file (scenario.K, gains.T.K, variants, ...)
-            raise yamlio.ConfigError(None, [misplaced.compare(a)])
+        refuse_misplaced(a, CompareConfig, "scenario")  # a key of the compare file (scenario.K, gains.T.K, variants, ...)
         holder: dict = {}
-        yamlio.set_dotted(holder, a)  # parses key=value, with its errors
+        set_dotted(holder, a)  # parses key=value, with its errors
         key = a.partition("=")[0].strip()
         parts = key.split(".")
         value: Any = holder
@@ -179,36 +163,35 @@ def apply_overrides(cfg: CompareConfig, overrides: list[str] | None, strict: boo
         origin = f"--set {key}"
         if head == "controller" or head in CONTROLLER_TYPES:
             if not rest:
-                raise yamlio.ConfigError(None, [f"{origin}: give a field, e.g. {head}.k1=8"])
+                raise ConfigError(None, [f"{origin}: give a field, e.g. {head}.k1=8"])
             field = ".".join(rest)
             if head == "controller" and rest[0] == "type":
-                raise yamlio.ConfigError(None, [f"{origin}: compare chooses its controllers by name "
+                raise ConfigError(None, [f"{origin}: compare chooses its controllers by name "
                                                 f"(wmrctl compare dsc nndsc ... or `controllers:`), not by controller.type"])
             if head == "controller":
                 targets = [c for c in ctrls if has_field(c, rest)]
                 if not targets:
                     if strict or not any(has_field(c, rest) for c in CONTROLLER_TYPES):
-                        raise yamlio.ConfigError(None, [_no_such_field(origin, field, ctrls)])
+                        raise ConfigError(None, [_no_such_field(origin, field, ctrls)])
             else:
                 if not has_field(head, rest):
-                    guess = difflib.get_close_matches(field, _field_names(head), n=1, cutoff=0.6)
-                    raise yamlio.ConfigError(None, [f"{origin}: controller {head} has no field {field}"
-                                                    + (f"; did you mean {head}.{guess[0]}?" if guess else "")])
+                    guess = messages.close(field, _field_names(head))
+                    raise ConfigError(None, [f"{origin}: controller {head} has no field {field}"
+                                                    + (f"; did you mean {head}.{guess}?" if guess else "")])
                 targets = [head] if head in ctrls else []
                 if not targets and strict:
-                    raise yamlio.ConfigError(None, [f"{origin}: {head} is not among the compared controllers ({', '.join(ctrls)})"])
-            if targets and misplaced.variant_wins(origin, f"controller.{field}", cfg.variants):
-                raise yamlio.ConfigError(None, [misplaced.variant_wins(origin, f"controller.{field}", cfg.variants)])
+                    raise ConfigError(None, [f"{origin}: {head} is not among the compared controllers ({', '.join(ctrls)})"])
+            if targets:
+                refuse_overwritten(origin, f"controller.{field}", variants)
             for c in targets:
                 block = gains.setdefault(c, {})
-                yamlio.map_key(set_by.setdefault(("gains", c), {}), block, field, (origin,))
-                yamlio.set_path(block, field, copy.deepcopy(value), origin=origin)
+                map_key(set_by.setdefault(("gains", c), {}), block, field, (origin,))
+                set_path(block, field, copy.deepcopy(value), origin=origin)
             applied[a] = targets
         else:
-            if misplaced.variant_wins(origin, key, cfg.variants, value=value):   # dropped there: in both modes
-                raise yamlio.ConfigError(None, [misplaced.variant_wins(origin, key, cfg.variants, value=value)])
-            yamlio.map_key(set_by.setdefault(("scenario",), {}), scenario, key, (origin,))
-            yamlio.set_path(scenario, key, value, origin=origin)
+            refuse_overwritten(origin, key, variants, value)   # dropped there: in both modes
+            map_key(set_by.setdefault(("scenario",), {}), scenario, key, (origin,))
+            set_path(scenario, key, value, origin=origin)
             applied[a] = ["scenario"]
     out = cfg.model_copy(update={"scenario": scenario, "gains": gains})
     out._overrides = {k: {**cfg._overrides.get(k, {}), **v} for k, v in {**cfg._overrides, **set_by}.items()}
@@ -228,8 +211,8 @@ def controller_block(cfg: CompareConfig, c: str, path: Path | None = None) -> di
                 block[k] = copy.deepcopy(v)
             elif not any(has_field(x, [k]) for x in cfg.controllers):
                 at = _file_document(cfg, path, {"controller": base}, {(): ("scenario",)})
-                where = f"{yamlio.messages.where(path, at.line_of(('controller', k)))}: {yamlio.messages.shown(at, ('controller', k))}"
-                raise yamlio.ConfigError(path, [_no_such_field(where, k, list(cfg.controllers))])
+                where = f"{messages.where(path, at.line_of(('controller', k)))}: {messages.shown(at, ('controller', k))}"
+                raise ConfigError(path, [_no_such_field(where, k, list(cfg.controllers))])
     _merge(block, cfg.gains.get(c, {}))
     block["type"] = c
     return block
@@ -240,7 +223,7 @@ def scenarios(cfg: CompareConfig, path: Path | None = None, controllers: Optiona
     ctrls = controllers or cfg.controllers
     for c in ctrls:
         if c not in CONTROLLER_TYPES:
-            raise yamlio.ConfigError(path, [f"controller {c!r} is unknown; choose from {', '.join(CONTROLLER_TYPES)}"])
+            raise ConfigError(path, [f"controller {c!r} is unknown; choose from {', '.join(CONTROLLER_TYPES)}"])
     if controllers:
         cfg = cfg.model_copy(update={"controllers": list(controllers)})
     variants = cfg.variants or [Variant(label="", set={})]
@@ -254,14 +237,14 @@ def scenarios(cfg: CompareConfig, path: Path | None = None, controllers: Optiona
             before = copy.deepcopy(data) if v.set else data
             for key, value in v.set.items():
                 at = cfg._source.line_of(("variants", vi, "set", key)) if cfg._source is not None and cfg.variants else None
-                yamlio.set_path(data, key, value, origin=f"{yamlio.messages.where(path, at)}: variants[{vi}].set.{key}")
+                set_path(data, key, value, origin=f"{messages.where(path, at)}: variants[{vi}].set.{key}")
             label = c if not v.label else f"{c} {v.label}"
             doc = _run_document(cfg, path, before, data, c, vi if cfg.variants else None)
             try:
                 out.append(Scenario.model_validate(data))
             except ValidationError as exc:
-                lines = [f"[{label}] {ln}" for ln in yamlio.validation_lines(exc, doc, Scenario)]
-                raise yamlio.ConfigError(path, lines) from None
+                lines = [f"[{label}] {ln}" for ln in messages.validation_lines(exc, doc, Scenario)]
+                raise ConfigError(path, lines) from None
             labels.append(label)
     return out, labels
 
@@ -274,11 +257,11 @@ def _paths(block, prefix: tuple) -> list[tuple]:
     return out
 
 
-def _run_document(cfg: CompareConfig, path: Path | None, before: dict, data: dict, c: str, variant: int | None) -> yamlio.Document:
+def _run_document(cfg: CompareConfig, path: Path | None, before: dict, data: dict, c: str, variant: int | None) -> Document:
     """The document of one run for its errors: each part of the run's data mapped to where
     the compare file wrote it (the base under ``scenario``, the controller block under
     ``gains.<type>`` field by field, a variant's ``set`` keys, set on ``before``), later entries winning."""
-    src = cfg._source if cfg._source is not None else yamlio.Document(path, {})
+    src = cfg._source if cfg._source is not None else Document(path, {})
     remap: dict[tuple, tuple] = {(): ("scenario",), ("controller",): ("scenario", "controller")}
     if c in cfg.controllers and "controllers" in (src.data or {}):
         remap[("controller", "type")] = ("controllers", cfg.controllers.index(c))
@@ -291,21 +274,16 @@ def _run_document(cfg: CompareConfig, path: Path | None, before: dict, data: dic
     for loc, origin in cfg._overrides.get(("gains", c), {}).items():
         remap[("controller",) + loc] = origin
     for key in cfg.variants[variant].set if variant is not None else ():
-        yamlio.map_key(remap, before, key, ("variants", variant, "set", key))
+        map_key(remap, before, key, ("variants", variant, "set", key))
     return _file_document(cfg, path, data, remap)
 
 
-def _file_document(cfg: CompareConfig, path: Path | None, data: dict, remap: dict[tuple, tuple]) -> yamlio.Document:
-    """A document of ``data`` whose paths ``remap`` maps to paths of the compare, and on
-    to the file's (a scenario file used as a compare has no `scenario:` of its own)."""
-    src = cfg._source if cfg._source is not None else yamlio.Document(path, {})
-    file_remap = {}
-    for k, t in remap.items():
-        if cfg._source is None and not t[0].startswith("--set"):
-            continue  # no file: the run's own paths
-        prefix, n = src.source(t)
-        file_remap[k] = prefix + t[n:]
-    return yamlio.Document(path, data, src.lines, src.notes, file_remap)
+def _file_document(cfg: CompareConfig, path: Path | None, data: dict, remap: dict[tuple, tuple]) -> Document:
+    """A document of ``data`` whose paths ``remap`` maps to paths of the compare file (no
+    file: the run's own paths, but those the command line's options set)."""
+    if cfg._source is None:
+        return Document(path, {}).within(data, {k: t for k, t in remap.items() if t[0].startswith("--set")})
+    return cfg._source.within(data, remap)
 
 
 def resolved(cfg: CompareConfig, path: Path | None = None) -> dict:

@@ -1,39 +1,16 @@
-"""Which format a config file is (scenario, compare or sweep), and its schema model."""
+"""Any kind of config file: validated as whatever kind it is, and a compare from a compare
+file, a scenario file or the paper's nominal case."""
 from __future__ import annotations
 
 from pathlib import Path
 from typing import Optional
 
-from . import compare
-from .detect import detect  # noqa: F401 - part of this module's interface
-from . import loader as yamlio
+from . import compare, loader, messages
+from .document import ConfigError, Document
+from .loader import detect, expect_kind
+from .strict import FILE_KINDS
 
-
-def _scenario():
-    from .schema import Scenario
-    return Scenario
-
-
-def _compare():
-    return compare.CompareConfig
-
-
-def _sweep():
-    from .sweep import SweepConfig
-    return SweepConfig
-
-
-def _tune():
-    from .search import TuneConfig
-    return TuneConfig
-
-
-def _falsify():
-    from .search import FalsifyConfig
-    return FalsifyConfig
-
-
-MODELS = {"scenario": _scenario, "compare": _compare, "sweep": _sweep, "tune": _tune, "falsify": _falsify}
+MODELS = FILE_KINDS  # kind -> model, for the schema command and check
 
 
 def validate_any(doc) -> str:
@@ -41,7 +18,7 @@ def validate_any(doc) -> str:
     of more than ``limits.MAX_JOBS_WITHOUT_YES`` jobs has its first window and its last job
     validated (the name then says so); ``wmrctl sweep`` validates every job before it runs."""
     kind = detect(doc.data)
-    cfg = yamlio.validate(doc, MODELS[kind]())
+    cfg = loader.validate(doc, MODELS[kind])
     if kind == "compare":
         compare.scenarios(cfg, doc.path)
     elif kind == "sweep":
@@ -70,19 +47,19 @@ def load_compare(path: Optional[Path], overrides: list[str] | None = None, contr
     if path is None:
         cfg = compare.CompareConfig(name="compare")
     else:
-        doc = yamlio.read(path)
-        yamlio.expect_kind(doc, ("compare", "scenario"))
+        doc = loader.read(path)
+        expect_kind(doc, ("compare", "scenario"))
         if detect(doc.data) == "scenario":
             data = {"name": doc.data.get("name", "compare"), "scenario": doc.data}
         else:
             data = doc.data
         # a scenario file as the base: its paths are the compare's scenario.*
-        cfg = yamlio.validate(doc if data is doc.data else yamlio.Document(path, data, doc.lines, doc.notes, {("scenario",): ()}),
+        cfg = loader.validate(doc if data is doc.data else Document(path, data, doc.lines, doc.notes, {("scenario",): ()}),
                               compare.CompareConfig)
     if controllers:
         bad = [c for c in controllers if c not in compare.CONTROLLER_TYPES]
         if bad:
-            raise yamlio.ConfigError(path, [_unknown_controller(c) for c in bad])
+            raise ConfigError(path, [_unknown_controller(c) for c in bad])
         cfg = cfg.model_copy(update={"controllers": list(dict.fromkeys(controllers))})
     cfg, _ = compare.apply_overrides(cfg, overrides, strict=strict)
     return cfg
@@ -94,7 +71,5 @@ def _unknown_controller(word: str) -> str:
     msg = f"controller {word!r} is unknown; choose from {', '.join(compare.CONTROLLER_TYPES)}"
     if word.lower().endswith((".yaml", ".yml")) or Path(word).is_file():
         return msg + f" ({word!r} is a file: pass it with --config/-c {word})"
-    import difflib
-
-    guess = difflib.get_close_matches(word.lower(), compare.CONTROLLER_TYPES, n=1, cutoff=0.6)
-    return msg + (f"; did you mean {guess[0]!r}?" if guess else "")
+    guess = messages.close(word, compare.CONTROLLER_TYPES)
+    return msg + (f"; did you mean {guess!r}?" if guess else "")

@@ -18,12 +18,7 @@ from pydantic import BaseModel, ValidationError
 
 from . import guards, limits, messages, nodes
 from .document import ConfigError, Document
-from .overrides import key_loc, map_key, override, parse_value, refuse_expect, set_dotted, set_path  # noqa: F401 (re-exported)
-
-
-_where = messages.where
-_dotted = messages.dotted
-validation_lines = messages.validation_lines
+from .strict import FILE_KINDS
 
 
 def parse(text: str, path: Path | None = None) -> Document:
@@ -32,18 +27,16 @@ def parse(text: str, path: Path | None = None) -> Document:
     Bounded before anything is built (see :mod:`limits`): the text's size, the nesting
     depth, the number of values after alias expansion; keys given twice are an error."""
     if len(text) > limits.MAX_YAML_BYTES:
-        raise ConfigError(path, [f"{_where(path, None)}: larger than {limits.MAX_YAML_BYTES:,} bytes (the limit of a config)"])
+        raise ConfigError(path, [f"{messages.where(path, None)}: larger than {limits.MAX_YAML_BYTES:,} bytes (the limit of a config)"])
     text = text.removeprefix("\ufeff")  # a UTF-8 byte-order mark is not part of the YAML
     for n, line in enumerate(text.splitlines(), start=1):
         stripped = line.lstrip(" ")
         if stripped.startswith("\t"):
-            raise ConfigError(path, [f"{_where(path, n, len(line) - len(stripped) + 1)}: tab used for indentation; YAML needs spaces"])
-    aliases: dict = {}
+            raise ConfigError(path, [f"{messages.where(path, n, len(line) - len(stripped) + 1)}: tab used for indentation; YAML needs spaces"])
     try:
-        node = guards.compose(text, aliases)
-        data = yaml.load(text, Loader=guards.Loader)  # noqa: S506 - a SafeLoader
+        found, data = guards.load(text, nodes.lines_of)
     except guards.Refused as exc:
-        raise ConfigError(path, [f"{_where(path, exc.line)}: {exc}"]) from None
+        raise ConfigError(path, [f"{messages.where(path, exc.line)}: {exc}"]) from None
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
         line = mark.line + 1 if mark else None
@@ -51,20 +44,20 @@ def parse(text: str, path: Path | None = None) -> Document:
         what = exc.problem or exc.context or "invalid YAML"
         if "could not determine a constructor" in str(exc):
             what = f"tag refused ({what.strip()}): only plain YAML is read, with a safe loader"
-        raise ConfigError(path, [f"{_where(path, line, col)}: invalid YAML: {what}"]) from None
+        raise ConfigError(path, [f"{messages.where(path, line, col)}: invalid YAML: {what}"]) from None
     except yaml.reader.ReaderError as exc:  # a control character: no mark, a position
         line = text.count("\n", 0, exc.position) + 1
         col = exc.position - (text.rfind("\n", 0, exc.position) + 1) + 1
-        raise ConfigError(path, [f"{_where(path, line, col)}: invalid YAML: control character #x{exc.character:04x} "
+        raise ConfigError(path, [f"{messages.where(path, line, col)}: invalid YAML: control character #x{exc.character:04x} "
                                  "is not allowed in YAML text"]) from None
     except (yaml.YAMLError, ValueError, OverflowError, TypeError) as exc:
         # plain YAML with values no Python object can hold: a timestamp out of range, ...
-        raise ConfigError(path, [f"{_where(path, None)}: invalid YAML: {exc}"]) from None
+        raise ConfigError(path, [f"{messages.where(path, None)}: invalid YAML: {exc}"]) from None
     if data is None:
-        raise ConfigError(path, [f"{_where(path, None)}: the file is empty; expected a mapping of settings"])
+        raise ConfigError(path, [f"{messages.where(path, None)}: the file is empty; expected a mapping of settings"])
     if not isinstance(data, dict):
-        raise ConfigError(path, [f"{_where(path, 1)}: expected a mapping of settings at the top level, found {type(data).__name__}"])
-    lines, notes = nodes.lines_of(node, aliases) if node is not None else ({}, {})
+        raise ConfigError(path, [f"{messages.where(path, 1)}: expected a mapping of settings at the top level, found {type(data).__name__}"])
+    lines, notes = found or ({}, {})
     doc = Document(path=path, data=data, lines=lines, notes=notes)
     bad = _non_finite(data, ())
     if bad:
@@ -90,45 +83,72 @@ def read(path: Path | str) -> Document:
     return parse(read_text(path), Path(path))
 
 
-KIND_KEYS = {"sweep": "axes or base", "compare": "controllers, variants, gains or scenario", "tune": "kind: tune",
-             "falsify": "kind: falsify"}
-_KIND_OF = {"Scenario": "scenario", "CompareConfig": "compare", "SweepConfig": "sweep", "TuneConfig": "tune", "FalsifyConfig": "falsify"}
+def keys(kind: str) -> tuple[str, ...]:
+    """The top-level keys that make a document of ``kind``: ``kind`` for a search file,
+    otherwise the fields of its model that a scenario does not have."""
+    fields = FILE_KINDS[kind].model_fields
+    return ("kind",) if "kind" in fields else tuple(k for k in fields if k not in FILE_KINDS["scenario"].model_fields)
+
+
+def _has(kind: str) -> str:
+    """What makes a document of ``kind``, in words: ``kind: tune``, ``base, axes or plot_metrics``."""
+    if "kind" in FILE_KINDS[kind].model_fields:
+        return f"kind: {kind}"
+    *most, last = keys(kind)
+    return f"{', '.join(most)} or {last}" if most else last
+
+
+def detect(data) -> str:
+    """The kind of a parsed document, from its top-level keys (``scenario`` for anything else)."""
+    ranked = sorted(FILE_KINDS, key=lambda k: "kind" not in FILE_KINDS[k].model_fields)  # a search file by its kind first
+    for kind in ranked if isinstance(data, dict) else ():
+        if kind != "scenario" and (data.get("kind") == kind if keys(kind) == ("kind",) else any(k in data for k in keys(kind))):
+            return kind
+    return "scenario"
+
+
+def evidence(data: dict, kind: str):
+    """The first top-level key of ``data`` that makes it a ``kind`` document."""
+    return next((k for k in data if k in keys(kind)), None) if isinstance(data, dict) and kind != "scenario" else None
 
 
 def expect_kind(doc: Document, kinds: tuple[str, ...]) -> None:
     """A file given to a command of another kind (``wmrctl simulate sweep.yaml``) is an
     error at the key that makes it that kind, naming the command that runs it."""
-    from .detect import COMMANDS, detect, evidence
-
     kind = detect(doc.data)
     if kinds in (("tune",), ("falsify",)) and doc.data.get("kind") is None and "params" in doc.data:
         return  # a search file may leave out its kind (the command says which)
     if kind not in kinds:
         key = evidence(doc.data, kind)
-        raise ConfigError(doc.path, [f"{_where(doc.path, doc.line_of((key,)) if key else None)}: {key}: this is a {kind} file "
-                                     f"(it has {KIND_KEYS[kind]}), not a {' or '.join(kinds)} file; run it with "
-                                     f"{COMMANDS[kind]} {doc.path}"])
+        raise ConfigError(doc.path, [
+            f"{messages.where(doc.path, doc.line_of((key,)) if key else None)}: {key}: this is a {kind} file (it has "
+            f"{_has(kind)}), not a {' or '.join(kinds)} file; run it with {FILE_KINDS[kind].COMMAND} {doc.path}"])
+
+
+def not_a_base(data, path: Path | None, at: str, ref: str | None, of: str) -> None:
+    """A base scenario (read from file ``ref``, or inline: ``None``) that is a sweep,
+    compare or search file: an error at ``at`` (``file:line: base``) of the file at ``path``."""
+    kind = detect(data)
+    if kind != "scenario":
+        said = f"an inline {kind}" if ref is None else f"{ref} is a {kind} file"
+        raise ConfigError(path, [f"{at}: {said} (it has {_has(kind)}); the base of {of} must be a scenario"
+                                        + " file" * (ref is not None)])
 
 
 def read_base(ref: str, path: Path | None, owner: Document | None = None, field: tuple = ("base",), of: str = "a sweep file") -> Document:
     """The scenario file that ``field`` of the file at ``path`` names (relative to that
     file).  A base that is itself a sweep, compare or search file is an error at the line
     of ``field``: a base must be a scenario."""
-    from .detect import detect
-
     p = Path(ref)
     if not p.is_absolute():
         p = (path.parent if path is not None else Path.cwd()) / p
-    at = f"{_where(path, owner.line_of(field) if owner is not None else None)}: {_dotted(field)}"
+    at = f"{messages.where(path, owner.line_of(field) if owner is not None else None)}: {messages.dotted(field)}"
     try:
         text = read_text(p)
     except ConfigError as exc:  # missing, a link loop, not a regular file, ...: say who refers to it
         raise ConfigError(p, [f"{at}: {ln}" for ln in exc.lines]) from None
     doc = parse(text, p)
-    kind = detect(doc.data)
-    if kind != "scenario":
-        raise ConfigError(path, [f"{at}: {ref} is a {kind} file (it has {KIND_KEYS[kind]}); the base of {of} "
-                                 "must be a scenario file"])
+    not_a_base(doc.data, path, at, ref, of)
     return doc
 
 
@@ -141,7 +161,8 @@ def read_text(path: Path | str) -> str:
     p = Path(path)
     why = guards.missing(p)
     if why is not None:
-        raise ConfigError(p, [f"{p}: {why}"])
+        near = _near(p) if why == "no such file" else None
+        raise ConfigError(p, [f"{p}: {why}" + (f"; did you mean {near}?" if near else "")])
     if p.is_dir():
         hint = (f" (a results folder: the config it ran is {p / 'config.yaml'})"
                 if (p / "manifest.json").exists() and (p / "config.yaml").is_file() else "")
@@ -161,6 +182,21 @@ def read_text(path: Path | str) -> str:
     return text
 
 
+def _near(p: Path, most: int = 2000) -> str | None:
+    """A YAML file whose name is close to missing ``p``'s, beside it or one folder down
+    (``example.yml`` -> ``configs/example.yaml``), letter case and ``.yml``/``.yaml`` aside."""
+    def name(q) -> str:
+        return q.name.lower().replace(".yml", ".yaml")
+
+    try:
+        found = [q for _, q in zip(range(most), (*p.parent.glob("*.y*ml"), *p.parent.glob("*/*.y*ml"))) if q.is_file()]
+    except OSError:
+        return None
+    same = [q for q in found if name(q) == name(p)]
+    guess = same[0].name if same else messages.close(name(p), [q.name for q in found])
+    return next((str(q) for q in (same or found) if q.name == guess), None)
+
+
 def validate(doc: Document, model: type[BaseModel]):
     """Validate a parsed document against ``model``; raise :class:`ConfigError`.  A model
     with a private ``_source`` (compare, sweep) keeps the document, so that the scenarios
@@ -168,7 +204,7 @@ def validate(doc: Document, model: type[BaseModel]):
     try:
         obj = model.model_validate(doc.data)
     except ValidationError as exc:
-        raise ConfigError(doc.path, validation_lines(exc, doc, model)) from None
+        raise ConfigError(doc.path, messages.validation_lines(exc, doc, model)) from None
     if "_source" in getattr(model, "__private_attributes__", {}):
         obj._source = doc  # where its parts were written, for errors found when it is expanded
     return obj
@@ -185,9 +221,11 @@ def load(path: Path | str, model: type[BaseModel], overrides: list[str] | None =
     file whose base is read from another file (a search's ``base: other.yaml``) is kept
     for that file's fields (``_base_set``), applied when it is read, so that its own
     errors keep its lines."""
+    from .overrides import override, set_dotted
+
     doc = read(path)
-    if model.__name__ in _KIND_OF:
-        expect_kind(doc, (_KIND_OF[model.__name__],))
+    if "COMMAND" in model.__dict__:
+        expect_kind(doc, (model.KIND,))
     held = []
     for assignment in overrides or []:
         key = assignment.partition("=")[0].strip()

@@ -1,16 +1,16 @@
 """Command-line overrides (``--set dotted.key=value``): read, applied to a document's data,
 and mapped in its ``remap`` to the option, so that an error of an overridden field (or of
-a section the override made) is named ``--set KEY``, not by a line of the file.  Used
-through :mod:`loader`, which re-exports these functions."""
+a section the override made) is named ``--set KEY``, not by a line of the file."""
 from __future__ import annotations
 
 import math
+import typing
 from typing import Any
 
 import yaml
 from pydantic import BaseModel
 
-from . import guards, limits, sections
+from . import guards, limits
 from .document import ConfigError, Document
 
 
@@ -19,8 +19,7 @@ def parse_value(raw: str):
     (size, depth, alias expansion); raises ``yaml.YAMLError`` or ``guards.Refused``."""
     if len(raw) > limits.MAX_YAML_BYTES:
         raise guards.Refused(f"larger than {limits.MAX_YAML_BYTES:,} bytes")
-    guards.compose(raw)
-    return yaml.load(raw, Loader=guards.Loader)  # noqa: S506 - a SafeLoader
+    return guards.load(raw)[1]
 
 
 def set_dotted(data: dict, assignment: str, root: type[BaseModel] | None = None) -> None:
@@ -109,8 +108,7 @@ def key_loc(key: str, root: type[BaseModel] | None = None, data: Any = None) -> 
         i += 1
         if root is None or i == len(parts):
             continue
-        model, _ = sections.section(root, data, tuple(out[:-1]))
-        if model is None or part not in getattr(model, "DOTTED", ()):
+        if part not in getattr(_model_at(root, out[:-1]), "DOTTED", ()):
             continue
         held = _at(data, tuple(out))
         names = held if isinstance(held, dict) else {}
@@ -118,6 +116,19 @@ def key_loc(key: str, root: type[BaseModel] | None = None, data: Any = None) -> 
         out.append(".".join(parts[i:j]))
         i = j
     return tuple(out)
+
+
+def _model_at(root: type[BaseModel], loc) -> type[BaseModel] | None:
+    """The model of the section at data path ``loc``, through model fields, list items and
+    mapping values (the models of ``DOTTED`` fields are in no tagged union)."""
+    tp = root
+    for part in loc:
+        origin, args = typing.get_origin(tp), typing.get_args(tp)
+        if isinstance(tp, type) and issubclass(tp, BaseModel):
+            tp = tp.model_fields[part].annotation if part in tp.model_fields else None
+        else:
+            tp = args[0] if origin is list else args[1] if origin is dict and len(args) == 2 else None
+    return tp if isinstance(tp, type) and issubclass(tp, BaseModel) else None
 
 
 def _at(data, loc: tuple):
@@ -151,3 +162,63 @@ def override(doc: Document, overrides: list[str] | None, root: type[BaseModel] |
             map_key(doc.remap, doc.data, key, (f"--set {head}{key}",), root)
         set_dotted(doc.data, assignment, root)
     return doc
+
+
+# a key of the file whose scenario --set sets, and what takes it instead of --set
+_INSTEAD = {"axes": "replace or add a grid or zip axis with --axis KEY=VALUES (random axes: in the sweep file)",
+            "controllers": "the controllers are chosen by name: wmrctl compare dsc nndsc --config FILE"}
+
+
+def refuse_misplaced(assignment: str, model: type[BaseModel], into: str | None) -> None:
+    """Refuse a ``--set`` key that the command's file format (``model``) places elsewhere,
+    saying what to write instead.  ``into`` is the field of the file whose scenario
+    ``--set`` sets (a sweep's ``base``, a compare's ``scenario``): a key of the file there
+    is either inside a mapping of it (``base.plant.M`` -> ``plant.M``) or changed in the
+    file; ``None``: ``--set`` sets the file itself (a search), and a scenario field goes
+    under ``base.``."""
+    from .strict import FILE_KINDS
+
+    Scenario = FILE_KINDS["scenario"]
+    key, _, raw = (x.strip() for x in assignment.partition("="))
+    head, _, rest = key.partition(".")
+    kind, value = model.KIND, raw or "VALUE"
+    if into is None:
+        if head not in model.model_fields and head in Scenario.model_fields and head != "expect":  # expect: refused as such
+            raise ConfigError(None, [f"--set {key}: --set in {kind} sets a key of the {kind} file; {head} is a field of its "
+                                     f"base scenario: write --set base.{key}={value}"])
+        return
+    if head not in model.model_fields or head in Scenario.model_fields:
+        return
+    does = f"--set {key}: --set in {kind} sets a field of the scenario under {into}:, and {head} is a key of the {kind} file"
+    mapping = head == into or typing.get_origin(model.model_fields[head].annotation) is dict
+    raise ConfigError(None, [f"{does}: write --set {rest}={value}" if rest and mapping
+                             else f"{does}: {_INSTEAD.get(head, 'change it in the file')}"])
+
+
+def refuse_overwritten(option: str, path: str, setters, value=None) -> None:
+    """Refuse a ``--set`` of the base scenario's ``path`` that ``setters`` (``(who, the keys
+    it sets, what to do instead)``: an axis, a variant, a search's member) set themselves
+    in every run: the option would be dropped there without a word.  So is a ``value`` that
+    is not a section where a setter sets a field inside ``path``, or a mapping that gives
+    a setter's key."""
+    for who, keys, instead in setters:
+        hit = next((k for k in keys if path == k or path.startswith(k + ".")), None)
+        inside = next((k for k in keys if k.startswith(path + ".")), None)
+        given = next((k for k in keys if k.startswith(path + ".") and _holds(value, k[len(path) + 1:])), None)
+        if hit is not None:
+            raise ConfigError(None, [f"{option}: {who} sets {hit} itself, and its value wins over --set; {instead}"])
+        if inside is not None and not isinstance(value, dict):
+            raise ConfigError(None, [f"{option}: {who} sets {inside}, inside {path}, so {path} must stay a section: "
+                                     "give a mapping or one of its fields"])
+        if given is not None:
+            raise ConfigError(None, [f"{option}: {who} sets {given} itself, and its value wins over the "
+                                     f"{given[len(path) + 1:]} this --set gives; {instead}"])
+
+
+def _holds(value, dotted: str) -> bool:
+    """Whether the mapping ``value`` gives the dotted key (``{k_scale: 2}`` gives ``k_scale``)."""
+    for part in dotted.split("."):
+        if not isinstance(value, dict) or part not in value:
+            return False
+        value = value[part]
+    return True

@@ -5,7 +5,8 @@ from __future__ import annotations
 
 from ..physics.coefficients import coefficients
 from ..physics.slots import N_OUT
-from .schema import NNDSC, Scenario
+from .controllers import NNDSC
+from .schema import Scenario
 
 RK4_REAL_AXIS_LIMIT = 2.785  # |lambda * dt| at which classical RK4 becomes unstable on the real axis
 ACCURACY = 0.5               # warn when dt exceeds 0.5 / lambda_max
@@ -174,7 +175,7 @@ def advise(scenarios: list[Scenario], path, ts_copies: int = 1) -> list[str]:
     """Step-size, controller-rate and gain-cap warnings of ``scenarios``, each once (one
     per message, whatever run it names: a sweep's jobs share it); raise a :class:`ConfigError` naming
     ``path`` if the time series to write would be too large."""
-    from .loader import ConfigError
+    from .document import ConfigError
 
     seen, out = set(), []
     for sc in scenarios:

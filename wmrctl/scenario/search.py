@@ -14,11 +14,11 @@ from __future__ import annotations
 
 from pathlib import Path
 from types import SimpleNamespace
-from typing import Any, ClassVar, Literal, Optional, Union
+from typing import Any, ClassVar, Literal, Optional
 
 from pydantic import Field, PrivateAttr, field_validator, model_validator
 
-from .base import NAME_RE, Strict
+from .strict import NAME_RE, BaseRef, Strict
 from .metric_names import METRIC_COLUMNS
 from .schema import Scenario
 
@@ -71,7 +71,7 @@ class Requirement(Strict):
 class Member(Strict):
     """One scenario of the set: the base with these overrides."""
 
-    DOTTED: ClassVar[tuple] = ("set",)  # mappings keyed by dotted field names (loader.key_loc)
+    DOTTED: ClassVar[tuple] = ("set",)  # mappings keyed by dotted field names (overrides.key_loc)
 
     label: str = Field(description="Label in tables.")
     set: dict[str, Any] = Field(default_factory=dict, description="dotted.key: value overrides of the base scenario.")
@@ -145,15 +145,15 @@ class Search(Strict):
 
 class _SearchFile(Strict):
     HOLDS: ClassVar[dict] = {"base": Scenario}  # for the messages: the fields under an inline `base:`
-    DOTTED: ClassVar[tuple] = ("params",)  # mappings keyed by dotted field names (loader.key_loc)
+    DOTTED: ClassVar[tuple] = ("params",)  # mappings keyed by dotted field names (overrides.key_loc)
     name: str = Field("search", description="Name of the results folder.")
     description: str = Field("", description="Free text.")
-    base: Union[str, dict[str, Any]] = Field(default_factory=dict, description="Base scenario: inline, or a path relative to this file.")
+    base: BaseRef = Field(default_factory=dict, description="Base scenario: inline, or a path relative to this file.")
     scenarios: list[Member] = Field(default_factory=list, description="The scenario set (none: the base alone).")
     params: dict[str, Bound] = Field(description="Searched fields: dotted.field -> interval.")
     search: Search = Field(default_factory=Search, description="Optimiser budget and seed.")
     _source: Any = PrivateAttr(None)  # the loader's Document: the line of `base:` for its errors
-    _base_set: list = PrivateAttr(default_factory=list)  # --set base.KEY of a base file, applied where it is read (bases.py)
+    _base_set: list = PrivateAttr(default_factory=list)  # --set base.KEY of a base file, applied where it is read (base_scenario.py)
 
     @model_validator(mode="after")
     def _check(self):
@@ -175,6 +175,8 @@ class _SearchFile(Strict):
 class TuneConfig(_SearchFile):
     """``wmrctl tune``: the gains that minimise an objective over a scenario set."""
 
+    KIND: ClassVar[str] = "tune"
+    COMMAND: ClassVar[str] = "wmrctl tune"
     kind: Literal["tune"] = Field("tune", description="File kind.")
     objective: Objective = Field(description="What is minimised.")
     constraints: Requirement = Field(default_factory=Requirement, description="Every member must satisfy these; an infeasible "
@@ -184,6 +186,8 @@ class TuneConfig(_SearchFile):
 class FalsifyConfig(_SearchFile):
     """``wmrctl falsify``: the scenario within bounds that most violates a requirement."""
 
+    KIND: ClassVar[str] = "falsify"
+    COMMAND: ClassVar[str] = "wmrctl falsify"
     kind: Literal["falsify"] = Field("falsify", description="File kind.")
     requirement: Requirement = Field(description="What every run should satisfy.")
 
@@ -194,21 +198,11 @@ class FalsifyConfig(_SearchFile):
         return self
 
 
-SEARCH_MODELS = {"tune": TuneConfig, "falsify": FalsifyConfig}
-
-
-def model_for(data: dict):
-    kind = data.get("kind") if isinstance(data, dict) else None
-    if kind not in SEARCH_MODELS:
-        return None
-    return SEARCH_MODELS[kind]
-
-
 def base_doc(cfg, path: Path | None):
     """The base scenario of a search as a document: read (relative to the search file) if
     it is a path (a scenario file: see :func:`loader.read_base`), with its ``--set base.KEY``
-    overrides (:func:`bases.base_document`); without ``expect:``."""
-    from .bases import base_document
+    overrides (:func:`base_scenario.base_document`); without ``expect:``."""
+    from .base_scenario import base_document
 
     owner = cfg._source
     holder = SimpleNamespace(base=cfg.base, _source=owner, _base_set=cfg._base_set)
@@ -226,19 +220,18 @@ def resolve_base(cfg, path: Path | None) -> tuple[dict, Path | None]:
 def load(path: Path, model, overrides: list[str] | None = None):
     """A search file through the one YAML entry point, overrides applied; a scenario field
     given at the top (``--set plant.M=3``) is an error saying it goes under ``base.``."""
-    from . import loader, misplaced
+    from . import loader
+    from .overrides import parse_value, refuse_misplaced, refuse_overwritten
 
     kind = model.model_fields["kind"].default
     for a in overrides or []:
-        why = misplaced.search(a, kind, model.model_fields, Scenario.model_fields)
-        why = why or (misplaced.unused_name("base.name", "member", kind) if a.partition("=")[0].strip() == "base.name" else None)
-        if why:
-            raise loader.ConfigError(None, [why])
+        refuse_misplaced(a, model, None)
     cfg = loader.load(path, model, overrides)
+    setters = [(f"the {kind}", ["name"], f"every member is named after the {kind} (its name, then the member), so the "
+                "base's name is never used")]
+    setters += [(f"member of scenarios {m.label!r}", list(m.set), f"change it in the {kind} file") for m in cfg.scenarios]
     for a in overrides or []:
-        key = a.partition("=")[0].strip()
-        value = loader.parse_value(a.partition("=")[2]) if a.partition("=")[2].strip() else None  # read by loader.load above
-        why = misplaced.variant_wins(f"--set {key}", key[len("base."):], cfg.scenarios, kind, value) if key.startswith("base.") else None
-        if why:
-            raise loader.ConfigError(None, [why])
+        key, _, raw = (x.strip() for x in a.partition("="))
+        if key.startswith("base."):   # the value was read by loader.load above
+            refuse_overwritten(f"--set {key}", key[len("base."):], setters, parse_value(raw) if raw else None)
     return cfg

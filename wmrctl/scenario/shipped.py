@@ -12,7 +12,7 @@ from importlib import resources
 from pathlib import Path
 
 from .._fs import blocked_by, write_bytes
-from . import loader as yamlio
+from .document import ConfigError
 
 MARKER = ("paper", "5.1-tracking.yaml")  # a file every copy of the shipped configs has
 SUFFIXES = (".yaml", ".yml")
@@ -31,7 +31,7 @@ def shipped_dir() -> Path:
     source = Path(str(resources.files("wmrctl"))).parent / "configs"
     if _is_configs(source):
         return source
-    raise yamlio.ConfigError(None, [f"the configs shipped with wmrctl are missing (looked in {packaged} and {source}); "
+    raise ConfigError(None, [f"the configs shipped with wmrctl are missing (looked in {packaged} and {source}); "
                                     "reinstall wmrctl, or give the folder explicitly"])
 
 
@@ -45,19 +45,19 @@ def init_configs(dest: Path) -> list[Path]:
     r"""Copy the shipped configs (example, ``paper/``, ``sweeps/``) into ``dest``.
 
     Refuses, before writing anything, when any of the files already exists (a
-    :class:`~wmrctl.scenario.loader.ConfigError` listing them), so a user's edited file is
+    :class:`~wmrctl.scenario.ConfigError` listing them), so a user's edited file is
     never overwritten.  Each file is written atomically (:func:`wmrctl._fs.write_bytes`); if any
     copy fails, the files copied so far are removed again.  Returns the written paths.
     """
     dest = Path(dest)
     if dest.exists() and not dest.is_dir():
-        raise yamlio.ConfigError(dest, [f"{dest}: exists and is not a folder"])
+        raise ConfigError(dest, [f"{dest}: exists and is not a folder"])
     root = shipped_dir()
     rel = shipped_files()
     existing = [dest / r for r in rel if (dest / r).exists() or (dest / r).is_symlink()]
     if existing:
         lines = [f"{p}: exists (wmrctl init never overwrites; move it away or choose another folder)" for p in existing]
-        raise yamlio.ConfigError(dest, lines)
+        raise ConfigError(dest, lines)
     made_dirs: list[Path] = []
     written: list[Path] = []
     try:
@@ -74,7 +74,7 @@ def init_configs(dest: Path) -> list[Path]:
                 write_bytes(target, (root / r).read_bytes(), new=True)   # never overwrites
             except OSError as exc:
                 if exc.errno == errno.EEXIST:
-                    raise yamlio.ConfigError(dest, [f"{target}: appeared while copying; it was left alone"]) from None
+                    raise ConfigError(dest, [f"{target}: appeared while copying; it was left alone"]) from None
                 raise
             written.append(target)
     except BaseException:
