@@ -52,7 +52,7 @@ def set_base(cfg, path: Path | None, overrides: list[str]):
     axes += [(f"the random axis {k}", [k], "change its distribution in the sweep file (axes.random.params)")
              for k in (ax.random.params if ax.random else ())]
     for a in overrides:
-        refuse_misplaced(a, type(cfg), "base")
+        refuse_misplaced(a, type(cfg), "sweep", "base")
         set_dotted({}, a)  # key=value, with its errors
         key, _, text = (x.strip() for x in a.partition("="))
         try:

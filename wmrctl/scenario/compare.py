@@ -43,8 +43,6 @@ class Variant(Strict):
 class CompareConfig(Strict):
     """Several controllers (and variants) on one scenario."""
 
-    KIND: ClassVar[str] = "compare"
-    COMMAND: ClassVar[str] = "wmrctl compare --config"
     HOLDS: ClassVar[dict] = {"scenario": Scenario}  # for the messages: the fields under `scenario:`
 
     name: str = Field("compare", description="Name of the results folder.")
@@ -151,7 +149,7 @@ def apply_overrides(cfg: CompareConfig, overrides: list[str] | None, strict: boo
     set_by: dict[tuple, str] = {}
     variants = [(f"variant {v.label!r}", list(v.set), "change it in the compare file") for v in cfg.variants]
     for a in overrides or []:
-        refuse_misplaced(a, CompareConfig, "scenario")  # a key of the compare file (scenario.K, gains.T.K, variants, ...)
+        refuse_misplaced(a, CompareConfig, "compare", "scenario")  # a key of the compare file (scenario.K, gains.T.K, variants, ...)
         holder: dict = {}
         set_dotted(holder, a)  # parses key=value, with its errors
         key = a.partition("=")[0].strip()

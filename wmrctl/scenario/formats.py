@@ -8,9 +8,8 @@ from typing import Optional
 from . import compare, loader, messages
 from .document import ConfigError, Document
 from .loader import detect, expect_kind
-from .strict import FILE_KINDS
 
-MODELS = FILE_KINDS  # kind -> model, for the schema command and check
+MODELS = {kind: loader.model_of(kind) for kind in loader.KINDS}  # kind -> model, for the schema command and check
 
 
 def validate_any(doc) -> str:

@@ -9,6 +9,7 @@ as numbers, as YAML 1.2 does (:class:`guards.Loader`).
 """
 from __future__ import annotations
 
+import importlib
 import math
 from pathlib import Path
 from typing import Any
@@ -18,7 +19,6 @@ from pydantic import BaseModel, ValidationError
 
 from . import guards, limits, messages, nodes
 from .document import ConfigError, Document
-from .strict import FILE_KINDS
 
 
 def parse(text: str, path: Path | None = None) -> Document:
@@ -83,16 +83,34 @@ def read(path: Path | str) -> Document:
     return parse(read_text(path), Path(path))
 
 
+# kind -> (its model, named as module:class, and the command that runs it), in the order a
+# document is recognised: a search file by its ``kind``, then a sweep or compare file by a
+# top-level key that a scenario lacks.  The models are named, not imported: they are read
+# (and validated) by this module, so they import it.
+KINDS = {"tune": ("search:TuneConfig", "wmrctl tune"), "falsify": ("search:FalsifyConfig", "wmrctl falsify"),
+         "sweep": ("sweep:SweepConfig", "wmrctl sweep"), "compare": ("compare:CompareConfig", "wmrctl compare --config"),
+         "scenario": ("schema:Scenario", "wmrctl simulate")}
+
+
+def model_of(kind: str) -> type[BaseModel]:
+    module, name = KINDS[kind][0].split(":")
+    return getattr(importlib.import_module(f"{__package__}.{module}"), name)
+
+
+def kind_of(model) -> str | None:
+    return next((k for k in KINDS if model_of(k) is model), None)
+
+
 def keys(kind: str) -> tuple[str, ...]:
     """The top-level keys that make a document of ``kind``: ``kind`` for a search file,
     otherwise the fields of its model that a scenario does not have."""
-    fields = FILE_KINDS[kind].model_fields
-    return ("kind",) if "kind" in fields else tuple(k for k in fields if k not in FILE_KINDS["scenario"].model_fields)
+    fields = model_of(kind).model_fields
+    return ("kind",) if "kind" in fields else tuple(k for k in fields if k not in model_of("scenario").model_fields)
 
 
 def _has(kind: str) -> str:
     """What makes a document of ``kind``, in words: ``kind: tune``, ``base, axes or plot_metrics``."""
-    if "kind" in FILE_KINDS[kind].model_fields:
+    if keys(kind) == ("kind",):
         return f"kind: {kind}"
     *most, last = keys(kind)
     return f"{', '.join(most)} or {last}" if most else last
@@ -100,8 +118,7 @@ def _has(kind: str) -> str:
 
 def detect(data) -> str:
     """The kind of a parsed document, from its top-level keys (``scenario`` for anything else)."""
-    ranked = sorted(FILE_KINDS, key=lambda k: "kind" not in FILE_KINDS[k].model_fields)  # a search file by its kind first
-    for kind in ranked if isinstance(data, dict) else ():
+    for kind in KINDS if isinstance(data, dict) else ():
         if kind != "scenario" and (data.get("kind") == kind if keys(kind) == ("kind",) else any(k in data for k in keys(kind))):
             return kind
     return "scenario"
@@ -122,7 +139,7 @@ def expect_kind(doc: Document, kinds: tuple[str, ...]) -> None:
         key = evidence(doc.data, kind)
         raise ConfigError(doc.path, [
             f"{messages.where(doc.path, doc.line_of((key,)) if key else None)}: {key}: this is a {kind} file (it has "
-            f"{_has(kind)}), not a {' or '.join(kinds)} file; run it with {FILE_KINDS[kind].COMMAND} {doc.path}"])
+            f"{_has(kind)}), not a {' or '.join(kinds)} file; run it with {KINDS[kind][1]} {doc.path}"])
 
 
 def not_a_base(data, path: Path | None, at: str, ref: str | None, of: str) -> None:
@@ -224,8 +241,8 @@ def load(path: Path | str, model: type[BaseModel], overrides: list[str] | None =
     from .overrides import override, set_dotted
 
     doc = read(path)
-    if "COMMAND" in model.__dict__:
-        expect_kind(doc, (model.KIND,))
+    if kind_of(model):
+        expect_kind(doc, (kind_of(model),))
     held = []
     for assignment in overrides or []:
         key = assignment.partition("=")[0].strip()

@@ -169,19 +169,18 @@ _INSTEAD = {"axes": "replace or add a grid or zip axis with --axis KEY=VALUES (r
             "controllers": "the controllers are chosen by name: wmrctl compare dsc nndsc --config FILE"}
 
 
-def refuse_misplaced(assignment: str, model: type[BaseModel], into: str | None) -> None:
+def refuse_misplaced(assignment: str, model: type[BaseModel], kind: str, into: str | None) -> None:
     """Refuse a ``--set`` key that the command's file format (``model``) places elsewhere,
-    saying what to write instead.  ``into`` is the field of the file whose scenario
+    saying what to write instead (``kind``: the file's).  ``into`` is the field of the file whose scenario
     ``--set`` sets (a sweep's ``base``, a compare's ``scenario``): a key of the file there
     is either inside a mapping of it (``base.plant.M`` -> ``plant.M``) or changed in the
     file; ``None``: ``--set`` sets the file itself (a search), and a scenario field goes
     under ``base.``."""
-    from .strict import FILE_KINDS
+    from .schema import Scenario
 
-    Scenario = FILE_KINDS["scenario"]
     key, _, raw = (x.strip() for x in assignment.partition("="))
     head, _, rest = key.partition(".")
-    kind, value = model.KIND, raw or "VALUE"
+    value = raw or "VALUE"
     if into is None:
         if head not in model.model_fields and head in Scenario.model_fields and head != "expect":  # expect: refused as such
             raise ConfigError(None, [f"--set {key}: --set in {kind} sets a key of the {kind} file; {head} is a field of its "

@@ -8,7 +8,7 @@ complete reference of the format.
 """
 from __future__ import annotations
 
-from typing import Annotated, ClassVar, Literal, Optional
+from typing import Annotated, Literal, Optional
 
 from pydantic import Field, model_validator
 
@@ -125,9 +125,6 @@ class Expect(Strict):
 
 class Scenario(Strict):
     """One closed-loop simulation."""
-
-    KIND: ClassVar[str] = "scenario"
-    COMMAND: ClassVar[str] = "wmrctl simulate"
 
     name: str = Field("scenario", description="Name, used in the results folder name: letters, digits, '.', '_', '-'.")
     description: str = Field("", description="Free text.")

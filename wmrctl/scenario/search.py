@@ -175,8 +175,6 @@ class _SearchFile(Strict):
 class TuneConfig(_SearchFile):
     """``wmrctl tune``: the gains that minimise an objective over a scenario set."""
 
-    KIND: ClassVar[str] = "tune"
-    COMMAND: ClassVar[str] = "wmrctl tune"
     kind: Literal["tune"] = Field("tune", description="File kind.")
     objective: Objective = Field(description="What is minimised.")
     constraints: Requirement = Field(default_factory=Requirement, description="Every member must satisfy these; an infeasible "
@@ -186,8 +184,6 @@ class TuneConfig(_SearchFile):
 class FalsifyConfig(_SearchFile):
     """``wmrctl falsify``: the scenario within bounds that most violates a requirement."""
 
-    KIND: ClassVar[str] = "falsify"
-    COMMAND: ClassVar[str] = "wmrctl falsify"
     kind: Literal["falsify"] = Field("falsify", description="File kind.")
     requirement: Requirement = Field(description="What every run should satisfy.")
 
@@ -225,7 +221,7 @@ def load(path: Path, model, overrides: list[str] | None = None):
 
     kind = model.model_fields["kind"].default
     for a in overrides or []:
-        refuse_misplaced(a, model, None)
+        refuse_misplaced(a, model, kind, None)
     cfg = loader.load(path, model, overrides)
     setters = [(f"the {kind}", ["name"], f"every member is named after the {kind} (its name, then the member), so the "
                 "base's name is never used")]

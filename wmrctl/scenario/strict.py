@@ -13,20 +13,8 @@ from pydantic_core import PydanticCustomError
 NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]{0,79}$")
 
 
-FILE_KINDS: dict[str, type[BaseModel]] = {}
-"""kind -> the model of each kind of config file, in the order a document is recognised
-(:func:`loader.detect`): every model with a ``KIND`` and the ``COMMAND`` that runs it adds
-itself when it is defined (the package imports them all, so that the table is whole)."""
-
-
 class Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False, validate_default=True, strict=True)
-
-    @classmethod
-    def __pydantic_init_subclass__(cls, **kwargs):
-        super().__pydantic_init_subclass__(**kwargs)
-        if "COMMAND" in cls.__dict__:
-            FILE_KINDS[cls.KIND] = cls
 
 
 Pos = Annotated[float, Field(gt=0)]

@@ -99,8 +99,6 @@ class Axes(Strict):
 class SweepConfig(Strict):
     """A base scenario and the axes swept over it."""
 
-    KIND: ClassVar[str] = "sweep"
-    COMMAND: ClassVar[str] = "wmrctl sweep"
     HOLDS: ClassVar[dict] = {"base": Scenario}  # for the messages: the fields under an inline `base:`
 
     name: str = Field("sweep", description="Name of the results folder.")
