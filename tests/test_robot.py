@@ -9,7 +9,6 @@ from pydantic import ValidationError
 from wmrctl.engine import pack as assemble
 from wmrctl.engine import rk4 as engine
 from wmrctl.physics import sensors
-from wmrctl.physics.jit import get_num_threads, set_num_threads
 from wmrctl.physics.slots import OUT_COLUMNS
 from wmrctl.scenario.plant import HARDWARE
 
@@ -205,15 +204,15 @@ def _noisy(seed, name="n"):
 def test_same_seed_same_bytes_in_any_batch_and_thread_count():
     alone = _out(_noisy(3))[0]
     others = [_noisy(1, "a"), _noisy(3, "b"), scenario(controller={"type": "nndsc-obs"}, simulation={"duration": 2.0})]
-    threads = get_num_threads()
+    threads = engine.get_threads()
     try:
         for n in sorted({1, min(2, threads)}):
-            set_num_threads(n)
+            engine.set_threads(n)
             batched = engine.run_rk4(assemble.batch(others)).out
             assert np.array_equal(batched[1], alone)
             assert not np.array_equal(batched[0], alone)
     finally:
-        set_num_threads(threads)
+        engine.set_threads(threads)
     clean = _out(scenario(controller={"type": "nndsc-obs", "rate_hz": 100.0}, simulation={"duration": 2.0}))[0]
     assert not np.array_equal(clean, alone)
 

@@ -7,14 +7,15 @@ import numpy as np
 
 from ..physics.slots import (CTRL_NNDSC, N_OUT, O_T, P_CTRL, P_DIV_LIMIT, P_K_MAX, P_K_MIN, P_KPROJ, P_STEP_RATE,
                              STATUS_DIVERGED, STATUS_OK, X_K_HAT)
-from .rk4 import N_AUX, Batch, Result, _record, closed_loop
+from .loop import N_AUX, _record, rhs
+from .rk4 import Batch, Result
 
 
 def run_solve_ivp(batch: Batch, method: str = "RK45", rtol: float = 1e-6,
                   atol: float = 1e-9, max_step: float = np.inf) -> Result:
     """Cross-check: integrate each scenario with ``scipy.integrate.solve_ivp``.
 
-    The right-hand side is the same compiled :func:`closed_loop`; only the integrator
+    The right-hand side is the same compiled :func:`~wmrctl.engine.loop.closed_loop`; only the integrator
     differs.  Slow (one Python call per evaluation) and, with the sgn() friction, prone
     to stalling at tight tolerances: meant for checking, not for sweeps.
     """
@@ -36,10 +37,12 @@ def run_solve_ivp(batch: Batch, method: str = "RK45", rtol: float = 1e-6,
         u = np.empty(3)
         aux = np.full(N_AUX, np.nan)
         limit = p[P_DIV_LIMIT]
+        ctrl = int(p[P_CTRL])
+        closed = rhs(ctrl)
 
-        def f(t, x, p=p, table=table, u=u, aux=aux):
+        def f(t, x, p=p, table=table, u=u, aux=aux, closed=closed):
             dx = np.empty(n)
-            closed_loop(t, x, p, table, u, dx, aux)
+            closed(t, x, p, table, u, dx, aux)
             return dx
 
         def blow_up(t, x, limit=limit):
@@ -48,15 +51,15 @@ def run_solve_ivp(batch: Batch, method: str = "RK45", rtol: float = 1e-6,
 
         sol = solve_ivp(f, (0.0, T), batch.x0[b], method=method, t_eval=t_eval,
                         rtol=rtol, atol=atol, max_step=max_step, events=blow_up)
-        has_khat = p[P_CTRL] == CTRL_NNDSC
+        has_khat = ctrl == CTRL_NNDSC
         dx = np.empty(n)
         if has_khat and p[P_KPROJ] > 0.5:
             # (P2) as the RK4 engine clamps its state after every step: the projected law
             # (P1) keeps the exact k_hat inside [k_min, k_max]; an adaptive step may overshoot
             np.clip(sol.y[X_K_HAT], p[P_K_MIN], p[P_K_MAX], out=sol.y[X_K_HAT])
         for s in range(sol.t.shape[0]):
-            closed_loop(sol.t[s], sol.y[:, s], p, table, u, dx, aux)
-            _record(out[b, s], sol.t[s], sol.y[:, s], aux, has_khat)
+            closed(sol.t[s], sol.y[:, s], p, table, u, dx, aux)
+            _record(out[b], s, sol.t[s], sol.y[:, s], aux, has_khat)
         out[b, :, O_T] = t_eval
         ok = sol.status == 0 and sol.t.shape[0] == S and np.all(np.isfinite(sol.y))
         status[b] = STATUS_OK if ok else STATUS_DIVERGED

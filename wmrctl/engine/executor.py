@@ -65,12 +65,11 @@ def make_tasks(scenarios: list, job_ids: list[str], workers: int, save_dir: Path
 
 def run_chunk(task: dict) -> dict:
     """Integrate, measure (and optionally write) one chunk; runs inside a worker."""
-    from ..physics.jit import set_num_threads
     from ..physics.slots import OUT_COLUMNS, STATUS_OK
     from . import rk4 as engine
     from .runner import output_fault
 
-    set_num_threads(1)
+    engine.set_threads(1)
     t0 = time.perf_counter()
     b = engine.Batch(x0=task["x0"], P=task["P"], D=task["D"], dt=task["dt"], n_steps=task["n_steps"],
                      sample_every=task["sample_every"])
@@ -121,9 +120,7 @@ def warm_up() -> bool:
     sc = Scenario.model_validate({"controller": {"type": "nndsc-obs"}, "disturbances": [{"type": "friction"}],
                                   "simulation": {"dt": 0.001, "duration": 0.002},
                                   "output": {"sample_interval": 0.001}, "metrics": {"steady_state_start": 0.0}})
-    from ..physics.jit import set_num_threads
-
-    set_num_threads(1)
+    engine.set_threads(1)
     engine.run_rk4(A.batch([sc]))
     return True
 

@@ -139,7 +139,13 @@ def initial(sc: Scenario, p: np.ndarray) -> np.ndarray:
         th1, th2 = ct.theta1_hat0, ct.theta2_hat0
     obs = getattr(ct, "observer", None)
     d_hat0 = obs.d_hat0 if obs is not None else 0.0
-    return initial_state(np.array([s0.v, s0.phi, s0.omega, s0.x, s0.y]), p, n, k_hat0, th1, th2, d_hat0)
+    x = np.zeros(L.N_FIXED + 2 * n)
+    x[L.X_V], x[L.X_PHI], x[L.X_OMEGA], x[L.X_POSX], x[L.X_POSY] = s0.v, s0.phi, s0.omega, s0.x, s0.y
+    x[L.X_K_HAT] = k_hat0
+    x[L.N_FIXED:L.N_FIXED + n] = th1
+    x[L.N_FIXED + n:] = th2
+    initial_state(x, p, d_hat0)  # alpha_f(0) and Z(0), by the laws themselves
+    return x
 
 
 def group_key(sc: Scenario) -> tuple:

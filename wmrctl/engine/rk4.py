@@ -1,16 +1,24 @@
 r"""Closed-loop simulator: fixed-step RK4 over the whole state (plant, filter, RBF
-weights, k_hat, observer), compiled with numba, with a leading batch axis.
+weights, k_hat, observer), compiled with numba, over a batch of scenarios.
 
 The right-hand side is :func:`wmrctl.engine.loop.closed_loop` (each law written once, in
 its own module; the ``solve_ivp`` cross-check, :mod:`wmrctl.engine.crosscheck`, calls
-the same function).  With ``controller.rate_hz`` set, :func:`rk4_one` hands the scenario
-to the sampled-data kernel :func:`wmrctl.engine.sampled.sampled_core` instead.
+the same function).  With ``controller.rate_hz`` set, a scenario runs in the
+sampled-data kernel of :mod:`wmrctl.engine.sampled` instead.
+
+One kernel per controller and loop kind (:func:`kernel`), compiled when a command first
+uses it and cached on disk: a command compiles only what it runs.  A kernel integrates
+the rows of a batch one after the other, in work arrays its caller allocates (it
+allocates nothing itself); a batch of several rows runs as slices on threads
+(:func:`set_threads`), each scenario on its own, so the results do not depend on the
+slicing.
 
 A scenario whose state becomes non-finite or leaves ``|x| < divergence_limit`` stops
 there and is marked ``STATUS_DIVERGED`` with its time; the other scenarios go on.
 """
 from __future__ import annotations
 
+import os
 import time
 from dataclasses import dataclass, field
 
@@ -18,76 +26,52 @@ import numpy as np
 
 from ..physics import observer
 from ..physics.controllers.common import virtual_control
-from ..physics.jit import njit, prange
+from ..physics.jit import njit
 from ..physics.references import reference
 from ..physics.sensors import ENC_WIDTH
 from ..physics.slots import (
-    CTRL_NNDSC, N_FIXED, N_OUT, P_CTRL, P_CTRL_EVERY, P_DELAY, P_DIV_LIMIT, P_K_MAX, P_K_MIN,
-    P_KPROJ, P_PHIREF, STATUS_DIVERGED, STATUS_OK, X_ALPHA_F, X_K_HAT, X_OMEGA, X_PHI,
-    X_POSX, X_POSY, X_V, X_Z,
+    CTRL_NNDSC, N_OUT, P_CTRL, P_CTRL_EVERY, P_DELAY, P_DIV_LIMIT, P_K_MAX, P_K_MIN,
+    P_KPROJ, P_PHIREF, STATUS_DIVERGED, STATUS_OK, X_ALPHA_F, X_K_HAT, X_Z,
 )
-from .loop import N_AUX, _fill_diverged, _record, closed_loop, control_law, step_time  # noqa: F401
-from .sampled import sampled_core
+from .loop import N_AUX, _fill_diverged, _record, closed_loop, step_time
 
 
 @njit(cache=True)
-def rk4_one(x0, p, table, dt, n_steps, sample_every, out):
-    """Integrate one scenario with classical RK4; fill ``out`` (samples x N_OUT).
-
-    Allocates the work arrays and hands them to :func:`rk4_core`.  Returns
-    ``(status, t_end)``.
-    """
-    n = x0.shape[0]
-    x = x0.copy()
-    xt = np.empty(n)
-    K = np.empty((4, n))
-    u = np.empty(3)
-    aux = np.empty(N_AUX)
-    aux[8] = np.nan
-    if p[P_CTRL_EVERY] > 0.0:
-        xm = np.empty(n)
-        dxc = np.zeros(n)
-        ubuf = np.zeros((int(p[P_DELAY]) + 1, 2))
-        enc = np.zeros(ENC_WIDTH)
-        return sampled_core(x, xt, K, u, aux, xm, dxc, ubuf, enc, p, table, dt, n_steps,
-                            sample_every, out)
-    return rk4_core(x, xt, K, u, aux, p, table, dt, n_steps, sample_every, out)
-
-
-@njit(cache=True, _nrt=False)
-def rk4_core(x, xt, K, u, aux, p, table, dt, n_steps, sample_every, out):
-    """Classical RK4 over the closed loop, in place, with no allocation (and so no
-    reference counting, ``_nrt=False``, which would otherwise cost a third of the time).
+def rk4_core(x, xt, K, u, aux, p, table, dt, n_steps, sample_every, out, ctrl):
+    """Classical RK4 over the closed loop of controller ``ctrl``, in place, with no
+    allocation.
 
     The four stages share one call site of :func:`closed_loop` (stage ``s`` evaluates
-    at ``t + c_s dt`` and ``x + a_s dt k_{s-1}``); the first stage of a step is the
-    state at a sample time, so its ``aux`` is what gets recorded.
+    at ``t + c_s dt`` and ``x + a_s dt k_{s-1}``, the first stage at a copy of ``x``);
+    the first stage of a step is the state at a sample time, so its ``aux`` is what
+    gets recorded.
     """
     n = x.shape[0]
-    has_khat = p[P_CTRL] == CTRL_NNDSC
+    has_khat = ctrl == CTRL_NNDSC
     k_proj = has_khat and p[P_KPROJ] == 1.0
     k_min = p[P_K_MIN]
     k_max = p[P_K_MAX]
     limit = p[P_DIV_LIMIT]
     h6 = dt / 6.0
     next_sample = 0  # step index of the next sample (no modulo in the loop)
-    row = 0
     for i in range(n_steps + 1):
         t = step_time(i, dt, p)
         for s in range(4):
+            a = 0.0
             if s == 0:
-                closed_loop(t, x, p, table, u, K[0], aux)
-                if i == next_sample:
-                    _record(out[row], t, x, aux, has_khat)
-                    row += 1
-                    next_sample += sample_every
-                if i == n_steps:
-                    break
+                for j in range(n):
+                    xt[j] = x[j]
             else:
                 a = dt if s == 3 else 0.5 * dt
                 for j in range(n):
                     xt[j] = x[j] + a * K[s - 1, j]
-                closed_loop(t + a, xt, p, table, u, K[s], aux)
+            closed_loop(t + a, xt, p, table, u, K[s], aux, ctrl)
+            if s == 0:
+                if i == next_sample:
+                    _record(out, i // sample_every, t, x, aux, has_khat)
+                    next_sample += sample_every
+                if i == n_steps:
+                    break
         if i == n_steps:
             break
         bad = False
@@ -104,32 +88,91 @@ def rk4_core(x, xt, K, u, aux, p, table, dt, n_steps, sample_every, out):
     return STATUS_OK, step_time(n_steps, dt, p)
 
 
-@njit(cache=True, parallel=True)
-def rk4_batch(x0, P, D, dt, n_steps, sample_every, out, status, t_end):
-    """RK4 over a batch: row ``b`` of ``x0``, ``P``, ``D`` is one scenario."""
-    for b in prange(x0.shape[0]):
-        s, te = rk4_one(x0[b], P[b], D[b], dt, n_steps, sample_every, out[b])
-        status[b] = s
-        t_end[b] = te
+def _continuous(ctrl: int):
+    """The continuous-control kernel of controller ``ctrl``: RK4 over rows of a batch."""
+
+    @njit(cache=True, nogil=True)
+    def run(X0, P, D, dt, n_steps, sample_every, out, status, t_end, x, xt, K, u, aux):
+        for b in range(X0.shape[0]):
+            for j in range(x.shape[0]):
+                x[j] = X0[b, j]
+            aux[8] = np.nan
+            status[b], t_end[b] = rk4_core(x, xt, K, u, aux, P[b], D[b], dt, n_steps, sample_every, out[b],
+                                           ctrl)
+
+    return run
+
+
+def _work(n: int, sampled: bool, delay: int) -> tuple:
+    """The work arrays of one kernel call (one thread) for states of size ``n``."""
+    w = (np.empty(n), np.empty(n), np.empty((4, n)), np.empty(3), np.empty(N_AUX))
+    if sampled:
+        w += (np.empty(n), np.empty(n), np.empty((delay + 1, 2)), np.empty(ENC_WIDTH))
+    return w
+
+
+_KERNELS: dict = {}
+
+
+def kernel(ctrl: int, sampled: bool):
+    """The compiled kernel of controller ``ctrl`` for the loop kind (sampled-data or
+    continuous); made, and compiled or loaded from the disk cache, when first asked for."""
+    key = (int(ctrl), bool(sampled))
+    k = _KERNELS.get(key)
+    if k is None:
+        from .sampled import make_sampled
+
+        k = _KERNELS[key] = (make_sampled if sampled else _continuous)(key[0])
+    return k
+
+
+_THREADS = [os.cpu_count() or 1]
+
+
+def set_threads(n: int) -> None:
+    """Threads a batch of several rows runs on (default: one per CPU; a sweep worker uses 1)."""
+    _THREADS[0] = max(1, int(n))
+
+
+def get_threads() -> int:
+    return _THREADS[0]
+
+
+def _run_rows(ctrl: int, sampled: bool, x0, P, D, dt, n_steps, sample_every, out, status, t_end) -> None:
+    """Rows of one kernel, in slices on up to :func:`get_threads` threads."""
+    run = kernel(ctrl, sampled)
+    B, n = x0.shape
+    delay = int(P[:, P_DELAY].max()) if sampled else 0
+    slices = min(get_threads(), B)
+    if slices == 1:
+        run(x0, P, D, dt, n_steps, sample_every, out, status, t_end, *_work(n, sampled, delay))
+        return
+    from concurrent.futures import ThreadPoolExecutor
+
+    edges = np.linspace(0, B, slices + 1).astype(int)
+    with ThreadPoolExecutor(slices) as pool:
+        jobs = [pool.submit(run, x0[lo:hi], P[lo:hi], D[lo:hi], dt, n_steps, sample_every, out[lo:hi],
+                            status[lo:hi], t_end[lo:hi], *_work(n, sampled, delay))
+                for lo, hi in zip(edges[:-1], edges[1:])]
+        for j in jobs:
+            j.result()
+
+
+def rk4_one(x0, p, table, dt, n_steps, sample_every, out):
+    """Integrate one scenario into ``out`` (samples x N_OUT); returns ``(status, t_end)``."""
+    status, t_end = np.zeros(1, dtype=np.int64), np.zeros(1)
+    _run_rows(int(p[P_CTRL]), p[P_CTRL_EVERY] > 0.0, x0[None], p[None], table[None], dt, n_steps, sample_every,
+              out[None], status, t_end)
+    return status[0], t_end[0]
 
 
 @njit(cache=True)
-def initial_state(plant0, p, n_nodes, k_hat0, theta1_0, theta2_0, d_hat0):
-    """Full closed-loop initial state: alpha_f(0) = alpha(0) (29), Z(0) from d_hat(0)."""
-    x = np.zeros(N_FIXED + 2 * n_nodes)
-    x[X_V] = plant0[0]
-    x[X_PHI] = plant0[1]
-    x[X_OMEGA] = plant0[2]
-    x[X_POSX] = plant0[3]
-    x[X_POSY] = plant0[4]
+def initial_state(x, p, d_hat0):
+    """Complete the initial state ``x`` (plant, k_hat and weights set) in place:
+    alpha_f(0) = alpha(0) (29), Z(0) from d_hat(0)."""
     yr, yr_dot, _ = reference(0.0, p, P_PHIREF)
     x[X_ALPHA_F] = virtual_control(x, p, yr, yr_dot)  # (29) alpha_f(0) = alpha(0)
-    x[X_K_HAT] = k_hat0
     x[X_Z] = observer.Z0(x, p, d_hat0)
-    for i in range(n_nodes):
-        x[N_FIXED + i] = theta1_0
-        x[N_FIXED + n_nodes + i] = theta2_0
-    return x
 
 
 @dataclass
@@ -160,21 +203,33 @@ class Result:
 
 
 def run_rk4(batch: Batch) -> Result:
-    """Advance every scenario of ``batch`` with the compiled RK4 kernel."""
+    """Advance every scenario of ``batch`` with the compiled kernels of its controllers
+    and loop kinds."""
     B = batch.x0.shape[0]
     x0, P, D = (np.ascontiguousarray(a) for a in (batch.x0, batch.P, batch.D))
-    compile_s = 0.0
-    if not rk4_batch.signatures:
-        # first call in this process: compile, or load from the disk cache, on a zero-step
-        # run, so that engine_s is the integration alone
-        t0 = time.perf_counter()
-        rk4_batch(x0[:1], P[:1], D[:1], float(batch.dt), 0, 1, np.empty((1, 1, N_OUT)),
-                  np.zeros(1, dtype=np.int64), np.zeros(1))
-        compile_s = time.perf_counter() - t0
+    dt, n_steps, every = float(batch.dt), int(batch.n_steps), int(batch.sample_every)
     out = np.empty((B, batch.n_samples, N_OUT))
     status = np.zeros(B, dtype=np.int64)
     t_end = np.zeros(B)
-    t0 = time.perf_counter()
-    rk4_batch(x0, P, D, float(batch.dt), int(batch.n_steps), int(batch.sample_every), out, status, t_end)
-    return Result(out=out, status=status, t_end=t_end, engine_s=time.perf_counter() - t0,
-                  info={"compile_s": compile_s})
+    kinds: dict[tuple, list[int]] = {}
+    for b in range(B):
+        kinds.setdefault((int(P[b, P_CTRL]), bool(P[b, P_CTRL_EVERY] > 0.0)), []).append(b)
+    compile_s = engine_s = 0.0
+    for (ctrl, sampled), rows in kinds.items():
+        if not kernel(ctrl, sampled).signatures:
+            # first call in this process: compile, or load from the disk cache, on a
+            # zero-step run, so that engine_s is the integration alone
+            t0 = time.perf_counter()
+            _run_rows(ctrl, sampled, x0[rows[:1]], P[rows[:1]], D[rows[:1]], dt, 0, 1, np.empty((1, 1, N_OUT)),
+                      np.zeros(1, dtype=np.int64), np.zeros(1))
+            compile_s += time.perf_counter() - t0
+        whole = len(rows) == B
+        o, st, te = (out, status, t_end) if whole else (np.empty((len(rows),) + out.shape[1:]),
+                                                         np.zeros(len(rows), dtype=np.int64), np.zeros(len(rows)))
+        t0 = time.perf_counter()
+        _run_rows(ctrl, sampled, x0 if whole else x0[rows], P if whole else P[rows], D if whole else D[rows],
+                  dt, n_steps, every, o, st, te)
+        engine_s += time.perf_counter() - t0
+        if not whole:
+            out[rows], status[rows], t_end[rows] = o, st, te
+    return Result(out=out, status=status, t_end=t_end, engine_s=engine_s, info={"compile_s": compile_s})

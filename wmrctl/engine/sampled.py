@@ -43,7 +43,7 @@ from ..physics.jit import njit
 from ..physics.plant import plant_rhs
 from ..physics.references import reference
 from ..physics.slots import (
-    CTRL_NNDSC, N_FIXED, P_CTRL, P_CTRL_EVERY, P_DELAY, P_DIV_LIMIT, P_K_MAX, P_K_MIN,
+    CTRL_NNDSC, N_FIXED, P_CTRL_EVERY, P_DELAY, P_DIV_LIMIT, P_K_MAX, P_K_MIN,
     P_KPROJ, P_OBS, P_PHIREF, P_SAT, P_SAT_FREEZE, P_TAU, P_VREF, STATUS_DIVERGED, STATUS_OK,
     X_ALPHA_F, X_K_HAT, X_PHI, X_POSX, X_V, X_Z,
 )
@@ -52,19 +52,21 @@ from .loop import _fill_diverged, _record, control_law, step_time
 N_PLANT = X_POSX + 2  # v, phi, omega, x, y: the slots the plant integrates
 
 
-@njit(cache=True, _nrt=False)
-def sampled_core(x, xt, K, u, aux, xm, dxc, ubuf, enc, p, table, dt, n_steps, sample_every, out):
-    """Sampled-data closed loop, in place, no allocation; same outputs as
-    :func:`wmrctl.engine.rk4.rk4_core`.  ``xm``, ``dxc``: state-sized scratch; ``ubuf``:
-    the delay line, ``(delay + 1, 2)`` zeros; ``enc``: ``sensors.ENC_WIDTH`` zeros."""
+@njit(cache=True)
+def sampled_core(x, xt, K, u, aux, xm, dxc, ubuf, enc, p, table, dt, n_steps, sample_every, out, ctrl):
+    """Sampled-data closed loop of controller ``ctrl``, in place, no allocation; same
+    outputs as :func:`wmrctl.engine.rk4.rk4_core`.  ``xm``, ``dxc``: state-sized scratch,
+    ``dxc`` zeros; ``ubuf``: the delay line, at least ``(delay + 1, 2)``, zeros; ``enc``:
+    ``sensors.ENC_WIDTH`` zeros."""
     n = x.shape[0]
     N = int(p[P_CTRL_EVERY])
     T = N * dt
     D = int(p[P_DELAY])
-    has_khat = p[P_CTRL] == CTRL_NNDSC
+    has_khat = ctrl == CTRL_NNDSC
     k_proj = has_khat and p[P_KPROJ] == 1.0
     sat_on = p[P_SAT] == 1.0
-    obs_applied = p[P_OBS] == 1.0 and (sat_on or D > 0)
+    obs = p[P_OBS] == 1.0
+    obs_applied = sat_on or D > 0  # the observer is fed what is applied, when it differs
     freeze = p[P_SAT_FREEZE] == 1.0
     limit = p[P_DIV_LIMIT]
     tau = p[P_TAU]
@@ -74,18 +76,17 @@ def sampled_core(x, xt, K, u, aux, xm, dxc, ubuf, enc, p, table, dt, n_steps, sa
     ur_a = 0.0
     ul_a = 0.0
     next_ctrl = 0
-    k = 0
     next_sample = 0
-    row = 0
     for i in range(n_steps + 1):
         t = step_time(i, dt, p)
-        ctrl = i == next_ctrl
-        if ctrl:
+        ctrl_now = i == next_ctrl
+        if ctrl_now:
+            k = i // N  # the controller sample's index
             for j in range(n):
                 xm[j] = x[j]
-            sensors.measure(x, p, k, T, enc, xm)          # (S1)-(S3)
-            u1, u2, dh = control_law(t, xm, p, dxc, aux)  # rates of x_c into dxc
-            ur_c = u1 - u2                                 # (4)
+            sensors.measure(x, p, k, T, enc, xm)                # (S1)-(S3)
+            u1, u2, dh = control_law(t, xm, p, dxc, aux, ctrl)  # rates of x_c into dxc
+            ur_c = u1 - u2                                       # (4)
             ul_c = u2
             slot = k % (D + 1)
             ubuf[slot, 0] = ur_c
@@ -97,8 +98,9 @@ def sampled_core(x, xt, K, u, aux, xm, dxc, ubuf, enc, p, table, dt, n_steps, sa
             saturated = False
             if sat_on:
                 ur_a, ul_a, saturated = actuator.saturate(ur_a, ul_a, p)  # (A1)
-            if obs_applied:
-                dxc[X_Z] = observer.Z_dot(xm, ur_a + ul_a, ul_a, p)  # (19) with what is applied
+            if obs:
+                z1, z2 = (ur_a + ul_a, ul_a) if obs_applied else (u1, u2)
+                dxc[X_Z] = observer.Z_dot(xm, z1, z2, p)  # (19)
             if saturated and freeze:
                 actuator.freeze_adaptation(dxc)  # (A2)
             aux[0] = u1
@@ -112,10 +114,9 @@ def sampled_core(x, xt, K, u, aux, xm, dxc, ubuf, enc, p, table, dt, n_steps, sa
             aux[4] = disturbance(t, x, table)
             aux[6] = reference(t, p, P_VREF)[0]
             aux[7] = reference(t, p, P_PHIREF)[0]
-            _record(out[row], t, x, aux, has_khat)
-            row += 1
+            _record(out, i // sample_every, t, x, aux, has_khat)
             next_sample += sample_every
-        if ctrl:
+        if ctrl_now:
             # (D1) the controller states advance by one period
             x[X_ALPHA_F] += filt * dxc[X_ALPHA_F]
             x[X_K_HAT] += T * dxc[X_K_HAT]
@@ -124,26 +125,30 @@ def sampled_core(x, xt, K, u, aux, xm, dxc, ubuf, enc, p, table, dt, n_steps, sa
             x[X_Z] += T * dxc[X_Z]
             for j in range(N_FIXED, n):
                 x[j] += T * dxc[j]
-            k += 1
             next_ctrl += N
         if i == n_steps:
             break
-        # plant (3): classical RK4 at dt with the held inputs
+        # plant (3): classical RK4 at dt with the held inputs (one call site per stage law)
         u[0] = ur_a
         u[1] = ul_a
         ds = 0.0
         for s in range(4):
+            a = 0.0
             if s == 0:
-                u[2] = disturbance(t, x, table)
-                plant_rhs(t, x, u, p, K[0])
-                ds = x[X_V]
+                for j in range(N_PLANT):
+                    xt[j] = x[j]
             else:
                 a = dt if s == 3 else 0.5 * dt
                 for j in range(N_PLANT):
                     xt[j] = x[j] + a * K[s - 1, j]
-                u[2] = disturbance(t + a, xt, table)
-                plant_rhs(t + a, xt, u, p, K[s])
-                ds += xt[X_V] if s == 3 else 2.0 * xt[X_V]
+            u[2] = disturbance(t + a, xt, table)
+            plant_rhs(t + a, xt, u, p, K[s])
+            if s == 0:
+                ds = xt[X_V]
+            elif s == 3:
+                ds += xt[X_V]
+            else:
+                ds += 2.0 * xt[X_V]
         # path length s' = v integrated by the same RK4 stages (for the encoders)
         enc[sensors.ENC_S] += h6 * ds
         bad = False
@@ -156,3 +161,24 @@ def sampled_core(x, xt, K, u, aux, xm, dxc, ubuf, enc, p, table, dt, n_steps, sa
             _fill_diverged(out, i, sample_every, dt, p)
             return STATUS_DIVERGED, step_time(i + 1, dt, p)
     return STATUS_OK, step_time(n_steps, dt, p)
+
+
+def make_sampled(ctrl: int):
+    """The sampled-data kernel of controller ``ctrl`` over rows of a batch."""
+
+    @njit(cache=True, nogil=True)
+    def run(X0, P, D, dt, n_steps, sample_every, out, status, t_end, x, xt, K, u, aux, xm, dxc, ubuf, enc):
+        for b in range(X0.shape[0]):
+            for j in range(x.shape[0]):
+                x[j] = X0[b, j]
+                dxc[j] = 0.0
+            for r in range(ubuf.shape[0]):
+                ubuf[r, 0] = 0.0
+                ubuf[r, 1] = 0.0
+            for j in range(enc.shape[0]):
+                enc[j] = 0.0
+            aux[8] = np.nan
+            status[b], t_end[b] = sampled_core(x, xt, K, u, aux, xm, dxc, ubuf, enc, P[b], D[b], dt, n_steps,
+                                               sample_every, out[b], ctrl)
+
+    return run

@@ -18,7 +18,7 @@ from .jit import njit
 from .slots import DIST_FRICTION, DIST_SINE, DIST_STEP, X_OMEGA, X_V
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True)
 def disturbance(t, x, table):
     """Sum of the rows of ``table`` (shape ``(n, 6)``) at time ``t`` and state ``x``."""
     d = 0.0

@@ -165,9 +165,27 @@ def njit(*args, **kwargs):
     return numba.njit(*args, **kwargs)
 
 
-prange = numba.prange
-get_num_threads = numba.get_num_threads
-set_num_threads = numba.set_num_threads
+def by_code(laws: dict):
+    """A function ``call(code, *args)`` that runs ``laws[code](*args)``.  In compiled code
+    called with ``code`` a constant of the kernel (a literal argument), only that law is
+    compiled into it: one kernel per controller, none of the others' code."""
+    from numba import types
+    from numba.extending import overload
 
-__all__ = ["njit", "prange", "get_num_threads", "set_num_threads", "cache_dir", "source_hash",
-           "jit_sources"]
+    def call(code, t, x, p, yd, yd_dot, yr, yr_dot, dx):
+        return laws[int(code)](t, x, p, yd, yd_dot, yr, yr_dot, dx)
+
+    @overload(call, prefer_literal=True)
+    def _call(code, t, x, p, yd, yd_dot, yr, yr_dot, dx):
+        if not isinstance(code, types.IntegerLiteral):
+            return None
+        law = laws[code.literal_value]
+
+        def impl(code, t, x, p, yd, yd_dot, yr, yr_dot, dx):
+            return law(t, x, p, yd, yd_dot, yr, yr_dot, dx)
+        return impl
+
+    return call
+
+
+__all__ = ["njit", "by_code", "cache_dir", "source_hash", "jit_sources"]

@@ -41,7 +41,7 @@ def coupled_rhs(x, u_r, u_l, d, M, r, Iw, Iv, L, k, c):
     return v_dot, w_dot
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True)
 def plant_rhs(t, x, u, p, dx):
     r"""State model (3) plus the path, for one scenario; writes into ``dx``.
 

@@ -27,7 +27,7 @@ def centres(mu_min, mu_max, n):
     return out
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True)
 def basis(z, mu_min, mu_max, sigma, xi):
     """(8) fill ``xi`` with the Gaussian basis at ``z``, one exp per node.
 
@@ -43,7 +43,7 @@ def basis(z, mu_min, mu_max, sigma, xi):
         xi[i] = np.exp(-e * e * inv)
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True)
 def output_and_adapt(S, x, offset, n, mu0, h, inv, q, eta, m, dx):
     r"""One network of NNDSC in a single pass: returns (7) :math:`\hat\theta^T\xi(S)` and
     writes the sigma-modified weight law of (26)/(33),
@@ -98,7 +98,7 @@ def output_and_adapt(S, x, offset, n, mu0, h, inv, q, eta, m, dx):
 FORWARD_LIMIT = 700.0  # largest (z - mu_0)^2 / sigma^2 for which exp() does not underflow
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True)
 def two_networks(S1, S3, x, o1, o2, n, mu0, h, inv, q, eta1, m1, eta2, m2, dx):
     r"""Both networks of NNDSC in one pass: returns (f1_hat, f2_hat) =
     (:math:`\hat\theta_1^T\xi(S_1)`, :math:`\hat\theta_2^T\xi(S_3)`) of (7) and writes the
@@ -136,7 +136,7 @@ def two_networks(S1, S3, x, o1, o2, n, mu0, h, inv, q, eta1, m1, eta2, m2, dx):
     return f1, f2
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True)
 def output(theta, xi):
     """(7) theta^T xi."""
     s = 0.0

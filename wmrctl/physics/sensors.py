@@ -39,6 +39,8 @@ from .slots import (
 )
 
 M32 = 0xFFFFFFFF
+# measure() walks the three channels by offset
+assert (X_PHI, X_OMEGA, P_NOISE_PHI, P_NOISE_OMEGA) == (X_V + 1, X_V + 2, P_NOISE_V + 1, P_NOISE_V + 2)
 TWO_PI = 2.0 * np.pi
 # encoder work buffer: [s (path length), phi0, previous count right, previous count left]
 ENC_S = 0
@@ -48,7 +50,7 @@ ENC_QL = 3
 ENC_WIDTH = 4
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True)
 def mix32(x):
     """32-bit integer hash ("lowbias32"); int64 in, int64 in [0, 2^32) out."""
     x = x & M32
@@ -60,7 +62,7 @@ def mix32(x):
     return x
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True)
 def key_hash(seed, k, word):
     """Hash of the key (seed < 2^53, sample index k >= 0, word >= 0)."""
     h = mix32(seed & M32)
@@ -70,7 +72,7 @@ def key_hash(seed, k, word):
     return mix32(h ^ word)
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True)
 def normal(seed, k, channel):
     """(S2) standard normal number of key ``(seed, k, channel)``."""
     u1 = (key_hash(seed, k, 2 * channel) + 0.5) * 2.3283064365386963e-10    # (0, 1)
@@ -78,7 +80,7 @@ def normal(seed, k, channel):
     return np.sqrt(-2.0 * np.log(u1)) * np.cos(TWO_PI * u2)
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True)
 def measure(x, p, k, T, enc, xm):
     """Write the measured v, phi, omega of sample ``k`` into ``xm`` ((S1), (S3))."""
     v = x[X_V]
@@ -98,14 +100,12 @@ def measure(x, p, k, T, enc, xm):
             w = r * (dr - dl) / (2.0 * L * T)
         enc[ENC_QR] = qr
         enc[ENC_QL] = ql
-    seed = int(p[P_SEED])
-    phi = x[X_PHI]
-    if p[P_NOISE_V] > 0.0:
-        v += p[P_NOISE_V] * normal(seed, k, 0)
-    if p[P_NOISE_PHI] > 0.0:
-        phi += p[P_NOISE_PHI] * normal(seed, k, 1)
-    if p[P_NOISE_OMEGA] > 0.0:
-        w += p[P_NOISE_OMEGA] * normal(seed, k, 2)
     xm[X_V] = v
-    xm[X_PHI] = phi
+    xm[X_PHI] = x[X_PHI]
     xm[X_OMEGA] = w
+    # (S1) the channels v, phi, omega in turn: state slots X_V + c, sigmas P_NOISE_V + c
+    seed = int(p[P_SEED])
+    for c in range(3):
+        sigma = p[P_NOISE_V + c]
+        if sigma > 0.0:
+            xm[X_V + c] += sigma * normal(seed, k, c)

@@ -15,7 +15,7 @@ from ..slots import P_A1, P_A2, P_B1, P_B2, P_C, P_K, P_K1, P_K3, X_ALPHA_F, X_O
 from .common import filter_rate, virtual_control
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True)
 def law(t, x, p, yd, yd_dot, yr, yr_dot, dx):
     """Return ``(u1, u_ND)`` and write alpha_f' into ``dx``."""
     k = p[P_K]

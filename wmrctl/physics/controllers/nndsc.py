@@ -32,7 +32,7 @@ from ..slots import (
 from .common import filter_rate, virtual_control
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True)
 def k_hat_rate(S1, u1, k_hat, p):
     """(26)/(33) k_hat' = eta3 (S1 u1 - m3 k_hat), with the optional projection."""
     rate = p[P_ETA3] * (S1 * u1 - p[P_M3] * k_hat)
@@ -43,7 +43,7 @@ def k_hat_rate(S1, u1, k_hat, p):
     return rate
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True)
 def law(t, x, p, yd, yd_dot, yr, yr_dot, dx):
     """Return ``(u1, u_ND)``; write the rates of alpha_f, k_hat, theta1_hat, theta2_hat.
 
@@ -51,8 +51,9 @@ def law(t, x, p, yd, yd_dot, yr, yr_dot, dx):
     index; the basis is generated on the fly, never stored.
     """
     n = (x.shape[0] - N_FIXED) // 2
-    o1 = N_FIXED          # theta1_hat offset
     o2 = N_FIXED + n      # theta2_hat offset
+    o1 = o2 - n           # theta1_hat offset, N_FIXED (a variable: numba compiles a callee
+    #                       once per constant argument value, and the networks would twice)
     k_hat = x[X_K_HAT]
     if p[P_KPROJ] == 1.0:
         k_hat = min(max(k_hat, p[P_K_MIN]), p[P_K_MAX])
