@@ -28,6 +28,7 @@ def plain_python_engine():
         importlib.import_module(NAME + ".physics")  # the real physics/__init__.py, no numba in it
         jit = types.ModuleType(NAME + ".physics.jit")
         jit.njit = lambda *a, **k: a[0] if a and callable(a[0]) else (lambda f: f)
+        jit.borrow = lambda a: a
         jit.by_code = lambda laws: lambda code, *args: laws[int(code)](*args)
         sys.modules[NAME + ".physics.jit"] = jit
     return importlib.import_module(NAME + ".engine.rk4")

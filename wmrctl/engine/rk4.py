@@ -26,7 +26,7 @@ import numpy as np
 
 from ..physics import observer
 from ..physics.controllers.common import virtual_control
-from ..physics.jit import njit
+from ..physics.jit import borrow, njit
 from ..physics.references import reference
 from ..physics.sensors import ENC_WIDTH
 from ..physics.slots import (
@@ -37,15 +37,18 @@ from .loop import N_AUX, _fill_diverged, _record, closed_loop, step_time
 
 
 @njit(cache=True)
-def rk4_core(x, xt, K, u, aux, p, table, dt, n_steps, sample_every, out, ctrl):
+def rk4_core(x, xt, dx, acc, u, aux, p, table, dt, n_steps, sample_every, out, ctrl):
     """Classical RK4 over the closed loop of controller ``ctrl``, in place, with no
-    allocation.
+    allocation and no array views: ``xt`` the stage's state, ``dx`` its derivative,
+    ``acc`` the sum k1 + 2 k2 + 2 k3 + k4 (summed in that order).
 
     The four stages share one call site of :func:`closed_loop` (stage ``s`` evaluates
     at ``t + c_s dt`` and ``x + a_s dt k_{s-1}``, the first stage at a copy of ``x``);
     the first stage of a step is the state at a sample time, so its ``aux`` is what
     gets recorded.
     """
+    x, xt, dx, acc, u, aux, p, table, out = (borrow(x), borrow(xt), borrow(dx), borrow(acc), borrow(u),
+                                              borrow(aux), borrow(p), borrow(table), borrow(out))
     n = x.shape[0]
     has_khat = ctrl == CTRL_NNDSC
     k_proj = has_khat and p[P_KPROJ] == 1.0
@@ -64,19 +67,27 @@ def rk4_core(x, xt, K, u, aux, p, table, dt, n_steps, sample_every, out, ctrl):
             else:
                 a = dt if s == 3 else 0.5 * dt
                 for j in range(n):
-                    xt[j] = x[j] + a * K[s - 1, j]
-            closed_loop(t + a, xt, p, table, u, K[s], aux, ctrl)
+                    xt[j] = x[j] + a * dx[j]
+            closed_loop(t + a, xt, p, table, u, dx, aux, ctrl)
             if s == 0:
                 if i == next_sample:
                     _record(out, i // sample_every, t, x, aux, has_khat)
                     next_sample += sample_every
                 if i == n_steps:
                     break
+                for j in range(n):
+                    acc[j] = dx[j]
+            elif s == 3:
+                for j in range(n):
+                    acc[j] += dx[j]
+            else:
+                for j in range(n):
+                    acc[j] += 2.0 * dx[j]
         if i == n_steps:
             break
         bad = False
         for j in range(n):
-            x[j] = x[j] + h6 * (K[0, j] + 2.0 * K[1, j] + 2.0 * K[2, j] + K[3, j])
+            x[j] = x[j] + h6 * acc[j]
             if not (abs(x[j]) < limit):  # also catches NaN
                 bad = True
         if k_proj:
@@ -92,20 +103,20 @@ def _continuous(ctrl: int):
     """The continuous-control kernel of controller ``ctrl``: RK4 over rows of a batch."""
 
     @njit(cache=True, nogil=True)
-    def run(X0, P, D, dt, n_steps, sample_every, out, status, t_end, x, xt, K, u, aux):
+    def run(X0, P, D, dt, n_steps, sample_every, out, status, t_end, x, xt, dx, acc, u, aux):
         for b in range(X0.shape[0]):
             for j in range(x.shape[0]):
                 x[j] = X0[b, j]
             aux[8] = np.nan
-            status[b], t_end[b] = rk4_core(x, xt, K, u, aux, P[b], D[b], dt, n_steps, sample_every, out[b],
-                                           ctrl)
+            status[b], t_end[b] = rk4_core(x, xt, dx, acc, u, aux, P[b], D[b], dt, n_steps, sample_every,
+                                           out[b], ctrl)
 
     return run
 
 
 def _work(n: int, sampled: bool, delay: int) -> tuple:
     """The work arrays of one kernel call (one thread) for states of size ``n``."""
-    w = (np.empty(n), np.empty(n), np.empty((4, n)), np.empty(3), np.empty(N_AUX))
+    w = (np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(3), np.empty(N_AUX))
     if sampled:
         w += (np.empty(n), np.empty(n), np.empty((delay + 1, 2)), np.empty(ENC_WIDTH))
     return w

@@ -39,7 +39,7 @@ import numpy as np
 
 from ..physics import actuator, observer, sensors
 from ..physics.disturbances import disturbance
-from ..physics.jit import njit
+from ..physics.jit import borrow, njit
 from ..physics.plant import plant_rhs
 from ..physics.references import reference
 from ..physics.slots import (
@@ -53,11 +53,14 @@ N_PLANT = X_POSX + 2  # v, phi, omega, x, y: the slots the plant integrates
 
 
 @njit(cache=True)
-def sampled_core(x, xt, K, u, aux, xm, dxc, ubuf, enc, p, table, dt, n_steps, sample_every, out, ctrl):
+def sampled_core(x, xt, dx, acc, u, aux, xm, dxc, ubuf, enc, p, table, dt, n_steps, sample_every, out, ctrl):
     """Sampled-data closed loop of controller ``ctrl``, in place, no allocation; same
     outputs as :func:`wmrctl.engine.rk4.rk4_core`.  ``xm``, ``dxc``: state-sized scratch,
     ``dxc`` zeros; ``ubuf``: the delay line, at least ``(delay + 1, 2)``, zeros; ``enc``:
     ``sensors.ENC_WIDTH`` zeros."""
+    x, xt, dx, acc, u, aux, xm, dxc = (borrow(x), borrow(xt), borrow(dx), borrow(acc), borrow(u), borrow(aux),
+                                       borrow(xm), borrow(dxc))
+    ubuf, enc, p, table, out = borrow(ubuf), borrow(enc), borrow(p), borrow(table), borrow(out)
     n = x.shape[0]
     N = int(p[P_CTRL_EVERY])
     T = N * dt
@@ -140,20 +143,26 @@ def sampled_core(x, xt, K, u, aux, xm, dxc, ubuf, enc, p, table, dt, n_steps, sa
             else:
                 a = dt if s == 3 else 0.5 * dt
                 for j in range(N_PLANT):
-                    xt[j] = x[j] + a * K[s - 1, j]
+                    xt[j] = x[j] + a * dx[j]
             u[2] = disturbance(t + a, xt, table)
-            plant_rhs(t + a, xt, u, p, K[s])
+            plant_rhs(t + a, xt, u, p, dx)
             if s == 0:
                 ds = xt[X_V]
+                for j in range(N_PLANT):
+                    acc[j] = dx[j]
             elif s == 3:
                 ds += xt[X_V]
+                for j in range(N_PLANT):
+                    acc[j] += dx[j]
             else:
                 ds += 2.0 * xt[X_V]
+                for j in range(N_PLANT):
+                    acc[j] += 2.0 * dx[j]
         # path length s' = v integrated by the same RK4 stages (for the encoders)
         enc[sensors.ENC_S] += h6 * ds
         bad = False
         for j in range(N_PLANT):
-            x[j] = x[j] + h6 * (K[0, j] + 2.0 * K[1, j] + 2.0 * K[2, j] + K[3, j])
+            x[j] = x[j] + h6 * acc[j]
         for j in range(n):
             if not (abs(x[j]) < limit):  # also catches NaN
                 bad = True
@@ -167,7 +176,7 @@ def make_sampled(ctrl: int):
     """The sampled-data kernel of controller ``ctrl`` over rows of a batch."""
 
     @njit(cache=True, nogil=True)
-    def run(X0, P, D, dt, n_steps, sample_every, out, status, t_end, x, xt, K, u, aux, xm, dxc, ubuf, enc):
+    def run(X0, P, D, dt, n_steps, sample_every, out, status, t_end, x, xt, dx, acc, u, aux, xm, dxc, ubuf, enc):
         for b in range(X0.shape[0]):
             for j in range(x.shape[0]):
                 x[j] = X0[b, j]
@@ -178,7 +187,7 @@ def make_sampled(ctrl: int):
             for j in range(enc.shape[0]):
                 enc[j] = 0.0
             aux[8] = np.nan
-            status[b], t_end[b] = sampled_core(x, xt, K, u, aux, xm, dxc, ubuf, enc, P[b], D[b], dt, n_steps,
+            status[b], t_end[b] = sampled_core(x, xt, dx, acc, u, aux, xm, dxc, ubuf, enc, P[b], D[b], dt, n_steps,
                                                sample_every, out[b], ctrl)
 
     return run

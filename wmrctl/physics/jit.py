@@ -110,6 +110,7 @@ if _NOTE is not None:
         pass
 
 import numba  # noqa: E402
+import numba.extending  # noqa: E402
 
 if _OURS is not None:
     # numba reads NUMBA_CACHE_DIR once, at its own import; if something imported it
@@ -142,6 +143,36 @@ def _save_or_say(self, sig, data):
 
 _caching.Cache.save_overload = _save_or_say
 
+from numba.core import event as _event  # noqa: E402
+
+from . import compiling  # noqa: E402
+
+
+class _Announce(_event.Listener):
+    """numba's compile events (fired only when a function is compiled, not when it is
+    loaded from the cache) of wmrctl's own functions: the line before the first, the
+    count after each (:mod:`wmrctl.physics.compiling`)."""
+
+    def __init__(self):
+        self.n = 0
+
+    @staticmethod
+    def _ours(event) -> bool:
+        func = getattr(event.data.get("dispatcher"), "py_func", None)
+        return getattr(func, "__module__", "").split(".")[0] == __name__.split(".")[0]
+
+    def on_start(self, event):
+        if self._ours(event):
+            compiling.started(str(_OURS) if _OURS is not None else None)
+
+    def on_end(self, event):
+        if self._ours(event):
+            self.n += 1
+            compiling.compiled(self.n)
+
+
+_event.register("numba:compile", _Announce())
+
 import llvmlite.binding as _llvm  # noqa: E402
 
 # numba compiles every function on its own and leaves LLVM to inline calls between them,
@@ -163,6 +194,27 @@ def njit(*args, **kwargs):
     if not CACHING:
         kwargs["cache"] = False  # numba would else fall back to __pycache__, not keyed by source
     return numba.njit(*args, **kwargs)
+
+
+def _borrow_typer(typingctx, arr):
+    from llvmlite import ir
+
+    def codegen(context, builder, sig, args):
+        # an array is (meminfo, parent, nitems, itemsize, data, shape, strides): the same
+        # with no meminfo and no parent, so that nothing derived from it counts references
+        value = args[0]
+        for field in (0, 1):
+            value = builder.insert_value(value, ir.Constant(value.type.elements[field], None), field)
+        return value
+
+    return arr(arr), codegen
+
+
+borrow = numba.extending.intrinsic(_borrow_typer)
+borrow.__doc__ = """``borrow(a)``, in compiled code: the array ``a`` itself, not reference counted.
+For the kernels' arrays, which the caller owns for the whole call: numba otherwise counts
+references to each array (atomic operations) wherever a law receives it, which cost the
+kernels about a third of their time."""
 
 
 def by_code(laws: dict):
@@ -188,4 +240,4 @@ def by_code(laws: dict):
     return call
 
 
-__all__ = ["njit", "by_code", "cache_dir", "source_hash", "jit_sources"]
+__all__ = ["njit", "borrow", "by_code", "cache_dir", "source_hash", "jit_sources"]
