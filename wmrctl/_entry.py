@@ -10,9 +10,16 @@ click would catch during its parsing.
 """
 from __future__ import annotations
 
-import os
-import signal
-import sys
+import time
+
+# The start of the process, as near as public clocks tell: the console script's first line,
+# less the CPU time the interpreter used to get there (its start-up and imports, 20-40 ms).
+_IMPORTED = time.perf_counter() - time.process_time()
+STARTED: float | None = None     # set by main(): where a command's printed and recorded total starts
+
+import os  # noqa: E402
+import signal  # noqa: E402
+import sys  # noqa: E402
 
 
 def _raise(signum, frame):  # pragma: no cover - exercised in subprocess tests
@@ -73,6 +80,8 @@ def _one_blas_thread() -> None:
 
 
 def main() -> None:
+    global STARTED
+    STARTED = _IMPORTED
     import atexit
 
     from ._process import (SIGNALS, STOP_SIGNALS, Interrupted, Terminated, free_frames, memory_limit,

@@ -307,4 +307,6 @@ def quiet_status(quiet: bool, text: str):
     """A spinner on the terminal, or nothing when stdout carries JSON."""
     from contextlib import nullcontext
 
-    return nullcontext() if quiet else console.status(text)
+    from ..physics.compiling import showing
+
+    return nullcontext() if quiet else showing(console.status(text), text)

@@ -113,16 +113,37 @@ def _failed(task, exc) -> dict:
 def warm_up() -> bool:
     """Runs in a new worker: load the compiled kernels (from the disk cache) with a
     two-step run, so that the first real chunk does not pay for it."""
-    from ..scenario.schema import Scenario
     from . import pack as A
     from . import rk4 as engine
 
-    sc = Scenario.model_validate({"controller": {"type": "nndsc-obs"}, "disturbances": [{"type": "friction"}],
-                                  "simulation": {"dt": 0.001, "duration": 0.002},
-                                  "output": {"sample_interval": 0.001}, "metrics": {"steady_state_start": 0.0}})
     engine.set_threads(1)
-    engine.run_rk4(A.batch([sc]))
+    engine.run_rk4(A.batch([_warm_up_scenario()]))
     return True
+
+
+def _warm_up_scenario():
+    from ..scenario.schema import Scenario
+
+    return Scenario.model_validate({"controller": {"type": "nndsc-obs"}, "disturbances": [{"type": "friction"}],
+                                    "simulation": {"dt": 0.001, "duration": 0.002},
+                                    "output": {"sample_interval": 0.001}, "metrics": {"steady_state_start": 0.0}})
+
+
+def ensure_kernels(task: dict, done: set) -> None:
+    """In this process (the parent of the workers): compile the kernels ``task`` needs,
+    or load them from the disk cache, unless done already (``done`` holds their keys).
+    On an empty cache the kernels are then compiled once, here, and every worker loads
+    them from the cache, silently, instead of each compiling the same ones."""
+    from ..physics.slots import P_CTRL, P_CTRL_EVERY
+    from . import rk4 as engine
+
+    P = task["P"]
+    for b in range(P.shape[0]):
+        key = (int(P[b, P_CTRL]), bool(P[b, P_CTRL_EVERY] > 0.0))
+        if key not in done:
+            done.add(key)
+            engine.run_rk4(engine.Batch(x0=task["x0"][b:b + 1], P=P[b:b + 1], D=task["D"][b:b + 1], dt=task["dt"],
+                                        n_steps=0, sample_every=1))
 
 
 def _die_with_parent(parent: int) -> None:
@@ -144,6 +165,9 @@ def _new_pool(jobs: int):
     import os
     import signal
     from concurrent.futures import ProcessPoolExecutor
+
+    # the kernel the workers warm up with, compiled here first (loaded, on a warm cache)
+    ensure_kernels(make_tasks([_warm_up_scenario()], ["warm-up"], 1, None)[0], set())
 
     quiet = "ignore:resource_tracker:UserWarning"
     current = os.environ.get("PYTHONWARNINGS", "")
@@ -272,17 +296,19 @@ def _run_local(tasks: list[dict], take, jobs: int, pool=None) -> None:
     try:
         held = {signal.SIGINT, signal.SIGTERM, signal.SIGHUP}
         source = iter(tasks)
+        ready: set = set()
 
         def refill():
-            old = signal.pthread_sigmask(signal.SIG_BLOCK, held)
-            try:
-                while len(pending) < 4 * jobs:
-                    t = next(source, None)
-                    if t is None:
-                        return
+            while len(pending) < 4 * jobs:
+                t = next(source, None)
+                if t is None:
+                    return
+                ensure_kernels(t, ready)  # compiled here once, not in every worker
+                old = signal.pthread_sigmask(signal.SIG_BLOCK, held)
+                try:
                     pending[pool.submit(run_chunk, t)] = t
-            finally:
-                signal.pthread_sigmask(signal.SIG_SETMASK, old)
+                finally:
+                    signal.pthread_sigmask(signal.SIG_SETMASK, old)
 
         refill()
         while pending:

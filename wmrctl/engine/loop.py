@@ -155,7 +155,7 @@ def _record(out, r, t, x, aux, has_khat):
     out[r, O_TH2N] = np.sqrt(n2) if has_khat else np.nan
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def step_time(i, dt, p):
     """Time of step ``i``: ``i / N`` when ``dt`` is the double nearest to 1/N for a whole N
     (dt = 1e-3: N = 1000), so that sample times are the decimal times themselves (0.35,

@@ -2,6 +2,8 @@
 from __future__ import annotations
 
 import math
+import sys
+import time
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -40,6 +42,17 @@ def output_fault(out: np.ndarray) -> tuple[str, float] | None:
     what = "became non-finite" if not np.isfinite(v) else f"reached {v:.3g} (beyond {OUTPUT_LIMIT:g})"
     out[i:, 1:] = np.nan
     return f"output {col} {what} at t = {t:.6g} s", t
+
+
+def command_start() -> float:
+    """``time.perf_counter()`` at the start of the command, where its ``total`` starts:
+    for the ``wmrctl`` console script, the start of the process (its first line less the
+    CPU time used before it, so that the interpreter's start-up, the imports, the kernels'
+    loading or compiling and the writing of the results are all counted); for the Python
+    API, now."""
+    entry = sys.modules.get(__name__.split(".")[0] + "._entry")
+    started = getattr(entry, "STARTED", None)
+    return started if started is not None else time.perf_counter()
 
 
 @dataclass

@@ -10,6 +10,7 @@ from datetime import datetime
 from pathlib import Path
 from typing import Optional
 
+from ..engine.runner import command_start
 from ..outputs import folders as results
 from ..outputs.catalog import run_name
 from ..outputs.reopen import slug
@@ -76,7 +77,7 @@ def compare_to_folder(cfg: CompareConfig, results_dir: Path, controllers: Option
     from .simulate import Timings, manifest_extra
 
     started = datetime.now()
-    t_start = time.perf_counter()
+    t_start = command_start()
     tm = Timings()
     cfg = _with_controllers(cfg, controllers)
     scs, labels = scenarios(cfg, path)  # config errors before any folder exists

@@ -10,7 +10,7 @@ import time
 from datetime import datetime
 from pathlib import Path
 
-from ..engine.runner import TS_COLUMNS, Run, Timings, run_scenarios
+from ..engine.runner import TS_COLUMNS, Run, Timings, command_start, run_scenarios
 from ..outputs import folders as results
 from ..outputs import metrics, outcomes
 from ..outputs.catalog import run_name
@@ -73,7 +73,7 @@ def simulate_to_folder(scenario: Scenario, results_dir: Path, command: list[str]
     ``overrides`` (the ``--set`` assignments already applied to ``scenario``) name the
     folder and are recorded in the manifest."""
     started = datetime.now()
-    t_start = time.perf_counter()
+    t_start = command_start()
     tm = Timings()
     overrides = list(overrides or [])
     with results.staging(Path(results_dir), run_name(scenario.name, overrides), started) as (tmp, holder):

@@ -16,6 +16,7 @@ from datetime import datetime
 from pathlib import Path
 
 from ..engine import executor as ex
+from ..engine.runner import command_start
 from ..outputs import folders as results
 from ..outputs import metrics
 from ..outputs import outcomes as oc
@@ -178,7 +179,7 @@ def sweep_to_folder(cfg: SweepConfig, path: Path | None, results_dir: Path, jobs
             expand_s=round(t_expand, 6), pack_s=round(t_pack, 6), run_s=round(t_run, 6),
             engine_s=round(wt["engine_s"], 6), metrics_s=round(wt["metrics_s"], 6),
             timeseries_write_s=round(wt["write_s"], 6), write_s=round(t_write, 6), plot_s=round(t_plot, 6),
-            total_s=round(time.perf_counter() - t_start, 6), n_scenarios=len(job_list), n_steps=n_steps,
+            total_s=round(time.perf_counter() - min(t_start, command_start()), 6), n_scenarios=len(job_list), n_steps=n_steps,
             workers=jobs, executor=executor, peak_rss_mb_parent=round(ex.peak_rss_mb(), 1),
         )
         results.write_json(tmp / "manifest.json", results.manifest(command or sys.argv, started, timings,

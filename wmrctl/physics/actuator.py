@@ -18,7 +18,7 @@ from .jit import njit
 from .slots import N_FIXED, P_UL_MAX, P_UL_MIN, P_UR_MAX, P_UR_MIN, X_K_HAT
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def saturate(u_r, u_l, p):
     """(A1) returns ``(u_r applied, u_l applied, saturated)``."""
     ar = min(max(u_r, p[P_UR_MIN]), p[P_UR_MAX])
@@ -26,7 +26,7 @@ def saturate(u_r, u_l, p):
     return ar, al, (ar != u_r) or (al != u_l)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def freeze_adaptation(dx):
     """(A2) zero the rates of k_hat and of every theta_hat entry in ``dx``."""
     dx[X_K_HAT] = 0.0

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import sys
 import time
+from contextlib import contextmanager
 
 # Wall time of a first compile of one kernel (controller and loop kind) with its laws,
 # measured by bench/bench_startup.py on the 2-core reference machine (RESULTS-startup.txt).
@@ -37,3 +38,19 @@ def started(where: str | None) -> None:
 def compiled(n: int) -> None:
     for w in list(watchers):
         w(n, time.perf_counter() - _t0[0])
+
+
+@contextmanager
+def showing(status, text: str):
+    """``status`` (a rich spinner, with ``text``) shows the compile's progress while it
+    lasts more than a few seconds: the functions compiled so far and the time."""
+    def watch(n: int, seconds: float) -> None:
+        if seconds > 3.0:
+            status.update(f"{text}: compiling the kernels once, {n} functions, {seconds:.0f} s")
+
+    watchers.append(watch)
+    try:
+        with status:
+            yield status
+    finally:
+        watchers.remove(watch)

@@ -18,13 +18,13 @@ from .jit import njit
 from .slots import P_A2, P_B2, P_C, P_C1, P_C2, P_K, X_OMEGA, X_PHI, X_Z
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def d_hat(x, p):
     """(19) first line: d_hat = Z + c1 x2 + c2 x3."""
     return x[X_Z] + p[P_C1] * x[X_PHI] + p[P_C2] * x[X_OMEGA]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def Z_dot(x, u1, u2, p):
     """(19) second line, with the nominal a2 c and b2 k; u2 is the applied control input."""
     c1 = p[P_C1]
@@ -37,13 +37,13 @@ def Z_dot(x, u1, u2, p):
     return -c1 * x3 + c2 * (-a2c * x3 - b2k * u1 + 2.0 * b2k * u2 - Z - c1 * x2 - c2 * x3)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def Z0(x, p, d_hat0):
     """Initial Z that makes d_hat(0) = d_hat0 (the paper gives no initial value)."""
     return d_hat0 - p[P_C1] * x[X_PHI] - p[P_C2] * x[X_OMEGA]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def compensation(dh, k_used, p):
     """(21) u_D = -d_hat / (2 b2 k); the control applied is u2 = u_ND - u_D (20)."""
     return -dh / (2.0 * p[P_B2] * k_used)

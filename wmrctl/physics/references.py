@@ -16,7 +16,7 @@ from .jit import njit
 from .slots import REF_RAMP, REF_SINE, REF_STEP
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def reference(t, p, base):
     """Return ``(y, y', y'')`` of the reference packed at ``p[base:base + 6]``."""
     kind = int(p[base])

@@ -50,7 +50,7 @@ ENC_QL = 3
 ENC_WIDTH = 4
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def mix32(x):
     """32-bit integer hash ("lowbias32"); int64 in, int64 in [0, 2^32) out."""
     x = x & M32
@@ -62,7 +62,7 @@ def mix32(x):
     return x
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def key_hash(seed, k, word):
     """Hash of the key (seed < 2^53, sample index k >= 0, word >= 0)."""
     h = mix32(seed & M32)
@@ -72,7 +72,7 @@ def key_hash(seed, k, word):
     return mix32(h ^ word)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def normal(seed, k, channel):
     """(S2) standard normal number of key ``(seed, k, channel)``."""
     u1 = (key_hash(seed, k, 2 * channel) + 0.5) * 2.3283064365386963e-10    # (0, 1)

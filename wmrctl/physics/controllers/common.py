@@ -10,14 +10,14 @@ from ..jit import njit
 from ..slots import P_K2, P_TAU, X_ALPHA_F, X_PHI
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def virtual_control(x, p, yr, yr_dot):
     """(27)-(28): alpha = -k2 S2 + yr', with S2 = x2 - yr."""
     S2 = x[X_PHI] - yr
     return -p[P_K2] * S2 + yr_dot
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def filter_rate(x, p, alpha):
     """(29) first-order filter: tau * alpha_f' + alpha_f = alpha, returns alpha_f'."""
     return (alpha - x[X_ALPHA_F]) / p[P_TAU]

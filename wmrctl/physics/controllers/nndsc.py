@@ -32,7 +32,7 @@ from ..slots import (
 from .common import filter_rate, virtual_control
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def k_hat_rate(S1, u1, k_hat, p):
     """(26)/(33) k_hat' = eta3 (S1 u1 - m3 k_hat), with the optional projection."""
     rate = p[P_ETA3] * (S1 * u1 - p[P_M3] * k_hat)
