@@ -1,7 +1,7 @@
 """Engine benchmark: wmrctl's compiled RK4 against fixed-step plain Python, python-control
 and scipy, on the same closed loop, in one process.
 
-All integrate the same closed loop (``engine.closed_loop``, the paper's friction case
+All integrate the same closed loop (``engine.loop.closed_loop``, the paper's friction case
 under NNDSC with observer, 20 s): wmrctl with its compiled fixed-step RK4 kernel
 (dt = 1e-3, 20,000 steps); the stable baseline, the same laws as plain Python (the
 engine's source files imported a second time in this process with ``njit`` the
@@ -29,6 +29,7 @@ from __future__ import annotations
 import argparse
 import statistics
 import time
+from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
@@ -38,7 +39,8 @@ from wmrctl.engine import crosscheck
 from wmrctl.engine import pack as assemble
 from wmrctl.engine import rk4 as engine
 from wmrctl.engine.interpreted import plain_python_engine
-from wmrctl.physics.slots import OUT_COLUMNS, X_PHI
+from wmrctl.engine.loop import rhs
+from wmrctl.physics.slots import OUT_COLUMNS, P_CTRL, X_PHI
 from wmrctl.scenario.schema import Scenario
 
 PHI = OUT_COLUMNS.index("phi")
@@ -78,6 +80,7 @@ def rk4_plain(batch: engine.Batch, eng):
     ``n_steps`` steps of ``dt`` as the kernel, the same stage formulas
     (x + a k_{s-1}, x + dt/6 (k0 + 2 k1 + 2 k2 + k3)); returns phi at the samples."""
     p, table = batch.P[0], batch.D[0]
+    ctrl = int(p[P_CTRL])
     dt, n_steps, every = float(batch.dt), int(batch.n_steps), int(batch.sample_every)
     u = np.empty(3)
     aux = np.full(engine.N_AUX, np.nan)
@@ -93,10 +96,10 @@ def rk4_plain(batch: engine.Batch, eng):
                 phi[i // every] = x[X_PHI]
             if i == n_steps:
                 break
-            eng.closed_loop(t, x, p, table, u, K[0], aux)
-            eng.closed_loop(t + 0.5 * dt, x + 0.5 * dt * K[0], p, table, u, K[1], aux)
-            eng.closed_loop(t + 0.5 * dt, x + 0.5 * dt * K[1], p, table, u, K[2], aux)
-            eng.closed_loop(t + dt, x + dt * K[2], p, table, u, K[3], aux)
+            eng.closed_loop(t, x, p, table, u, K[0], aux, ctrl)
+            eng.closed_loop(t + 0.5 * dt, x + 0.5 * dt * K[0], p, table, u, K[1], aux, ctrl)
+            eng.closed_loop(t + 0.5 * dt, x + 0.5 * dt * K[1], p, table, u, K[2], aux, ctrl)
+            eng.closed_loop(t + dt, x + dt * K[2], p, table, u, K[3], aux, ctrl)
             x = x + h6 * (K[0] + 2.0 * K[1] + 2.0 * K[2] + K[3])
         return phi
 
@@ -112,10 +115,12 @@ def python_control(batch: engine.Batch, eng=engine):
     n = batch.x0.shape[1]
     u = np.empty(3)
     aux = np.full(engine.N_AUX, np.nan)
+    ctrl = int(p[P_CTRL])
+    closed = rhs(ctrl) if eng is engine else (lambda *a: eng.closed_loop(*a, ctrl))
 
     def updfcn(t, x, u_in, params):
         dx = np.empty(n)
-        eng.closed_loop(t, x, p, table, u, dx, aux)
+        closed(t, x, p, table, u, dx, aux)
         return dx
 
     sys = ct.nlsys(updfcn, None, states=n, inputs=0, outputs=n, name="wmr")
@@ -127,10 +132,46 @@ def python_control(batch: engine.Batch, eng=engine):
     return run, T
 
 
+ROBOT = {"controller": {"type": "nndsc-obs", "rate_hz": 100.0, "delay_samples": 1},
+         "plant": {"preset": "pioneer-3dx"}, "actuator": {"u_max": 12.0},
+         "sensors": {"noise": {"v": 0.01, "phi": 0.002, "omega": 0.02, "seed": 7}, "encoders": {"ticks_per_rev": 2000}}}
+
+
+def against_tree(root: Path, runs: int) -> None:
+    """This tree's engine against another tree's, alternately in this process (so that
+    the load of a shared machine hits both alike): engine_s of run_rk4 per step, the
+    benchmark's continuous case, a robot-loop (sampled-data) case, and a batch of 12
+    continuous runs (this tree: threads over a serial kernel)."""
+    from bench_vs_tree import load_tree
+
+    b_rk4, b_pack, b_schema = load_tree(root.resolve(), "wmrctl_baseline")
+    cont = {"name": "bench", "controller": {"type": "nndsc-obs"}, "disturbances": [{"type": "friction", "Fc": 1.5, "B": 0.8}]}
+    cases = {"continuous, 1 run": [cont], "robot loop (100 Hz, noise, encoders), 1 run": [{**cont, **ROBOT}],
+             "continuous, batch of 12": [{**cont, "plant": {"k_scale": 0.5 + 0.1 * i}} for i in range(12)]}
+    print(f"\nagainst the --baseline tree: engine_s per RK4 step (median of {runs} alternating runs; the two trees' "
+          "trajectories compared bit for bit)")
+    for name, docs in cases.items():
+        this = assemble.batch([Scenario.model_validate(d) for d in docs])
+        base = b_pack.batch([b_schema.Scenario.model_validate(d) for d in docs])
+        engine.run_rk4(this), b_rk4.run_rk4(base)  # compile or load both
+        t_this, t_base = [], []
+        for _ in range(runs):
+            t_base.append(b_rk4.run_rk4(base).engine_s)
+            t_this.append(engine.run_rk4(this).engine_s)
+        same = np.array_equal(engine.run_rk4(this).out[..., :16], b_rk4.run_rk4(base).out[..., :16], equal_nan=True)
+        steps = this.n_steps * this.x0.shape[0]
+        mb, mt = statistics.median(t_base), statistics.median(t_this)
+        print(f"  {name:46s} baseline {1e9 * mb / steps:7.1f} ns  this {1e9 * mt / steps:7.1f} ns  "
+              f"this/baseline {mt / mb:5.3f}  identical: {same}")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--runs", type=int, default=21, help="timed runs of the compiled kernel (median)")
     ap.add_argument("--slow-runs", type=int, default=3, help="timed runs of the plain-Python RK4 loop, python-control and solve_ivp (median)")
+    ap.add_argument("--baseline", type=Path, default=None,
+                    help="root of another source tree of wmrctl (git archive <commit> | tar -x -C DIR): its engine "
+                         "timed against this one's, alternately, in this process")
     args = ap.parse_args()
 
     b = assemble.batch([scenario(friction=True)])
@@ -190,6 +231,9 @@ def main() -> None:
     d = float(np.max(np.abs(a - c)))
     print(f"smooth case (sine disturbance): max |RK4 - DOP853 rtol 1e-10| = {d:.3g} rad "
           f"(tolerance {SMOOTH_TOL:g}): {'agree' if d <= SMOOTH_TOL else 'DISAGREE'}")
+
+    if args.baseline is not None:
+        against_tree(args.baseline, args.runs)
 
     single = engine.run_rk4(s).out[0]
     together = engine.run_rk4(assemble.batch([scenario(False), scenario(True), scenario(False)])).out[0]
