@@ -1,8 +1,14 @@
-"""Start-up benchmark: `wmrctl --help` and `wmrctl validate` against a bare `python -c pass`
-(the baseline, run the same way in the same process), and which heavy modules each
-command imports (none of numba, matplotlib, scipy may load).
+"""Start-up benchmark.  First, on an empty kernel cache (``WMRCTL_CACHE_DIR`` pointed at a
+fresh folder): the first ``simulate configs/example.yaml --no-plots``, the first
+``compare dsc nndsc nndsc-obs --no-plots`` and the first robot-loop (sampled-data)
+compare ``configs/robot/pioneer-3dx-100hz.yaml``, each then warm (min of ``--runs``), with
+the compile line's place in the cold run's stderr; against ``python -c "import numba"``
+and ``python -c "import numba; numba.njit(lambda: 0)()"``, measured in the same run.
+Then `wmrctl --help` and `wmrctl validate` against a bare `python -c pass` (the
+baseline, run the same way in the same process), and which heavy modules each command
+imports (none of numba, matplotlib, scipy may load).
 
-    python bench/bench_startup.py
+    python bench/bench_startup.py [--runs 5]
 """
 from __future__ import annotations
 
@@ -36,15 +42,73 @@ def heavy_imports(argv: list[str]) -> list[str]:
     return [m for m in line[len("HEAVY:"):].split(",") if m]
 
 
+def _timed(args: list[str], env: dict) -> tuple[float, float, str]:
+    """Wall and CPU seconds (user + system, children included) of one run, and its stderr."""
+    import os
+    import resource
+
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    done = subprocess.run(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                          env={**os.environ, **env}, cwd=ROOT, check=False)
+    t = time.perf_counter() - t0
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return t, (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime), done.stderr
+
+
+def first_runs(runs: int) -> None:
+    """Each command once on an empty kernel cache, then warm; the numba baselines."""
+    import os
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as tmp:
+        env = {"WMRCTL_CACHE_DIR": str(Path(tmp) / "cache")}
+        out = str(Path(tmp) / "results")
+        wm = [sys.executable, "-m", "wmrctl"]
+        cases = {
+            "simulate configs/example.yaml --no-plots": wm + ["simulate", "configs/example.yaml", "--no-plots", "-o", out],
+            "compare dsc nndsc nndsc-obs --no-plots": wm + ["compare", "dsc", "nndsc", "nndsc-obs", "--no-plots",
+                                                            "-o", out],
+            "compare robot/pioneer-3dx-100hz --no-plots": wm + ["compare", "--config",
+                                                                "configs/robot/pioneer-3dx-100hz.yaml", "--no-plots",
+                                                                "-o", out],
+        }
+        load0 = os.getloadavg()
+        imp = min(_timed([sys.executable, "-c", "import numba"], env)[0] for _ in range(runs))
+        njit = min(_timed([sys.executable, "-c", "import numba; numba.njit(lambda: 0)()"], env)[0]
+                   for _ in range(runs))
+        for label, t in (('python -c "import numba"', imp), ('python -c "import numba; numba.njit(lambda: 0)()"', njit)):
+            print(f"{label:52s} {t:6.2f}s (min of {runs})")
+        print(f"{'command (empty kernel cache first)':52s} {'first':>7s} {'CPU':>6s} {'warm':>7s} {'first/warm':>10s} "
+              f"{'warm/njit':>9s}  compile line")
+        for name, args in cases.items():
+            t1, c1, err = _timed(args, env)
+            said = [ln for ln in err.splitlines() if "compiling the simulation kernels" in ln]
+            warm = min(_timed(args, env)[0] for _ in range(runs))
+            again = any("compiling" in _timed(args, env)[2] for _ in range(1))
+            print(f"{name:52s} {t1:6.2f}s {c1:5.1f}s {warm:6.2f}s {t1 / warm:9.1f}x {warm / njit:8.2f}x  "
+                  f"{'printed once' if len(said) == 1 else f'printed {len(said)} times'}"
+                  f"{', and again when warm' if again else ''}")
+        load1 = os.getloadavg()
+    print(f"load average (1, 5, 15 min) before {load0[0]:.2f} {load0[1]:.2f} {load0[2]:.2f}, "
+          f"after {load1[0]:.2f} {load1[1]:.2f} {load1[2]:.2f} on {os.cpu_count()} cores")
+
+
 def main() -> None:
+    import argparse
+
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--runs", type=int, default=5, help="warm runs of each command (min)")
+    args = ap.parse_args()
+    print_header("bench/bench_startup.py")
+    first_runs(args.runs)
     base = wall([sys.executable, "-c", "pass"])
     cfg = str(ROOT / "configs" / "paper" / "5.3-friction.yaml")
     cases = {
         "wmrctl --help": [sys.executable, "-m", "wmrctl", "--help"],
         "wmrctl validate 5.3-friction.yaml": [sys.executable, "-m", "wmrctl", "validate", cfg],
     }
-    print_header("bench/bench_startup.py")
-    print(f"{'command':36s} {'median (s)':>10s} {'x python -c pass':>17s}  heavy modules imported")
+    print(f"\n{'command':36s} {'median (s)':>10s} {'x python -c pass':>17s}  heavy modules imported")
     print(f"{'python -c pass (baseline)':36s} {base:10.3f} {1.0:16.1f}x")
     for name, args in cases.items():
         t = wall(args)
