@@ -1,5 +1,8 @@
 """Engine: RK4 order, batch equals single, solve_ivp cross-check, divergence."""
+import os
+
 import numpy as np
+import pytest
 from helpers import scenario
 
 from wmrctl.engine import crosscheck
@@ -116,3 +119,73 @@ def test_compiled_kernel_equals_the_same_laws_run_as_plain_python():
         other = np.empty_like(compiled)
         py.rk4_one(b.x0[0].copy(), p, b.D[0], b.dt, b.n_steps, b.sample_every, other)
         assert not close(other, compiled), sc.name
+
+
+def _fresh_cache_env(cache) -> dict:
+    """The environment with an empty kernel cache at ``cache`` (this process's own
+    NUMBA_CACHE_DIR, which wmrctl sets for its workers, left out)."""
+    env = {k: v for k, v in os.environ.items() if k not in ("NUMBA_CACHE_DIR", "WMRCTL_NO_CACHE")}
+    return {**env, "WMRCTL_CACHE_DIR": str(cache)}
+
+
+COUNT_COMPILES = """
+import collections, sys
+from numba.core import event
+compiled = []
+class Listener(event.Listener):
+    def on_start(self, ev):
+        f = ev.data["dispatcher"].py_func
+        compiled.append(f.__module__ + "." + f.__qualname__)
+    def on_end(self, ev):
+        pass
+event.register("numba:compile", Listener())
+from helpers import scenario
+from wmrctl.engine import pack, rk4
+rk4.run_rk4(pack.batch([scenario(controller={"type": sys.argv[1]}, simulation={"duration": 0.01},
+                                 output={"sample_interval": 0.01}, metrics={"steady_state_start": 0.0})]))
+for name, n in collections.Counter(compiled).items():
+    print(n, name)
+"""
+
+
+@pytest.mark.slow
+def test_a_kernel_compiles_its_own_controller_law_once_and_no_other(tmp_path):
+    """One kernel per controller: a DSC run compiles the DSC law and not NNDSC's, an
+    NNDSC run the reverse, and no function is compiled twice (for another type of a
+    constant argument)."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    env = {**_fresh_cache_env(tmp_path), "PYTHONPATH": str(Path(__file__).parent)}
+    for ctrl, own, other in (("dsc", "controllers.dsc.law", "controllers.nndsc.law"),
+                             ("nndsc", "controllers.nndsc.law", "controllers.dsc.law")):
+        out = subprocess.run([sys.executable, "-c", COUNT_COMPILES, ctrl], capture_output=True, text=True,
+                             check=True, env=env).stdout.splitlines()
+        counts = {line.split(" ", 1)[1]: int(line.split(" ", 1)[0]) for line in out}
+        assert any(name.endswith(own) for name in counts), counts
+        assert not any(name.endswith(other) for name in counts), counts
+        assert max(counts.values()) == 1, counts
+
+
+@pytest.mark.slow
+def test_the_first_run_says_it_compiles_before_its_result_and_a_warm_run_says_nothing(tmp_path):
+    import subprocess
+    import sys
+
+    from helpers import short_example
+
+    cfg = short_example(tmp_path / "short.yaml")
+    env = _fresh_cache_env(tmp_path / "cache")
+    args = [sys.executable, "-m", "wmrctl", "simulate", str(cfg), "--no-plots", "-o", str(tmp_path / "results")]
+    for first in (True, False):
+        run = subprocess.run(args, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
+        assert run.returncode == 0, run.stdout
+        lines = run.stdout.splitlines()
+        said = [i for i, ln in enumerate(lines) if "compiling the simulation kernels once for this machine" in ln]
+        result = [i for i, ln in enumerate(lines) if ln.startswith("engine ")]
+        if first:
+            assert len(said) == 1 and said[0] < result[0], run.stdout
+            assert str(tmp_path / "cache") in lines[said[0]]
+        else:
+            assert said == [] and "compiling" not in run.stdout, run.stdout
