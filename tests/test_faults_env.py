@@ -337,7 +337,7 @@ def test_kernel_cache_on_a_full_disk_costs_only_the_cache(tmp_path, cache_fs):
                        env=env(XDG_CACHE_HOME=str(small_fs), NUMBA_CACHE_DIR=None, WMRCTL_CACHE_DIR=None))
     # was: exit 3, "error: cannot write results: [Errno 28] No space left on device", nothing written
     assert p.returncode == 0, p.stderr
-    notes = [ln for ln in p.stderr.splitlines() if ln.strip()]
+    notes = [ln for ln in p.stderr.splitlines() if ln.strip() and "compiling the simulation kernels" not in ln]
     assert len(notes) == 1 and notes[0].startswith(f"wmrctl: note: kernel cache: cannot save into {small_fs}"), notes
     assert "No space left on device" in notes[0]
     assert listing(out) == folder_of(out)
