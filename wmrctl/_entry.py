@@ -8,8 +8,15 @@ command line is imported, or after the command) ends the process here, with 130 
 """
 from __future__ import annotations
 
-import os
-import sys
+import time
+
+# The start of the process, as near as public clocks tell: the console script's first line,
+# less the CPU time the interpreter used to get there (its start-up and imports, 20-40 ms).
+_IMPORTED = time.perf_counter() - time.process_time()
+STARTED: float | None = None     # set by main(): where a command's printed and recorded total starts
+
+import os  # noqa: E402
+import sys  # noqa: E402
 
 
 def _freeze_at_exit() -> None:
@@ -44,6 +51,8 @@ def _one_blas_thread() -> None:
 
 
 def main() -> None:
+    global STARTED
+    STARTED = _IMPORTED
     import atexit
 
     from ._process import Stopped, handle_stops, kept_line, stop_of

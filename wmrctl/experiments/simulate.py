@@ -11,7 +11,7 @@ from contextlib import contextmanager
 from datetime import datetime
 from pathlib import Path
 
-from ..engine.runner import Run, Timings, run_scenarios
+from ..engine.runner import Run, Timings, command_start, run_scenarios
 from ..outputs import folders as results
 from ..outputs import metrics, outcomes
 from ..outputs.catalog import run_name
@@ -67,7 +67,7 @@ class Writing:
     :class:`Timings` or a dict; ``path`` is the published folder once it is complete."""
 
     def __init__(self, command, extra: dict):
-        self.started, self.t0 = datetime.now(), time.perf_counter()
+        self.started, self.t0 = datetime.now(), command_start()   # the total counts from the process start
         self.command, self.extra, self.timings = list(command or sys.argv), extra, Timings()
         self.tmp = self.path = None
 

@@ -14,6 +14,7 @@ import time
 from pathlib import Path
 
 from ..engine import executor as ex
+from ..engine.runner import command_start
 from ..outputs import folders as results
 from ..outputs import metrics
 from ..outputs import outcomes as oc
@@ -177,7 +178,7 @@ def sweep_to_folder(cfg: SweepConfig, path: Path | None, results_dir: Path, jobs
         w.timings = dict(
             expand_s=t_expand, pack_s=totals["pack_s"], run_s=t_run, engine_s=wt["engine_s"],
             metrics_s=wt["metrics_s"], timeseries_write_s=wt["write_s"], write_s=t_write,
-            plot_s=time.perf_counter() - t0 if plots else 0.0, total_s=time.perf_counter() - t_start)
+            plot_s=time.perf_counter() - t0 if plots else 0.0, total_s=time.perf_counter() - min(t_start, command_start()))
         w.timings = {k: round(v, 6) for k, v in w.timings.items()}
         w.timings.update(n_scenarios=len(job_list), n_steps=totals["n_steps"], workers=jobs, executor=executor,
                          peak_rss_mb_parent=round(ex.peak_rss_mb(), 1))
