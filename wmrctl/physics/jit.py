@@ -86,32 +86,6 @@ if _OURS is not None:
     # before wmrctl, set the location directly (it is read when each cache is created)
     numba.config.CACHE_DIR = str(_OURS)
 
-from numba.core import caching as _caching  # noqa: E402
-
-_save_overload = _caching.Cache.save_overload
-_UNSAVED: list[str] = []
-
-
-def _save_or_say(self, sig, data):
-    """numba's ``Cache.save_overload``, for which a cache folder that accepts no more data
-    (a full disk, a quota: creating the folder and a probe file still worked) is not an
-    error of the run: the kernel is compiled and used, only its copy on disk is lost (numba
-    writes each cache file under a temporary name and removes it on failure).  One line
-    says so, once per process."""
-    try:
-        _save_overload(self, sig, data)
-    except OSError as exc:
-        if not _UNSAVED:
-            _UNSAVED.append(str(exc))
-            try:
-                sys.stderr.write(f"wmrctl: note: kernel cache: cannot save into {self._cache_path} "
-                                 f"({exc.strerror or exc}); the kernels are compiled for this run only\n")
-            except (OSError, ValueError, AttributeError):
-                pass
-
-
-_caching.Cache.save_overload = _save_or_say
-
 from numba.core import event as _event  # noqa: E402
 
 from . import compiling  # noqa: E402
