@@ -35,6 +35,8 @@ The law returns the clipped :math:`(\bar u_1, \bar u_2 = \bar u_l)`.
 """
 from __future__ import annotations
 
+import math
+
 from ..jit import njit
 
 STATES = {"i_v": 0.0, "i_phi": 0.0, "d_phi": 0.0}  # the integrals of e_v, e_phi; the filtered derivative term D
@@ -68,6 +70,6 @@ def law(t, x, r, m, s, p, ds):
     u1_bar = u_r + u_l
     w_bar = u_r - u_l
     ds[S_IV] = e_v + (u1_bar - u1) / kp_v
-    ds[S_IPHI] = e_phi + (w_bar - w) / (ki_phi * kd) ** 0.5
+    ds[S_IPHI] = e_phi + (w_bar - w) / math.sqrt(ki_phi * kd)
     ds[S_D] = (kd * e_phi_dot - s[S_D]) / p[P_TF]
     return u1_bar, u_l
