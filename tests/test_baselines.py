@@ -154,6 +154,21 @@ def test_back_calculation_holds_the_integrator_at_its_closed_form_under_saturati
     assert (20.0 - x[:-1, 0]).sum() * 1e-3 > 100  # the integral of e a plain PI would hold
 
 
+def test_back_calculation_holds_the_heading_integrator_at_its_closed_form_under_saturation():
+    """The heading pushes against a torque it balances exactly at the limit, d = -b2k 2 u_max
+    (v_d = v = 0: u1 = 0, the wheels clipped at +-u_max, w = 2 u_max): phi, omega = 0 and
+    e_phi stay put, D stays 0, and back-calculation gives the linear
+    i_phi' = e + (2 u_max - Kp e - Ki i_phi)/sqrt(Ki Kd): i_phi(t) = i* (1 - exp(-sqrt(Ki/Kd) t)),
+    i* = (2 u_max - (Kp - sqrt(Ki Kd)) e)/Ki; a plain integral of e = 1 rad would reach 10."""
+    g, e = PID(u_max=1.0), 1.0
+    ts, x, s, us = run(pid, g, (0.0, 0.0, 0.0), ref(0.0, lambda t: (e, 0.0, 0.0)), T=10.0, d=lambda t, x: -M[3] * 2.0)
+    np.testing.assert_allclose(us, np.tile([0.0, -1.0], (ts.size, 1)), rtol=0, atol=1e-15)
+    np.testing.assert_allclose(x, 0.0, atol=1e-15)
+    tt = math.sqrt(g.ki_phi * g.kd_phi)
+    i_star = (2.0 - (g.kp_phi - tt) * e) / g.ki_phi
+    np.testing.assert_allclose(s[:, 1], i_star * (1 - np.exp(-g.ki_phi / tt * ts)), atol=1e-9)
+
+
 # --- SMC ------------------------------------------------------------------------------
 
 def test_smc_reaches_the_boundary_layer_within_the_bound_and_stays():
@@ -176,6 +191,21 @@ def test_smc_reaches_the_boundary_layer_within_the_bound_and_stays():
         assert np.all(np.diff(np.abs(s[:r])) < 0)  # |s| falls all the way in
     r1 = np.argmax(np.abs(s1) <= g.Phi1)
     assert ts[r1] == pytest.approx((abs(s1[0]) - g.Phi1) / g.K1, abs=1.5e-3)
+
+
+def test_smc_surfaces_decay_at_k_over_phi_inside_the_layer_on_the_exact_model():
+    """With no disturbance and the plant the model, the equivalent control cancels all of
+    s' but the switching term: inside the layer s' = -(K/Phi) s, so from the first sample
+    inside, s(t) = s(t_r) exp(-(K/Phi)(t - t_r)) for both surfaces."""
+    g = SMC()
+    ts, x, _, _ = run(smc, g, (0.2, 0.2, 0.2), ref(1.0, SINE), T=1.5)
+    s1 = x[:, 0] - 1.0
+    s2 = (x[:, 2] - np.cos(ts)) + g.lam * (x[:, 1] - np.sin(ts))
+    for s, K, Phi in ((s1, g.K1, g.Phi1), (s2, g.K2, g.Phi2)):
+        r = np.argmax(np.abs(s) <= Phi)
+        assert 0 < r and ts[r] < 0.5
+        # RK4's error (the step that crosses the kink of sat, then the forced sine) stays below 1e-8
+        np.testing.assert_allclose(s[r:], s[r] * np.exp(-K / Phi * (ts[r:] - ts[r])), rtol=1e-5, atol=1e-8)
 
 
 # --- backstepping -----------------------------------------------------------------------
