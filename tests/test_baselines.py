@@ -36,9 +36,10 @@ def ref(vd=1.0, phi=lambda t: (0.0, 0.0, 0.0)):
 SINE = lambda t: (math.sin(t), math.cos(t), -math.sin(t))  # phi_d = sin t, the paper's 5
 
 
-def run(mod, params, x0, r, T, dt=1e-3, d=lambda t, x: 0.0):
-    """RK4 of the nominal plant (3)-(4) with ``mod.law`` (compiled) from ``x0`` and the
-    law's initial states: times, the plant state, the law's states and (u1, u2)."""
+def run(mod, params, x0, r, T, dt=1e-3, d=lambda t, x: 0.0, true=M):
+    """RK4 of the plant (3)-(4) (``true``: its [a1c, b1k, a2c, b2k], the nominal by default)
+    with ``mod.law`` (compiled, knowing the nominal model) from ``x0`` and the law's initial
+    states: times, the plant state, the law's states and (u1, u2)."""
     p, n_s = pack(params), len(mod.STATES)
     z = np.array([*x0, *mod.STATES.values()], dtype=float)
     ds = np.zeros(n_s)
@@ -46,9 +47,9 @@ def run(mod, params, x0, r, T, dt=1e-3, d=lambda t, x: 0.0):
     def f(t, z):
         x, s = z[:3].copy(), z[3:].copy()
         u1, u2 = mod.law(t, x, r(t), M, s, p, ds)
-        return np.array([M[0] * x[0] + M[1] * u1,                               # (3), u_r + u_l = u1
+        return np.array([true[0] * x[0] + true[1] * u1,                           # (3), u_r + u_l = u1
                          x[2],
-                         M[2] * x[2] + M[3] * (u1 - 2.0 * u2) + d(t, x),      # (3), u_r - u_l = u1 - 2 u2
+                         true[2] * x[2] + true[3] * (u1 - 2.0 * u2) + d(t, x),  # (3), u_r - u_l = u1 - 2 u2
                          *ds]), (u1, u2)
 
     n = int(round(T / dt))
@@ -171,26 +172,33 @@ def test_back_calculation_holds_the_heading_integrator_at_its_closed_form_under_
 
 # --- SMC ------------------------------------------------------------------------------
 
-def test_smc_reaches_the_boundary_layer_within_the_bound_and_stays():
+@pytest.mark.parametrize("c_scale", [1.0, 3.0])
+def test_smc_reaches_the_boundary_layer_within_the_bound_and_stays(c_scale):
     """Slotine & Li 7.1: with |Delta| <= K - eta in s', |s| falls to the layer |s| <= Phi
-    within t_r <= |s(0)|/eta and stays in it.  Velocity on the nominal model: Delta = 0,
-    so s1' = -K1 outside the layer and t_r1 = (|s1(0)| - Phi1)/K1 exactly.  Heading: a
-    disturbance d = D sin(3t) with D = K2/2, so eta2 = K2 - D."""
+    within t_r <= |s(0)|/eta and stays in it.  Heading: a disturbance d = D sin(3t),
+    D = K2/2.  The plant's c is c_scale times the nominal (the paper's 5.2 goes to 3), so
+    Delta1 = (c_scale - 1) a1c v and Delta2 = (c_scale - 1) a2c omega + d, bounded here by
+    their largest value along the run (the design's margin covers it: docs/baselines.md)."""
     g = SMC()
     D = g.K2 / 2
+    true = M * [c_scale, 1.0, c_scale, 1.0]
     x0 = (0.2, 0.2, 0.2)  # the paper's 5; v_d = 1, phi_d = sin t
-    ts, x, _, _ = run(smc, g, x0, ref(1.0, SINE), T=3.0, d=lambda t, x: D * math.sin(3 * t))
+    ts, x, _, _ = run(smc, g, x0, ref(1.0, SINE), T=3.0, d=lambda t, x: D * math.sin(3 * t), true=true)
     s1 = x[:, 0] - 1.0
     s2 = (x[:, 2] - np.cos(ts)) + g.lam * (x[:, 1] - np.sin(ts))
-    for s, Phi, eta in ((s1, g.Phi1, g.K1), (s2, g.Phi2, g.K2 - D)):
+    eta1 = g.K1 - np.abs((true[0] - M[0]) * x[:, 0]).max()
+    eta2 = g.K2 - D - np.abs((true[2] - M[2]) * x[:, 2]).max()
+    assert eta1 > 0.5 and eta2 > 0.5
+    for s, Phi, eta in ((s1, g.Phi1, eta1), (s2, g.Phi2, eta2)):
         assert abs(s[0]) > 2 * Phi  # starts well outside
         inside = np.abs(s) <= Phi
         r = np.argmax(inside)
         assert inside[r] and ts[r] <= abs(s[0]) / eta
         assert np.all(np.abs(s[r:]) <= Phi * (1 + 1e-9))
         assert np.all(np.diff(np.abs(s[:r])) < 0)  # |s| falls all the way in
-    r1 = np.argmax(np.abs(s1) <= g.Phi1)
-    assert ts[r1] == pytest.approx((abs(s1[0]) - g.Phi1) / g.K1, abs=1.5e-3)
+    if c_scale == 1.0:  # the exact velocity model: s1' = -K1 outside the layer
+        r1 = np.argmax(np.abs(s1) <= g.Phi1)
+        assert ts[r1] == pytest.approx((abs(s1[0]) - g.Phi1) / g.K1, abs=1.5e-3)
 
 
 def test_smc_surfaces_decay_at_k_over_phi_inside_the_layer_on_the_exact_model():
