@@ -9,7 +9,7 @@ whose drive gain the paper's gains cannot invert (docs/robots.md), the same is r
 the project's design for it (the gains of configs/robot/turtlebot3-burger-nndsc-designed.yaml)
 at v_d = 0.15 m/s.  Prints one markdown table row per run.
 
-The outcome of a run is wmrctl's own (``wmrctl.outputs.outcomes``, docs/results.md):
+The outcome of a run is wmrctl's own (``wmrctl.outputs.analysis.outcomes``, docs/results.md):
 ``diverged``, ``adaptation_collapsed`` (k_hat <= 0.01 of the nominal k at some sample),
 ``lost_tracking`` (over t >= 5 s, |phi - phi_d| or |v - v_d| beyond its bound), ``ok``.
 The columns add the smallest k_hat and the largest heading error over t >= 5 s and over

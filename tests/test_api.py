@@ -99,7 +99,7 @@ def _figure_of_the_cli(monkeypatch, argv):
     from typer.testing import CliRunner
 
     from wmrctl.cli import app
-    from wmrctl.outputs.figures import pool
+    from wmrctl.outputs.report.figures import pool
 
     drawn, save = {}, pool.save
 
@@ -153,8 +153,8 @@ def test_result_plot_is_the_figure_wmrctl_plot_draws(tmp_path, monkeypatch, sign
 def test_results_plot_marks_a_run_that_is_not_ok_and_keeps_each_runs_colour():
     """A compare's runs in their controllers' colours, and a run that is not ok with its
     cross and its note, as in the folder's figures (the old plot drew neither)."""
-    from wmrctl.outputs.figures.style import CONTROLLER_COLOURS
-    from wmrctl.outputs.result import Result, Results
+    from wmrctl.outputs.report.figures.style import CONTROLLER_COLOURS
+    from wmrctl.outputs.storage.result import Result, Results
 
     t = np.arange(0.0, 4.0 + 1e-9, 0.01)
     ok = Result("dsc", t, {"v": 1 - np.exp(-4 * t), "v_ref": np.ones_like(t)}, scenario={"controller": {"type": "dsc"}})

@@ -9,9 +9,9 @@ import pytest
 from typer.testing import CliRunner
 
 from wmrctl.cli import app
-from wmrctl.outputs.catalog import run_name
-from wmrctl.outputs.diffing import config_changes, flatten
-from wmrctl.outputs.folders import fmt
+from wmrctl.outputs.storage.catalog import run_name
+from wmrctl.outputs.report.diffing import config_changes, flatten
+from wmrctl.outputs.storage.folders import fmt
 
 ROOT = Path(__file__).resolve().parent.parent
 EX = str(ROOT / "configs" / "example.yaml")
@@ -194,7 +194,7 @@ def test_compare_metrics_carry_the_varied_fields_as_columns(tmp_path):
 
 
 def test_folder_names_of_list_overrides_keep_the_values_readable():
-    from wmrctl.outputs.catalog import run_name
+    from wmrctl.outputs.storage.catalog import run_name
 
     assert run_name("gain-tuning", ["controller.k1=[5, 20]", "controller.k3=[5,20]"]) == "gain-tuning-k1=5,20-k3=5,20"
     assert run_name("x", ["a.b=q r"]) == "x-b=q_r"     # words stay apart

@@ -185,7 +185,7 @@ def test_light_commands_import_nothing_heavy(argv):
 def test_an_internal_error_is_exit_70_with_one_line_and_nothing_kept(runner, tmp_path, monkeypatch, debug):
     """A bug (here: a drawing function that raises) is not a run that is not ok (1): exit
     70, one line naming it, nothing half-written kept; the traceback only on request."""
-    import wmrctl.outputs.figures.extra as extra
+    import wmrctl.outputs.report.figures.extra as extra
 
     def boom(*a, **k):
         raise ValueError("boom from a figure")

@@ -64,7 +64,7 @@ def test_signal_leaves_no_folder(tmp_path, command, sig, code):
 
 
 def test_full_disk_while_writing_leaves_nothing(runner, tmp_path, monkeypatch):
-    import wmrctl.outputs.folders as R
+    import wmrctl.outputs.storage.folders as R
 
     def full(*a, **k):
         raise OSError(errno.ENOSPC, "No space left on device")
@@ -107,7 +107,7 @@ def test_dead_temporary_folders_are_removed_whatever_their_age(runner, tmp_path)
 def test_two_runs_in_the_same_second_get_distinct_folders(tmp_path):
     from datetime import datetime
 
-    from wmrctl.outputs import folders as results
+    from wmrctl.outputs.storage import folders as results
 
     stamp = datetime(2026, 1, 1, 12, 0, 0)
     paths = []

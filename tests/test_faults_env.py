@@ -204,7 +204,7 @@ STARVED = r"""
 import shutil, sys
 
 def install(mode):
-    import wmrctl.outputs.folders as F
+    import wmrctl.outputs.storage.folders as F
 
     def starved(*a, **k):
         raise MemoryError()

@@ -26,7 +26,7 @@ import pytest
 
 from wmrctl.cli import app
 from wmrctl import _fs
-from wmrctl.outputs import folders
+from wmrctl.outputs.storage import folders
 
 ROOT = Path(__file__).resolve().parent.parent
 FILES = ["config.yaml", "manifest.json", "metrics.csv", "timeseries.csv"]  # simulate --no-plots
@@ -150,7 +150,7 @@ def before(obj, name, sig, fired=[]):
 
 
 def install(phase, sig):
-    import wmrctl.outputs.folders as F
+    import wmrctl.outputs.storage.folders as F
     if phase == "compile":
         from numba.core.dispatcher import Dispatcher
         before(Dispatcher, "_compile_for_args", sig)
@@ -159,10 +159,10 @@ def install(phase, sig):
     elif phase == "summary":
         before(F, "write_csv", sig)
     elif phase == "plot":
-        import wmrctl.outputs.figures.pool as P
+        import wmrctl.outputs.report.figures.pool as P
         before(P.Drawer, "submit", sig)  # the figures of the run are being handed to the drawers
     elif phase == "print":
-        import wmrctl.outputs.tables as T
+        import wmrctl.outputs.report.tables as T
         before(T, "print_metrics", sig)
     elif phase == "wait":
         import concurrent.futures as C

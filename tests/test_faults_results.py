@@ -37,7 +37,7 @@ COMMANDS = {
 def work(monkeypatch):
     """What ran: each entry names a piece of work that started."""
     from wmrctl.engine import executor, pack
-    from wmrctl.outputs import figures
+    from wmrctl.outputs.report import figures
 
     started: list[str] = []
 
@@ -141,7 +141,7 @@ def test_a_start_in_utc_written_with_z_is_read_on_every_python(tmp_path, monkeyp
     behaviour is put in place here, so the case is tested on any Python."""
     from datetime import datetime
 
-    from wmrctl.outputs import catalog
+    from wmrctl.outputs.storage import catalog
 
     class Py310(datetime):
         @classmethod
@@ -248,7 +248,7 @@ def test_the_repeated_hour_at_the_end_of_summer_time_gets_both_offsets(zone):
     their offsets tell them apart and put them in order."""
     from datetime import datetime, timezone
 
-    from wmrctl.outputs.folders import manifest
+    from wmrctl.outputs.storage.folders import manifest
 
     zone("America/New_York")
     first, second = (datetime(2026, 11, 1, h, 30, tzinfo=timezone.utc).timestamp() for h in (5, 6))
@@ -326,7 +326,7 @@ def test_names_that_are_not_utf8_are_written_as_valid_utf8_and_recoverable(tmp_p
     import shutil
     from urllib.parse import unquote_to_bytes
 
-    from wmrctl.outputs.saved import read_manifest
+    from wmrctl.outputs.storage.saved import read_manifest
 
     d, cfg, out = _bytes_named(tmp_path)
     runs = [["simulate", cfg, "--no-plots", "-o", out],
@@ -385,7 +385,7 @@ def test_names_that_are_not_utf8_are_written_as_valid_utf8_and_recoverable(tmp_p
 
 
 def test_restore_is_the_inverse_of_json_ready():
-    from wmrctl.outputs.names import json_ready, restore
+    from wmrctl.outputs.storage.names import json_ready, restore
 
     data = {"command": ["wmrctl", os.fsdecode(b"/a\xff/b%c.yaml"), "plain"], "a/b~c": os.fsdecode(b"\x80"),
             "nested": [{"x": os.fsdecode(b"\xfe\xff")}]}

@@ -11,8 +11,8 @@ from wmrctl.engine.runner import run_scenarios
 from wmrctl.experiments.compare import load as load_compare
 from wmrctl.experiments.compare import scenarios as compare_scenarios
 from wmrctl.experiments.simulate import measure
-from wmrctl.outputs import figures as F
-from wmrctl.outputs.figures.sweep import log_spaced
+from wmrctl.outputs.report import figures as F
+from wmrctl.outputs.report.figures.sweep import log_spaced
 from wmrctl.scenario.loader import load
 from wmrctl.scenario.schema import Scenario
 
@@ -186,7 +186,7 @@ def test_healthy_run_has_no_outcome_marker(tracking, tmp_path):
 
 def test_paper_values_are_drawn_in_reproduce_figures(tracking, friction, tmp_path):
     from wmrctl.experiments.reproduce import CLAIMS
-    from wmrctl.outputs.figures.reproduce_set import jobs
+    from wmrctl.outputs.report.figures.reproduce_set import jobs
 
     done = {"5.1-tracking": (None, None, None, tracking[1]), "5.3-friction": (None, None, None, friction[1])}
     js = {j.stem.name: j for j in jobs(done, tmp_path, CLAIMS)}
@@ -248,7 +248,7 @@ def test_log_spacing_detection():
 
 
 def test_heatmap_log_axes_grid_ticks_shared_scale_and_hatched_nan():
-    from wmrctl.outputs.figures.sweep import heatmap
+    from wmrctl.outputs.report.figures.sweep import heatmap
 
     xs, ys = list(np.geomspace(0.25, 4, 5)), [0.5, 1.0, 1.5, 2.0]
     fig = heatmap(_table(xs, ys), "plant.k_scale", "plant.c_scale", "settling_time_v")
@@ -268,9 +268,9 @@ def test_heatmap_log_axes_grid_ticks_shared_scale_and_hatched_nan():
 
 
 def test_metric_vs_axis_one_colour_per_controller_and_counts():
-    from wmrctl.outputs.figures.style import CONTROLLER_COLOURS
-    from wmrctl.outputs.figures.ecdf import distribution
-    from wmrctl.outputs.figures.sweep import metric_vs_axis
+    from wmrctl.outputs.report.figures.style import CONTROLLER_COLOURS
+    from wmrctl.outputs.report.figures.ecdf import distribution
+    from wmrctl.outputs.report.figures.sweep import metric_vs_axis
 
     fig = metric_vs_axis(_table([1.0, 2.0, 3.0, 4.0, 5.0], [1.0]), "plant.k_scale", "settling_time_v")
     lines = {ln.get_gid(): ln for ln in fig.axes[0].get_lines()}
@@ -287,7 +287,7 @@ def test_metric_vs_axis_one_colour_per_controller_and_counts():
 def test_distribution_counts_only_ok_jobs_and_marks_the_others():
     """A job that lost tracking still has a value; it must not count toward the ECDF of
     jobs that did their job, but be shown (and counted) apart."""
-    from wmrctl.outputs.figures.ecdf import distribution
+    from wmrctl.outputs.report.figures.ecdf import distribution
 
     table = _table([1.0, 2.0, 3.0, 4.0], [1.0, 2.0])
     lost = next(r for r in table if r["controller"] == "dsc" and r["values"]["plant.k_scale"] == 3.0)
@@ -347,7 +347,7 @@ def test_k_hat_figure_shows_each_runs_k_hat_and_weight_norms(friction, tmp_path)
 
 
 def test_random_axis_is_a_scatter_with_not_ok_jobs_on_the_edge():
-    from wmrctl.outputs.figures.sweep import metric_vs_axis
+    from wmrctl.outputs.report.figures.sweep import metric_vs_axis
 
     table = _table([0.3, 0.7, 1.9, 2.2], [1.0])   # four random draws: still one point per job
     fig = metric_vs_axis(table, "plant.k_scale", "settling_time_v", random=True)
@@ -387,8 +387,8 @@ def test_a_sweep_with_a_zip_axis_gets_one_heatmap_per_zipped_value(tmp_path):
 def test_a_legend_moved_beside_the_panels_keeps_the_gaps_between_them():
     """The gap between panels holds the next panel's y tick and axis labels: when a long
     legend narrows the panels, the gap keeps its width in inches."""
-    from wmrctl.outputs.figures.layout import legend_above
-    from wmrctl.outputs.figures.layout import new_figure
+    from wmrctl.outputs.report.figures.layout import legend_above
+    from wmrctl.outputs.report.figures.layout import new_figure
 
     fig, axes = new_figure(12, 4.0, 1, 3, width_ratios=[1.6, 1, 1], wspace=0.32, left=0.07)
 
@@ -414,7 +414,7 @@ def test_no_two_roles_share_a_colour():
 
     from matplotlib.colors import to_rgb
 
-    from wmrctl.outputs.figures.style import CONTROLLER_COLOURS, EXTRA_COLOURS, OUTCOME_COLOUR, REF_COLOUR
+    from wmrctl.outputs.report.figures.style import CONTROLLER_COLOURS, EXTRA_COLOURS, OUTCOME_COLOUR, REF_COLOUR
 
     roles = {**CONTROLLER_COLOURS, **{f"run {i + 1}": c for i, c in enumerate(EXTRA_COLOURS)},
              "reference": REF_COLOUR, "not ok": OUTCOME_COLOUR}

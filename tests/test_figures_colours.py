@@ -1,5 +1,5 @@
 """A run keeps its colour and line style in every figure of its folder
-(wmrctl.outputs.figures.sets): plant variants share a controller, so their colours come
+(wmrctl.outputs.report.figures.sets): plant variants share a controller, so their colours come
 from one slot per run for the whole folder, not from their place in each figure (Fig. 8
 sorts them by scale and adds the x1 baseline; k_hat, inputs and path did not)."""
 from pathlib import Path
@@ -10,8 +10,8 @@ from wmrctl.engine.runner import run_scenarios
 from wmrctl.experiments.compare import load as load_compare
 from wmrctl.experiments.compare import scenarios as compare_scenarios
 from wmrctl.experiments.simulate import measure
-from wmrctl.outputs import figures as F
-from wmrctl.outputs.figures import reproduce_set
+from wmrctl.outputs.report import figures as F
+from wmrctl.outputs.report.figures import reproduce_set
 
 PAPER = Path(__file__).resolve().parent.parent / "configs" / "paper"
 
@@ -132,7 +132,7 @@ def test_compare_of_variants_draws_each_variant_alike_in_every_figure(robustness
 
 
 def test_controllers_keep_their_own_colours(tracking, tmp_path):
-    from wmrctl.outputs.figures.style import CONTROLLER_COLOURS
+    from wmrctl.outputs.report.figures.style import CONTROLLER_COLOURS
 
     seen, _ = _styles(F.compare(tracking, tmp_path, "t"))
     for r in tracking:
@@ -145,7 +145,7 @@ def test_the_overlay_of_plot_draws_each_run_as_the_other_figures_do(which, reque
     """``wmrctl plot --signals`` drew its overlay in matplotlib's default cycle (blue,
     orange, green, red: the controllers' and the outcome's colours) while the figures
     beside it used the project's: now one slot per run for both."""
-    from wmrctl.outputs.figures.sets import overlay
+    from wmrctl.outputs.report.figures.sets import overlay
 
     runs = request.getfixturevalue(which)
     jobs = F.compare(runs, tmp_path, "x")
@@ -156,7 +156,7 @@ def test_the_overlay_of_plot_draws_each_run_as_the_other_figures_do(which, reque
 
 
 def test_an_overlay_marks_a_run_that_is_not_ok(tmp_path):
-    from wmrctl.outputs.figures.sets import overlay
+    from wmrctl.outputs.report.figures.sets import overlay
 
     runs = _runs("5.1-tracking")
     runs[1].outcome = "lost_tracking"

@@ -1,4 +1,4 @@
-"""k_hat and wheel-input figures (wmrctl.outputs.figures.extra): the safeguard's bounds
+"""k_hat and wheel-input figures (wmrctl.outputs.report.figures.extra): the safeguard's bounds
 drawn where they are (k_max named when off scale), a note that says which law ran and
 never a collapse where the safeguard holds k_hat at k_min; commanded voltages beside the
 applied ones where they differ (saturation), with the limits, and nothing new without."""
@@ -9,9 +9,9 @@ import pytest
 
 from wmrctl.engine.runner import run_scenarios
 from wmrctl.experiments.simulate import measure
-from wmrctl.outputs import figures as F
-from wmrctl.outputs.figures.sets import Series
-from wmrctl.outputs.figures.extra import inputs, k_hat
+from wmrctl.outputs.report import figures as F
+from wmrctl.outputs.report.figures.sets import Series
+from wmrctl.outputs.report.figures.extra import inputs, k_hat
 from wmrctl.scenario.loader import load
 from wmrctl.scenario.schema import Scenario
 

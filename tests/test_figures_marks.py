@@ -1,12 +1,12 @@
-"""Outcome notes (wmrctl.outputs.figures.marks): with many runs not ok at nearly the same
+"""Outcome notes (wmrctl.outputs.report.figures.marks): with many runs not ok at nearly the same
 time, each run keeps its own readable line inside its panel; no note hides another,
 none runs past the axes, and none hides an outcome cross when a corner is free."""
 import numpy as np
 import pytest
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 
-from wmrctl.outputs.figures import paper
-from wmrctl.outputs.figures.sets import Series
+from wmrctl.outputs.report.figures import paper
+from wmrctl.outputs.report.figures.sets import Series
 
 
 def _runs(n, t_lost, noisy=False):
@@ -50,8 +50,8 @@ def test_notes_keep_clear_of_the_outcome_crosses():
     """The corner with the fewest points wins, but an outcome cross outweighs any number
     of line points: here the emptiest corner (upper right) holds the cross, so the
     notes go to the next emptiest (upper left, 10 points) instead."""
-    from wmrctl.outputs.figures.layout import new_figure
-    from wmrctl.outputs.figures.marks import mark_outcome, stack_notes
+    from wmrctl.outputs.report.figures.layout import new_figure
+    from wmrctl.outputs.report.figures.marks import mark_outcome, stack_notes
 
     fig, axes = new_figure(6, 4, 1, 1)
     ax = axes[0, 0]
@@ -71,7 +71,7 @@ def test_notes_keep_clear_of_the_outcome_crosses():
 
 
 def test_path_notes_of_runs_ending_at_one_place_are_stacked_too():
-    from wmrctl.outputs.figures.extra import path
+    from wmrctl.outputs.report.figures.extra import path
 
     t = np.linspace(0.0, 6.0, 601)
     runs = [Series(f"run {i}", "variant", {"t": t, "x": 0.5 * t, "y": 0.2 * np.sin(t) + 1e-3 * i},

@@ -8,9 +8,9 @@ pytest.importorskip("matplotlib")
 from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: E402
 from PIL import Image  # noqa: E402
 
-from wmrctl.outputs.figures.pool import save  # noqa: E402
-from wmrctl.outputs.figures.style import DPI  # noqa: E402
-from wmrctl.outputs.figures.layout import new_figure  # noqa: E402
+from wmrctl.outputs.report.figures.pool import save  # noqa: E402
+from wmrctl.outputs.report.figures.style import DPI  # noqa: E402
+from wmrctl.outputs.report.figures.layout import new_figure  # noqa: E402
 
 
 def _figure(facecolor=None):
@@ -97,7 +97,7 @@ def test_png_encoder_round_trips_random_pixels(shape, alpha):
     exactly the image given, alpha channel and all."""
     import io
 
-    from wmrctl.outputs.figures import png
+    from wmrctl.outputs.report.figures import png
 
     rng = np.random.default_rng(len(shape) + shape[0] * 31 + shape[1])
     a = rng.integers(0, 256, size=(*shape, 4), dtype=np.uint8)
@@ -118,7 +118,7 @@ def test_png_encoder_gives_a_drawn_figures_pixels():
 
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
-    from wmrctl.outputs.figures import png
+    from wmrctl.outputs.report.figures import png
 
     canvas = FigureCanvasAgg(_figure())
     canvas.draw()
@@ -128,7 +128,7 @@ def test_png_encoder_gives_a_drawn_figures_pixels():
 
 
 def test_png_encoder_refuses_what_is_not_rgba8():
-    from wmrctl.outputs.figures import png
+    from wmrctl.outputs.report.figures import png
 
     with pytest.raises(ValueError, match="uint8"):
         png.encode(np.zeros((4, 4, 3), np.uint8), DPI)

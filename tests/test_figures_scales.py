@@ -1,11 +1,11 @@
-"""Scales and notes of figures with a run that is not ok (wmrctl.outputs.figures): the
+"""Scales and notes of figures with a run that is not ok (wmrctl.outputs.report.figures): the
 part of a run before it blew up stays readable, a window the run never reached says so,
 and a panel carries each run's note once."""
 import numpy as np
 import pytest
 
-from wmrctl.outputs.figures import extra, paper
-from wmrctl.outputs.figures.sets import Series
+from wmrctl.outputs.report.figures import extra, paper
+from wmrctl.outputs.report.figures.sets import Series
 
 T_OUT = 3.3
 
@@ -93,8 +93,8 @@ def test_a_legend_too_long_for_one_row_takes_rows_above_the_panels_when_they_fit
     legend overlaps neither the titles nor the panels (drawn extents)."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
-    from wmrctl.outputs.figures.layout import legend_above, titles
-    from wmrctl.outputs.figures.layout import new_figure
+    from wmrctl.outputs.report.figures.layout import legend_above, titles
+    from wmrctl.outputs.report.figures.layout import new_figure
 
     fig, axes = new_figure(width, 4.6, 1, 1, top=0.76, left=0.10, right=0.97)
     right = axes[0, 0].get_position().x1
@@ -238,7 +238,7 @@ def test_what_is_not_an_oscillating_blow_up_keeps_its_scale(case):
     the run came back from (a swinging one), and a ringing that dies down but is still
     outside the fences at the end, keep their whole range; a monotone blow-up is cut
     where it leaves the upper fence, as it was."""
-    from wmrctl.outputs.figures.scales import before_blow_up, blow_up_start
+    from wmrctl.outputs.report.figures.scales import before_blow_up, blow_up_start
 
     t = np.arange(0.0, 10.0, 1e-3)
     if case == "transient":       # e^{-2t} sin(20t) x 30 around a bounded sin(t)
@@ -288,7 +288,7 @@ def test_a_blow_up_longer_than_a_quarter_of_the_run_is_cut_too():
 def test_a_symmetric_log_scale_only_where_a_run_would_be_squeezed_flat(amps, oks, expect):
     """Amplitudes between 0.1 % and 10 % of the largest ok one are unreadable on a linear
     scale; the threshold is the power of ten at or below the smallest of them."""
-    from wmrctl.outputs.figures.scales import symlog_threshold
+    from wmrctl.outputs.report.figures.scales import symlog_threshold
 
     t = np.linspace(0.0, 20.0, 401)
     arrays = [a * np.sin(t) / np.abs(np.sin(t)).max() for a in amps]

@@ -1,4 +1,4 @@
-"""Sweep heatmaps (wmrctl.outputs.figures.sweep.heatmap) never show a run that is not ok
+"""Sweep heatmaps (wmrctl.outputs.report.figures.sweep.heatmap) never show a run that is not ok
 as an ordinary cell: every such cell, with a value or without, carries the not-ok hatch
 over exactly its own rectangle, no ok cell does, and the legend says what it means; a
 cell shared by several jobs (seeds) is marked when any of them is not ok, and says how
@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 from matplotlib.colors import to_rgba
 
-from wmrctl.outputs.figures.style import CONTROLLER_COLOURS, OUTCOME_COLOUR
-from wmrctl.outputs.figures.sweep import heatmap
+from wmrctl.outputs.report.figures.style import CONTROLLER_COLOURS, OUTCOME_COLOUR
+from wmrctl.outputs.report.figures.sweep import heatmap
 
 X, Y = "controller.rate_hz", "sensors.noise.seed"
 RATES, SEEDS = [50, 100, 200, 500, 1000], [1, 2, 3]
@@ -110,7 +110,7 @@ def test_cells_without_a_value_say_why():
 
 
 def test_a_median_line_marks_the_levels_whose_jobs_are_not_all_ok():
-    from wmrctl.outputs.figures.sweep import metric_vs_axis
+    from wmrctl.outputs.report.figures.sweep import metric_vs_axis
 
     fig = metric_vs_axis(_table(), X, "ss_max_abs_error_v")
     lines = {ln.get_gid(): ln for ln in fig.axes[0].get_lines()}
@@ -142,7 +142,7 @@ def test_a_text_axis_gets_one_cell_per_name_in_grid_order():
 def test_list_valued_axes_are_one_level_each_not_a_crash():
     """A grid over `disturbances` (lists: unhashable) draws: one level or cell per
     distinct list, named by its JSON text."""
-    from wmrctl.outputs.figures.sweep import metric_vs_axis
+    from wmrctl.outputs.report.figures.sweep import metric_vs_axis
 
     lists = [[], [{"type": "friction"}]]
     rows = [dict(values={"disturbances": d, "controller.k1": k}, controller="dsc",
@@ -159,7 +159,7 @@ def test_list_valued_axes_are_one_level_each_not_a_crash():
 def test_a_text_axis_has_no_line_or_band_between_its_names():
     """Presets have no order and nothing lies between two of them: each controller gets
     a marker and a min-max bar per name, offset side by side, and no connecting line."""
-    from wmrctl.outputs.figures.sweep import metric_vs_axis
+    from wmrctl.outputs.report.figures.sweep import metric_vs_axis
 
     presets = ["pioneer-3dx", "turtlebot3-burger", "lab-10kg"]
     rows = [dict(values={"plant.preset": p, "controller.k1": k}, controller=c,
@@ -199,7 +199,7 @@ def test_every_sweep_figure_names_the_overrides_it_ran_with(sweep, overrides, tm
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
     from wmrctl.experiments.sweep import plot_jobs
-    from wmrctl.outputs.figures import figure_of
+    from wmrctl.outputs.report.figures import figure_of
     from wmrctl.scenario.sweep import expand
     from wmrctl.scenario.sweep import load as load_sweep
 
@@ -230,7 +230,7 @@ def test_a_monte_carlo_distribution_keeps_its_legend_above_with_overrides(n_ctrl
     """The ECDF's legend (one long line per controller, every outcome counted) went to
     the side once an overrides line made the second title two lines, leaving the curves
     a third of the figure's width."""
-    from wmrctl.outputs.figures.ecdf import distribution
+    from wmrctl.outputs.report.figures.ecdf import distribution
 
     rng = np.random.default_rng(1)
     names = ["dsc", "nndsc", "nndsc-obs", "dsc-obs"][:n_ctrl]

@@ -7,7 +7,7 @@ pytest.importorskip("matplotlib")
 from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
-from wmrctl.outputs.figures.layout import InViewLocator  # noqa: E402
+from wmrctl.outputs.report.figures.layout import InViewLocator  # noqa: E402
 
 LIMITS = [(-1.0, 21.0), (0.0, 2.0), (5.0, 20.0), (-1.15, 1.15), (-0.0013, 0.00111), (-0.85, 0.06),
           (1e5, 1e5 + 3), (0.0, 1e-12), (2.0, -3.0), (-2.5, 2.5), (0.999999, 1.000001)]

@@ -1,4 +1,4 @@
-"""The git state a manifest records (outputs/folders.py ``git_state``).
+"""The git state a manifest records (outputs/storage/folders.py ``git_state``).
 
 A rerun folder made while the package's source was modified recorded only the commit,
 whose code may refuse the very config the folder holds; and a wheel installed in a
@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from wmrctl.outputs.folders import git_state, manifest
+from wmrctl.outputs.storage.folders import git_state, manifest
 
 pytestmark = pytest.mark.skipif(shutil.which("git") is None, reason="needs git")
 

@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from wmrctl.outputs import metrics
+from wmrctl.outputs.analysis import metrics
 
 DT = 0.01  # sample interval of the outputs
 

@@ -13,7 +13,7 @@ import pytest
 import yaml
 
 from wmrctl.cli import app
-from wmrctl.outputs import outcomes as oc
+from wmrctl.outputs.analysis import outcomes as oc
 
 DT = 0.01
 LIMITS = dict(steady_state_start=5.0, tracking_bound_v=0.5, tracking_bound_phi=0.5, k_hat_collapse_fraction=0.01,

@@ -1,4 +1,4 @@
-"""The figure-drawing workers (wmrctl.outputs.figures.pool): the same files as drawing in
+"""The figure-drawing workers (wmrctl.outputs.report.figures.pool): the same files as drawing in
 this process, in the jobs' order; a drawing's error reaches the caller naming the figure;
 a dead worker is an error naming it, not a hang; no worker outlives the drawer; the
 prestarted drawer is started only for commands that draw and is claimed by them."""
@@ -14,8 +14,8 @@ import pytest
 
 from wmrctl.engine.runner import run_scenarios
 from wmrctl.experiments.simulate import measure
-from wmrctl.outputs import figures as F
-from wmrctl.outputs.figures import pool
+from wmrctl.outputs.report import figures as F
+from wmrctl.outputs.report.figures import pool
 from wmrctl.scenario.loader import load
 from wmrctl.scenario.schema import Scenario
 
@@ -100,7 +100,7 @@ def test_a_drawings_error_names_the_figure_and_the_workers_go_on(run, tmp_path):
         pool.Drawer(0).draw([jobs[0], broken])
     for exc in (got.value, here.value):       # which figure, where, and the drawing's traceback (it was pickled)
         info = exc.wmrctl_drawing
-        assert info["figure"] == "broken" and info["where"].startswith("outputs/figures/pool.py:")
+        assert info["figure"] == "broken" and info["where"].startswith("outputs/report/figures/pool.py:")
         assert "no_such_argument" in info["traceback"] and "in figure_of" in info["traceback"]
 
 

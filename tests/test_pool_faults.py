@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from wmrctl.outputs import figures as F
+from wmrctl.outputs.report import figures as F
 
 from helpers import short_example
 
@@ -47,7 +47,7 @@ def workers():
 
 
 def install(fault):
-    import wmrctl.outputs.figures.pool as P
+    import wmrctl.outputs.report.figures.pool as P
     if fault in ("worker-killed-drawing", "worker-killed-before-submit"):
         orig = P.Drawer.submit
         def submit(self, jobs, formats=None):

@@ -14,7 +14,7 @@ from wmrctl.experiments.compare import run_compare
 from wmrctl.experiments.reproduce import (
     CLAIMS, claims_table, k_hat_drift, orderings, reproduce_to_folder, run_all, window_table,
 )
-from wmrctl.outputs import metrics
+from wmrctl.outputs.analysis import metrics
 
 ROOT = Path(__file__).resolve().parent.parent
 SHORT = ["simulation.duration=10"]

@@ -1,6 +1,6 @@
 """Results folders edited or damaged by hand, read back by ``wmrctl runs``, ``show``,
 ``diff``, ``plot``, :func:`wmrctl.open_run` and :func:`wmrctl.find_runs`
-(``wmrctl/outputs/saved.py``): a clear error naming the file, the line and the field or
+(``wmrctl/outputs/storage/saved.py``): a clear error naming the file, the line and the field or
 column, exit 2, no traceback and no folder made; never a NaN, a made-up label or an
 outcome ``'?'`` where the file was damaged.  Reliability rows 185-192 and 201."""
 import json
@@ -15,8 +15,8 @@ from typer.testing import CliRunner
 
 import wmrctl
 from wmrctl.cli import app
-from wmrctl.outputs.readers import MAX_JSON_BYTES, MAX_JSON_DEPTH, BadFile, NotARun
-from wmrctl.outputs.saved import RESULTS_FORMAT
+from wmrctl.outputs.storage.readers import MAX_JSON_BYTES, MAX_JSON_DEPTH, BadFile, NotARun
+from wmrctl.outputs.storage.saved import RESULTS_FORMAT
 
 ROOT = Path(__file__).resolve().parent.parent
 DSC = str(ROOT / "configs" / "paper" / "nominal-dsc.yaml")

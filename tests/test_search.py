@@ -10,7 +10,7 @@ import yaml
 from typer.testing import CliRunner
 
 from wmrctl.cli import app
-from wmrctl.outputs.objectives import PENALTY, robustness, tune_objective, violation, weighted
+from wmrctl.outputs.analysis.objectives import PENALTY, robustness, tune_objective, violation, weighted
 from wmrctl.scenario.search import FalsifyConfig, MetricBound, Objective, Requirement
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -199,7 +199,7 @@ def test_shipped_search_files_validate():
 def test_convergence_draws_a_base_score_but_never_a_penalty(reference, drawn):
     """Base gains that miss the constraints score PENALTY * (1 + violation) = 4e9: drawn on
     a log axis they squashed the real convergence (0.29 to 0.5) into a flat line."""
-    from wmrctl.outputs.search_figures import convergence_figure
+    from wmrctl.outputs.report.search_figures import convergence_figure
 
     gens = [dict(generation=i + 1, best=0.5 / (i + 1), best_so_far=0.5 / (i + 1), median=0.6 / (i + 1)) for i in range(5)]
     fig = convergence_figure(gens, "objective", "t", reference=reference, log=True)
@@ -239,7 +239,7 @@ def test_a_search_figure_without_a_feasible_score_says_so_on_a_fixed_layout(gens
     figures' fixed one (no layout engine) with the overrides on the second title line."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
-    from wmrctl.outputs.search_figures import convergence_figure
+    from wmrctl.outputs.report.search_figures import convergence_figure
 
     fig = convergence_figure(gens, "objective", "tune t: convergence", reference=4e9, log=True,
                              subtitle="overrides: search.generations=3")

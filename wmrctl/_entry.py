@@ -72,7 +72,7 @@ def main() -> None:
         from ._process import draws
 
         if draws(sys.argv[1:]):          # other commands do not import the drawing code (numpy)
-            from .outputs.figures.pool import prestart
+            from .outputs.report.figures.pool import prestart
 
             prestart(sys.argv[1:])
         from .cli import main as cli_main

@@ -118,7 +118,7 @@ def draws(argv: list[str]) -> bool:
 
 def raised_at(tb) -> str:
     """``path:line`` of the innermost frame of traceback ``tb`` in wmrctl's own files (the
-    path from the package, ``outputs/figures/paper.py:88``), else of the innermost frame;
+    path from the package, ``outputs/report/figures/paper.py:88``), else of the innermost frame;
     "" for no traceback."""
     import traceback
 

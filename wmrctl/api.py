@@ -16,9 +16,9 @@ from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Union
 
-from .outputs.catalog import RunRecord, find, record, select
-from .outputs.reopen import open_folder
-from .outputs.result import Result, Results
+from .outputs.storage.catalog import RunRecord, find, record, select
+from .outputs.storage.reopen import open_folder
+from .outputs.storage.result import Result, Results
 from .scenario.schema import Scenario
 
 ScenarioLike = Union[Scenario, str, Path, dict]
@@ -212,7 +212,7 @@ def find_runs(results_dir: str | Path = "results", name: str | None = None, sinc
             raise TypeError(f"{arg}: expected a string or None, got {_got(v)}")
     import warnings
 
-    from .outputs.catalog import NotARun, check_filters
+    from .outputs.storage.catalog import NotARun, check_filters
 
     check_filters(outcome, command, prefix="")
     records = []

@@ -233,7 +233,7 @@ def print_json(data) -> None:
             return [clean(v) for v in o]
         return o
 
-    from ..outputs.names import json_ready   # a file name that is not UTF-8: readable, and exact under "undecodable"
+    from ..outputs.storage.names import json_ready   # a file name that is not UTF-8: readable, and exact under "undecodable"
 
     typer.echo(json.dumps(json_ready(clean(data)), indent=2, default=str))
 

@@ -45,7 +45,7 @@ def check(
                 reports.append(check_one(f))
                 seconds[str(f)] = time.perf_counter() - t0
         if junit is not None:
-            from ..outputs.junit import junit_xml
+            from ..outputs.report.junit import junit_xml
 
             from .._fs import write_text
 
@@ -67,11 +67,11 @@ def check(
                 console.print(f"  {ch}", markup=False)
         raise typer.Exit(EXIT_WRITE if unwritten else EXIT_CONFIG if any(r.error for r in reports) else EXIT_OK)
     if as_json:
-        from ..outputs.junit import report_json
+        from ..outputs.report.junit import report_json
 
         print_json(report_json(reports))
         raise typer.Exit(EXIT_FAILED if any(not r.ok for r in reports) else EXIT_OK)
-    from ..outputs.tables import print_check
+    from ..outputs.report.tables import print_check
 
     bad_cfg = print_check(console, err, reports, verbose)
     raise typer.Exit(EXIT_FAILED if bad_cfg else EXIT_OK)

@@ -11,7 +11,7 @@ from .app import EXIT_FAILED, JsonOpt, ResultsDir, SetOpt, _advise, app, console
 
 
 def _formats(value: Optional[str]):
-    from ..outputs.figures import parse_formats
+    from ..outputs.report.figures import parse_formats
 
     try:
         return parse_formats(value)
@@ -35,13 +35,13 @@ def simulate(
     format_: FormatOpt = None,
 ):
     """Run one scenario and write a timestamped results folder."""
-    from ..outputs.figures.pool import drawer as new_drawer
+    from ..outputs.report.figures.pool import drawer as new_drawer
 
     # the drawing workers start now and import matplotlib while the engine loads
     with guarded(), new_drawer(0 if no_plots else 2, format_) as drawer:
         set_ = positional_overrides(overrides) + list(set_ or [])
         from ..experiments.simulate import simulate_to_folder
-        from ..outputs.tables import print_metrics
+        from ..outputs.report.tables import print_metrics
         from ..scenario.loader import load
         from ..scenario.schema import Scenario
 
@@ -110,14 +110,14 @@ def compare(
     format_: FormatOpt = None,
 ):
     """Run one scenario under several controllers (and plant variants), side by side."""
-    from ..outputs.figures.pool import drawer as new_drawer
+    from ..outputs.report.figures.pool import drawer as new_drawer
 
     words = list(controllers or [])
     controllers = [w for w in words if "=" not in w] or None
     with guarded(), new_drawer(0 if no_plots else 2, format_) as drawer:
         set_ = positional_overrides([w for w in words if "=" in w]) + list(set_ or [])
         from ..experiments.compare import compare_to_folder, load, scenarios
-        from ..outputs.tables import print_metrics
+        from ..outputs.report.tables import print_metrics
 
         cfg = load(config, set_, controllers)
         _advise(scenarios(cfg, config)[0], config or Path("(paper nominal case)"))
@@ -148,7 +148,7 @@ def reproduce(
 
     Exits 1 (the folder and report still written) when any run is not ok: a number
     measured on a run that diverged, collapsed or lost tracking reproduces nothing."""
-    from ..outputs.figures.pool import drawer as new_drawer
+    from ..outputs.report.figures.pool import drawer as new_drawer
 
     with guarded(), new_drawer(0 if no_plots else 2, format_) as drawer:
         from rich.table import Table

@@ -8,8 +8,8 @@ from typing import Annotated, Optional
 
 import typer
 
-from ..outputs.catalog import resolve
-from ..outputs.saved import KINDS, NotARun, comparable, read_folder
+from ..outputs.storage.catalog import resolve
+from ..outputs.storage.saved import KINDS, NotARun, comparable, read_folder
 from .app import EXIT_CONFIG, ResultsDir, app, console, err, guarded, out_path, print_json
 
 RunArg = Annotated[str, typer.Argument(help="A results folder: its path, or its name (or a unique prefix/suffix) under --results-dir.")]
@@ -45,7 +45,7 @@ def runs(
     that cannot be read is named as skipped, with its file and line."""
     from rich.table import Table
 
-    from ..outputs.catalog import check_filters, find, record, select
+    from ..outputs.storage.catalog import check_filters, find, record, select
 
     with guarded(), _refused():
         check_filters(outcome, command)
@@ -91,7 +91,7 @@ def show(
     the shipped defaults are highlighted)."""
     from rich.table import Table
 
-    from ..outputs.diffing import MISSING, flatten
+    from ..outputs.report.diffing import MISSING, flatten
     from ..scenario.metric_names import METRIC_COLUMNS
 
     with guarded():
@@ -145,8 +145,8 @@ def diff(
     then every metric's change per run, absolute and relative."""
     from rich.table import Table
 
-    from ..outputs.catalog import number
-    from ..outputs.diffing import MISSING, config_changes, metric_deltas
+    from ..outputs.storage.catalog import number
+    from ..outputs.report.diffing import MISSING, config_changes, metric_deltas
     from ..scenario.metric_names import METRIC_COLUMNS
 
     with guarded():
@@ -203,7 +203,7 @@ def plot(
 ):
     """Re-draw saved runs from their CSV files, overlaid, without running the engine."""
     from ..experiments.replot import plot_folders
-    from ..outputs.figures import parse_formats
+    from ..outputs.report.figures import parse_formats
 
     with guarded():
         with _refused():   # a folder that cannot be read or drawn, an unknown signal

@@ -78,7 +78,7 @@ def tune(
         head = "best: " if res.feasible else "no feasible candidate; the least infeasible: "
         console.print(head + ", ".join(f"{k} = {v:.6g}" if isinstance(v, float) else f"{k} = {v}" for k, v in res.best.items()),
                       markup=False)
-        from ..outputs.objectives import PENALTY
+        from ..outputs.analysis.objectives import PENALTY
 
         base = (f"base values {res.reference_score:.5g}" if res.reference_score < PENALTY
                 else "the base values miss the constraints: infeasible")

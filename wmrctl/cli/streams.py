@@ -53,7 +53,7 @@ class SafeStream:
     def write(self, text: str) -> int:
         if not self.dead and self._s is not None:
             if LONE_SURROGATE.search(text) and getattr(self._s, "errors", None) != "surrogateescape":
-                from ..outputs.names import shown   # a file name that is not UTF-8: its bytes as \xNN
+                from ..outputs.storage.names import shown   # a file name that is not UTF-8: its bytes as \xNN
 
                 n, text = len(text), shown(text)
             else:

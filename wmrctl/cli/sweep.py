@@ -70,7 +70,7 @@ def sweep(
         from ..engine.executor import capped_workers
 
         if dry_run:
-            from ..outputs.tables import print_dry_run
+            from ..outputs.report.tables import print_dry_run
 
             from ..experiments.sweep import estimate_wall
 
@@ -92,7 +92,7 @@ def sweep(
 
 def parse_fail_on(text: Optional[str]) -> Optional[frozenset[str]]:
     """``--fail-on a,b``: the set of outcomes; an unknown name is a usage error (exit 2)."""
-    from ..outputs.outcomes import JOB_OUTCOMES, OK
+    from ..outputs.analysis.outcomes import JOB_OUTCOMES, OK
 
     if text is None:
         return None
@@ -135,7 +135,7 @@ def _run_sweep(cfg, config, n, workers, executor, scheduler, fail_fast, save_ts,
 
     from ..engine import executor as ex
     from ..experiments.sweep import outcome_counts, sweep_to_folder
-    from ..outputs.tables import print_sweep
+    from ..outputs.report.tables import print_sweep
     from .._fs import verify_destination
     from ..scenario.sweep import expand
 

@@ -15,8 +15,8 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..outputs import metrics
-from ..outputs import outcomes as oc
+from ..outputs.analysis import metrics
+from ..outputs.analysis import outcomes as oc
 from ..physics.slots import P_PATH
 from . import pack as assemble
 
@@ -27,7 +27,7 @@ MAX_CHUNK = 64
 
 @dataclass
 class Outcome:
-    """What a sweep keeps of one job: its outcome (:mod:`wmrctl.outputs.outcomes`, or
+    """What a sweep keeps of one job: its outcome (:mod:`wmrctl.outputs.analysis.outcomes`, or
     ``failed`` when the worker raised), the time of the outcome's event, why, the time
     the run reached and its metrics."""
 
@@ -89,7 +89,7 @@ def run_chunk(task: dict) -> dict:
                          t_end=fault[1] if fault else float(res.t_end[j]), metrics=m))
     t2 = time.perf_counter()
     if task["save_dir"] is not None:
-        from ..outputs.folders import write_columns
+        from ..outputs.storage.folders import write_columns
 
         d = Path(task["save_dir"])
         for j, jid in enumerate(task["job_ids"]):

@@ -75,7 +75,7 @@ class Run:
     """One finished run.  ``stopped``: the engine stopped it early (state non-finite or
     beyond the divergence limit), or its outputs left the representable range (``fault``),
     at ``t_end``.  ``outcome``, ``outcome_t`` and ``reason``
-    are filled with the metrics (:func:`wmrctl.outputs.outcomes.classify`)."""
+    are filled with the metrics (:func:`wmrctl.outputs.analysis.outcomes.classify`)."""
 
     scenario: Scenario
     label: str

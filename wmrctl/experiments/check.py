@@ -23,8 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..outputs import folders as results
-from ..outputs import metrics
+from ..outputs.storage import folders as results
+from ..outputs.analysis import metrics
 from .._fs import TMP_PREFIX, write_text
 from ..scenario import loader
 from ..scenario.formats import MODELS, detect

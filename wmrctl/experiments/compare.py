@@ -8,8 +8,8 @@ import time
 from pathlib import Path
 from typing import Optional
 
-from ..outputs import folders as results
-from ..outputs.saved import slug
+from ..outputs.storage import folders as results
+from ..outputs.storage.saved import slug
 from ..scenario import loader
 from ..scenario.compare import CompareConfig, scenarios
 from ..scenario.compare import resolved as resolved_compare
@@ -73,7 +73,7 @@ def write_compare(folder: Path, cfg: CompareConfig, controllers, scs, labels, ru
     jobs = []
     if plots:
         t0 = time.perf_counter()
-        from ..outputs import figures as P
+        from ..outputs.report import figures as P
 
         jobs = P.compare(runs, folder, cfg.name, subtitle, "velocity_error_variants" in cfg.figures)
         P.draw(jobs, formats, drawer)
@@ -93,12 +93,12 @@ def compare_to_folder(cfg: CompareConfig, results_dir: Path, controllers: Option
     resolved_compare(cfg, path)
     with results_folder(results_dir, "compare", cfg.name, overrides or [], command) as w:
         scs, labels, runs = run_compare(cfg, controllers, path, w.timings)
-        from ..outputs.figures.sets import overrides_text
+        from ..outputs.report.figures.sets import overrides_text
 
         figs = write_compare(w.tmp, cfg, controllers, scs, labels, runs, plots, w.timings, formats, drawer,
                              overrides_text(w.command))
         if figs:
-            from ..outputs.html_report import write_html
+            from ..outputs.report.html_report import write_html
 
             write_html(w.tmp, f"wmrctl compare: {cfg.name}", figs, command=w.command, intro=cfg.description or "")
         w.extra["noise_seed"] = {lab: sc.sensors.noise.seed for lab, sc in zip(labels, scs)}  # of every run

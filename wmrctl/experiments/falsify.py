@@ -1,7 +1,7 @@
 r"""``wmrctl falsify``: search the uncertain fields for the run that most violates a
 requirement, in the manner of Breach and S-TaLiRo.
 
-The search minimises the robustness :math:`\rho` (:mod:`wmrctl.outputs.objectives`) over
+The search minimises the robustness :math:`\rho` (:mod:`wmrctl.outputs.analysis.objectives`) over
 the box, worst member of the scenario set first.  A negative :math:`\rho` is a
 counterexample: it is written as a scenario file that ``wmrctl simulate`` reruns to the
 same violation, with its figures.  A search that finds none says so in those words:
@@ -16,8 +16,8 @@ from pathlib import Path
 
 from ..engine.evaluate import Evaluator
 from .._fs import verify_destination
-from ..outputs import folders as results
-from ..outputs.objectives import margins, robustness
+from ..outputs.storage import folders as results
+from ..outputs.analysis.objectives import margins, robustness
 from ..scenario import loader
 from ..scenario.search import FalsifyConfig, resolve_base
 from ..scenario.search import load as load_search
@@ -135,8 +135,8 @@ def falsify_to_folder(cfg: FalsifyConfig, path: Path | None, results_dir: Path, 
         results.write_csv(sub / "metrics.csv", METRICS_HEADER, metrics_rows([run]))
         if plots:
             t1 = time.perf_counter()
-            from ..outputs import figures as P
-            from ..outputs.search_figures import convergence
+            from ..outputs.report import figures as P
+            from ..outputs.report.search_figures import convergence
 
             overrides = P.overrides_text(w.command)
             convergence(res.trace.generations, r"robustness $\rho$ (negative: violated)",

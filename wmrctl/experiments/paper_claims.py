@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ..outputs import metrics
+from ..outputs.analysis import metrics
 
 @dataclass(frozen=True)
 class Claim:

@@ -1,6 +1,6 @@
 """``wmrctl plot``: saved runs drawn again, overlaid, from their CSV files alone.
 
-The figures are the commands' own (:func:`wmrctl.outputs.figures.standard`); the
+The figures are the commands' own (:func:`wmrctl.outputs.report.figures.standard`); the
 engine does not run (the manifest records ``engine_s = 0``).
 """
 from __future__ import annotations
@@ -9,9 +9,9 @@ import time
 from pathlib import Path
 
 from .._fs import verify_destination
-from ..outputs.reopen import open_saved
-from ..outputs.saved import comparable, read_folder
-from ..outputs.result import Result, check_signals, figure_run
+from ..outputs.storage.reopen import open_saved
+from ..outputs.storage.saved import comparable, read_folder
+from ..outputs.storage.result import Result, check_signals, figure_run
 from .simulate import results_folder
 
 
@@ -54,9 +54,9 @@ def plot_folders(folders: list[Path], results_dir: Path, out: Path | None = None
         verify_destination(results_dir)
 
     def draw(target: Path) -> int:
-        from ..outputs import figures as P
+        from ..outputs.report import figures as P
 
-        from ..outputs.figures.sets import overlay
+        from ..outputs.report.figures.sets import overlay
 
         runs_ = [figure_run(r, label) for label, r in runs.items()]
         jobs = P.standard(runs_, target, "overlay of saved runs", "")

@@ -6,7 +6,7 @@ and writes ``report.md``: every headline number of the paper, the measured value
 ratio measured/paper and how it was measured, the same numbers over consecutive 5-s
 windows of the steady state (they drift with k_hat), the orderings the paper claims, and
 the figures.  The claims and their window rows are also written as ``claims.csv``, one
-row per number, for CI to track.  All numbers come from :mod:`wmrctl.outputs.metrics`.
+row per number, for CI to track.  All numbers come from :mod:`wmrctl.outputs.analysis.metrics`.
 """
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ import math
 import time
 from pathlib import Path
 
-from ..outputs import folders as results
+from ..outputs.storage import folders as results
 from .compare import load as load_compare
 from .compare import run_compare, scenarios, write_compare
 from .paper_claims import (CLAIMS, CLAIMS_CSV, band_table, claims_csv_rows, claims_table, k_hat_drift, orderings,
@@ -169,9 +169,9 @@ def write_report(folder: Path, done, config_dir: Path | None = None, overrides: 
 
 def _figures_and_html(folder: Path, done, formats, drawer, command, tm, where: tuple[str, str]) -> None:
     """The paper's Figures 4-10 with its values drawn in, and ``report.html``."""
-    from ..outputs import figures as P
-    from ..outputs.figures.reproduce_set import jobs as figure_jobs
-    from ..outputs.html_report import write_html
+    from ..outputs.report import figures as P
+    from ..outputs.report.figures.reproduce_set import jobs as figure_jobs
+    from ..outputs.report.html_report import write_html
 
     t0 = time.perf_counter()
     figs = figure_jobs(done, folder, CLAIMS, P.overrides_text(command))

@@ -5,7 +5,7 @@ Each generation of :func:`scipy.optimize.differential_evolution` (``vectorized=T
 ``updating="deferred"``) hands over the whole population at once; every candidate times
 every member of the scenario set becomes one scenario, and the lot runs as one batch on
 the :class:`~wmrctl.engine.evaluate.Evaluator`'s workers.  The score of a candidate is a
-pure function of its runs' outcomes and metrics (:mod:`wmrctl.outputs.objectives`).
+pure function of its runs' outcomes and metrics (:mod:`wmrctl.outputs.analysis.objectives`).
 """
 from __future__ import annotations
 
@@ -21,7 +21,7 @@ import numpy as np
 from pydantic import ValidationError
 
 from ..engine.evaluate import Evaluator
-from ..outputs.objectives import PENALTY
+from ..outputs.analysis.objectives import PENALTY
 from ..scenario import loader, messages
 from ..scenario.schema import Scenario
 from ..scenario.base_scenario import member_document, options
@@ -261,7 +261,7 @@ def search_folder(kind: str, cfg, path: Path | None, results_dir: Path, res, ext
     """The folder of a tune or falsify: ``config.yaml`` (the base inline), ``history.csv``,
     what the caller writes into ``w.tmp`` (its drawing time in ``w.plot_s``), the manifest
     with the seed and the search's timings."""
-    from ..outputs import folders as results
+    from ..outputs.storage import folders as results
     from .simulate import results_folder
 
     with results_folder(results_dir, kind, cfg.name, (), command) as w:

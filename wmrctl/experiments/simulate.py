@@ -12,9 +12,9 @@ from datetime import datetime
 from pathlib import Path
 
 from ..engine.runner import Run, Timings, command_start, run_scenarios
-from ..outputs import folders as results
-from ..outputs import metrics, outcomes
-from ..outputs.catalog import run_name
+from ..outputs.storage import folders as results
+from ..outputs.analysis import metrics, outcomes
+from ..outputs.storage.catalog import run_name
 from ..scenario import loader
 from ..scenario.metric_names import OUTCOME_COLUMNS
 from ..scenario.schema import Scenario
@@ -104,7 +104,7 @@ def simulate_to_folder(scenario: Scenario, results_dir: Path, command: list[str]
         ticket = None
         if scenario.output.plots if plots is None else plots:
             t0 = time.perf_counter()
-            from ..outputs import figures as P
+            from ..outputs.report import figures as P
 
             # the workers draw while this process writes the other files
             d = drawer or P.Drawer(0, formats)

@@ -15,10 +15,10 @@ from pathlib import Path
 
 from ..engine import executor as ex
 from ..engine.runner import command_start
-from ..outputs import folders as results
-from ..outputs import metrics
-from ..outputs import outcomes as oc
-from ..outputs.saved import slug
+from ..outputs.storage import folders as results
+from ..outputs.analysis import metrics
+from ..outputs.analysis import outcomes as oc
+from ..outputs.storage.saved import slug
 from ..scenario import loader
 from ..scenario.limits import EXPAND_WINDOW
 from ..scenario.metric_names import OUTCOME_COLUMNS
@@ -50,7 +50,7 @@ def run_jobs(cfg: SweepConfig, path: Path | None, jobs: int = 1, job_list=None):
 
 def outcome_counts(jobs, outcomes) -> dict[str, dict[str, int]]:
     """Jobs per controller and outcome, every outcome listed (zeros included), in the
-    order of :data:`wmrctl.outputs.outcomes.JOB_OUTCOMES`; also ``pending`` if any job
+    order of :data:`wmrctl.outputs.analysis.outcomes.JOB_OUTCOMES`; also ``pending`` if any job
     did not finish."""
     counts: dict[str, dict[str, int]] = {}
     for j, o in zip(jobs, outcomes):
@@ -75,7 +75,7 @@ def plot_jobs(cfg: SweepConfig, jobs, outcomes, folder: Path, overrides=()) -> l
     for a two-axis grid (controllers side by side, one colour scale), and with random
     axes the distribution of each metric per controller.  Each figure's second title
     line names the command line's ``overrides`` (``--axis``, ``--set``)."""
-    from ..outputs.figures import FigJob, outcome_of
+    from ..outputs.report.figures import FigJob, outcome_of
 
     sub = {"subtitle": "overrides: " + ", ".join(overrides)} if overrides else {}
 
@@ -115,7 +115,7 @@ def plot_jobs(cfg: SweepConfig, jobs, outcomes, folder: Path, overrides=()) -> l
 def write_plots(cfg: SweepConfig, jobs, outcomes, folder: Path, formats=("png",), workers: int = 2,
                 overrides=()) -> int:
     """Draw the sweep's figures in up to ``workers`` processes; return how many."""
-    from ..outputs.figures import Drawer
+    from ..outputs.report.figures import Drawer
 
     fj = plot_jobs(cfg, jobs, outcomes, folder, overrides)
     with Drawer(min(workers, len(fj)) if len(fj) > 1 else 0, formats) as d:

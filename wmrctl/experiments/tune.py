@@ -15,8 +15,8 @@ from pathlib import Path
 
 from ..engine.evaluate import Evaluator
 from .._fs import verify_destination
-from ..outputs import folders as results
-from ..outputs.objectives import PENALTY, log_ratio_max, tune_objective, violation
+from ..outputs.storage import folders as results
+from ..outputs.analysis.objectives import PENALTY, log_ratio_max, tune_objective, violation
 from ..scenario import loader
 from ..scenario.search import TuneConfig, resolve_base
 from ..scenario.search import load as load_search
@@ -137,8 +137,8 @@ def tune_to_folder(cfg: TuneConfig, path: Path | None, results_dir: Path, jobs: 
             results.write_text(w.tmp / "conclusion.txt", fit_conclusion(trows) + "\n")
         if plots:
             t1 = time.perf_counter()
-            from ..outputs.figures.sets import overrides_text
-            from ..outputs.search_figures import convergence
+            from ..outputs.report.figures.sets import overrides_text
+            from ..outputs.report.search_figures import convergence
 
             convergence(res.trace.generations, "objective (lower is better)", f"tune {cfg.name}: convergence",
                         w.tmp / "convergence.png", reference=res.reference_score if math.isfinite(res.reference_score) else None,

@@ -1,6 +1,6 @@
 """Names of the metrics, as they appear in files: ``metrics.csv``, ``summary.csv``, the
-``expect:`` blocks and a sweep's ``plot_metrics``.  Computed in :mod:`wmrctl.outputs.metrics`;
-the outcome columns in :mod:`wmrctl.outputs.outcomes`."""
+``expect:`` blocks and a sweep's ``plot_metrics``.  Computed in :mod:`wmrctl.outputs.analysis.metrics`;
+the outcome columns in :mod:`wmrctl.outputs.analysis.outcomes`."""
 
 OUTCOME_COLUMNS = ("outcome", "outcome_t", "reason", "t_end")
 """Columns before the metrics in ``metrics.csv`` and ``summary.csv``: the run's outcome

@@ -71,7 +71,7 @@ class Output(Strict):
 class Metrics(Strict):
     """How the metrics and the run's outcome are measured.
 
-    Outcome rules (wmrctl.outputs.outcomes), in order of precedence: diverged >
+    Outcome rules (wmrctl.outputs.analysis.outcomes), in order of precedence: diverged >
     adaptation_collapsed > lost_tracking > ok.  The default bounds separate, with a
     margin, every run of the shipped configs that tracks (largest steady errors:
     0.42 m/s, DSC at k x0.5, c x3 in robustness-kc; 0.10 rad, DSC at k, c x0.5 under

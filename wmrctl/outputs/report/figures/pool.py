@@ -23,7 +23,7 @@ from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 
-from ..._process import draws
+from ...._process import draws
 from .style import DPI
 
 FORMATS = ("png", "svg", "pdf")
@@ -138,7 +138,7 @@ def draw_one(job, formats=("png",)) -> list[Path]:
     except Exception as exc:
         import traceback
 
-        from ..._process import raised_at
+        from ...._process import raised_at
 
         try:
             exc.wmrctl_drawing = {"figure": os.path.basename(str(job.stem)), "where": raised_at(exc.__traceback__),

@@ -65,7 +65,7 @@ def print_metrics(console, runs, mark_best: bool = False) -> None:
 def print_dry_run(console, cfg, config, n, estimate: dict | None = None) -> None:
     """The first jobs of a sweep, its job count (``--dry-run``) and, when given, the wall
     time estimated from a calibration run of the engine."""
-    from ..scenario.sweep import expand, keys
+    from ...scenario.sweep import expand, keys
 
     shown = expand(cfg, config, limit=min(n, 20))
     table = Table(title=f"{cfg.name}: {n:,} jobs (dry run, nothing written)", header_style="bold")

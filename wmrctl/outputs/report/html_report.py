@@ -87,7 +87,7 @@ def write_html(folder: Path, title: str, figures, claims=None, notes=(), command
                intro: str = "", name: str = "report.html") -> Path:
     """Write ``folder/name``.
 
-    ``figures`` are :class:`~wmrctl.outputs.figures.sets.FigJob` (stem, paper_fig,
+    ``figures`` are :class:`~wmrctl.outputs.report.figures.sets.FigJob` (stem, paper_fig,
     caption); those with a paper number are grouped under it in the paper's order, the
     others follow under "Beyond the paper".  ``claims`` are rows of the claims table
     (``claim`` with section, what, run, paper, unit; ``measured``, ``ratio``, ``within3``
@@ -123,7 +123,7 @@ def write_html(folder: Path, title: str, figures, claims=None, notes=(), command
     parts.append("<p>" + ", ".join(f"{html.escape(k)} {html.escape(val)}" for k, val in v.items()) + "</p>")
     parts.append("</body></html>\n")
     path = folder / name
-    from .folders import write_text
+    from ..storage.folders import write_text
 
     write_text(path, "".join(parts))   # atomic, and a failure names the file
     return path

@@ -2,7 +2,7 @@ r"""The overlay of chosen signals of saved runs (``wmrctl plot --signals``): one
 signal against time, each run in the colour and line style it has in the folder's other
 figures, references where the runs carry them, and the marks of runs that are not ok.
 ``Result.plot()`` and ``plot_runs`` of the Python API draw this same figure
-(:func:`wmrctl.outputs.result.plot_runs`)."""
+(:func:`wmrctl.outputs.storage.result.plot_runs`)."""
 from __future__ import annotations
 
 from .layout import grid_in, legend_above, new_figure, titles

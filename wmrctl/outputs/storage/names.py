@@ -18,8 +18,8 @@ from __future__ import annotations
 import os
 from urllib.parse import quote_from_bytes, unquote_to_bytes
 
-from .._fs import LONE_SURROGATE as _LONE
-from .._fs import readable
+from ..._fs import LONE_SURROGATE as _LONE
+from ..._fs import readable
 
 KEY = "undecodable"
 

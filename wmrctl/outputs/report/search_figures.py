@@ -26,7 +26,7 @@ def convergence_figure(generations: list[dict], ylabel: str, title: str, referen
     from matplotlib.ticker import MaxNLocator
 
     from .figures.layout import legend_above, new_figure, titles
-    from .objectives import PENALTY
+    from ..analysis.objectives import PENALTY
 
     def shown(v):
         return v if v is not None and math.isfinite(v) and v < PENALTY else math.nan

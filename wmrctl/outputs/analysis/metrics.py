@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from ..scenario.metric_names import METRIC_COLUMNS
+from ...scenario.metric_names import METRIC_COLUMNS
 
 __all__ = ["METRIC_COLUMNS", "compute", "settling_time", "window_max_abs", "sample_at", "correlation",
            "relative_rms_error"]

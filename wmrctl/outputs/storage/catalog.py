@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from datetime import datetime
 from pathlib import Path
 
-from .._fs import TMP_PREFIX
+from ..._fs import TMP_PREFIX
 from .folders import aware
 from .saved import KINDS, NotARun, check_folder, read_folder, read_manifest
 
@@ -46,7 +46,7 @@ class RunRecord:
 
 def number(text: str | None) -> float:
     """A CSV cell as a float; empty means NaN (undefined).  The tables are checked when
-    read (:func:`wmrctl.outputs.saved.read_table`), so a cell that is not a number is
+    read (:func:`wmrctl.outputs.storage.saved.read_table`), so a cell that is not a number is
     text (a swept preset, a reason)."""
     try:
         return float(text) if text else math.nan
@@ -55,7 +55,7 @@ def number(text: str | None) -> float:
 
 
 def record(folder: Path) -> RunRecord:
-    """Read one results folder (:func:`~wmrctl.outputs.saved.read_folder`) into a
+    """Read one results folder (:func:`~wmrctl.outputs.storage.saved.read_folder`) into a
     :class:`RunRecord`; a tune's errors are those of its best gains."""
     s = read_folder(folder)
     m, rows = s.manifest, s.rows
@@ -79,7 +79,7 @@ def find(results_dir: Path) -> list[Path]:
     try:
         check_folder(d)
     except NotARun:
-        from ..scenario import guards
+        from ...scenario import guards
 
         why = guards.missing(d)
         raise NotARun(f"{results_dir}: {why.replace('no such file', 'no such directory') if why else 'not a directory'}") from None
@@ -108,7 +108,7 @@ def check_filters(outcome: str | None, command: str | None, prefix: str = "--") 
     """``outcome`` and ``command`` filters name things that exist (checked before any folder
     is read); the message names them as options (``--outcome``), or with ``prefix=""`` as
     the API's arguments."""
-    from .outcomes import JOB_OUTCOMES
+    from ..analysis.outcomes import JOB_OUTCOMES
 
     outcomes = JOB_OUTCOMES + ("not ok",)   # a tune member's row is ok or not ok
     if outcome is not None and outcome not in outcomes:

@@ -27,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..scenario.metric_names import METRIC_COLUMNS
+from ...scenario.metric_names import METRIC_COLUMNS
 
 NUMERIC_COLUMNS = frozenset(METRIC_COLUMNS) | {"outcome_t", "t_end"}
 """Columns of a results table that hold numbers (or an empty cell, NaN)."""
@@ -62,7 +62,7 @@ def _why_not_a_file(path: Path, st: os.stat_result) -> str | None:
 
 def present(path: Path) -> None:
     """``path`` is a regular file; :class:`BadFile` saying what it is otherwise."""
-    from ..scenario import guards
+    from ...scenario import guards
 
     why = guards.missing(path)
     if why is None:
@@ -242,7 +242,7 @@ def read_columns(path: Path) -> dict[str, np.ndarray]:
 def read_yaml(path: Path, required: bool = False) -> dict | None:
     """A YAML copy of a results folder as data (``None`` if absent and not ``required``),
     read by the config reader, so its errors name the line."""
-    from ..scenario import loader
+    from ...scenario import loader
 
     if not required and not os.path.lexists(path):
         return None

@@ -23,9 +23,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import _fs
-from .._fs import atomic_folder
-from .._version import __version__
+from ... import _fs
+from ..._fs import atomic_folder
+from ..._version import __version__
 from .saved import RESULTS_FORMAT
 
 
@@ -134,7 +134,7 @@ def manifest(command: list[str], started: datetime, timings: dict, extra: dict |
 
 def write_json(path: Path, data) -> None:
     """JSON of ``data``; a string that is not UTF-8 (a file name) is written readable and
-    recorded exactly under ``"undecodable"`` (:func:`wmrctl.outputs.names.json_ready`)."""
+    recorded exactly under ``"undecodable"`` (:func:`wmrctl.outputs.storage.names.json_ready`)."""
     from .names import json_ready
 
     write_text(path, json.dumps(json_ready(data), indent=2, sort_keys=False, default=str) + "\n")

@@ -5,7 +5,7 @@ its sampled ``signals`` (name -> array, as in ``timeseries.csv``), its ``metrics
 its ``outcome`` and the scenario it ran.  :class:`Results` holds the runs of a compare,
 sweep or reproduction with a ``summary`` table.  ``to_pandas()`` imports pandas only when
 called (``pip install pandas``); ``plot()`` draws with matplotlib's object API the figure
-``wmrctl plot --signals`` draws (one implementation: :mod:`wmrctl.outputs.figures.overlay`).
+``wmrctl plot --signals`` draws (one implementation: :mod:`wmrctl.outputs.report.figures.overlay`).
 """
 from __future__ import annotations
 
@@ -151,7 +151,7 @@ def figure_run(r: Result, label: str | None = None):
     then lose only what depends on it)."""
     from types import SimpleNamespace
 
-    from ..scenario.schema import Scenario
+    from ...scenario.schema import Scenario
 
     sc = r.scenario if isinstance(r.scenario, Scenario) else None
     if isinstance(r.scenario, dict):
@@ -168,7 +168,7 @@ def figure_run(r: Result, label: str | None = None):
 
 def plot_runs(runs: list[Result], signals=DEFAULT_SIGNALS, fig=None, title: str | None = None):
     r"""Overlay of ``signals`` of ``runs`` against time, one panel per signal: the figure
-    ``wmrctl plot --signals`` draws (:func:`wmrctl.outputs.figures.overlay.overlay`),
+    ``wmrctl plot --signals`` draws (:func:`wmrctl.outputs.report.figures.overlay.overlay`),
     each run in its colour and line style of the folder's figures, mathtext labels with
     units, references, and the marks and notes of runs that are not ok.
 
@@ -178,8 +178,8 @@ def plot_runs(runs: list[Result], signals=DEFAULT_SIGNALS, fig=None, title: str 
     notebook), at its own size; by default a new one (no pyplot state).  ``title``:
     the first part of the figure's title (``"<title>: v, phi against time"``); by
     default the run's label, or ``"<n> runs"``."""
-    from .figures.overlay import overlay
-    from .figures.sets import overlay as overlay_job
+    from ..report.figures.overlay import overlay
+    from ..report.figures.sets import overlay as overlay_job
 
     runs = list(runs)
     if not runs:

@@ -9,7 +9,7 @@ Besides each file (:mod:`.readers`), it checks:
 
 - ``manifest.json``: an object whose known keys have the type wmrctl writes
   (:data:`MANIFEST_TYPES`; the strings ``undecodable`` names are given back exactly, see
-  :mod:`wmrctl.outputs.names`), a ``kind`` this wmrctl knows and a results ``format`` it can
+  :mod:`wmrctl.outputs.storage.names`), a ``kind`` this wmrctl knows and a results ``format`` it can
   read (a folder from before the format number was recorded is format 1);
 - the results table of its kind (:data:`TABLES`), with the columns a reader needs and as
   many rows as the manifest declares (``job_count``, a compare's runs);
@@ -25,7 +25,7 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .._version import __version__
+from ..._version import __version__
 from .readers import BadFile, NotARun, line_of, present, read_json, read_table, read_yaml
 
 RESULTS_FORMAT = 1
@@ -38,7 +38,7 @@ KINDS = ("simulate", "compare", "sweep", "reproduce", "plot", "tune", "falsify")
 
 def check_folder(folder: Path) -> Path:
     """``folder`` if it is a directory; :class:`NotARun` saying what it is otherwise."""
-    from ..scenario import guards
+    from ...scenario import guards
 
     folder = Path(folder)
     why = guards.missing(folder)

@@ -1,4 +1,4 @@
-"""A results folder read back (:func:`~wmrctl.outputs.saved.read_folder`) into the data
+"""A results folder read back (:func:`~wmrctl.outputs.storage.saved.read_folder`) into the data
 objects a run returns (:mod:`.result`).
 
 The CSV cells are written in a round-trip-exact form, so the arrays read back are the
