@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from pydantic import Field
 
-from .base import Pos, Strict
+from .strict import Pos, Strict
 
 RATE = "at most 1e6 1/s: faster than any drive, RK4 would need dt below 2.8e-6 s"
 
