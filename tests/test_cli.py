@@ -186,11 +186,13 @@ def test_an_internal_error_is_exit_70_with_one_line_and_nothing_kept(runner, tmp
     """A bug (here: a drawing function that raises) is not a run that is not ok (1): exit
     70, one line naming it, nothing half-written kept; the traceback only on request."""
     import wmrctl.outputs.figures.extra as extra
+    from wmrctl.outputs.figures import pool
 
     def boom(*a, **k):
         raise ValueError("boom from a figure")
 
-    monkeypatch.setattr(extra, "path", boom)
+    monkeypatch.setattr(extra, "path", boom)    # drawn here: forkserver workers would not see the patch
+    monkeypatch.setattr(pool, "drawer", lambda workers, formats=None: pool.Drawer(0, formats))
     if debug:
         monkeypatch.setenv("WMRCTL_DEBUG", "1")
     res = runner.invoke(app, ["simulate", str(ROOT / "configs" / "example.yaml"), "-o", str(tmp_path / "r"),
