@@ -9,7 +9,6 @@ import ast
 import sys
 from pathlib import Path
 
-import pytest
 
 PKG = Path(__file__).resolve().parent.parent / "wmrctl"
 
@@ -108,7 +107,5 @@ def test_no_private_matplotlib_name():
     assert [w for dep, w in _all_uses() if dep == "matplotlib"] == []
 
 
-@pytest.mark.xfail(strict=True, reason="numba's _nrt=False in the kernels, removed by the engine change; "
-                                       "drop this mark once it is merged")
 def test_no_private_name_of_any_dependency():
     assert [w for _, w in _all_uses()] == []
