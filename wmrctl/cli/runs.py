@@ -78,7 +78,7 @@ def _defaults_for(command: str) -> dict:
     from ..scenario.formats import MODELS
 
     kind = {"simulate": "scenario", "compare": "compare"}.get(command)
-    return MODELS[kind]()().model_dump(mode="json") if kind else {}
+    return MODELS[kind]().model_dump(mode="json") if kind else {}
 
 
 @app.command(epilog="Example: wmrctl show 20261213-101150-example   |   wmrctl show results/<folder> --json")

@@ -13,6 +13,8 @@ started, the figures are drawn in the calling process.
 """
 from __future__ import annotations
 
+import atexit
+
 import errno
 import multiprocessing as mp
 import os
@@ -297,10 +299,9 @@ class Drawer:
         self._pool, self._procs = None, []
 
     def kill(self) -> None:
-        """Stop at once, whatever the workers are doing (still starting: once started)."""
-        if self._starting is not None and self._starting.is_alive():
-            self._released = True
-            return
+        """Stop at once, whatever the workers are doing.  Workers still starting are waited
+        for first (at most the server's imports): a worker forked while this process leaves
+        finds its queues gone and prints a traceback."""
         if self._started():
             self._pool.shutdown(wait=False, cancel_futures=True)
         for p in self._procs:
@@ -329,6 +330,13 @@ def prestart(argv: list[str], workers: int = 2) -> None:
     global _PRESTARTED
     if _PRESTARTED is None and draws(argv):
         _PRESTARTED = Drawer(workers)
+        atexit.register(_unclaimed)
+
+
+def _unclaimed() -> None:
+    """At exit: stop a prestarted drawer no command claimed (a usage or config error)."""
+    if _PRESTARTED is not None:
+        _PRESTARTED.kill()
 
 
 def drawer(workers: int, formats=None) -> Drawer:
