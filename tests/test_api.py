@@ -13,6 +13,7 @@ ROOT = Path(__file__).resolve().parent.parent
 SHORT = ["simulation.duration=2", "metrics.steady_state_start=1"]
 
 
+@pytest.mark.slow
 def test_docs_api_examples_run(monkeypatch):
     monkeypatch.chdir(ROOT)
     res = doctest.testfile(str(ROOT / "docs" / "api.md"), module_relative=False,
@@ -131,6 +132,7 @@ def _describe(fig, labels):
 
 
 @pytest.mark.parametrize("signals", [("v", "phi"), ("u_r", "k_hat", "d_hat")])
+@pytest.mark.slow
 def test_result_plot_is_the_figure_wmrctl_plot_draws(tmp_path, monkeypatch, signals):
     """The notebook and the command line draw one figure: Result.plot() used matplotlib's
     constrained layout and default colour cycle (blue for a run of the observer

@@ -81,6 +81,7 @@ def test_diff_of_two_single_runs_with_other_names_still_gives_metric_deltas(five
     assert data["metrics"] and all(d["run"] == "nominal-dsc / example-nndsc-obs-friction" for d in data["metrics"])
 
 
+@pytest.mark.slow
 def test_plot_overlays_without_running_the_engine(five, tmp_path):
     a = next(p for p in five.iterdir() if p.name.endswith("steady_state_start=1") and "example" in p.name)
     b = next(p for p in five.iterdir() if p.name.endswith("k1=8"))

@@ -25,6 +25,7 @@ def _short(tmp_path, src: Path, duration=6.0) -> Path:
 
 
 @pytest.mark.parametrize("cfg", NOMINAL, ids=lambda p: p.stem)
+@pytest.mark.slow
 def test_simulate_each_shipped_config_writes_a_complete_folder(runner, tmp_path, cfg):
     res = runner.invoke(app, ["simulate", str(cfg), "--results-dir", str(tmp_path / "r")])
     assert res.exit_code == 0, res.output
@@ -128,6 +129,7 @@ def test_diverged_run_exits_1_and_is_recorded(runner, tmp_path):
     assert row[2] == "diverged"
 
 
+@pytest.mark.slow
 def test_compare_default_is_the_papers_nominal_case(runner, tmp_path):
     res = runner.invoke(app, ["compare", "dsc", "nndsc", "nndsc-obs", "-o", str(tmp_path),
                               "--set", "simulation.duration=6"])
@@ -182,6 +184,7 @@ def test_light_commands_import_nothing_heavy(argv):
 
 
 @pytest.mark.parametrize("debug", [False, True])
+@pytest.mark.slow
 def test_an_internal_error_is_exit_70_with_one_line_and_nothing_kept(runner, tmp_path, monkeypatch, debug):
     """A bug (here: a drawing function that raises) is not a run that is not ok (1): exit
     70, one line naming it, nothing half-written kept; the traceback only on request."""
@@ -227,6 +230,7 @@ def _sweep_through_a_pipe(tmp_path, **env):
 ROW = "controller.type=nndsc-obs, plant.k_scale=0.5, plant.c_scale=0.5"
 
 
+@pytest.mark.slow
 def test_off_a_terminal_tables_keep_their_rows_whole(tmp_path):
     """Through a pipe (a file, a CI log) with no COLUMNS, a table row is one line: the
     job's values, 66 characters, and the progress line's last column are not cut (rich
@@ -237,6 +241,7 @@ def test_off_a_terminal_tables_keep_their_rows_whole(tmp_path):
     assert max(map(len, lines)) > 80
 
 
+@pytest.mark.slow
 def test_columns_given_is_the_width(tmp_path):
     """COLUMNS=70 is obeyed off a terminal too: no line is longer (but the folder's path,
     printed whole on the last line to be copied), and the row wraps."""

@@ -168,6 +168,7 @@ def test_a_word_that_is_not_a_controller_says_what_it_looks_like(runner, tmp_pat
     assert not (tmp_path / "r").exists()
 
 
+@pytest.mark.slow
 def test_variant_columns_say_what_each_run_ran_with(runner, tmp_path):
     """A variant that sets a list, a section or a preset value: its metrics.csv column
     holds the run's value (JSON for a list or a section, the number a 'preset' stood for,

@@ -50,6 +50,7 @@ def test_stale_reference_is_detected_and_write_repairs_it(tmp_path, monkeypatch)
     assert fieldref.is_current(page) and "changed wording" in page.read_text(encoding="utf-8")
 
 
+@pytest.mark.slow
 def test_fieldref_command_line_checks_and_writes(tmp_path):
     page = tmp_path / "ref.md"
     page.write_text("old\n", encoding="utf-8")

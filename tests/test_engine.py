@@ -49,6 +49,7 @@ def test_batched_and_single_runs_agree_exactly():
         assert together.status[i] == alone.status[0]
 
 
+@pytest.mark.slow
 def test_solve_ivp_cross_check_agrees_without_friction():
     sc = scenario(controller={"type": "nndsc-obs"}, disturbances=[{"type": "sine", "amplitude": 0.5}],
                   simulation={"duration": 3.0})
@@ -72,6 +73,7 @@ def test_divergence_is_recorded_and_others_go_on():
     assert np.all(np.isnan(res.out[1][k + 1:, 1]))
 
 
+@pytest.mark.slow
 def test_kernel_cache_is_keyed_by_source_even_if_numba_was_imported_first():
     import subprocess
     import sys

@@ -214,6 +214,7 @@ def _manifest(folder: Path) -> dict:
     return json.loads((folder / "manifest.json").read_text(encoding="utf-8"))
 
 
+@pytest.mark.slow
 def test_manifest_start_carries_its_offset_and_runs_orders_by_instant(tmp_path, runner, zone):
     """Tokyo (UTC+9, no summer time) runs first, New York (UTC-5 in December) second: by
     their folder names (local times) New York's comes first; by their start instants,

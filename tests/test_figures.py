@@ -305,6 +305,7 @@ def test_distribution_counts_only_ok_jobs_and_marks_the_others():
     assert any(lab.startswith("dsc:") and "lost_tracking 1" in lab and "ok with a value 5" in lab for lab in labels)
 
 
+@pytest.mark.slow
 def test_format_svg_writes_every_figure_and_bad_format_exits_2(runner, tmp_path):
     cfg = tmp_path / "s.yaml"
     cfg.write_text((ROOT / "configs" / "example.yaml").read_text().split("# Expected")[0]

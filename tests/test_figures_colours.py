@@ -168,6 +168,7 @@ def test_an_overlay_marks_a_run_that_is_not_ok(tmp_path):
             f"{runs[1].label}: lost tracking at t = 1.5 s"]
 
 
+@pytest.mark.slow
 def test_plot_writes_the_overlay_in_every_format_asked(tmp_path):
     from typer.testing import CliRunner
 

@@ -135,6 +135,7 @@ def test_every_note_stays_inside_its_panel_whatever_the_run_name(name):
 
 
 @pytest.mark.parametrize("n_sets", [0, 3, 6, 12])
+@pytest.mark.slow
 def test_the_legend_never_covers_a_second_title_line_however_long(n_sets):
     """Several --set overrides make the second title line two or three lines long: the
     one-row legend at its fixed height covered them (Fig. 9, k_hat).  It moves into what
@@ -207,6 +208,7 @@ OSCILLATING = [(8.0, 1.0, 20.0, 12.0), (8.0, 3.0, 20.0, 10.0), (6.0, 4.0, 20.0, 
 
 
 @pytest.mark.parametrize("t0, growth, omega, t_end", OSCILLATING)
+@pytest.mark.slow
 def test_an_oscillating_blow_up_does_not_widen_the_scale_and_is_marked_off_scale(t0, growth, omega, t_end):
     r"""A blow-up that changes sign on every swing comes back inside Tukey's fences at
     each zero crossing, so cutting only the last stretch outside them kept all of it (a

@@ -244,6 +244,7 @@ def test_a_monte_carlo_distribution_keeps_its_legend_above_with_overrides(n_ctrl
 
 @pytest.mark.parametrize("xs", [list(np.linspace(0.5, 3.0, 8)), [2, 3.5, 5, 10, 15, 20, 40, 60],
                                 list(np.geomspace(1e-5, 3.3e-3, 6)), list(np.linspace(0.1, 0.2, 26))])
+@pytest.mark.slow
 def test_heatmap_tick_labels_are_short_distinct_and_the_axis_label_fits(xs):
     """linspace grids printed 0.857143, 2.64286 rotated, and pushed the x axis label out
     of the figure: ticks now carry the fewest digits that tell the levels apart, and the

@@ -242,6 +242,7 @@ def _rows(path):
         return list(csv.DictReader(f))
 
 
+@pytest.mark.slow
 def test_80_s_nominal_nndsc_is_not_ok_and_exits_1(tmp_path):
     """The issue's case, as a user runs it (subprocess: the real exit code)."""
     cmd = [sys.executable, "-m", "wmrctl", "simulate", str(ROOT / "configs/paper/nominal-nndsc.yaml"),

@@ -49,6 +49,7 @@ def _workers(before: set) -> list:
 
 
 @linux
+@pytest.mark.slow
 def test_workers_write_the_same_bytes_in_the_jobs_order(run, tmp_path):
     here = _jobs(run, tmp_path / "here")
     there = _jobs(run, tmp_path / "there")
@@ -73,6 +74,7 @@ def test_released_workers_draw_nothing_more(run, tmp_path):
 
 
 @linux
+@pytest.mark.slow
 def test_a_second_batch_waits_for_the_first_to_be_collected(run, tmp_path):
     with pool.Drawer(1) as d:
         ticket = d.submit(_jobs(run, tmp_path / "a"))
@@ -187,6 +189,7 @@ def test_the_command_claims_the_prestarted_drawer_and_no_plots_stops_it(monkeypa
 
 
 @linux
+@pytest.mark.slow
 def test_console_script_with_closed_stdout_still_writes_its_figures(tmp_path):
     """The workers start before the command line repairs the standard streams: with fd 1
     closed, a pipe must not take its number (prints would land in a worker's pipe)."""

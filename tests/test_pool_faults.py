@@ -161,6 +161,7 @@ def test_a_dead_worker_is_exit_3_and_one_line(tmp_path, fault):
     ("term-in-numpy-import", 143, "terminated: nothing was kept"),  # numpy turned it into an ImportError
     ("int-in-numpy-import", 130, "interrupted: nothing was kept"),
 ])
+@pytest.mark.slow
 def test_a_signal_before_the_guarded_block_is_its_exit_code_and_one_line(tmp_path, fault, code, line):
     got, err, listing, left = drive(tmp_path, fault, ["simulate", str(_config(tmp_path))])
     assert got == code, err
@@ -169,6 +170,7 @@ def test_a_signal_before_the_guarded_block_is_its_exit_code_and_one_line(tmp_pat
 
 
 @linux
+@pytest.mark.slow
 def test_too_many_open_files_names_the_limit(tmp_path):
     """Under such a limit no worker is started (the figures are drawn in the command's
     process), and under a low enough one the fonts (or a file) cannot be opened.  How low depends on matplotlib (3.11 fails at

@@ -51,6 +51,7 @@ def test_robustness_variants_stay_small(done):
         assert r.metrics["ss_max_abs_error_v"] < 0.05
 
 
+@pytest.mark.slow
 def test_reproduce_command_writes_report(runner, tmp_path):
     res = runner.invoke(app, ["reproduce", "--configs", str(ROOT / "configs" / "paper"), "-o", str(tmp_path),
                               "--set", "simulation.duration=8", "--set", "metrics.steady_state_start=4"])
@@ -96,6 +97,7 @@ def shipped(tmp_path_factory):
     return folder, done
 
 
+@pytest.mark.slow
 def test_claims_csv_has_the_columns_and_a_row_per_claim_and_window(shipped):
     folder, done = shipped
     with open(folder / "claims.csv", newline="", encoding="utf-8") as f:
@@ -204,6 +206,7 @@ def test_a_set_that_an_experiments_variants_set_themselves_is_refused(runner, tm
     assert not (tmp_path / "r").exists() or not any((tmp_path / "r").iterdir())
 
 
+@pytest.mark.slow
 def test_the_terminal_table_says_the_verdict_in_words(runner, tmp_path):
     """Off a terminal the ratio's colour is lost: each claim's row says ``yes`` or ``no``
     for 1/3 <= measured/paper <= 3, recomputed here from the row's own two numbers."""

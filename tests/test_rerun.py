@@ -45,6 +45,7 @@ def test_simulate_folder_reruns_and_has_no_expect(runner, tmp_path):
     assert (a / "config.yaml").read_bytes() == (b / "config.yaml").read_bytes()  # a fixed point
 
 
+@pytest.mark.slow
 def test_compare_folder_with_variants_and_overrides_reruns(runner, tmp_path):
     src = ROOT / "configs" / "paper" / "5.2-robustness.yaml"
     _run(runner, ["compare", "nndsc", "dsc", "--config", str(src), "-o", str(tmp_path / "a"), "--no-plots",
@@ -88,6 +89,7 @@ def test_sweep_folder_reruns_with_base_from_a_file(runner, tmp_path):
     assert len((a / "summary.csv").read_text().splitlines()) == 1 + 4
 
 
+@pytest.mark.slow
 def test_reproduce_folder_reruns(runner, tmp_path):
     res = _run(runner, ["reproduce", "-o", str(tmp_path / "a"), "--no-plots", "--set", "simulation.duration=6",
                         "--set", "dsc.k2=5"])

@@ -24,6 +24,7 @@ def _out(sc):
 
 
 @pytest.mark.parametrize("rate", [None, 100.0])
+@pytest.mark.slow
 def test_projected_k_hat_state_never_leaves_its_interval(rate):
     """pioneer-3dx with friction drives k_hat down onto k_min (the old clamp recorded
     0.0988 < 0.1); the state itself must stay in [k_min, k_max] and reach the bound."""
@@ -182,6 +183,7 @@ def test_invalid_robot_settings_are_refused(bad, msg):
 # --- sensors -------------------------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_counter_based_normals_are_standard_normal_and_keyed():
     from scipy import stats
 

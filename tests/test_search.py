@@ -92,6 +92,7 @@ def test_falsify_finds_the_printed_law_divergence_and_its_worst_case_reruns(tmp_
         assert f"the run is {row['outcome']} at t = {float(row['outcome_t']):.4g} s" in verdict and "rerun" not in verdict
 
 
+@pytest.mark.slow
 def test_falsify_under_the_safeguard_reports_none_found(tmp_path):
     f = _falsify_file(tmp_path, safeguard=True)
     res = runner.invoke(app, ["falsify", str(f), "-o", str(tmp_path / "r"), "-j", "1"])  # with its figures
@@ -123,6 +124,7 @@ def _tune_file(tmp_path, gens=2, pop=8):
     return p
 
 
+@pytest.mark.slow
 def test_tune_without_a_feasible_candidate_does_not_call_it_best(tmp_path):
     """A voltage bound no candidate can meet (0.01 V): exit 1, and the printed gains are
     named the least infeasible, not the best."""
@@ -170,6 +172,7 @@ def test_tune_improves_on_the_base_and_its_best_file_reruns_exactly(tmp_path):
     assert res.exit_code == 2 and "a tune folder holds no time series; draw its best gains with wmrctl simulate" in res.output
 
 
+@pytest.mark.slow
 def test_same_seed_same_best_with_one_and_two_workers_and_dask(tmp_path):
     bests = []
     for extra in (["-j", "1"], ["-j", "2"], ["--executor", "dask", "-j", "2"]):

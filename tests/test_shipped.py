@@ -60,6 +60,7 @@ def wheel(tmp_path_factory):
     return whl
 
 
+@pytest.mark.slow
 def test_wheel_carries_every_shipped_config_byte_for_byte(wheel):
     with zipfile.ZipFile(wheel) as z:
         names = set(z.namelist())
@@ -87,6 +88,7 @@ def test_installed_wheel_finds_its_configs_from_an_empty_directory(wheel, tmp_pa
     assert _yaml_under(empty / "mine") == shipped_files()
 
 
+@pytest.mark.slow
 def test_init_copies_every_config_and_the_copies_validate(runner, tmp_path):
     dest = tmp_path / "mine"
     res = runner.invoke(app, ["init", str(dest)])

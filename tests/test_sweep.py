@@ -90,6 +90,7 @@ def test_each_row_equals_the_same_scenario_run_alone(runner, tmp_path):
             assert rows[i][key] == m[key], (i, key)
 
 
+@pytest.mark.slow
 def test_jobs_1_jobs_2_and_dask_give_identical_summary(runner, tmp_path):
     pytest.importorskip("distributed")
     sw = _write(tmp_path, SMALL)
@@ -129,6 +130,7 @@ def test_dry_run_writes_nothing(runner, tmp_path):
     assert not (tmp_path / "s").exists()
 
 
+@pytest.mark.slow
 def test_save_timeseries_and_plots(runner, tmp_path):
     sw = _write(tmp_path, SMALL)
     res = runner.invoke(app, ["sweep", str(sw), "-o", str(tmp_path / "s"), "--jobs", "1", "--save-timeseries"])
@@ -147,6 +149,7 @@ def test_base_path_resolves_relative_to_the_sweep_file(tmp_path, runner):
     assert res.exit_code == 0, res.output
 
 
+@pytest.mark.slow
 def test_shipped_sweeps_validate(runner):
     files = sorted((ROOT / "configs" / "sweeps").glob("*.yaml"))
     assert len(files) >= 3
@@ -331,6 +334,7 @@ def test_dry_run_estimate_calibrates_every_controller_type_of_the_sweep():
     assert est["seconds"] > 0 and est["workers"] == 2
 
 
+@pytest.mark.slow
 def test_a_list_axis_value_is_written_as_json_in_the_summary(tmp_path):
     """A swept disturbances list: its summary.csv cell is JSON that reads back as the list."""
     import csv

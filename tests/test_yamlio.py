@@ -55,6 +55,7 @@ FIELDS = ["name", "plant.M", "plant.preset", "plant.k_scale", "controller.type",
 
 @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(doc=documents)
+@pytest.mark.slow
 def test_arbitrary_documents_never_crash_the_loader(doc):
     text = yaml.safe_dump(doc)
     for model in (Scenario, CompareConfig, SweepConfig):
@@ -66,6 +67,7 @@ def test_arbitrary_documents_never_crash_the_loader(doc):
 
 @settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(field=st.sampled_from(FIELDS), value=documents)
+@pytest.mark.slow
 def test_arbitrary_field_values_never_crash_the_loader(field, value):
     data = {}
     overrides.set_path(data, field, value)
@@ -186,6 +188,7 @@ def _sections(model, prefix=(), tags=()):
             yield from _sections(sub, prefix + (name,), tags + (((prefix + (name, "type")), tag),) if tag else tags)
 
 
+@pytest.mark.slow
 def test_unknown_keys_are_never_suggested_as_themselves():
     """Any field name of the whole schema put in a section that does not have it: the
     suggestion (if any) is a field of that section, and never the key itself."""

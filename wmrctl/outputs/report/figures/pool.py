@@ -299,9 +299,8 @@ class Drawer:
         self._pool, self._procs = None, []
 
     def kill(self) -> None:
-        """Stop at once, whatever the workers are doing.  Workers still starting are waited
-        for first (at most the server's imports): a worker forked while this process leaves
-        finds its queues gone and prints a traceback."""
+        """Stop at once; workers still starting are waited for first (a worker forked
+        while this process leaves finds its queues gone and prints a traceback)."""
         if self._started():
             self._pool.shutdown(wait=False, cancel_futures=True)
         for p in self._procs:
