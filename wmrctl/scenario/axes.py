@@ -1,9 +1,7 @@
 r"""Sweep axis values as lazy sequences: counted from their specification, built one by one.
 
-``linspace(a, b, n)`` and ``range(start, stop, step)`` are never materialised: the
-sequence knows its length from the three numbers, and item ``i`` is computed exactly as
-numpy (``np.linspace``) and the former list code computed it, so that a sweep's values
-are bit-identical to what they were when every list was built:
+``linspace(a, b, n)`` and ``range(start, stop, step)`` are never materialised; item ``i``
+is computed bit for bit as ``np.linspace`` computes it:
 
 .. math::  x_i = i \cdot \frac{b - a}{n - 1} + a \quad (x_{n-1} = b), \qquad
            r_i = \mathrm{start} + i \cdot \mathrm{step}

@@ -1,7 +1,5 @@
-"""Where the parts of a file built on a base scenario (a sweep, a tune or falsify search)
-were written: its base scenario (read from its own file, or inline) with its lines, and
-the lines of a sweep's axes and a search's members, so that an error of the base or of
-any job or member names the file, the line and the field."""
+"""The base scenario of a sweep or search (inline or its own file), and where its parts, a
+sweep's axes and a search's members were written, for the errors of its jobs and members."""
 from __future__ import annotations
 
 import copy
@@ -28,10 +26,8 @@ def options(doc: Document) -> dict[tuple, tuple]:
 
 
 def base_document(cfg, path: Path | None, of: str = "a sweep file", head: str = "") -> Document:
-    """The base scenario (a copy of its data) with the lines where it was written: its
-    own file's, or the sweep file's for an inline base; then the ``--set`` overrides of
-    the base (``cfg._base_set``), each mapped to its option (``--set HEAD.KEY``, as given).  A base must be a scenario: a
-    sweep or compare file (or an inline base with their keys) is an error at `base:`."""
+    """A copy of the base scenario with the lines where it was written, then its ``--set``
+    overrides (``cfg._base_set``), each mapped to its option (``--set HEAD.KEY``)."""
     src = _source(cfg, path)
     if isinstance(cfg.base, str):
         got = loader.read_base(cfg.base, path, src, of=of)
@@ -43,10 +39,9 @@ def base_document(cfg, path: Path | None, of: str = "a sweep file", head: str = 
 
 
 def set_base(cfg, path: Path | None, overrides: list[str]):
-    """A sweep with ``--set`` overrides of its base scenario, kept as ``_base_set`` (applied
-    by :func:`base_document`, so that a base read from its file keeps its lines).  A key of
-    the sweep file (``axes.grid.K``, ``base.K``) or a list of values is refused, saying
-    what to write instead; a bad form is an error now, before anything is read."""
+    """A sweep with ``--set`` overrides of its base scenario, kept as ``_base_set`` (applied by
+    :func:`base_document`); a key of the sweep file or a list of values is refused, saying
+    what to write instead."""
     ax = cfg.axes
     axes = [(f"the axis {k}", [k], f"change the axis with --axis {k}=VALUES, or leave out the --set") for k in [*ax.grid, *ax.zip]]
     axes += [(f"the random axis {k}", [k], "change its distribution in the sweep file (axes.random.params)")
@@ -73,9 +68,8 @@ def set_base(cfg, path: Path | None, overrides: list[str]):
 
 
 def _type_axis(ax, base: dict, overrides: list[str]) -> None:
-    """A ``--set controller.FIELD`` of a sweep whose axis ``controller.type`` starts other
-    types from their own gains (see :func:`sweep.apply`) would reach only the jobs of the
-    base's type: an error, naming a one-value axis that reaches them all."""
+    """A ``--set controller.FIELD`` that an axis ``controller.type`` would keep from the other
+    types' jobs (:func:`sweep.apply`): an error naming the one-value axis that reaches them all."""
     from .axes import parse_values
     from .compare import CONTROLLER_TYPES, has_field
 
@@ -99,10 +93,8 @@ def _type_axis(ax, base: dict, overrides: list[str]) -> None:
 
 def job_context(cfg, path: Path | None, opts: dict[tuple, tuple] | None = None
                 ) -> tuple[Document, dict[str, str], dict[str, tuple], dict[tuple, tuple]]:
-    """``(the sweep's document, origins, paths, options)``: for each swept key its path in the sweep
-    file (``axes.grid.KEY``) and ``file:line: axes.grid.KEY``, where its errors point
-    (``--axis KEY`` for an axis given on the command line); the base's paths that ``--set``
-    options set (see :func:`options`)."""
+    """``(the sweep's document, origins, paths, options)``: each swept key's path in the file
+    (or ``--axis KEY``) and ``file:line: axes.grid.KEY``; the paths ``--set`` options set."""
     src, a = _source(cfg, path), cfg.axes
     locs = {k: ("axes", "grid", k) for k in a.grid} | {k: ("axes", "zip", k) for k in a.zip}
     locs |= {k: ("axes", "random", "params", k) for k in (a.random.params if a.random else {})}
@@ -117,9 +109,8 @@ def job_context(cfg, path: Path | None, opts: dict[tuple, tuple] | None = None
 
 def member_document(cfg, path: Path | None, base: dict, data: dict, index: int | None,
                     opts: dict[tuple, tuple] | None = None) -> Document:
-    """A search member's data (``base`` with its ``set``) for its errors: its keys at their lines in the search
-    file (``scenarios[i].set.KEY``), the paths ``--set`` options set at the options (``opts``: of a base
-    read from its file), the rest where the base was written (inline: its own line; a base file: the line of `base:`)."""
+    """A search member's data (``base`` with its ``set``) for its errors: its keys at
+    ``scenarios[i].set.KEY``, the options' paths at the options, the rest at the base."""
     remap = {(): ("base",)} | dict(opts or {})
     for key in cfg.scenarios[index].set if index is not None else ():
         map_key(remap, base, key, ("scenarios", index, "set", key))

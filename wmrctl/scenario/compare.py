@@ -1,20 +1,10 @@
 """Compare files: one scenario under several controllers and plant variants.
 
-Each controller gets its own gains: the paper's (49) for NNDSC, (50) for DSC, unless
-the compare file overrides them under ``gains``.  ``variants`` apply dotted overrides
-(for example the paper's 5.2 plant scalings) to every controller.
-
-The controller block of one run is built, later entries winning field by field:
-
-1. the defaults of its type (the paper's gains);
-2. the base scenario's ``controller`` block, if its ``type`` is that controller
-   (a block without ``type`` applies to every compared controller that has the field);
-3. ``gains[<type>]``;
-4. command-line overrides, which :func:`apply_overrides` folds into ``gains``:
-   ``controller.FIELD=V`` for every compared controller that has ``FIELD``,
-   ``<type>.FIELD=V`` (``nndsc.k1=8``, ``nndsc-obs.observer.c2=30``) for one.
-
-An override that no compared controller can take is a config error, never dropped.
+The controller block of one run is built, later entries winning field by field: the
+defaults of its type (the paper's gains (49), (50)); the base scenario's ``controller``
+block if its ``type`` is that controller (without ``type``: for every controller that has
+the field); ``gains[<type>]``; the command line's overrides (:func:`apply_overrides`).
+``variants`` apply dotted overrides (the paper's 5.2 plant scalings) to every controller.
 """
 from __future__ import annotations
 
@@ -76,8 +66,7 @@ class CompareConfig(Strict):
             raise ValueError(f"controllers: {', '.join(dup)} listed more than once")
         import re
 
-        # run files are named after the label: two labels that give the same file name
-        # would overwrite each other's time series
+        # run files are named after the label: two labels of one file name would overwrite each other
         slugs: dict[str, str] = {}
         for v in self.variants:
             key = re.sub(r"[^A-Za-z0-9._-]+", "_", v.label).strip("_")
@@ -131,16 +120,13 @@ def _merge(dst: dict, src: dict) -> dict:
 
 def apply_overrides(cfg: CompareConfig, overrides: list[str] | None, strict: bool = True
                     ) -> tuple[CompareConfig, dict[str, list[str]]]:
-    r"""Apply ``--set`` overrides to a compare; return the new config and, per override,
-    the controllers it applied to (``["scenario"]`` for a scenario field).
+    r"""Apply ``--set`` overrides to a compare; return the new config and, per override, the
+    controllers it applied to (``["scenario"]`` for a scenario field).
 
-    ``controller.FIELD=V`` goes to ``gains`` of every compared controller that has
-    ``FIELD``; ``<type>.FIELD=V`` to that controller's ``gains``; anything else to the
-    base scenario.  With ``strict`` an override that applies to no compared controller
-    is a :class:`~wmrctl.scenario.ConfigError`; without it (``reproduce``, where
-    each experiment compares different controllers) it is only absent from the result.
-    A field that the named controller type does not have, and a scenario field that a
-    variant sets itself (its ``set:`` would win), are errors in both modes.
+    ``controller.FIELD=V`` goes to ``gains`` of every compared controller that has ``FIELD``,
+    ``<type>.FIELD=V`` to that controller's, anything else to the base scenario.  With
+    ``strict`` (not in ``reproduce``) an override that no compared controller takes is a
+    :class:`ConfigError`; a field the named type lacks, or one a variant sets, always is.
     """
     scenario = copy.deepcopy(cfg.scenario)
     gains = copy.deepcopy(cfg.gains)
@@ -256,9 +242,8 @@ def _paths(block, prefix: tuple) -> list[tuple]:
 
 
 def _run_document(cfg: CompareConfig, path: Path | None, before: dict, data: dict, c: str, variant: int | None) -> Document:
-    """The document of one run for its errors: each part of the run's data mapped to where
-    the compare file wrote it (the base under ``scenario``, the controller block under
-    ``gains.<type>`` field by field, a variant's ``set`` keys, set on ``before``), later entries winning."""
+    """The document of one run for its errors: each part of its data mapped to where the
+    compare file (or the command line) wrote it, later entries winning."""
     src = cfg._source if cfg._source is not None else Document(path, {})
     remap: dict[tuple, tuple] = {(): ("scenario",), ("controller",): ("scenario", "controller")}
     if c in cfg.controllers and "controllers" in (src.data or {}):
@@ -277,17 +262,15 @@ def _run_document(cfg: CompareConfig, path: Path | None, before: dict, data: dic
 
 
 def _file_document(cfg: CompareConfig, path: Path | None, data: dict, remap: dict[tuple, tuple]) -> Document:
-    """A document of ``data`` whose paths ``remap`` maps to paths of the compare file (no
-    file: the run's own paths, but those the command line's options set)."""
+    """A document of ``data`` whose paths ``remap`` maps to paths of the compare file."""
     if cfg._source is None:
         return Document(path, {}).within(data, {k: t for k, t in remap.items() if t[0].startswith("--set")})
     return cfg._source.within(data, remap)
 
 
 def resolved(cfg: CompareConfig, path: Path | None = None) -> dict:
-    """The compare as it ran, as a valid compare file: every compared controller's full
-    block under ``gains`` (the gains each run used, before variants), the base scenario
-    without its controller block, no ``expect:``."""
+    """The compare as it ran, as a valid compare file: each controller's full block under
+    ``gains``, the base scenario without its controller block, no ``expect:``."""
     data = cfg.model_dump(mode="json", exclude={"expect"})
     scenario = copy.deepcopy(cfg.scenario)
     scenario.pop("controller", None)
@@ -303,8 +286,7 @@ def resolved(cfg: CompareConfig, path: Path | None = None) -> dict:
 
 
 def changed_settings(controller: BaseModel) -> list[tuple[str, Any, Any]]:
-    """``(field, value, default)`` for every controller setting that differs from the
-    defaults of its type (the paper's gains (49), (50) and observer c1 = c2 = 20)."""
+    """``(field, value, default)`` of every controller setting that differs from its type's default."""
     ours = controller.model_dump(mode="json")
     paper = type(controller)().model_dump(mode="json")
     out: list[tuple[str, Any, Any]] = []

@@ -17,10 +17,9 @@ class ConfigError(Exception):
 
 @dataclass
 class Document:
-    """Parsed data, and where their fields were written.  ``lines`` and ``notes`` (how a
-    value was reached, e.g. through an alias) are keyed by field paths of the *file*;
-    ``remap`` maps a data path prefix to the file's path of it, for data built from several
-    places (a compare's run: its controller block from ``gains.<type>``; a sweep's job)."""
+    """Parsed data, and where their fields were written: ``lines`` and ``notes`` (e.g. through an
+    alias) by field paths of the *file*; ``remap`` maps a data path prefix to its path in the
+    file, for data built from several places (a compare's run, a sweep's job)."""
 
     path: Path | None
     data: Any
@@ -47,10 +46,9 @@ class Document:
         return table.get(())
 
     def within(self, data, remap: dict[tuple, tuple]) -> Document:
-        """A document of ``data`` (a sweep's base or job, a compare's run, a search's member)
-        whose paths ``remap`` maps to paths of this one, and on to the file's.  What this one
-        maps below a target (a ``--set base.KEY`` of a search file) is mapped below its path
-        there too, unless a longer path of ``remap`` covers it (set later)."""
+        """A document of ``data`` whose paths ``remap`` maps to paths of this one, and on to the
+        file's; what this one maps below a target is mapped below it too, unless a longer
+        path of ``remap`` covers it."""
         out = {}
         for k, t in remap.items():
             prefix, n = self.source(t)

@@ -1,17 +1,6 @@
 """Guards of the YAML reader (used by :mod:`loader` only): what is refused before it is
-read or built.  Every limit is in :mod:`limits`.
-
-- :func:`read_regular`: only a regular file, opened without blocking (a FIFO would block
-  for ever, a character device such as /dev/zero would never end), its kind checked on the
-  open descriptor (no race with a swapped path), and at most ``MAX_YAML_BYTES`` read.
-- :func:`load`: the one parse of a text: nesting depth checked as each node is composed
-  (before the composer would recurse deeper), then :func:`check_nodes`, then the data built
-  from the same nodes.
-- :func:`check_nodes`: on the composed node graph, linear in the text: the size after
-  alias expansion (each alias counts the whole tree it points to, so an alias bomb of a
-  few hundred bytes is refused before it is built), recursive aliases, and keys given
-  twice in one mapping (naming both lines).
-"""
+read or built (special files, size, depth, alias expansion, duplicate keys); every limit
+is in :mod:`limits`."""
 from __future__ import annotations
 
 import errno
@@ -27,14 +16,10 @@ from . import limits
 
 
 class Loader(yaml.SafeLoader):
-    """PyYAML's safe loader, reading numbers as YAML 1.2 does: PyYAML (YAML 1.1) takes
-    ``1e-3``, ``2e5`` or ``1.5e8`` (no dot or no exponent sign) for strings, which strict
-    models would then refuse as quoted numbers.  Only plain (unquoted) scalars are resolved.
-
-    While composing, the nesting depth is checked, and every use of an alias is recorded in
-    ``alias_uses`` (when it is a dict): ``(id(parent node), id(key node) or index) -> (alias
-    name, mark of the use)``, since the node graph itself shares the anchored node and keeps
-    only the anchor's mark."""
+    """PyYAML's safe loader, reading numbers as YAML 1.2 does (``1e-3`` is a number, not a
+    string).  While composing, the nesting depth is checked before the composer recurses, and
+    each alias use is recorded in ``alias_uses``: ``(id(parent node), id(key node) or index)
+    -> (alias name, mark of the use)``; the node graph keeps only the anchor's mark."""
 
     alias_uses: dict | None = None
     depth = 0
@@ -56,10 +41,8 @@ class Loader(yaml.SafeLoader):
 Loader.yaml_implicit_resolvers = {
     k: [(tag, rx) for tag, rx in v if tag not in ("tag:yaml.org,2002:int", "tag:yaml.org,2002:float")]
     for k, v in yaml.SafeLoader.yaml_implicit_resolvers.items()}
-# YAML 1.1's ints and floats without its base-60 forms (``1:20`` is 80 there, a string in
-# YAML 1.2) and without its octal with a leading zero (``010`` is 8 there, 10 in YAML 1.2):
-# such a value is then a string, which the strict models refuse by name, saying why
-# (:func:`yaml11_number`)
+# YAML 1.1's ints and floats without base-60 (``1:20``) and leading-zero octal (``010``): such a
+# value stays a string, which the strict models refuse, saying why (:func:`yaml11_number`)
 Loader.add_implicit_resolver(
     "tag:yaml.org,2002:int",
     re.compile(r"^(?:[-+]?0b[0-1_]+|[-+]?(?:0|[1-9][0-9_]*)|[-+]?0x[0-9a-fA-F_]+)$"),
@@ -76,10 +59,8 @@ Loader.add_implicit_resolver(
 
 
 def load(text: str, walk=None):
-    """``(walk(nodes, alias uses), data)`` of ``text`` (``(None, None)`` if empty), parsed
-    once: depth, size after alias expansion, recursive aliases and duplicate keys are
-    checked on the node graph, ``walk`` reads it (see :class:`Loader` for the alias uses),
-    then the data are built from it (which merges ``<<`` keys into the nodes)."""
+    """``(walk(nodes, alias uses), data)`` of ``text`` (``(None, None)`` if empty), parsed once:
+    :func:`check_nodes` on the node graph, ``walk`` reads it, then the data are built from it."""
     loader = Loader(text)
     loader.alias_uses = {}
     try:
@@ -133,10 +114,7 @@ def read_regular(p: Path) -> bytes:
 
 
 def missing(p: Path) -> str | None:
-    """Why ``p`` names no file, or ``None`` if it does: ``"no such file"``, ``"no such
-    file (a dangling symbolic link)"``, ``"a symbolic link loop (a -> b -> a)"`` (ELOOP:
-    the links never reach a file, which ``Path.exists`` reports as missing), or another
-    reason the system gives."""
+    """Why ``p`` names no file (no such file, a dangling link, a link loop, ...), or ``None``."""
     try:
         os.stat(p)
         return None
@@ -150,12 +128,9 @@ def missing(p: Path) -> str | None:
         return f"cannot be read ({exc.strerror})"
 
 
-
-
 def check_nodes(root) -> None:
-    """Size after alias expansion (each alias counts the whole tree it points to), recursive
-    aliases, and keys given twice in one mapping, on the composed node graph: linear in the
-    text, before anything is built."""
+    """Size and depth after alias expansion (an alias counts the whole tree it points to),
+    recursive aliases and duplicate keys, on the node graph: linear in the text, nothing built."""
     size: dict[int, int] = {}
     depth: dict[int, int] = {}
     busy: set[int] = set()
@@ -215,8 +190,7 @@ _BASE_60 = re.compile(r"^[-+]?[0-9][0-9_]*(?::[0-5]?[0-9])+(?:\.[0-9_]*)?$")
 
 
 def yaml11_number(text: str) -> str | None:
-    """Why a plain value that YAML 1.1 and YAML 1.2 read as different numbers is not read
-    as one (it is kept as text, and the field that needs a number says this), or ``None``."""
+    """Why a plain value that YAML 1.1 and 1.2 read as different numbers is kept as text, or ``None``."""
     if _LEADING_ZERO.match(text):
         digits = text.lstrip("+-").replace("_", "")
         sign = -1 if text.startswith("-") else 1

@@ -1,12 +1,5 @@
-"""The one place that reads YAML.
-
-Files are parsed with PyYAML's ``SafeLoader`` only (tags such as ``!!python/object``
-are refused, nothing is evaluated), and every key's line is remembered so that a
-validation error names the file, the line and the field path.  What is refused before
-it is read or built (special files, size, depth, alias expansion, duplicate keys) is in
-:mod:`guards`, every limit in :mod:`limits`; numbers in exponent form (``1e-3``) are read
-as numbers, as YAML 1.2 does (:class:`guards.Loader`).
-"""
+"""The one place that reads YAML: a safe loader only (:mod:`guards`), every key's line
+remembered so that a validation error names the file, the line and the field path."""
 from __future__ import annotations
 
 import importlib
@@ -22,10 +15,7 @@ from .document import ConfigError, Document
 
 
 def parse(text: str, path: Path | None = None) -> Document:
-    """Parse YAML text into data plus a map of field path to line.
-
-    Bounded before anything is built (see :mod:`limits`): the text's size, the nesting
-    depth, the number of values after alias expansion; keys given twice are an error."""
+    """Parse YAML text into data plus a map of field path to line, within :mod:`limits`."""
     if len(text) > limits.MAX_YAML_BYTES:
         raise ConfigError(path, [f"{messages.where(path, None)}: larger than {limits.MAX_YAML_BYTES:,} bytes (the limit of a config)"])
     text = text.removeprefix("\ufeff")  # a UTF-8 byte-order mark is not part of the YAML
@@ -83,10 +73,8 @@ def read(path: Path | str) -> Document:
     return parse(read_text(path), Path(path))
 
 
-# kind -> (its model, named as module:class, and the command that runs it), in the order a
-# document is recognised: a search file by its ``kind``, then a sweep or compare file by a
-# top-level key that a scenario lacks.  The models are named, not imported: they are read
-# (and validated) by this module, so they import it.
+# kind -> (model as module:class, the command that runs it), in the order a document is recognised;
+# named, not imported: those modules import this one
 KINDS = {"tune": ("search:TuneConfig", "wmrctl tune"), "falsify": ("search:FalsifyConfig", "wmrctl falsify"),
          "sweep": ("sweep:SweepConfig", "wmrctl sweep"), "compare": ("compare:CompareConfig", "wmrctl compare --config"),
          "scenario": ("schema:Scenario", "wmrctl simulate")}
@@ -102,8 +90,7 @@ def kind_of(model) -> str | None:
 
 
 def keys(kind: str) -> tuple[str, ...]:
-    """The top-level keys that make a document of ``kind``: ``kind`` for a search file,
-    otherwise the fields of its model that a scenario does not have."""
+    """The top-level keys that make a document of ``kind`` (``kind`` for a search file)."""
     fields = model_of(kind).model_fields
     return ("kind",) if "kind" in fields else tuple(k for k in fields if k not in model_of("scenario").model_fields)
 
@@ -130,8 +117,8 @@ def evidence(data: dict, kind: str):
 
 
 def expect_kind(doc: Document, kinds: tuple[str, ...]) -> None:
-    """A file given to a command of another kind (``wmrctl simulate sweep.yaml``) is an
-    error at the key that makes it that kind, naming the command that runs it."""
+    """A file of another kind (``wmrctl simulate sweep.yaml``) is an error at the key that
+    makes it that kind, naming the command that runs it."""
     kind = detect(doc.data)
     if kinds in (("tune",), ("falsify",)) and doc.data.get("kind") is None and "params" in doc.data:
         return  # a search file may leave out its kind (the command says which)
@@ -143,8 +130,7 @@ def expect_kind(doc: Document, kinds: tuple[str, ...]) -> None:
 
 
 def not_a_base(data, path: Path | None, at: str, ref: str | None, of: str) -> None:
-    """A base scenario (read from file ``ref``, or inline: ``None``) that is a sweep,
-    compare or search file: an error at ``at`` (``file:line: base``) of the file at ``path``."""
+    """A base scenario (file ``ref``, or inline: ``None``) that is not a scenario: an error at ``at``."""
     kind = detect(data)
     if kind != "scenario":
         said = f"an inline {kind}" if ref is None else f"{ref} is a {kind} file"
@@ -153,9 +139,7 @@ def not_a_base(data, path: Path | None, at: str, ref: str | None, of: str) -> No
 
 
 def read_base(ref: str, path: Path | None, owner: Document | None = None, field: tuple = ("base",), of: str = "a sweep file") -> Document:
-    """The scenario file that ``field`` of the file at ``path`` names (relative to that
-    file).  A base that is itself a sweep, compare or search file is an error at the line
-    of ``field``: a base must be a scenario."""
+    """The scenario file that ``field`` of the file at ``path`` names (relative to that file)."""
     p = Path(ref)
     if not p.is_absolute():
         p = (path.parent if path is not None else Path.cwd()) / p
@@ -170,11 +154,8 @@ def read_base(ref: str, path: Path | None, owner: Document | None = None, field:
 
 
 def read_text(path: Path | str) -> str:
-    """The text of one config file, for every reader of a user's file.
-
-    Only regular files are read (a FIFO would block, a device would never end), and at
-    most :data:`limits.MAX_YAML_BYTES`: the file is opened without blocking, its kind
-    checked on the open descriptor, and the read bounded even if the file grows."""
+    """The text of one config file (a regular file of at most :data:`limits.MAX_YAML_BYTES`),
+    for every reader of a user's file."""
     p = Path(path)
     why = guards.missing(p)
     if why is not None:
@@ -200,8 +181,7 @@ def read_text(path: Path | str) -> str:
 
 
 def _near(p: Path, most: int = 2000) -> str | None:
-    """A YAML file whose name is close to missing ``p``'s, beside it or one folder down
-    (``example.yml`` -> ``configs/example.yaml``), letter case and ``.yml``/``.yaml`` aside."""
+    """A YAML file beside missing ``p`` or one folder down whose name is close to its name."""
     def name(q) -> str:
         return q.name.lower().replace(".yml", ".yaml")
 
@@ -215,15 +195,14 @@ def _near(p: Path, most: int = 2000) -> str | None:
 
 
 def validate(doc: Document, model: type[BaseModel]):
-    """Validate a parsed document against ``model``; raise :class:`ConfigError`.  A model
-    with a private ``_source`` (compare, sweep) keeps the document, so that the scenarios
-    it expands into later name the lines of the file."""
+    """Validate a parsed document against ``model``; raise :class:`ConfigError`.  A model with
+    a private ``_source`` keeps the document, for the errors of what it expands into."""
     try:
         obj = model.model_validate(doc.data)
     except ValidationError as exc:
         raise ConfigError(doc.path, messages.validation_lines(exc, doc, model)) from None
     if "_source" in getattr(model, "__private_attributes__", {}):
-        obj._source = doc  # where its parts were written, for errors found when it is expanded
+        obj._source = doc
     return obj
 
 
@@ -233,11 +212,9 @@ def dump(data: Any) -> str:
 
 
 def load(path: Path | str, model: type[BaseModel], overrides: list[str] | None = None):
-    """Read, override and validate one file: the single entry point for configs.  An
-    error of an overridden field is named as ``--set KEY``.  A ``--set base.KEY`` of a
-    file whose base is read from another file (a search's ``base: other.yaml``) is kept
-    for that file's fields (``_base_set``), applied when it is read, so that its own
-    errors keep its lines."""
+    """Read, override (``--set``) and validate one file: the single entry point for configs.
+    A ``--set base.KEY`` of a file whose base is another file is kept (``_base_set``) and
+    applied when that file is read, so that its errors keep its lines."""
     from .overrides import override, set_dotted
 
     doc = read(path)

@@ -1,15 +1,8 @@
-"""The words of a validation error: one line per error, ``file:line: field.path: message``.
+"""The words of a validation error: one line per field path, ``file:line: field.path: message``.
 
-The field path is the path in the file (a document built from several places, such as a
-compare's run or a sweep's job, maps its paths back through ``Document.remap``).  The
-structure comes from pydantic's error: its location names the type of a tagged section
-(``controller.dsc.kk1``), which gives the model a key was checked against; an unknown key
-is then checked against the fields of that section, of the other types of that section
-(``rbf`` under a ``dsc`` controller belongs to nndsc and nndsc-obs), and of the other
-sections of the format (``freeze_adaptation`` under ``controller`` is a field of
-``actuator``), never suggested as itself.  A field of several kinds says what it takes in
-one line (:func:`strict.one_of`); a check across fields (:class:`strict.CrossFieldError`)
-is shown at the field the data give.  One line per field path.
+The structure comes from pydantic's error location (the tag of a tagged section names the
+model); an unknown key is looked up in the other types of its section and in the other
+sections of the format, the path in the file through ``Document.remap``.
 """
 from __future__ import annotations
 
@@ -35,10 +28,8 @@ def where(path: Path | None, line: int | None, col: int | None = None) -> str:
 
 
 def dotted(loc, data=None, skip: int = 0, head: str = "") -> str:
-    """``disturbances[0].Fc``: list indices in brackets, every other key after a dot.  With
-    ``data``, an integer is an index only where the data hold a list there (a key ``2`` of a
-    mapping is shown as ``.2``, not as ``[2]``).  The first ``skip`` parts are shown as
-    ``head`` instead."""
+    """``disturbances[0].Fc``: list indices in brackets (with ``data``, only where the data
+    hold a list), every other key after a dot; the first ``skip`` parts shown as ``head``."""
     out = head
     cur = data
     for i, part in enumerate(loc):
@@ -55,8 +46,7 @@ def dotted(loc, data=None, skip: int = 0, head: str = "") -> str:
 
 
 def _choices(tp) -> list[type[BaseModel]]:
-    """The models a value of annotation ``tp`` can be (a union's members; not the items
-    of a list or a mapping)."""
+    """The models a value of annotation ``tp`` can be (a union's members)."""
     if isinstance(tp, type) and issubclass(tp, BaseModel):
         return [tp]
     if typing.get_origin(tp) in (typing.Union, typing.Annotated) or type(tp).__name__ == "UnionType":
@@ -76,12 +66,9 @@ def _tags(tp) -> list[str]:
 
 
 def _walk(root: type[BaseModel], data, loc) -> tuple[tuple, type[BaseModel] | None, object, object, int | None]:
-    """``(data path, model of the section holding its last part, that section's
-    annotation, annotation of the value, length of the data path at a plain union's
-    member)`` of a pydantic error location.  The location names the member of a union
-    (``controller.dsc.k1``, ``base.dict[str,any].1``): a tag chooses the model; neither is
-    in the data, nor are validator labels (``function-after[...]``) and ``[key]``; a key
-    pydantic gives as text (``'None'``, ``'1.5'``) is the key of the data."""
+    """``(data path, model of the section holding its last part, that section's annotation,
+    annotation of the value, data path length at a plain union's member)`` of a pydantic
+    error location, whose union members, tags, validator labels and ``[key]`` are not in the data."""
     tp, cur, out, model, holder, member = root, data, [], None, None, None
     for part in loc:
         if isinstance(part, str) and (part == "[key]" or part.startswith("function-")):
@@ -149,12 +136,9 @@ def _models_in(tp) -> list[type[BaseModel]]:
 
 
 def homes(root: type[BaseModel], key: str) -> list[tuple[str, list[str]]]:
-    """Where a field named ``key`` lives in the format of ``root``: ``(dotted path, types)``,
-    shortest path first; ``types`` are the types of a tagged section that have the field
-    (empty: every type, or an untagged section).  A list's items are shown as ``[i]``; the
-    free mappings (``dict``) hold no fields, except those a model's class attribute
-    ``HOLDS`` (field name -> model) says hold a model: a compare's ``scenario``, a
-    sweep's ``base``."""
+    """Where a field named ``key`` lives in the format of ``root``: ``(dotted path, types of a
+    tagged section that have it, empty for all)``, shortest first; free mappings hold no
+    fields, except those a model's ``HOLDS`` maps to a model (a sweep's ``base``)."""
     found: dict[str, list[str]] = {}
 
     def walk(tp, path: str, seen: frozenset) -> None:
@@ -183,17 +167,16 @@ def homes(root: type[BaseModel], key: str) -> list[tuple[str, list[str]]]:
 
 
 def _numbered(key: str, names) -> str:
-    """For a numbered key the section lacks (``m4``, ``k5``: too short for a close match),
-    the section's fields of the same name and another number."""
+    """For a numbered key the section lacks (``m4``: too short for a close match), its
+    fields of the same name and another number."""
     m = re.fullmatch(r"([A-Za-z_]+?)(\d+)", key)
     kin = sorted(n for n in names if m and re.fullmatch(re.escape(m.group(1)) + r"\d+", n))
     return f"the section has {', '.join(kin)}" if kin else ""
 
 
 def unknown_key(root: type[BaseModel], data, loc: tuple, model, holder, doc=None) -> str:
-    """The message of a key that its section does not have: a field of another type of
-    the section (``rbf`` under dsc), a field of another section of the format (with its
-    path in the file, through ``doc``), or the closest name of the section."""
+    """The message of a key its section lacks: a field of another type of the section, of
+    another section of the format, or the closest name."""
     key = loc[-1] if loc else ""
     names = sorted(_all_fields(root) - {key})
     if model is not None:
@@ -310,8 +293,7 @@ def _option(doc, loc: tuple) -> str | None:
 
 
 def _one_per_path(doc, found: list[tuple[tuple, str]]) -> list[str]:
-    """One line per field path: two problems of one path (a key that is not text, and a
-    value of the wrong kind) are one line, their messages joined."""
+    """One line per field path, the messages of one path joined."""
     merged: dict[str, tuple[tuple, list[str]]] = {}
     for loc, msg in found:
         key = f"{doc.line_of(loc)}:{shown(doc, loc)}"
@@ -320,16 +302,13 @@ def _one_per_path(doc, found: list[tuple[tuple, str]]) -> list[str]:
 
 
 def shown(doc, loc: tuple) -> str:
-    """The field path of data path ``loc`` in the file (through ``doc.remap``).  A field
-    beside an option's key, in a section the option created (``--set a.b.c`` makes ``a.b``,
-    whose default ``a.b.d`` fails a check), is named by the option and its own path."""
+    """The field path of data path ``loc`` in the file (through ``doc.remap``); a field in a
+    section an option made is named by the option and its own path."""
     prefix, n = doc.source(loc)
     if len(prefix) == 1 and isinstance(prefix[0], str) and prefix[0].startswith("--"):
         key = prefix[0].partition(" ")[2]
         given = tuple(int(x) if x.isdigit() else x for x in key.split("."))
-        # the key's own path in these data: the longest path mapped to the option (the
-        # others are sections it made); a document built on a base (a search's member)
-        # holds ``base.KEY`` at ``KEY``, so the option's path of ``loc`` keeps that head
+        # the key's own path: the longest one mapped to the option (the others are sections it made)
         own = max((k for k, t in doc.remap.items() if t == prefix), key=len, default=given)
         parts = sum(len(str(p).split(".")) if isinstance(p, str) else 1 for p in own)
         head = dotted(given[:len(given) - parts]) if len(given) > parts else ""
@@ -340,8 +319,7 @@ def shown(doc, loc: tuple) -> str:
 
 
 def line(doc, loc: tuple, msg: str) -> str:
-    """``file:line: field.path: msg`` for data path ``loc`` of ``doc`` (with how the value
-    was reached, e.g. through an alias)."""
+    """``file:line: field.path: msg`` for data path ``loc`` of ``doc``, with any note (an alias)."""
     note = doc.note_of(loc)
     loc = tuple(loc)
     if loc and not _option(doc, loc):  # a section of the file holding fields set by options

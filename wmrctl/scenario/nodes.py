@@ -1,12 +1,6 @@
 """Where each value of a parsed document was written: field path -> line (used by
-:mod:`loader` only).
-
-A value reached through an alias (``controller: *ctl``, ``- *f``) is shown at the line
-where the alias is used, not at its anchor, and carries a note naming the anchor's line
-(and the value's own line inside it); keys merged with ``<<: *base`` get the line of the
-merge, as the constructor merges them (explicit keys win, then the merged mappings in
-order).  Keys are the keys of the data (``1:`` is the integer 1, ``true:`` the boolean),
-so that an error on any key finds its line.
+:mod:`loader` only).  A value reached through an alias is shown at the alias's line, with a
+note naming the anchor; keys merged with ``<<`` are ordered as the constructor merges them.
 """
 from __future__ import annotations
 
@@ -30,10 +24,7 @@ def _key(k, loader):
 
 def lines_of(root, aliases: dict) -> tuple[dict[tuple, int], dict[tuple, str]]:
     """``(lines, notes)`` of the node graph ``root``: 1-based line per field path, and a note
-    for every path reached through an alias; ``aliases`` as :class:`guards.Loader` records
-    them, ``(id(parent node), id(key node) or index) -> (alias name, mark of its use)``.
-    The walk visits an aliased tree once per use: bounded by the guards' limit on the size
-    after alias expansion."""
+    for every path reached through an alias (``aliases`` as :class:`guards.Loader` records them)."""
     loader = guards.Loader("")
     lines: dict[tuple, int] = {}
     notes: dict[tuple, str] = {}
@@ -60,10 +51,8 @@ def lines_of(root, aliases: dict) -> tuple[dict[tuple, int], dict[tuple, str]]:
 
 
 def _children(node, prefix, aliases, loader):
-    """``(path, child node, line, via)`` of the entries of ``node``; ``via`` is ``(alias
-    name, mark of its use, anchor line, line of the value or None)`` for an entry reached
-    through an alias.  Merge keys are expanded as the constructor does (explicit keys
-    first, then each merged mapping in order)."""
+    """``(path, child node, line, via)`` of the entries of ``node``, ``via`` = ``(alias name,
+    mark of its use, anchor line, value's line or None)`` through an alias; merge keys expanded."""
     if isinstance(node, yaml.SequenceNode):
         for i, v in enumerate(node.value):
             a = aliases.get((id(node), i))

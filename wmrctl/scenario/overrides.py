@@ -1,6 +1,5 @@
-"""Command-line overrides (``--set dotted.key=value``): read, applied to a document's data,
-and mapped in its ``remap`` to the option, so that an error of an overridden field (or of
-a section the override made) is named ``--set KEY``, not by a line of the file."""
+"""Command-line overrides (``--set dotted.key=value``): applied to a document's data and
+mapped in its ``remap`` to the option, so that their errors are named ``--set KEY``."""
 from __future__ import annotations
 
 import math
@@ -15,17 +14,15 @@ from .document import ConfigError, Document
 
 
 def parse_value(raw: str):
-    """One value given on the command line, read as YAML within the same limits as a file
-    (size, depth, alias expansion); raises ``yaml.YAMLError`` or ``guards.Refused``."""
+    """One value given on the command line, read as YAML within the limits of a file."""
     if len(raw) > limits.MAX_YAML_BYTES:
         raise guards.Refused(f"larger than {limits.MAX_YAML_BYTES:,} bytes")
     return guards.load(raw)[1]
 
 
 def set_dotted(data: dict, assignment: str, root: type[BaseModel] | None = None) -> None:
-    """Apply one ``dotted.key=value`` override in place; the value is read as YAML.  With
-    ``root`` (the model of ``data``), a key that enters a mapping of dotted field names
-    (see :func:`key_loc`) names one entry of it."""
+    """Apply one ``dotted.key=value`` override in place (``root``: the model of ``data``, see
+    :func:`key_loc`)."""
     if "=" not in assignment:
         raise ConfigError(None, [f"--set {assignment!r}: expected dotted.key=value"])
     key, _, raw = assignment.partition("=")
@@ -44,19 +41,15 @@ def set_dotted(data: dict, assignment: str, root: type[BaseModel] | None = None)
 
 
 def refuse_expect(parts, origin: str) -> None:
-    """An override or an axis of ``expect`` (or a search's ``base.expect``): what `wmrctl
-    check` compares against, read from the file; no run reads it, so setting it would
-    change nothing but the names of the results."""
+    """Refuse an override or axis of ``expect``: only ``wmrctl check`` reads it, from the file."""
     if list(parts[:1]) == ["expect"] or list(parts[:2]) == ["base", "expect"]:
         raise ConfigError(None, [f"{origin}: expectations are read from the file by wmrctl check, and no run uses "
                                  "them; edit the file's expect: block (wmrctl check --update rewrites it)"])
 
 
 def set_path(data: dict, key: str, value: Any, origin: str | None = None, parts: list[str] | None = None) -> None:
-    """Set ``data[a][b]... = value`` for a dotted ``key`` (list items by index; ``parts``:
-    the key already split, where a part is itself a dotted name).  A missing
-    section is made; a list is never made or grown: an index into a list that is not there,
-    or past its end, is an error saying how many entries the list has."""
+    """Set ``data[a][b]... = value`` for a dotted ``key`` (``parts``: the key already split).
+    A missing section is made; a list is never made or grown (an error says its length)."""
     origin = origin or key
     parts = parts or key.split(".")
     cur: Any = data
@@ -94,11 +87,9 @@ def _index(items: list, part: str, here: str, origin: str) -> int:
 
 def key_loc(key: str, root: type[BaseModel] | None = None, data: Any = None) -> tuple:
     """The data path of a dotted key (``disturbances.0.Fc`` -> ``('disturbances', 0, 'Fc')``).
-    With ``root``, the model of ``data``: where a key enters a mapping whose keys are dotted
-    field names (a model's ``DOTTED`` fields: a search's ``params``, a member's ``set``),
-    the longest of its keys that the key goes on with is one part
-    (``params.controller.k1.low`` -> ``('params', 'controller.k1', 'low')``), or, if none,
-    the rest of the key (``scenarios.1.set.sensors.noise.seed`` -> ``(..., 'set', 'sensors.noise.seed')``)."""
+    With ``root``, the model of ``data``, a key entering a ``DOTTED`` mapping (keys that are
+    dotted names) takes the longest existing key, else the rest, as one part
+    (``params.controller.k1.low`` -> ``('params', 'controller.k1', 'low')``)."""
     parts = key.split(".")
     out: list = []
     i = 0
@@ -119,8 +110,7 @@ def key_loc(key: str, root: type[BaseModel] | None = None, data: Any = None) -> 
 
 
 def _model_at(root: type[BaseModel], loc) -> type[BaseModel] | None:
-    """The model of the section at data path ``loc``, through model fields, list items and
-    mapping values (the models of ``DOTTED`` fields are in no tagged union)."""
+    """The model of the section at data path ``loc`` (no tagged unions on the way)."""
     tp = root
     for part in loc:
         origin, args = typing.get_origin(tp), typing.get_args(tp)
@@ -139,9 +129,8 @@ def _at(data, loc: tuple):
 
 
 def map_key(remap: dict, base: Any, key: str, target: tuple, root: type[BaseModel] | None = None) -> None:
-    """Map the data path of dotted ``key`` to ``target`` in ``remap`` (see :class:`Document`),
-    and so every section on its way that ``base`` does not have: setting the key makes
-    them, so an error there (``controller.rbf`` under dsc) is the key's."""
+    """Map the data path of dotted ``key``, and every section on its way that ``base`` lacks
+    (setting the key makes them), to ``target`` in ``remap``."""
     loc, cur = key_loc(key, root, base), base
     for n, part in enumerate(loc, start=1):
         present = (isinstance(cur, dict) and part in cur) or (
@@ -152,10 +141,8 @@ def map_key(remap: dict, base: Any, key: str, target: tuple, root: type[BaseMode
 
 
 def override(doc: Document, overrides: list[str] | None, root: type[BaseModel] | None = None, head: str = "") -> Document:
-    """Apply ``--set`` overrides to ``doc.data`` in place, each key (and every section it
-    makes) mapped to its option, so that an error there is named ``--set KEY`` and not by
-    a line of the file that never said it (``--set HEAD.KEY``: the option as given, for
-    the keys of a base read from its file, given as ``base.KEY``)."""
+    """Apply ``--set`` overrides to ``doc.data`` in place, each key mapped to its option
+    (``--set HEAD.KEY``, as given)."""
     for assignment in overrides or []:
         key = assignment.partition("=")[0].strip()
         if key and "=" in assignment:
@@ -170,12 +157,9 @@ _INSTEAD = {"axes": "replace or add a grid or zip axis with --axis KEY=VALUES (r
 
 
 def refuse_misplaced(assignment: str, model: type[BaseModel], kind: str, into: str | None) -> None:
-    """Refuse a ``--set`` key that the command's file format (``model``) places elsewhere,
-    saying what to write instead (``kind``: the file's).  ``into`` is the field of the file whose scenario
-    ``--set`` sets (a sweep's ``base``, a compare's ``scenario``): a key of the file there
-    is either inside a mapping of it (``base.plant.M`` -> ``plant.M``) or changed in the
-    file; ``None``: ``--set`` sets the file itself (a search), and a scenario field goes
-    under ``base.``."""
+    """Refuse a ``--set`` key that the file format ``model`` (of ``kind``) places elsewhere,
+    saying what to write instead; ``into`` is the field whose scenario ``--set`` sets (a
+    sweep's ``base``), ``None`` when ``--set`` sets the file itself (a search)."""
     from .schema import Scenario
 
     key, _, raw = (x.strip() for x in assignment.partition("="))
@@ -195,11 +179,8 @@ def refuse_misplaced(assignment: str, model: type[BaseModel], kind: str, into: s
 
 
 def refuse_overwritten(option: str, path: str, setters, value=None) -> None:
-    """Refuse a ``--set`` of the base scenario's ``path`` that ``setters`` (``(who, the keys
-    it sets, what to do instead)``: an axis, a variant, a search's member) set themselves
-    in every run: the option would be dropped there without a word.  So is a ``value`` that
-    is not a section where a setter sets a field inside ``path``, or a mapping that gives
-    a setter's key."""
+    """Refuse a ``--set`` of ``path`` that ``setters`` (``(who, keys, what to do instead)``: an
+    axis, a variant, a member) set in every run, where it would be dropped without a word."""
     for who, keys, instead in setters:
         hit = next((k for k in keys if path == k or path.startswith(k + ".")), None)
         inside = next((k for k in keys if k.startswith(path + ".")), None)

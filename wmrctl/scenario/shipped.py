@@ -1,9 +1,6 @@
-"""The configs shipped with wmrctl: the example, the paper's experiments, the sweeps.
-
-The top-level ``configs/`` folder of the source tree is the single source.  A wheel
-carries the same files as package data, ``wmrctl/configs/`` (``pyproject.toml`` maps
-the folder into the package when the wheel is built), found here with
-:mod:`importlib.resources`.  :func:`init_configs` copies them for the user to edit.
+"""The configs shipped with wmrctl (the example, the paper's experiments, the sweeps): the
+source tree's ``configs/``, in a wheel ``wmrctl/configs/`` (package data, mapped by
+``pyproject.toml``); :func:`init_configs` copies them for the user to edit.
 """
 from __future__ import annotations
 
@@ -42,13 +39,9 @@ def shipped_files() -> list[Path]:
 
 
 def init_configs(dest: Path) -> list[Path]:
-    r"""Copy the shipped configs (example, ``paper/``, ``sweeps/``) into ``dest``.
-
-    Refuses, before writing anything, when any of the files already exists (a
-    :class:`~wmrctl.scenario.ConfigError` listing them), so a user's edited file is
-    never overwritten.  Each file is written atomically (:func:`wmrctl._fs.write_bytes`); if any
-    copy fails, the files copied so far are removed again.  Returns the written paths.
-    """
+    r"""Copy the shipped configs into ``dest``; return the written paths.  Refused before
+    anything is written when any of the files exists; a failed copy removes the files
+    copied so far."""
     dest = Path(dest)
     if dest.exists() and not dest.is_dir():
         raise ConfigError(dest, [f"{dest}: exists and is not a folder"])

@@ -22,10 +22,9 @@ NonNeg = Annotated[float, Field(ge=0)]
 
 
 def one_of(tp, words: str):
-    """Annotation ``tp`` (a union of plain kinds) whose value, when no member takes it, is
-    one error at the field (type ``one_of``), worded ``words``, instead of one error per
-    member under pydantic's member labels; a member that failed inside its value (a
-    mapping with a bad key) keeps its own errors."""
+    """Annotation ``tp`` (a union of plain kinds) whose value no member takes is one error
+    (type ``one_of``) worded ``words``, not one per member; a member that failed inside
+    its value keeps its own errors."""
     def one(value, handler):
         try:
             return handler(value)
@@ -67,14 +66,9 @@ class PresetOr:
 
 
 class CrossFieldError(ValueError):
-    r"""A check across fields that names them: ``text`` holds ``{a.b}`` for each dotted path
-    of ``fields`` (relative to the model that raises it), which maps the path to its value.
-
-    The error is shown at the first of ``fields`` that the data give (the field the user
-    wrote; a run too short for the steady-state window is the duration's error when only
-    the duration was written): that field's value begins the sentence, every other path is
-    written as ``a.b = value``, as ``the default a.b = value`` where the data left it out.
-    ``str()`` (outside a file) names every path."""
+    r"""A check across fields: ``text`` holds ``{a.b}`` for each dotted path of ``fields``
+    (path -> value).  Shown at the first of ``fields`` the data give, whose value begins the
+    sentence; the others read ``a.b = value`` (``the default a.b = value`` if not given)."""
 
     _FIELD = re.compile(r"\{([A-Za-z_][A-Za-z_0-9]*(?:\.[A-Za-z_][A-Za-z_0-9]*)*)\}")
 

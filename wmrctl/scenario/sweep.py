@@ -1,15 +1,8 @@
 """Sweep files: grid, paired (zip) and random axes over any dotted scenario field.
 
-A sweep expands into jobs: the Cartesian product of the ``grid`` axes, times the rows
-of the ``zip`` axes (paired lists of equal length), times the ``random`` samples (drawn
-from a recorded seed).  Each job is the base scenario with its values set.  Execution
-lives in :mod:`wmrctl.engine.executor`; this module only describes and expands.
-
-Values are lists, ``"linspace(a, b, n)"`` or ``"range(start, stop, step)"`` (parsed,
-never evaluated).  Setting ``controller.type`` to a type other than the base's starts
-that controller from its own defaults (the paper's gains; a ``k_projection`` block of the
-base is kept for NNDSC types); other swept ``controller.*``
-fields apply on top.
+A sweep expands into jobs (grid product x zip rows x random samples), each the base
+scenario with its values set; a swept ``controller.type`` other than the base's starts
+from that type's defaults.  Execution lives in :mod:`wmrctl.engine.executor`.
 """
 from __future__ import annotations
 
@@ -28,8 +21,6 @@ from .controllers import CONTROLLER_MODELS
 from .schema import Expect, Scenario
 from .strict import NAME_RE, BaseRef, Strict, one_of
 from .overrides import map_key, parse_value, refuse_expect, set_path
-
-
 
 ValueSpec = one_of(Union[list[Any], str], "a list or text")
 
@@ -124,9 +115,7 @@ class SweepConfig(Strict):
 
 
 class Job:
-    """One job: its id, its swept values and its scenario.  The scenario's data are made
-    and validated when first asked for, so that listing jobs (ids, values, controller)
-    costs neither a copy of the base nor a validation."""
+    """One job: its id, its swept values and its scenario, made and validated when first asked for."""
 
     __slots__ = ("job_id", "values", "_data", "_scenario", "_path", "_base", "_doc")
 
@@ -146,9 +135,7 @@ class Job:
         return self._data
 
     def _document(self) -> Document:
-        """The job's data for its errors: each swept field mapped to its axis in the sweep
-        file, every other field to the base (inline: where it was written; a base file: the
-        line of `base:`)."""
+        """The job's data for its errors: each swept field mapped to its axis, the rest to the base."""
         if self._doc is None:
             return Document(self._path, self.data, {})
         src, locs = self._doc[0], self._doc[2]
@@ -170,8 +157,7 @@ class Job:
 
     @property
     def controller_type(self) -> str:
-        """The job's controller type, read without validating (as :func:`apply` sets it;
-        the schema's default is nndsc)."""
+        """The job's controller type, read without validating."""
         if self._scenario is not None:
             return self._scenario.controller.type
         if "controller.type" in self.values:
@@ -216,8 +202,7 @@ def apply(base: dict, values: dict[str, Any], origins: dict[str, str] | None = N
         ctrl = data.get("controller") if isinstance(data.get("controller"), dict) else {}
         if ctrl.get("type", "nndsc") != new_type:
             data["controller"] = {"type": new_type}
-            # the k_hat law is a choice of law, not a gain: a base that pins it keeps it
-            # for every type that has it (DSC has no k_hat)
+            # the k_hat law is a choice of law, not a gain: kept for every type that has it
             if "k_projection" in ctrl and "k_projection" in getattr(CONTROLLER_MODELS.get(new_type), "model_fields", {}):
                 data["controller"]["k_projection"] = copy.deepcopy(ctrl["k_projection"])
     for key, value in values.items():
@@ -231,9 +216,8 @@ def apply(base: dict, values: dict[str, Any], origins: dict[str, str] | None = N
 
 
 class Jobs(Lazy):
-    """The jobs of a sweep as a lazy sequence: job ``i`` is made when asked for, so a sweep
-    of any size holds only the jobs in use.  Sweeps of at most ``limits.EXPAND_WINDOW``
-    jobs are kept once validated."""
+    """The jobs of a sweep as a lazy sequence (job ``i`` made when asked for); sweeps of at
+    most ``limits.EXPAND_WINDOW`` jobs are kept once validated."""
 
     def __init__(self, cfg: SweepConfig, path: Path | None, base: dict, limit: int | None = None,
                  opts: dict[tuple, tuple] | None = None):
@@ -271,8 +255,7 @@ class Jobs(Lazy):
 
 
 def expand(cfg: SweepConfig, path: Path | None = None, limit: int | None = None, check: bool = True) -> Jobs:
-    """The jobs of a sweep, lazily; with ``check`` every job is validated now (a job whose
-    values make an invalid scenario is a config error), without keeping large sweeps."""
+    """The jobs of a sweep, lazily; with ``check`` every job is validated now."""
     doc = base_document(cfg, path)
     doc.data.pop("expect", None)
     try:
@@ -285,9 +268,7 @@ def expand(cfg: SweepConfig, path: Path | None = None, limit: int | None = None,
 
 
 def _name_of(path: Path) -> str:
-    """A sweep's name from its file's name, when the scenario file gives none: the file name
-    made a valid name (``my scén.yaml`` -> ``my_sc_n``), so that a name nobody wrote is
-    never the error."""
+    """A valid sweep name from a file's name (``my scén.yaml`` -> ``my_sc_n``)."""
     import re
 
     name = re.sub(r"[^A-Za-z0-9._-]+", "_", path.stem).strip("._-")[:80]
@@ -295,9 +276,8 @@ def _name_of(path: Path) -> str:
 
 
 def load(path: Path, axis_overrides: list[str] | None = None, base_overrides: list[str] | None = None) -> SweepConfig:
-    """Read a sweep file; ``--axis key=values`` replaces (or adds) a grid or zip axis, and
-    ``--set key=value`` sets a field of the base scenario.  A plain scenario file is swept
-    directly, as Hydra's multirun does: it becomes the base, the axes come from ``--axis``."""
+    """Read a sweep file (or a scenario file, then the base, its axes from ``--axis``);
+    ``--axis key=values`` replaces or adds a grid or zip axis, ``--set`` sets a base field."""
     doc = loader.read(path)
     loader.expect_kind(doc, ("sweep", "scenario"))
     if is_scenario_file(doc.data):
