@@ -1,10 +1,5 @@
-"""Past results folders as data: find them, read them back, filter them.
-
-Nothing here keeps an index: every call reads the folders' own files (``manifest.json``,
-``metrics.csv`` or ``summary.csv``, ``config.yaml``), so the listing can never go out of
-step with the disk.  A results folder is any directory with a ``manifest.json`` whose
-name does not start with the temporary prefix.
-"""
+"""Past results folders as data: find them, read them back, filter them.  No index: every
+call reads the folders' own files, so the listing never goes out of step with the disk."""
 from __future__ import annotations
 
 import math
@@ -143,10 +138,8 @@ def select(records: list[RunRecord], name: str | None = None, since: str | None 
 
 
 def _instant(r: RunRecord) -> tuple:
-    """Sort key of a record: its start as an instant (a start written without an offset,
-    by a wmrctl before the offset was recorded, is local time), so that folders from two
-    time zones, or from both sides of a change to or from summer time, come in the order
-    they ran; a start that cannot be read comes last, in the order of the names."""
+    """Sort key of a record: its start as an instant (without an offset: local time), so that
+    folders of two time zones come in the order they ran; an unreadable start comes last."""
     try:
         return (0, aware(_iso(r.started)).timestamp())
     except ValueError:
@@ -178,11 +171,8 @@ MAX_NAME = 80
 
 
 def run_name(name: str, overrides: list[str] | tuple[str, ...] = ()) -> str:
-    """A folder name that says what ran, in the manner of Hydra's ``override_dirname``:
-    the scenario name, then each override as ``leaf=value`` (``plant.k_scale=2`` ->
-    ``k_scale=2``), joined by ``-``.  When that would be longer than :data:`MAX_NAME`
-    characters, a short hash of the overrides stands in for them (the manifest always
-    lists them in full)."""
+    """A folder name that says what ran: the scenario name, then each override as
+    ``leaf=value``, joined by ``-``; a short hash of the overrides when longer than :data:`MAX_NAME`."""
     import hashlib
     import re
 

@@ -1,12 +1,6 @@
-"""Results folders and their files.
-
-A folder is built under a hidden temporary name inside the results directory and
-published under ``<YYYYmmdd-HHMMSS>-<name>[-N]`` only when every file is written
-(:func:`staging`, on :func:`wmrctl._fs.atomic_folder`); every file is written atomically
-(:func:`wmrctl._fs.write_text`).
-
-CSV numbers are written in their shortest round-trip form (``repr(float)``, without a
-trailing ``.0``): exact, readable, and the same scenario gives the same bytes.
+"""Results folders and their files: built under a temporary name and published as
+``<YYYYmmdd-HHMMSS>-<name>[-N]`` when complete (:func:`staging`); CSV numbers in their
+shortest round-trip form (``repr(float)``), so the same scenario gives the same bytes.
 """
 from __future__ import annotations
 
@@ -77,10 +71,8 @@ def write_columns(path: Path, columns: dict[str, np.ndarray]) -> None:
 
 
 def git_state(here: Path | None = None) -> tuple[str | None, bool | None]:
-    """``(commit, dirty)`` of the git checkout this package runs from: the commit, and
-    whether the package's source (``wmrctl/``, untracked files in it included) differs
-    from it.  ``(None, None)`` when the package is not the checkout's own (an install in
-    ``site-packages``, even inside someone's repository) or git cannot tell."""
+    """``(commit, dirty)`` of the git checkout this package runs from (dirty: ``wmrctl/``
+    differs from it); ``(None, None)`` for an installed package or when git cannot tell."""
     here = Path(here) if here is not None else Path(__file__).resolve().parents[2]   # the folder holding wmrctl/
 
     def git(*args):
@@ -142,11 +134,8 @@ def write_json(path: Path, data) -> None:
 
 @contextmanager
 def staging(results_dir: Path, name: str, stamp: datetime | None = None):
-    """Yield ``(tmp, holder)``: a temporary folder in ``results_dir``; when the block ends
-    normally it is published under ``<YYYYmmdd-HHMMSS>-<name>`` (``-2``, ``-3``, ... when a
-    run of the same second took the name; the stamp is ``stamp``, else the time of
-    publication) and ``holder["path"]`` names it.  However the block ends otherwise, the
-    temporary folder is removed (:func:`wmrctl._fs.atomic_folder`)."""
+    """Yield ``(tmp, holder)``: a temporary folder in ``results_dir``, published when the
+    block ends normally as ``<stamp>-<name>[-N]`` (``holder["path"]``), removed otherwise."""
     def names():
         base = f"{(stamp or datetime.now()).strftime('%Y%m%d-%H%M%S')}-{name}"
         yield base

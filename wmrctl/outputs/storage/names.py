@@ -1,17 +1,10 @@
-r"""Text that came from the file system or the command line, written into files that
-must be valid UTF-8.
+r"""Text from the file system or the command line, written into files that must be UTF-8.
 
-A file name that is not UTF-8 (a byte ``0xff``, a name made under ``LANG=C`` or in
-Latin-1) reaches Python as text with a lone surrogate for each such byte (``\udcff``,
-PEP 383).  Written as it is, it either fails to encode (``report.html``, JUnit XML) or
-lands in ``manifest.json`` as the escape ``\udcff``, which no strict JSON or UTF-8 reader
-accepts (``jq`` turns it into U+FFFD, the bytes lost).  So every text file wmrctl writes
-shows such a byte as U+FFFD (:func:`wmrctl._fs.readable`); and every JSON object it writes
-records where it did that and the exact bytes, under ``"undecodable"``: a JSON pointer
-(RFC 6901) to the string, mapped to the string's bytes percent-encoded (RFC 3986: every
-byte but ASCII letters, digits, ``_.-~`` and ``/`` as ``%XX``, so ``%`` itself is
-``%25``), for example ``{"/command/2": "/data/run%FF/c.yaml"}``.  :func:`restore` puts the
-exact text back (``urllib.parse.unquote_to_bytes`` gives the bytes in any language).
+A byte of a file name that is not UTF-8 reaches Python as a lone surrogate (PEP 383); every
+text file shows it as U+FFFD (:func:`wmrctl._fs.readable`), and every JSON object records
+the exact bytes under ``"undecodable"``: a JSON pointer (RFC 6901) mapped to the string's
+bytes percent-encoded (RFC 3986), ``{"/command/2": "/data/run%FF/c.yaml"}``, which
+:func:`restore` puts back.
 """
 from __future__ import annotations
 

@@ -1,18 +1,6 @@
 """Strict readers of one file of a results folder (:mod:`.saved` reads a whole folder with
 them): a problem is a :class:`BadFile` naming the file, the line and the field or column,
-never a hang, a traceback from the ``csv`` or ``json`` module, or a NaN where a number was
-cut off.
-
-- every file: a regular file (a FIFO, a device or a socket is refused without a blocking
-  open), of at most :data:`MAX_JSON_BYTES` (JSON) or :data:`MAX_TABLE_BYTES` (CSV), UTF-8
-  text (a byte-order mark and CRLF line ends are accepted, as a spreadsheet saves them)
-  without control characters;
-- JSON: nested at most :data:`MAX_JSON_DEPTH` deep, integers of at most
-  :data:`MAX_INT_DIGITS` digits, no key twice in one object;
-- CSV: a header without empty or repeated names, every row as long as the header, the
-  columns a reader needs, a number (or an empty cell, NaN) in every metric column
-  (:data:`NUMERIC_COLUMNS`); a time series all numbers, its ``t`` finite and increasing;
-- YAML: read by the config reader (:mod:`wmrctl.scenario.loader`), a mapping.
+never a hang, a traceback from ``csv`` or ``json``, or a NaN where a number was cut off.
 """
 from __future__ import annotations
 

@@ -1,9 +1,5 @@
 """A results folder read back (:func:`~wmrctl.outputs.storage.saved.read_folder`) into the data
-objects a run returns (:mod:`.result`).
-
-The CSV cells are written in a round-trip-exact form, so the arrays read back are the
-doubles the engine produced, bit for bit (tested).
-"""
+objects a run returns (:mod:`.result`), its arrays bit for bit the engine's."""
 from __future__ import annotations
 
 import math

@@ -1,11 +1,6 @@
-r"""Results as data objects, the same whether a run was just made or read back from disk.
-
-:class:`Result` is one run (one scenario under one controller): its time axis ``t``,
-its sampled ``signals`` (name -> array, as in ``timeseries.csv``), its ``metrics``,
-its ``outcome`` and the scenario it ran.  :class:`Results` holds the runs of a compare,
-sweep or reproduction with a ``summary`` table.  ``to_pandas()`` imports pandas only when
-called (``pip install pandas``); ``plot()`` draws with matplotlib's object API the figure
-``wmrctl plot --signals`` draws (one implementation: :mod:`wmrctl.outputs.report.figures.overlay`).
+r"""Results as data objects, the same whether a run was just made or read back from disk:
+:class:`Result` (one run) and :class:`Results` (the runs of a compare, sweep or
+reproduction, with a ``summary`` table); pandas is imported only by ``to_pandas()``.
 """
 from __future__ import annotations
 
@@ -145,10 +140,8 @@ def check_signals(runs, signals, option: str = "signals") -> tuple[str, ...]:
 
 
 def figure_run(r: Result, label: str | None = None):
-    """What the figure code reads of a run (label, columns, scenario, outcome); a scenario
-    kept as plain data (a folder read back) is validated, and one that no longer
-    validates, or none, falls back to the defaults of its controller type (the figures
-    then lose only what depends on it)."""
+    """What the figure code reads of a run; a scenario kept as plain data is validated, and
+    one that does not validate falls back to the defaults of its controller type."""
     from types import SimpleNamespace
 
     from ...scenario.schema import Scenario

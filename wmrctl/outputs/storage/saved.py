@@ -1,21 +1,8 @@
-"""The one reader of a results folder, for everything that reads one back (``wmrctl runs``,
-``show``, ``diff``, ``plot``, :func:`wmrctl.open_run`, :func:`wmrctl.find_runs`):
-:func:`read_folder`, on the strict readers of one file (:mod:`.readers`).
-
-A folder edited or damaged by hand is never read as something it is not: every problem is
-a :class:`BadFile` (a :class:`NotARun`, a ``ValueError``) naming the file, the line and
-the field or column, never a label taken from the folder's name or a run left out.
-Besides each file (:mod:`.readers`), it checks:
-
-- ``manifest.json``: an object whose known keys have the type wmrctl writes
-  (:data:`MANIFEST_TYPES`; the strings ``undecodable`` names are given back exactly, see
-  :mod:`wmrctl.outputs.storage.names`), a ``kind`` this wmrctl knows and a results ``format`` it can
-  read (a folder from before the format number was recorded is format 1);
-- the results table of its kind (:data:`TABLES`), with the columns a reader needs and as
-  many rows as the manifest declares (``job_count``, a compare's runs);
-- every member file the table declares (each run's time series and scenario, each
-  experiment's table): there, and a regular file;
-- ``config.yaml``.
+"""The one reader of a results folder (:func:`read_folder`), for everything that reads one
+back, on the strict readers of one file (:mod:`.readers`): a folder edited or damaged by
+hand is a :class:`BadFile` naming the file, the line and the field, never misread.  It
+checks the manifest's keys (:data:`MANIFEST_TYPES`), kind and format, the results table of
+its kind (:data:`TABLES`) against the manifest, and every member file the table declares.
 """
 from __future__ import annotations
 
@@ -29,9 +16,8 @@ from ..._version import __version__
 from .readers import BadFile, NotARun, line_of, present, read_json, read_table, read_yaml
 
 RESULTS_FORMAT = 1
-"""The layout of a results folder this wmrctl writes (recorded as ``format`` in its
-manifest) and the newest it reads.  Raise it when a reader of an older wmrctl would
-misread a folder of the new layout."""
+"""The results folder layout this wmrctl writes (``format`` in the manifest) and the newest
+it reads; raised when an older reader would misread the new layout."""
 
 KIND_KEY = '"kind":'
 KINDS = ("simulate", "compare", "sweep", "reproduce", "plot", "tune", "falsify")
@@ -144,8 +130,7 @@ TABLES = {"simulate": ("metrics.csv", ("run", _OUTCOME)), "compare": ("metrics.c
 
 @dataclass
 class Series:
-    """A run of a folder with its time series: its label, the file, its row, its folder
-    and the file of its scenario (if the command writes one)."""
+    """A run of a folder with its time series file, its row and its scenario file (if any)."""
 
     label: str
     path: Path
@@ -189,9 +174,8 @@ def _count(path: Path, what: str, declared: int, found: int) -> None:
 
 
 def read_folder(folder: Path) -> Saved:
-    """Read and check a results folder: its manifest, its results table against what the
-    manifest declares, its ``config.yaml``, and that every run the table lists has its
-    time series (read by :func:`read_columns` when needed)."""
+    """Read and check a results folder (see the module docstring); the time series are read
+    by :func:`read_columns` when needed."""
     folder = Path(folder)
     m = read_manifest(folder)
     kind = command_of(m)
