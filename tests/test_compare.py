@@ -14,7 +14,8 @@ import pytest
 import yaml
 
 from wmrctl.cli import app
-from wmrctl.experiments.compare import load, scenarios
+from wmrctl.scenario.compare import scenarios
+from wmrctl.scenario.formats import load_compare
 from wmrctl.scenario.compare import CompareConfig, apply_overrides, changed_settings, has_field
 from wmrctl.scenario.loader import ConfigError
 
@@ -75,7 +76,7 @@ def test_paper_gains_give_the_closed_form_settling_and_no_marks(runner, tmp_path
     (["controller.rbf.nodes=21"], ["nndsc", "dsc"], {"nndsc": {"rbf.nodes": 21}}),
 ])
 def test_override_forms_reach_exactly_the_controllers_that_have_the_field(sets, ctrls, expected):
-    cfg = load(None, sets, ctrls)
+    cfg = load_compare(None, sets, ctrls)
     got = _gains(cfg)
     for lab, fields in expected.items():
         for path, value in fields.items():
@@ -111,18 +112,18 @@ def test_override_nobody_can_take_is_a_config_error_and_writes_nothing(runner, t
 def test_typeless_controller_block_of_the_base_applies_to_all_that_have_the_field(tmp_path):
     path = tmp_path / "c.yaml"
     path.write_text("name: c\ncontrollers: [dsc, nndsc-obs]\nscenario:\n  controller: {k1: 6, observer: {c2: 25}}\n")
-    got = _gains(load(path))
+    got = _gains(load_compare(path))
     assert got["dsc"].k1 == 6 and got["nndsc-obs"].k1 == 6 and got["nndsc-obs"].observer.c2 == 25
     path.write_text("name: c\ncontrollers: [dsc]\nscenario:\n  controller: {m1: 0.1}\n")
     with pytest.raises(ConfigError, match=r"c.yaml:4: scenario.controller.m1: none of the compared controllers .dsc. has the field m1"):
-        scenarios(load(path), path)
+        scenarios(load_compare(path), path)
 
 
 def test_nested_gains_merge_field_by_field(tmp_path):
     path = tmp_path / "c.yaml"
     path.write_text("name: c\ncontrollers: [nndsc-obs]\ngains:\n  nndsc-obs: {observer: {c1: 30}}\n"
                     "scenario:\n  controller: {type: nndsc-obs, k2: 15, observer: {d_hat0: 0.5}}\n")
-    obs = _gains(load(path, ["nndsc-obs.observer.c2=25"]))["nndsc-obs"]
+    obs = _gains(load_compare(path, ["nndsc-obs.observer.c2=25"]))["nndsc-obs"]
     assert (obs.k2, obs.observer.c1, obs.observer.c2, obs.observer.d_hat0) == (15, 30, 25, 0.5)
 
 

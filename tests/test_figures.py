@@ -8,8 +8,8 @@ import pytest
 
 from wmrctl.cli import app
 from wmrctl.engine.runner import run_scenarios
-from wmrctl.experiments.compare import load as load_compare
-from wmrctl.experiments.compare import scenarios as compare_scenarios
+from wmrctl.scenario.compare import scenarios as compare_scenarios
+from wmrctl.scenario.formats import load_compare
 from wmrctl.experiments.simulate import measure
 from wmrctl.outputs.report import figures as F
 from wmrctl.outputs.report.figures.sweep import log_spaced

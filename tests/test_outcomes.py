@@ -363,21 +363,21 @@ def test_every_run_of_the_shipped_configs_is_ok(path):
     """The defaults must not flag the shipped configs (the large sweeps are measured by
     hand: robustness-kc 2,028 of 2,028 ok, gain-tuning 64 of 64)."""
     from wmrctl.engine import executor as ex
-    from wmrctl.experiments.compare import load as load_compare
+    from wmrctl.scenario.formats import load_compare
     from wmrctl.experiments.compare import run_compare
     from wmrctl.experiments.simulate import measure, run_scenarios
-    from wmrctl.scenario.formats import MODELS, detect
+    from wmrctl.scenario.loader import detect, model_of
     from wmrctl.scenario.loader import load, read
     from wmrctl.scenario.sweep import expand
     from wmrctl.scenario.sweep import load as load_sweep
 
     kind = detect(read(path).data)
     if kind == "scenario":
-        runs = run_scenarios([load(path, MODELS["scenario"])])
+        runs = run_scenarios([load(path, model_of("scenario"))])
         measure(runs)
         got = {r.label: (r.outcome, r.reason) for r in runs}
     elif kind == "compare":
-        _, _, runs = run_compare(load_compare(path), None, path)
+        _, _, runs = run_compare(load_compare(path), path)
         got = {r.label: (r.outcome, r.reason) for r in runs}
     else:
         jobs = expand(load_sweep(path), path)

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from wmrctl.cli import app
-from wmrctl.experiments.compare import load as load_compare
+from wmrctl.scenario.formats import load_compare
 from wmrctl.experiments.compare import run_compare
 from wmrctl.experiments.reproduce import (
     CLAIMS, claims_table, k_hat_drift, orderings, reproduce_to_folder, run_all, window_table,
@@ -178,7 +178,7 @@ def test_documented_friction_sign_dependence(shipped):
     # (b) in docs/paper.md: the sign of (51) changes the NN controllers' errors
     _, done = shipped
     path = PAPER / "5.3-friction.yaml"
-    _, _, flipped = run_compare(load_compare(path, [FLIP]), None, path)
+    _, _, flipped = run_compare(load_compare(path, [FLIP]), path)
     minus = {r.label: r.metrics["ss_max_abs_error_phi"] for r in done["5.3-friction"][3]}
     plus = {r.label: r.metrics["ss_max_abs_error_phi"] for r in flipped}
     # the flip really gives d = +F: at t = 0, x3 = 0.2, so F = 1.5 sgn(0.2) + 0.8 * 0.2 = 1.66

@@ -396,10 +396,10 @@ def test_the_written_scenario_names_what_preset_and_default_bounds_stood_for():
 def burger_design():
     from pathlib import Path
 
-    from wmrctl.experiments.compare import load
+    from wmrctl.scenario.formats import load_compare
 
     path = Path(__file__).resolve().parent.parent / "configs" / "robot" / "turtlebot3-burger-nndsc-designed.yaml"
-    return path, load(path, [])
+    return path, load_compare(path, [])
 
 
 def _judged(scs, labels):
@@ -415,7 +415,7 @@ def test_burger_designed_nndsc_ends_ok_after_600_s_with_k_hat_inside_its_bounds(
     """The shipped design, on the real loop (100 Hz, 11.1 V, encoders, noise), with the
     default safeguard (bounds [k/20, 50 k] of the Burger's nominal k = 0.12613): both NN
     controllers end ok after 600 s, and the k_hat state stays in [k_min, k_max]."""
-    from wmrctl.experiments.compare import scenarios
+    from wmrctl.scenario.compare import scenarios
 
     path, cfg = burger_design
     scs, labels = scenarios(cfg, path)
@@ -438,7 +438,7 @@ def test_burger_designed_nndsc_ends_ok_after_600_s_with_k_hat_inside_its_bounds(
 def test_burger_with_the_papers_gains_loses_tracking_on_the_same_loop(burger_design):
     """The contrast that makes the design necessary: the paper's gains (49) with the
     default safeguard, same robot, loop and reference."""
-    from wmrctl.experiments.compare import scenarios
+    from wmrctl.scenario.compare import scenarios
 
     path, cfg = burger_design
     cfg = cfg.model_copy(update={"gains": {"nndsc": {"rate_hz": "preset"}}, "controllers": ["nndsc"]})

@@ -6,7 +6,7 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from wmrctl.experiments.compare import CompareConfig
+from wmrctl.scenario.compare import CompareConfig
 from wmrctl.scenario import loader, overrides
 from wmrctl.scenario.document import ConfigError
 from wmrctl.scenario.schema import CONTROLLER_MODELS, Scenario

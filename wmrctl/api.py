@@ -156,6 +156,7 @@ def compare(controllers: Iterable[str] | None = None, config: str | Path | None 
     ``config`` is a compare or scenario file (default: the paper's nominal case);
     ``controllers`` defaults to the file's list."""
     from .experiments import compare as C
+    from .scenario.formats import load_compare
 
     overrides = _texts("overrides", overrides, _OVERRIDES)
     ctrls = _texts("controllers", controllers, "controller names ('dsc', 'nndsc', ...)") or None
@@ -163,13 +164,13 @@ def compare(controllers: Iterable[str] | None = None, config: str | Path | None 
         raise ValueError("controllers: an empty list; give at least one controller name, or None for the file's list")
     path = _path("config", config, optional=True)
     save_to, plots = _path("save_to", save_to, optional=True), _flag("plots", plots)
-    cfg = C.load(path, overrides, ctrls)
+    cfg = load_compare(path, overrides, ctrls)
     if save_to is not None:
-        folder, runs, _ = C.compare_to_folder(cfg, Path(save_to), None, path, ["wmrctl.compare"], plots,
+        folder, runs, _ = C.compare_to_folder(cfg, Path(save_to), path, ["wmrctl.compare"], plots,
                                               overrides=overrides)
     else:
         folder = None
-        _, _, runs = C.run_compare(cfg, None, path)
+        _, _, runs = C.run_compare(cfg, path)
     rows = [{"run": r.label, "controller": r.scenario.controller.type, "outcome": r.outcome,
              "outcome_t": float(r.outcome_t), "reason": r.reason, **r.metrics} for r in runs]
     return Results("compare", [_result(r, folder) for r in runs], rows, folder)

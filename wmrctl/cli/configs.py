@@ -68,12 +68,12 @@ def schema(
     """Print the JSON Schema of a config format (for editors)."""
     import json
 
-    from ..scenario.formats import MODELS
+    from ..scenario.loader import KINDS, model_of
 
-    if kind not in MODELS:
-        err.print(f"error: unknown schema {kind!r}; choose one of {', '.join(MODELS)}")
+    if kind not in KINDS:
+        err.print(f"error: unknown schema {kind!r}; choose one of {', '.join(KINDS)}")
         raise typer.Exit(EXIT_CONFIG)
-    typer.echo(json.dumps(MODELS[kind].model_json_schema(), indent=2))
+    typer.echo(json.dumps(model_of(kind).model_json_schema(), indent=2))
 
 
 @app.command(epilog="Example: wmrctl init my-configs && wmrctl simulate my-configs/example.yaml")

@@ -116,13 +116,15 @@ def compare(
     controllers = [w for w in words if "=" not in w] or None
     with guarded(), new_drawer(0 if no_plots else 2, format_) as drawer:
         set_ = positional_overrides([w for w in words if "=" in w]) + list(set_ or [])
-        from ..experiments.compare import compare_to_folder, load, scenarios
+        from ..experiments.compare import compare_to_folder
+        from ..scenario.compare import scenarios
+        from ..scenario.formats import load_compare
         from ..outputs.report.tables import print_metrics
 
-        cfg = load(config, set_, controllers)
+        cfg = load_compare(config, set_, controllers)
         _advise(scenarios(cfg, config)[0], config or Path("(paper nominal case)"))
         with quiet_status(as_json, f"comparing {', '.join(cfg.controllers)}"):
-            folder, runs, tm = compare_to_folder(cfg, results_dir, None, config, sys.argv, not no_plots,
+            folder, runs, tm = compare_to_folder(cfg, results_dir, config, sys.argv, not no_plots,
                                                  overrides=set_, formats=format_, drawer=drawer)
         if as_json:
             print_json(runs_json(folder, runs, tm))

@@ -75,10 +75,10 @@ def runs(
 
 def _defaults_for(command: str) -> dict:
     """The shipped defaults of the format a folder's config.yaml is written in."""
-    from ..scenario.formats import MODELS
+    from ..scenario.loader import model_of
 
     kind = {"simulate": "scenario", "compare": "compare"}.get(command)
-    return MODELS[kind]()().model_dump(mode="json") if kind else {}
+    return model_of(kind)().model_dump(mode="json") if kind else {}
 
 
 @app.command(epilog="Example: wmrctl show 20261213-101150-example   |   wmrctl show results/<folder> --json")

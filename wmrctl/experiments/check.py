@@ -27,7 +27,7 @@ from ..outputs.storage import folders as results
 from ..outputs.analysis import metrics
 from .._fs import TMP_PREFIX, write_text
 from ..scenario import loader
-from ..scenario.formats import MODELS, detect
+from ..scenario.loader import detect, model_of
 
 
 @dataclass
@@ -82,12 +82,12 @@ def _hash_dir(d: Path) -> dict[str, str]:
 
 def _run_scenarios_kind(path: Path, kind: str):
     """Scenario or compare: returns (measured, artifacts hashes run1, run2, batch==single)."""
-    from .compare import load as load_compare
-    from .compare import scenarios as expand_compare
+    from ..scenario.compare import scenarios as expand_compare
+    from ..scenario.formats import load_compare
     from .simulate import METRICS_HEADER, measure, metrics_rows, run_scenarios
 
     if kind == "scenario":
-        sc = loader.load(path, MODELS["scenario"])
+        sc = loader.load(path, model_of("scenario"))
         scs, labels = [sc], [sc.name]
     else:
         cfg = load_compare(path)
@@ -146,7 +146,7 @@ def check_one(path: Path) -> ConfigReport:
     try:
         doc = loader.read(path)
         rep.kind = kind = detect(doc.data)
-        model = MODELS[kind]
+        model = model_of(kind)
         cfg = loader.validate(doc, model)
         if kind == "sweep":
             measured, hashes = _run_sweep_kind(path)

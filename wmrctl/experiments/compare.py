@@ -6,56 +6,32 @@ from __future__ import annotations
 
 import time
 from pathlib import Path
-from typing import Optional
 
 from ..outputs.storage import folders as results
 from ..outputs.storage.saved import slug
 from ..scenario import loader
 from ..scenario.compare import CompareConfig, scenarios
 from ..scenario.compare import resolved as resolved_compare
-from ..scenario.formats import load_compare
-from ..scenario.loader import ConfigError
-
-__all__ = ["CompareConfig", "load", "scenarios", "run_compare", "write_compare", "compare_to_folder"]
 
 
-def load(path: Path | None, overrides: list[str] | None = None, controllers: Optional[list[str]] = None) -> CompareConfig:
-    """The compare file (or the paper's nominal case) with the command line's
-    ``controllers`` and overrides (:func:`wmrctl.scenario.formats.load_compare`); a
-    controller named twice is refused: it would run once."""
-    twice = [c for c in dict.fromkeys(controllers or []) if controllers.count(c) > 1]
-    if twice:
-        raise ConfigError(None, [f"controllers: {', '.join(twice)} given more than once; each controller runs once "
-                                 "(to compare gain sets of one controller, give them as variants in a compare file)"])
-    return load_compare(path, overrides, controllers)
-
-
-def run_compare(cfg: CompareConfig, controllers: Optional[list[str]] = None, path: Path | None = None,
-                timings=None):
+def run_compare(cfg: CompareConfig, path: Path | None = None, timings=None):
     """Simulate and measure every run of a compare; return ``(scenarios, labels, runs)``."""
     from .simulate import measure, run_scenarios
 
-    cfg = _with_controllers(cfg, controllers)
     scs, labels = scenarios(cfg, path)
     runs = run_scenarios(scs, labels, timings)
     measure(runs, timings)
     return scs, labels, runs
 
 
-def write_compare(folder: Path, cfg: CompareConfig, controllers, scs, labels, runs, plots: bool = True,
+def write_compare(folder: Path, cfg: CompareConfig, scs, labels, runs, plots: bool = True,
                   timings=None, formats=("png",), drawer=None, subtitle: str = "") -> list:
     """Write config, time series, metrics and figures of a compare into ``folder``; return
-    the figure jobs drawn (empty without plots).
-
-    ``metrics.csv`` carries every field a variant sets as its own column (for example
-    ``plant.k_scale``), beside the run's label.  ``config.yaml`` is the compare as it ran
-    (a valid compare file: ``wmrctl compare --config`` on it gives the same metrics), with
-    every compared controller's gains in full under ``gains``; ``scenario-<run>.yaml`` is
-    each run's complete scenario (a valid scenario file for ``wmrctl simulate``)."""
+    the figure jobs drawn.  ``metrics.csv`` has a column per field a variant sets;
+    ``config.yaml`` (the compare as it ran) and ``scenario-<run>.yaml`` are valid config files."""
     from .simulate import METRICS_HEADER, metrics_rows, resolved
 
     t0 = time.perf_counter()
-    cfg = _with_controllers(cfg, controllers)
     results.write_text(folder / "config.yaml", loader.dump(resolved_compare(cfg)))
     for lab, s in zip(labels, scs):
         results.write_text(folder / f"scenario-{slug(lab)}.yaml", loader.dump(resolved(s)))
@@ -82,20 +58,19 @@ def write_compare(folder: Path, cfg: CompareConfig, controllers, scs, labels, ru
     return jobs
 
 
-def compare_to_folder(cfg: CompareConfig, results_dir: Path, controllers: Optional[list[str]] = None,
-                      path: Path | None = None, command: list[str] | None = None, plots: bool = True,
+def compare_to_folder(cfg: CompareConfig, results_dir: Path, path: Path | None = None,
+                      command: list[str] | None = None, plots: bool = True,
                       overrides: list[str] | None = None, formats=("png",), drawer=None):
     """Run a compare and write its complete folder; return ``(folder, runs, timings)``."""
     from .simulate import results_folder
 
-    cfg = _with_controllers(cfg, controllers)
     scenarios(cfg, path)  # config errors before any folder exists
     resolved_compare(cfg, path)
     with results_folder(results_dir, "compare", cfg.name, overrides or [], command) as w:
-        scs, labels, runs = run_compare(cfg, controllers, path, w.timings)
+        scs, labels, runs = run_compare(cfg, path, w.timings)
         from ..outputs.report.figures.sets import overrides_text
 
-        figs = write_compare(w.tmp, cfg, controllers, scs, labels, runs, plots, w.timings, formats, drawer,
+        figs = write_compare(w.tmp, cfg, scs, labels, runs, plots, w.timings, formats, drawer,
                              overrides_text(w.command))
         if figs:
             from ..outputs.report.html_report import write_html
@@ -103,13 +78,6 @@ def compare_to_folder(cfg: CompareConfig, results_dir: Path, controllers: Option
             write_html(w.tmp, f"wmrctl compare: {cfg.name}", figs, command=w.command, intro=cfg.description or "")
         w.extra["noise_seed"] = {lab: sc.sensors.noise.seed for lab, sc in zip(labels, scs)}  # of every run
     return w.path, runs, w.timings
-
-
-def _with_controllers(cfg: CompareConfig, controllers: Optional[list[str]]) -> CompareConfig:
-    """``cfg`` with the command line's controllers, if any, replacing its list."""
-    if not controllers:
-        return cfg
-    return cfg.model_copy(update={"controllers": list(dict.fromkeys(controllers))})
 
 
 def value_at(data, key: str):

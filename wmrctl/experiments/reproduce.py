@@ -15,8 +15,9 @@ import time
 from pathlib import Path
 
 from ..outputs.storage import folders as results
-from .compare import load as load_compare
-from .compare import run_compare, scenarios, write_compare
+from ..scenario.compare import scenarios
+from ..scenario.formats import load_compare
+from .compare import run_compare, write_compare
 from .paper_claims import (CLAIMS, CLAIMS_CSV, band_table, claims_csv_rows, claims_table, k_hat_drift, orderings,
                            window_label, window_table)
 
@@ -73,7 +74,7 @@ def run_all(config_dir: Path, overrides: list[str] | None = None, timings=None):
     """Run the three experiments; return ``{experiment: (cfg, scs, labels, runs)}``."""
     out = {}
     for name, (cfg, path) in load_all(config_dir, overrides).items():
-        scs, labels, runs = run_compare(cfg, None, path, timings)
+        scs, labels, runs = run_compare(cfg, path, timings)
         out[name] = (cfg, scs, labels, runs)
     return out
 
@@ -194,7 +195,7 @@ def reproduce_to_folder(config_dir: Path, results_dir: Path, overrides: list[str
         all_runs = []
         for name, (cfg, scs, labels, runs) in done.items():
             (w.tmp / name).mkdir()
-            write_compare(w.tmp / name, cfg, None, scs, labels, runs, False, w.timings)
+            write_compare(w.tmp / name, cfg, scs, labels, runs, False, w.timings)
             all_runs += [(name, r) for r in runs]
         rows = [[name] + row for (name, _), row in zip(all_runs, metrics_rows([r for _, r in all_runs]))]
         results.write_csv(w.tmp / "metrics.csv", ["experiment"] + METRICS_HEADER, rows)

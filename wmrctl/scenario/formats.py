@@ -9,7 +9,6 @@ from . import compare, loader, messages
 from .document import ConfigError, Document
 from .loader import detect, expect_kind
 
-MODELS = {kind: loader.model_of(kind) for kind in loader.KINDS}  # kind -> model, for the schema command and check
 
 
 def validate_any(doc) -> str:
@@ -17,7 +16,7 @@ def validate_any(doc) -> str:
     of more than ``limits.MAX_JOBS_WITHOUT_YES`` jobs has its first window and its last job
     validated (the name then says so); ``wmrctl sweep`` validates every job before it runs."""
     kind = detect(doc.data)
-    cfg = loader.validate(doc, MODELS[kind])
+    cfg = loader.validate(doc, loader.model_of(kind))
     if kind == "compare":
         compare.scenarios(cfg, doc.path)
     elif kind == "sweep":
@@ -39,9 +38,8 @@ def load_compare(path: Optional[Path], overrides: list[str] | None = None, contr
                  strict: bool = True) -> compare.CompareConfig:
     """A compare file, a plain scenario file used as base, or (no path) the paper's nominal case.
 
-    ``controllers`` (the command line's) replace the file's list before the overrides are
-    applied, so that ``--set controller.k1=8`` reaches exactly the controllers that run;
-    see :func:`~wmrctl.scenario.compare.apply_overrides` for the override forms.
+    ``controllers`` (the command line's, each once) replace the file's list before the
+    overrides (:func:`~wmrctl.scenario.compare.apply_overrides`) are applied.
     """
     if path is None:
         cfg = compare.CompareConfig(name="compare")
@@ -55,6 +53,10 @@ def load_compare(path: Optional[Path], overrides: list[str] | None = None, contr
         # a scenario file as the base: its paths are the compare's scenario.*
         cfg = loader.validate(doc if data is doc.data else Document(path, data, doc.lines, doc.notes, {("scenario",): ()}),
                               compare.CompareConfig)
+    twice = [c for c in dict.fromkeys(controllers or []) if controllers.count(c) > 1]
+    if twice:
+        raise ConfigError(None, [f"controllers: {', '.join(twice)} given more than once; each controller runs once "
+                                 "(to compare gain sets of one controller, give them as variants in a compare file)"])
     if controllers:
         bad = [c for c in controllers if c not in compare.CONTROLLER_TYPES]
         if bad:
