@@ -1,17 +1,9 @@
 """``wmrctl check``: reproducibility checks on configs that carry an ``expect:`` block.
 
-For each config (scenario, compare or sweep) with expectations, ``check``
-
-1. runs it and compares every expected metric within ``atol + rtol * |expected|``
-   (an expected ``null`` means the metric must be undefined, NaN);
-2. runs it a second time and compares the sha256 of every CSV artifact
-   (sweeps: once with one worker and once with two, which also shows that the summary
-   does not depend on the number of workers);
-3. for scenario and compare configs, checks that the batched run equals each scenario
-   run alone, exactly.
-
-``--update`` rewrites, in the ``expect:`` block of each file, the values that moved
-beyond the tolerance, and reports each; values within it keep their text.  Nothing is written to the results directory.
+Each config is run and every expected metric compared within ``atol + rtol * |expected|``
+(``null``: undefined); a second run must give the same sha256 of every CSV (sweeps: with
+one worker and with two), and a batched run must equal each scenario run alone.
+``--update`` rewrites the values that moved beyond the tolerance (docs/checks.md).
 """
 from __future__ import annotations
 
@@ -215,11 +207,9 @@ def update_file(path: Path, measured: dict[str, dict[str, float]], runs: list[st
                 rtol: float | None = None, atol: float | None = None) -> list[str]:
     r"""Rewrite the top-level ``expect:`` block of ``path``; return the changes, one per line.
 
-    Only values that moved beyond the tolerance the block will carry,
-    :math:`|x_{new} - x_{old}| > atol + rtol\,|x_{old}|`, are rewritten (so a
-    last-bit difference on another machine changes nothing); a value within it keeps
-    its old text exactly.  Metrics that are new or no longer measured are added or
-    removed.  When nothing changes, the file is not written at all.
+    Only values with :math:`|x_{new} - x_{old}| > atol + rtol\,|x_{old}|` are rewritten (a
+    value within keeps its text); new metrics are added, gone ones removed; an unchanged
+    file is not written.
     """
     import yaml
 

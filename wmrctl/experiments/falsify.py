@@ -1,11 +1,9 @@
 r"""``wmrctl falsify``: search the uncertain fields for the run that most violates a
 requirement, in the manner of Breach and S-TaLiRo.
 
-The search minimises the robustness :math:`\rho` (:mod:`wmrctl.outputs.analysis.objectives`) over
-the box, worst member of the scenario set first.  A negative :math:`\rho` is a
-counterexample: it is written as a scenario file that ``wmrctl simulate`` reruns to the
-same violation, with its figures.  A search that finds none says so in those words:
-it is a search, not a proof.
+It minimises the robustness :math:`\rho` (:mod:`wmrctl.outputs.analysis.objectives`) over
+the box; a negative :math:`\rho` is a counterexample, written as a scenario file that
+``wmrctl simulate`` reruns to the same violation.  Finding none is not a proof.
 """
 from __future__ import annotations
 

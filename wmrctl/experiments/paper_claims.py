@@ -1,8 +1,6 @@
-"""The paper's headline numbers (its Section 5) and how ours are measured against them:
-the claims, their windows over the steady state, the orderings the paper states, and the
-settling-time bands.  Pure functions of finished runs (``done``: experiment ->
-``(cfg, scenarios, labels, runs)``); :mod:`.reproduce` runs the experiments and writes the
-report.
+"""The paper's headline numbers (its Section 5) and ours measured against them: claims,
+steady-state windows, orderings and settling-time bands, as pure functions of finished
+runs (``done``: experiment -> ``(cfg, scenarios, labels, runs)``).
 """
 from __future__ import annotations
 

@@ -16,10 +16,8 @@ from .simulate import results_folder
 
 
 def collect(folders: list[Path]) -> tuple[dict[str, Result], list[str]]:
-    """Every run with a time series in ``folders``, by a unique label (the scenario name and
-    its overrides in short form, ``nominal-nndsc k_scale=2``, then the run's own label when
-    the folder holds several), and each folder's name; folders of kinds that cannot be
-    drawn together are refused."""
+    """Every run with a time series in ``folders`` by a unique label (``nominal-nndsc
+    k_scale=2``), and each folder's name; kinds that cannot be drawn together are refused."""
     saved = [read_folder(f) for f in folders]
     comparable([s.kind for s in saved], "plot")
     out: dict[str, Result] = {}

@@ -1,12 +1,8 @@
 """``wmrctl reproduce``: the paper's Section 5 experiments, with its numbers beside ours.
 
-Runs ``configs/paper/5.1-tracking.yaml``, ``5.2-robustness.yaml`` and
-``5.3-friction.yaml`` into one folder (one subfolder each, as ``compare`` writes them)
-and writes ``report.md``: every headline number of the paper, the measured value, the
-ratio measured/paper and how it was measured, the same numbers over consecutive 5-s
-windows of the steady state (they drift with k_hat), the orderings the paper claims, and
-the figures.  The claims and their window rows are also written as ``claims.csv``, one
-row per number, for CI to track.  All numbers come from :mod:`wmrctl.outputs.analysis.metrics`.
+Runs ``configs/paper/5.1-tracking.yaml``, ``5.2-robustness.yaml`` and ``5.3-friction.yaml``
+into one folder (a subfolder each) and writes ``report.md`` (each headline number beside
+ours, with ratio, 5-s windows, orderings and figures) and ``claims.csv``.
 """
 from __future__ import annotations
 
@@ -46,10 +42,8 @@ def experiment_file(config_dir: Path, name: str) -> Path:
 def load_all(config_dir: Path, overrides: list[str] | None = None) -> dict:
     """The three experiments with ``--set`` overrides applied; ``{experiment: (cfg, path)}``.
 
-    A controller override (``controller.k1=8``, ``nndsc.k1=8``) applies to every
-    experiment that compares a controller with that field; one that applies nowhere is a
-    config error, and so is a scenario field that an experiment's variants set themselves
-    (5.2's ``plant.k_scale``: it would run without the override, without a word).
+    A controller override applies to every experiment with a controller that has the
+    field; one that applies nowhere, or that a variant sets itself, is a config error.
     """
     from ..scenario.compare import apply_overrides
     from ..scenario.loader import ConfigError

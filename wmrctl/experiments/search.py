@@ -1,11 +1,9 @@
 r"""What ``tune`` and ``falsify`` share: the search space, the scenario set, and the
 differential-evolution driver over the batched engine.
 
-Each generation of :func:`scipy.optimize.differential_evolution` (``vectorized=True``,
-``updating="deferred"``) hands over the whole population at once; every candidate times
-every member of the scenario set becomes one scenario, and the lot runs as one batch on
-the :class:`~wmrctl.engine.evaluate.Evaluator`'s workers.  The score of a candidate is a
-pure function of its runs' outcomes and metrics (:mod:`wmrctl.outputs.analysis.objectives`).
+Each generation of :func:`scipy.optimize.differential_evolution` (``vectorized=True``) runs
+as one batch, every candidate times every member, on the
+:class:`~wmrctl.engine.evaluate.Evaluator`'s workers.
 """
 from __future__ import annotations
 

@@ -40,13 +40,8 @@ def metrics_rows(runs: list[Run]) -> list[list]:
 
 
 def resolved(scenario: Scenario) -> dict:
-    """The scenario as it ran, every field filled in, as a valid scenario file: a
-    ``preset`` hardware value (controller rate, voltage limit, encoder ticks) and the
-    default k_hat bounds of the safeguard (from the nominal k) are written as the numbers
-    that ran, so the folder says what ran even if a preset or a default changes later.
-
-    Its ``expect:`` block is left out: expectations belong to the source file (a copy in
-    a results folder would go stale as soon as anything is overridden)."""
+    """The scenario as it ran, as a valid scenario file: ``preset`` values and the default
+    k_hat bounds written as the numbers that ran; no ``expect:`` (it belongs to the source file)."""
     data = scenario.model_dump(mode="json", exclude={"expect"})
     ctrl, act, enc = data["controller"], data["actuator"], data["sensors"].get("encoders")
     if ctrl.get("rate_hz") == "preset":
@@ -74,10 +69,8 @@ class Writing:
 
 @contextmanager
 def results_folder(results_dir: Path, kind: str, name: str, overrides=(), command=None, folder: str | None = None):
-    """Write one results folder: files into ``w.tmp``, then the manifest (the command
-    ``kind``, the scenario or file ``name``, the ``overrides`` as Hydra's overrides.yaml,
-    versions, timings), then the folder under its final name, ``folder`` or the name with
-    its overrides (nothing under a final name is ever incomplete)."""
+    """Write one results folder: files into ``w.tmp``, then the manifest, then the folder
+    under its final name (nothing under a final name is ever incomplete)."""
     w = Writing(command, {"kind": kind, "name": name, "overrides": list(overrides)})
     with results.staging(Path(results_dir), folder or run_name(name, list(overrides)), w.started) as (tmp, holder):
         w.tmp = tmp
@@ -93,10 +86,8 @@ def results_folder(results_dir: Path, kind: str, name: str, overrides=(), comman
 def simulate_to_folder(scenario: Scenario, results_dir: Path, command: list[str] | None = None,
                        plots: bool | None = None, overrides: list[str] | None = None, formats=("png",),
                        drawer=None) -> tuple[Path, Run, Timings]:
-    """Run one scenario and write its complete results folder; return its path.
-
-    ``overrides`` (the ``--set`` assignments already applied to ``scenario``) name the
-    folder and are recorded in the manifest."""
+    """Run one scenario and write its results folder; ``overrides`` (already applied) name
+    the folder and are recorded in the manifest."""
     with results_folder(results_dir, "simulate", scenario.name, overrides or [], command) as w:
         tm, tmp = w.timings, w.tmp
         run = run_scenarios([scenario], timings=tm)[0]

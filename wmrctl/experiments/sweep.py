@@ -1,11 +1,7 @@
 """``wmrctl sweep``: expand a sweep, run it on the chosen executor, write one folder.
 
-The folder holds the resolved sweep (``config.yaml``, base inline: a valid sweep file
-that reruns the same jobs), ``manifest.json`` (the job count, the outcomes per controller,
-and timings split into engine, metrics, writing and plotting), ``summary.csv`` (one row
-per job: id, every swept value, controller, outcome, the time of its event, reason, t_end,
-every metric of ``simulate``), ``timeseries/<job>.csv`` with ``--save-timeseries``, and
-the plots.  Nothing is written under a final name before everything is complete.
+The folder holds the resolved sweep (``config.yaml``), ``manifest.json``, ``summary.csv``
+(one row per job), ``timeseries/<job>.csv`` with ``--save-timeseries``, and the plots.
 """
 from __future__ import annotations
 
@@ -71,10 +67,8 @@ def resolved(cfg: SweepConfig, path: Path | None) -> dict:
 
 
 def plot_jobs(cfg: SweepConfig, jobs, outcomes, folder: Path, overrides=()) -> list:
-    """The sweep's figures as jobs: each metric against each axis, a heatmap per metric
-    for a two-axis grid (controllers side by side, one colour scale), and with random
-    axes the distribution of each metric per controller.  Each figure's second title
-    line names the command line's ``overrides`` (``--axis``, ``--set``)."""
+    """The sweep's figures as jobs: each metric against each axis, a heatmap per metric for a
+    two-axis grid, the distribution of each metric with random axes."""
     from ..outputs.report.figures import FigJob, outcome_of
 
     sub = {"subtitle": "overrides: " + ", ".join(overrides)} if overrides else {}
@@ -187,12 +181,8 @@ def sweep_to_folder(cfg: SweepConfig, path: Path | None, results_dir: Path, jobs
 
 
 def estimate_wall(cfg: SweepConfig, path: Path | None, n: int, workers: int, steps: int = 20_000) -> dict:
-    """The engine time of a sweep, estimated from the measured speed of the engine: 64 jobs
-    spread evenly over the sweep are sampled; for each controller type among them, its
-    first sampled job is run for ``steps`` RK4 steps (after the kernels are loaded); each
-    sampled job's steps are priced at its type's time per step (an NNDSC-obs step costs
-    about four DSC steps), and the mean over the sample is scaled to the sweep, over
-    ``workers``."""
+    """The engine time of a sweep over ``workers``: 64 jobs spread over it are priced at the
+    time per step measured on ``steps`` RK4 steps of each controller type among them."""
     import numpy as np
 
     from ..engine import pack, rk4

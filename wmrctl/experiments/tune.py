@@ -1,10 +1,8 @@
 r"""``wmrctl tune``: the gains that minimise an objective over a scenario set.
 
-The base scenario's own gains (for the shipped files: the paper's (49), (50)) are the
-reference: they are run first on every member, they normalise the objective when asked,
-and the final table sets them beside the best candidate on every member, with outcomes.
-The best gains are written as a runnable scenario file whose rerun gives exactly the
-reported metrics (tested).
+The base scenario's own gains are the reference: run first on every member, they
+normalise the objective when asked and stand beside the best candidate in the final table.
+The best gains are written as a scenario file whose rerun gives the reported metrics.
 """
 from __future__ import annotations
 
