@@ -5,9 +5,8 @@ r"""The Python API: the same functions the command line calls, returning data ob
 >>> res.outcome, round(float(res.t[-1]), 6)
 ('ok', 2.0)
 
-Nothing is written unless asked: ``save_to=DIR`` writes the same timestamped results
-folder as ``wmrctl simulate -o DIR``, and :func:`open_run` reads any such folder back
-into the same objects.  See ``docs/api.md``.
+Nothing is written unless asked (``save_to=DIR``); :func:`open_run` reads a results folder
+back into the same objects.  See ``docs/api.md``.
 """
 from __future__ import annotations
 
@@ -88,10 +87,8 @@ _OVERRIDES = "'dotted.key=value' strings"
 
 
 def load_scenario(path: str | Path, overrides: Iterable[str] = ()) -> Scenario:
-    """Read and validate a scenario file, with ``dotted.key=value`` overrides applied.
-
-    Raises :class:`wmrctl.scenario.loader.ConfigError` naming file, line and field; a
-    ``TypeError`` naming the argument given a value of the wrong type."""
+    """Read and validate a scenario file, with ``dotted.key=value`` overrides applied; raises
+    :class:`wmrctl.scenario.loader.ConfigError` naming file, line and field."""
     from .scenario.loader import load
 
     return load(_path("path", path), Scenario, _texts("overrides", overrides, _OVERRIDES))
@@ -103,8 +100,7 @@ def _scenario(s: ScenarioLike, overrides: Iterable[str]) -> Scenario:
         raise TypeError(f"scenario: expected a Scenario, a path to a YAML file (str or pathlib.Path) or a mapping "
                         f"of settings, got {_got(s)}")
     if isinstance(s, Scenario):
-        # validated again: the documented way to change a loaded scenario is to assign its
-        # fields (sc.controller.k1 = 8), which pydantic does not check (k1 = -5 ran and diverged)
+        # validated again: assigning a field (sc.controller.k1 = -5) is not checked by pydantic
         s = s.model_dump(mode="json", warnings=False)
     if isinstance(s, Mapping):
         from .scenario import loader

@@ -1,8 +1,5 @@
-"""Command line of wmrctl (typer).  Each command is a few lines calling the library;
-one module per group of commands, all registered on the one ``app``.
-
-Exit codes: see :mod:`wmrctl.cli.app`.  Nothing heavy is imported here: numba, scipy
-and matplotlib load inside the commands.
+"""Command line of wmrctl (typer): one module per group of commands, all registered on the
+one ``app`` (exit codes: :mod:`wmrctl.cli.app`); numba, scipy and matplotlib load inside the commands.
 """
 from __future__ import annotations
 

@@ -1,19 +1,6 @@
-"""Command line of wmrctl (typer).  Each command is a few lines calling the library.
-
-Exit codes, one rule for every command:
-
-- 0: success.  ``sweep``: it ran to the end, whatever its jobs' outcomes.
-- 1: ``simulate``, ``compare``, ``reproduce``: a run is not ok (diverged,
-  adaptation_collapsed or lost_tracking; the folder is still written).  ``sweep``: a job
-  has an outcome named by ``--fail-on`` (folder written), or ``--fail-fast`` stopped it
-  (nothing written).  ``check``: a value drifted or a determinism check failed.
-- 2: usage or configuration error (nothing run, no folder).
-- 3: results could not be written.
-- 70: an internal error, a bug in wmrctl (one line; the traceback with ``WMRCTL_DEBUG=1``).
-- 130: interrupted (Ctrl-C); 143: terminated (SIGTERM); 129: hung up (SIGHUP, the terminal
-  was closed).  Each cleans up as the others do: nothing unfinished is kept.
-
-Nothing heavy is imported here: numba, scipy and matplotlib load inside the commands.
+"""The one typer ``app`` and its exit codes (the README's table): 0 success; 1 a run not ok
+(a sweep: ``--fail-on``/``--fail-fast``; check: a drift); 2 usage or configuration error;
+3 results not written; 70 a bug in wmrctl; 130/143/129 Ctrl-C, SIGTERM, SIGHUP.
 """
 from __future__ import annotations
 
@@ -125,14 +112,9 @@ def out_of_memory_exit(exc: BaseException, mark: int):
 
 @contextmanager
 def guarded():
-    """Map errors to one clear message and an exit code; never a traceback.
-
-    A Ctrl-C (click's KeyboardInterrupt), SIGTERM or SIGHUP (:class:`~wmrctl._process.Stopped`)
-    exits 130 / 143 / 129 with one line saying what was kept (a folder published before
-    the signal; the unfinished one is removed by its own clean-up).  An exception with
-    ``usage_error = True`` (e.g. a malformed Dask address) is a usage error: its message
-    and exit code 2.  Any other exception is a bug in wmrctl: one line naming it and where
-    it was raised, what was kept, and exit code 70 (not 1, which means a run not ok).
+    """Map errors to one message and an exit code, never a traceback: a stop exits 130/143/129
+    saying what was kept; an exception with ``usage_error = True`` exits 2; any other
+    unexpected exception is a bug in wmrctl (70), named with where it was raised.
     """
     from ..scenario.loader import ConfigError
 
@@ -191,10 +173,8 @@ def main_callback(
 
 
 def out_path(text) -> Path:
-    """A path where wmrctl writes (``-o``, ``--out``, ``--junit``, ``init FOLDER``), as the
-    command line gives it: ``~`` is the home, as the shell would have expanded it (quoted,
-    or from ``WMRCTL_RESULTS_DIR="~/results"``, it made a folder named ``~`` here); an
-    empty path is a usage error (``-o "$UNSET"`` wrote into the current folder)."""
+    """A path where wmrctl writes (``-o``, ``--junit``, ...): ``~`` expanded as the shell would
+    (also from ``WMRCTL_RESULTS_DIR``); an empty path is a usage error."""
     if isinstance(text, Path):       # the default
         return text
     if text == "":

@@ -14,10 +14,8 @@ from .run import FormatOpt, NoPlots
 from .sweep import Executor, Jobs, Scheduler
 
 def _start(kind: str, cfg, config: Path, jobs, executor: str, results_dir: Path):
-    """What tune and falsify do before searching: check the scenario set and the searched
-    fields (a config error before anything starts), then the results directory (exit 3
-    before anything starts), pick the workers, make the progress bar.  Returns
-    ``(workers, progress, step)``."""
+    """Before a search: check the scenario set, the searched fields and the results
+    directory, pick the workers, make the progress bar; ``(workers, progress, step)``."""
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
     from ..experiments.search import members

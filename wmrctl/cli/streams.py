@@ -1,9 +1,5 @@
-"""A hostile environment for the process itself: closed or broken standard streams,
-and environment variables that would break a library before wmrctl runs.
-
-Nothing here may change what a command does or the meaning of its exit code: the
-results go to files; the terminal output is for a human, who may have gone away.
-"""
+"""Closed or broken standard streams, and environment variables that would break a library:
+neither changes what a command does nor the meaning of its exit code."""
 from __future__ import annotations
 
 import os
@@ -21,16 +17,9 @@ _MPL_BACKENDS = {
 
 
 class SafeStream:
-    """A text stream that stops writing, quietly, once its reader has gone, and that
-    shows a byte of a file name that is not UTF-8 as ``\\xNN``, on stdout and stderr
-    alike, unless the stream passes such bytes through (``LANG=C``: ``surrogateescape``);
-    on stdout such a name killed the stream, as if its reader had gone, on stderr it
-    was ``\\udcff``.
-
-    A closed pipe (``wmrctl ... | head -1``), a full device (``> /dev/full``) or a
-    closed file raise on write or flush.  The first such error turns the stream into a
-    sink and puts ``/dev/null`` on its fd (so the interpreter's last flush succeeds);
-    the command carries on and its exit code keeps its meaning."""
+    """A text stream that stops writing quietly once its reader has gone (a closed pipe, a
+    full device: it becomes a sink, ``/dev/null`` on its fd), and shows a byte of a file
+    name that is not UTF-8 as ``\\xNN`` unless the stream passes such bytes through."""
 
     def __init__(self, stream):
         self._s = stream

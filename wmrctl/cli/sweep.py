@@ -109,10 +109,7 @@ def parse_fail_on(text: Optional[str]) -> Optional[frozenset[str]]:
 
 
 def _advise_windows(jobs_list, config, save_ts: bool) -> None:
-    """Validate every job and print each step-size warning once, one window at a time
-    (a job that makes an invalid scenario is a config error before anything runs).  A
-    sweep larger than one window is validated again as each window is packed: its
-    scenarios are not kept."""
+    """Validate every job and print each step-size warning once, one window at a time."""
     from ..scenario.prerun import advise
 
     if len(jobs_list) <= EXPAND_WINDOW:
