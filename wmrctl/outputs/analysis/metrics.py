@@ -1,9 +1,5 @@
-"""Metrics: pure functions of a finished, sampled trajectory.
-
-Nothing here runs a simulation; :func:`compute` takes the columns of a time series
-(as written to ``timeseries.csv``) and the scenario's metric settings.  Errors are
-``e_v = v - v_ref`` and ``e_phi = phi - phi_ref``.  Integrals use the trapezoid rule
-on the samples; maxima and means are over the samples.
+"""Metrics: pure functions of a finished, sampled trajectory (``e_v = v - v_ref``,
+``e_phi = phi - phi_ref``; integrals by the trapezoid rule, maxima and means over the samples).
 """
 from __future__ import annotations
 
@@ -24,9 +20,7 @@ def settling_time(t: np.ndarray, e: np.ndarray, band: float) -> float:
 
     .. math:: T_s = \min\{t_i : |e(t_j)| \le \text{band for every } j \ge i\}
 
-    That is the sample just after the last one outside the band, so it is resolved to
-    the sample spacing.  ``t[0]`` if ``|e|`` is never outside; NaN if the last sample
-    is outside (not settled within the run).
+    ``t[0]`` if ``|e|`` is never outside; NaN if the last sample is outside.
     """
     outside = np.flatnonzero(~(np.abs(e) <= band))
     if outside.size == 0:
@@ -42,9 +36,7 @@ def window_max_abs(t: np.ndarray, e: np.ndarray, start: float, end: float = math
 
     .. math:: \max_{t_i \in [a, b)} |e(t_i)|
 
-    With ``end = inf`` the window runs to the last sample, as the steady-state window
-    of :func:`compute` does (so ``window_max_abs(t, e, steady_state_start)`` is its
-    ``ss_max_abs_error_*``).  NaN if the window holds no sample or a non-finite value.
+    NaN if the window holds no sample or a non-finite value.
     """
     t = np.asarray(t, float)
     e = np.asarray(e, float)

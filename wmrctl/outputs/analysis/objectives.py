@@ -1,18 +1,12 @@
 r"""Objectives, constraint violations and robustness: pure functions of runs' metrics.
 
-A *run* here is what a sweep keeps of one job: its outcome (``ok`` or not), the time
-it ended and its metrics.  Nothing here simulates.
-
 Robustness of a requirement with bounds :math:`m_i \le b_i` (or :math:`m_i \ge b_i`)
 on one run is
 
 .. math:: \rho = \min_i \frac{b_i - m_i}{|b_i|} \quad\text{(or } \frac{m_i - b_i}{|b_i|}\text{)},
 
-positive when every bound holds with room to spare, negative when one is violated, in
-units of the bound.  A run that is required to end ok and does not gets
-:math:`\rho = -1 - (1 - t_{end}/T)`, in [-2, -1]: a violation that is worse the earlier
-the run failed; a bound on an undefined metric (NaN: the run never settled, or diverged)
-counts as violated by 1.
+negative when one is violated.  A run required to end ok that does not gets
+:math:`\rho = -1 - (1 - t_{end}/T)`; a bound on an undefined metric counts as violated by 1.
 """
 from __future__ import annotations
 

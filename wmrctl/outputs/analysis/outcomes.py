@@ -10,30 +10,21 @@ which the condition holds; for ``diverged``, the engine's step time):
 ``adaptation_collapsed`` (NNDSC and NNDSC-obs only)
     .. math:: \hat k(t) \le f\,k_\text{nominal}, \qquad f = \texttt{metrics.k\_hat\_collapse\_fraction}
 
-    at any sample of the run (transient included).  With the printed law (26)/(33) the
-    sigma-modification leaves :math:`\dot{\hat k} \approx -\eta_3 m_3 \hat k` once
-    S1 ~ 0, so k_hat decays towards the attracting equilibrium 0 and the robot stops.
-    k_hat <= 0 is always a collapse (f >= 0).
+    at any sample of the run (under (26)/(33) k_hat decays towards 0 once S1 ~ 0).
 ``lost_tracking``
     .. math:: |v - v_d| > \min(b_v,\; q \max |v_d|) \quad\text{or}\quad
               |\varphi - \varphi_d| > \texttt{metrics.tracking\_bound\_phi}
 
     at any sample with ``t >= metrics.steady_state_start`` (after the settling window);
     b_v = ``metrics.tracking_bound_v`` (m/s), q = ``metrics.tracking_bound_v_fraction``
-    and max |v_d| over that window (b_v alone when q max |v_d| = 0).  A run that
-    comes back within the bounds is still ``lost_tracking``: its reason says the largest
-    error, how many excursions there were and from when it was back within the bounds
-    (or that it was still out at the end).
+    and max |v_d| over that window (b_v alone when q max |v_d| = 0); the reason says the
+    largest error, the excursions and whether the run came back within the bounds.
 ``ok``
     none of the above.
 
-Precedence when several hold: ``diverged > adaptation_collapsed > lost_tracking > ok``.
-Divergence makes the metrics undefined and is the most severe; a collapsed adaptation
-is the cause of the tracking loss that usually follows it, so it names the run.  The
-reason text lists every event that holds, with its time, so nothing is hidden.
-
-A sweep job whose worker raised is ``failed`` (no trajectory); see
-:mod:`wmrctl.engine.executor`.
+Precedence: ``diverged > adaptation_collapsed > lost_tracking > ok`` (a collapse causes the
+tracking loss that follows it); the reason lists every event that holds.  A sweep job whose
+worker raised is ``failed``.
 """
 from __future__ import annotations
 

@@ -9,10 +9,8 @@ MISSING = object()
 
 
 def flatten(data: Any, prefix: str = "") -> dict[str, Any]:
-    """``{"a": {"b": 1}, "l": [x, y]}`` -> ``{"a.b": 1, "l.0": x, "l.1": y}``.
-
-    Lists are indexed (the dotted form ``--set`` accepts); an empty mapping or list is
-    kept as a value so that its presence still shows."""
+    """``{"a": {"b": 1}, "l": [x, y]}`` -> ``{"a.b": 1, "l.0": x, "l.1": y}``; an empty
+    mapping or list is kept as a value."""
     out: dict[str, Any] = {}
     if isinstance(data, dict) and data:
         for k, v in data.items():

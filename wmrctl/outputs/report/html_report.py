@@ -1,9 +1,6 @@
-r"""A self-contained ``report.html``: figures grouped by the paper's figure numbers, each
-with a caption saying what to look at, the claims table, notes, the command and versions.
-
-Standard library only (``html.escape``, ``base64``).  PNG figures are embedded as data
-URIs, so the file opens anywhere with no network and no neighbours; without PNG the
-figures are linked as relative SVG or PDF files.
+r"""A self-contained ``report.html`` (PNG figures embedded as data URIs, else linked):
+figures grouped by the paper's figure numbers with captions, the claims table, notes,
+the command and versions.
 """
 from __future__ import annotations
 
@@ -85,13 +82,8 @@ def _claims_html(rows) -> str:
 
 def write_html(folder: Path, title: str, figures, claims=None, notes=(), command=None,
                intro: str = "", name: str = "report.html") -> Path:
-    """Write ``folder/name``.
-
-    ``figures`` are :class:`~wmrctl.outputs.report.figures.sets.FigJob` (stem, paper_fig,
-    caption); those with a paper number are grouped under it in the paper's order, the
-    others follow under "Beyond the paper".  ``claims`` are rows of the claims table
-    (``claim`` with section, what, run, paper, unit; ``measured``, ``ratio``, ``within3``
-    or ``verdict``); ``notes`` are paragraphs (plain text).
+    """Write ``folder/name``: ``figures`` (``FigJob``) grouped by paper figure, then "Beyond
+    the paper"; ``claims`` rows of the claims table; ``notes`` plain-text paragraphs.
     """
     folder = Path(folder)
     groups: dict[str, list] = {}

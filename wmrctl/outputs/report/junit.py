@@ -1,8 +1,5 @@
-"""``wmrctl check`` results as JUnit XML, the format CI systems read.
-
-One ``<testsuite>`` per config file; one ``<testcase>`` per compared value
-(``run.metric``) and per determinism check; a drift is a ``<failure>``, a config that
-could not run an ``<error>``.  Built with the standard library's ElementTree.
+"""``wmrctl check`` results as JUnit XML: a ``<testsuite>`` per config, a ``<testcase>`` per
+value and determinism check, a drift a ``<failure>``, a config that could not run an ``<error>``.
 """
 from __future__ import annotations
 

@@ -1,8 +1,4 @@
-"""Terminal tables of metrics (rich).  Printing only: the numbers come from metrics.
-
-Metrics are rows and runs are columns, so the table fits a terminal for any number
-of metrics; with several runs the best (smallest) value of each row is marked.
-"""
+"""Terminal tables of metrics (rich): metrics as rows, runs as columns, the best of a row marked."""
 from __future__ import annotations
 
 import math
