@@ -58,10 +58,8 @@ def link_chain(p: Path, limit: int = 8) -> str:
 
 
 def blocked_by(path, folder: bool = False) -> str | None:
-    """Why ``path`` cannot be made (``folder``: nor be a folder), naming the part of its
-    path at fault ("it": the path itself), or ``None``.  Every part is checked, the first
-    of a relative path included: a file, a dangling symbolic link, a link loop; and a
-    current folder that was removed (``mkdir -p`` said "File exists" of a dangling link)."""
+    """Why ``path`` cannot be made (``folder``: nor be a folder), naming the part of its path
+    at fault (a file, a dangling link, a link loop, a removed current folder), or ``None``."""
     p = Path(path)
     if not p.is_absolute():
         try:
@@ -93,8 +91,7 @@ def blocked_by(path, folder: bool = False) -> str | None:
 
 
 def probe(folder) -> None:
-    """Write one page into a new hidden file of ``folder``, flush it and remove it: a
-    read-only file system, no permission and a full disk fail here (``OSError``)."""
+    """Write, flush and remove one page in ``folder``: ``OSError`` if it cannot be written."""
     name = Path(folder) / f"{TMP_PREFIX}probe-{os.getpid()}-{uuid.uuid4().hex[:8]}"
     fd = os.open(name, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_CLOEXEC, 0o600)
     try:
@@ -106,10 +103,8 @@ def probe(folder) -> None:
 
 
 def verify_destination(d, what: str = RD, file: bool = False, make: bool = False) -> Path:
-    """Check that a results folder (``file``: a file) ``d`` can be written, or raise the
-    :class:`WriteError` the write would: every part of the path (:func:`blocked_by`), the
-    permission, then a real write (:func:`probe`) into the deepest folder that exists.
-    Nothing is made unless ``make`` (then ``d`` is)."""
+    """Check that a results folder (``file``: a file) ``d`` can be written (its path, the
+    permission, a real write), or raise the :class:`WriteError` the write would; ``make``: make ``d``."""
     d = Path(d)
     why = blocked_by(d, folder=not file)
     if why is not None:
@@ -138,8 +133,8 @@ def verify_destination(d, what: str = RD, file: bool = False, make: bool = False
 
 
 def _refuse_read_only(path) -> tuple[Path, os.stat_result | None]:
-    """The file ``path`` names (what a symbolic link points to) and its status (None: a
-    new file); a :class:`WriteError` when it must not be written (read-only, not a file)."""
+    """The file ``path`` names and its status (None: new); a :class:`WriteError` when it must
+    not be written."""
     target = Path(os.path.realpath(path))
     try:
         st = os.stat(target)
@@ -161,10 +156,9 @@ def _refuse_read_only(path) -> tuple[Path, os.stat_result | None]:
 
 
 def write_bytes(path, data: bytes, *, new: bool = False) -> Path:
-    """Write ``data`` to ``path`` atomically: a temporary ``.<name>.<random>.part`` beside
-    it, flushed, renamed onto it (keeping its mode and owner); ``new``: only if no file of
-    that name exists (``errno.EEXIST``).  Any failure (Ctrl-C too) leaves the target
-    untouched and no temporary file; an ``OSError`` is a :class:`WriteError` naming it."""
+    """Write ``data`` to ``path`` atomically (a temporary file beside it, renamed onto it,
+    keeping mode and owner; ``new``: only if no such file exists).  A failure leaves the
+    target untouched and no temporary file."""
     target, old = _refuse_read_only(path)
     tmp = target.parent / f".{target.name}.{uuid.uuid4().hex[:12]}.part"
     try:
@@ -211,8 +205,7 @@ def readable(text: str) -> str:
 
 
 def write_text(path, text: str, *, new: bool = False) -> Path:
-    """:func:`write_bytes` of ``text`` in UTF-8, made :func:`readable` first, so that the
-    file is valid UTF-8."""
+    """:func:`write_bytes` of :func:`readable` ``text`` in UTF-8."""
     return write_bytes(path, readable(text).encode("utf-8"), new=new)
 
 
@@ -234,10 +227,8 @@ def _take_lock(folder: Path, create: bool) -> int | None:
 
 
 def clean_stale(parent) -> list[Path]:
-    """Remove the temporary folders of dead runs in ``parent``; return them.  A folder is
-    removed only while this process holds its lock, which a live run holds from the
-    instant its folder is made, whatever its age; a folder without ``.lock`` gets one (a
-    run just starting in it starts again under another name).  Links are not followed."""
+    """Remove the temporary folders of dead runs in ``parent`` (a live run holds its lock);
+    return them."""
     removed = []
     for p in sorted(Path(parent).glob(TMP_PREFIX + "*")):
         if p.is_symlink() or not p.is_dir():
@@ -262,11 +253,9 @@ def remove_staging() -> None:
 
 @contextmanager
 def atomic_folder(parent, name: str, finals):
-    """Yield ``(tmp, holder)``: a new locked ``.tmp-<name>-<pid>-<random>`` in ``parent``.
-    When the block ends, it is renamed onto the first free name of ``finals`` (set in
-    ``holder["path"]``); however else it ends, it is removed.  A folder's rename cannot
-    replace a folder with files nor a file (POSIX): at worst an empty folder made in the
-    same instant under that name."""
+    """Yield ``(tmp, holder)``: a new locked temporary folder in ``parent``, renamed when the
+    block ends onto the first free name of ``finals`` (``holder["path"]``), removed however
+    else it ends (a rename never replaces a non-empty folder)."""
     parent = verify_destination(parent, make=True)
     clean_stale(parent)
     for _ in range(100):
@@ -314,8 +303,7 @@ def atomic_folder(parent, name: str, finals):
 
 
 def home_folder(var: str, default: str) -> Path:
-    """``$var`` if absolute (XDG: a relative value is ignored), else ``~/<default>``;
-    ``RuntimeError`` or ``KeyError`` when there is no home (``HOME=""`` is refused)."""
+    """``$var`` if absolute, else ``~/<default>``; ``RuntimeError``/``KeyError`` without a home."""
     given = os.environ.get(var)
     if given and os.path.isabs(given):
         return Path(given)
@@ -326,10 +314,8 @@ def home_folder(var: str, default: str) -> Path:
 
 
 def user_folder(wanted, private: str) -> tuple[Path | None, str | None]:
-    """``(folder, why)``: ``wanted`` (a path, or a function giving one that may find no
-    home) if it can be written (``why`` None); else ``<tmp>/wmrctl-<uid>/<private>`` if
-    ``<tmp>/wmrctl-<uid>`` is this user's alone (mode 0700: a cache holds pickles), or None,
-    with why ``wanted`` was not used."""
+    """``(folder, why)``: ``wanted`` (or a function giving it) if writable (``why`` None), else
+    ``<tmp>/wmrctl-<uid>/<private>`` if that is this user's alone (a cache holds pickles), else None."""
     try:
         folder = Path(wanted() if callable(wanted) else wanted)
         verify_destination(folder, make=True)

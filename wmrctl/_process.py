@@ -9,9 +9,8 @@ from pathlib import Path
 
 
 def die_with_parent(parent: int) -> None:
-    """Worker initializer: on Linux, ask the kernel to kill this worker when the process
-    that started it dies, however it dies (SIGKILL included), so that no orphan keeps a
-    core busy or a pipe open; leave at once if the parent is already gone."""
+    """Worker initializer: the kernel kills this worker when its parent dies, however it dies
+    (Linux); leave at once if the parent is already gone."""
     try:
         import ctypes
 
@@ -24,10 +23,7 @@ def die_with_parent(parent: int) -> None:
 
 
 def reopen_closed_fds() -> None:
-    """Put ``/dev/null`` on a closed fd 0, 1 or 2.
-
-    Otherwise the next file the process opens (a results file, a numba cache file) would
-    get that number, and anything written to "stdout" would land in it."""
+    """Put ``/dev/null`` on a closed fd 0, 1 or 2, which the next file opened would get otherwise."""
     for fd in (0, 1, 2):
         try:
             os.fstat(fd)
@@ -38,16 +34,13 @@ def reopen_closed_fds() -> None:
                 os.close(nfd)
 
 
-# Ctrl-C is Python's KeyboardInterrupt, handled by click and by the command's guard;
-# SIGTERM (a kill) and SIGHUP (a closed terminal) raise :class:`Stopped` in the same
-# places, so that the same clean-up runs (the temporary folder removed, one line).
+# SIGTERM and SIGHUP raise Stopped where Ctrl-C raises KeyboardInterrupt: the same clean-up runs
 _STOPS = {signal.SIGINT: (130, "interrupted"), signal.SIGTERM: (143, "terminated"),
           signal.SIGHUP: (129, "hung up")}
 
 
 class Stopped(BaseException):
-    """Raised by the SIGTERM and SIGHUP handlers (not a KeyboardInterrupt, which click
-    would turn into its own "Aborted!" and exit 1)."""
+    """Raised by the SIGTERM and SIGHUP handlers (a KeyboardInterrupt would be click's "Aborted!", exit 1)."""
 
     def __init__(self, signum: int):
         super().__init__(signum)
@@ -71,8 +64,8 @@ def stop_of(exc: BaseException) -> tuple[int, str]:
 
 
 def kept_line(word: str, since: int = 0) -> str:
-    """The one line a stopped command prints: what it kept (the results folders published
-    since ``since``), or that nothing was, or which unfinished folder is left."""
+    """The one line a stopped command prints: the folders published since ``since``, or that
+    nothing was kept, or which unfinished folder is left."""
     from . import _fs
 
     kept = _fs.PUBLISHED[since:]
@@ -87,11 +80,8 @@ def kept_line(word: str, since: int = 0) -> str:
 
 @contextmanager
 def quiet_children():
-    """Start child processes inside this block with SIGINT and SIGHUP ignored: a Ctrl-C or
-    a closed terminal reaches the whole process group, and this process stops its
-    children itself (an ignored signal stays ignored across ``exec``, so a worker still
-    importing numba prints no traceback of its own).  The stop signals are held back
-    meanwhile, so that one sent to this process is not lost while it ignores them."""
+    """Start child processes with SIGINT and SIGHUP ignored (they reach the whole process group;
+    this process stops its children itself), the stop signals held back meanwhile."""
     held = {signal.SIGINT, signal.SIGTERM, signal.SIGHUP}
     old_mask = signal.pthread_sigmask(signal.SIG_BLOCK, held)
     old = {s: signal.signal(s, signal.SIG_IGN) for s in (signal.SIGINT, signal.SIGHUP)}
@@ -107,9 +97,7 @@ DRAWING_COMMANDS = ("simulate", "compare", "reproduce")
 
 
 def draws(argv: list[str]) -> bool:
-    """Whether a command line names a command that draws figures and does not say
-    ``--no-plots`` (nor asks for help): then the console script starts the drawing
-    workers first thing; any other command does not even import the drawing code."""
+    """Whether a command line draws figures (then the drawing workers start first thing)."""
     words = [a for a in argv if not a.startswith("-")]
     if not words or words[0] not in DRAWING_COMMANDS:
         return False
@@ -117,9 +105,7 @@ def draws(argv: list[str]) -> bool:
 
 
 def raised_at(tb) -> str:
-    """``path:line`` of the innermost frame of traceback ``tb`` in wmrctl's own files (the
-    path from the package, ``outputs/report/figures/paper.py:88``), else of the innermost frame;
-    "" for no traceback."""
+    """``path:line`` of the innermost frame of ``tb`` in wmrctl's own files (else the innermost)."""
     import traceback
 
     frames = traceback.extract_tb(tb)
@@ -149,10 +135,8 @@ def out_of_memory(exc: BaseException | None) -> bool:
 
 
 def free_frames(exc: BaseException | None) -> None:
-    """Drop the local variables of the finished frames of ``exc``'s traceback (and of the
-    exceptions it was raised while handling): after a MemoryError they hold the run's
-    arrays, and nothing (not even the clean-up, nor one line of message) could be
-    allocated while they live."""
+    """Drop the locals of the frames of ``exc``'s traceback (and its context's): after a
+    MemoryError they hold the run's arrays, and nothing else could be allocated."""
     import gc
     import traceback
 
@@ -164,12 +148,8 @@ def free_frames(exc: BaseException | None) -> None:
 
 
 def sane_mplconfigdir() -> str | None:
-    """Where matplotlib keeps its font cache: ``MPLCONFIGDIR``, else
-    ``$XDG_CONFIG_HOME/matplotlib`` or ``~/.config/matplotlib``.  When that folder cannot be
-    written, matplotlib prints two long lines in every process that imports it; instead
-    ``MPLCONFIGDIR`` is pointed at ``<tmp>/wmrctl-<uid>/matplotlib``
-    (:func:`wmrctl._fs.user_folder`; inherited by the drawing workers), and one line says
-    so.  Returns that line, or None when nothing was changed."""
+    """Point ``MPLCONFIGDIR`` at ``<tmp>/wmrctl-<uid>/matplotlib`` when matplotlib's own folder
+    cannot be written (it would warn in every process); return the one line saying so, or None."""
     from ._fs import home_folder, user_folder
 
     try:
