@@ -6,8 +6,8 @@ import pytest
 import yaml
 
 from wmrctl.cli import app
-from wmrctl.scenario.axes import parse_values
-from wmrctl.scenario.sweep import SweepConfig, count, expand, value_rows
+from wmrctl.scenario.axes import Rows, parse_values
+from wmrctl.scenario.sweep import SweepConfig, count, expand
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -56,9 +56,9 @@ def test_grid_times_zip_times_random_count_and_seeded_samples():
         "plant.Iv": {"dist": "normal", "mean": 2.5, "std": 0.1}}}}}
     cfg = SweepConfig.model_validate(data)
     assert count(cfg) == 2 * 3 * 2 * 4
-    rows = value_rows(cfg)
+    rows = list(Rows(cfg))
     assert len(rows) == 48
-    assert value_rows(cfg) == rows  # same seed, same samples
+    assert list(Rows(cfg)) == rows  # same seed, same samples
     Ms = [r["plant.M"] for r in rows]
     assert all(5 <= m <= 15 for m in Ms)
     assert all(0.001 <= r["plant.c"] <= 1.0 for r in rows)
@@ -205,7 +205,7 @@ def test_rows_by_index_follow_the_nested_loops():
     data = {**SMALL, "axes": {**SMALL["axes"], "random": {"n": 3, "seed": 1, "params": {
         "plant.M": {"dist": "normal", "mean": 10, "std": 1}}}}}
     cfg = SweepConfig.model_validate(data)
-    rows = value_rows(cfg)
+    rows = list(Rows(cfg))
     grid = list(itertools.product(["dsc", "nndsc-obs"], [0.5, 1.25, 2.0]))
     zipped = [(12, 0.01), (20, 0.02)]
     expected = [(g, z, r) for g in grid for z in zipped for r in range(3)]

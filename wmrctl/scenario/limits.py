@@ -1,9 +1,5 @@
-"""Every resource limit of the input side, in one place (documented in docs/reliability.md (section Input)).
-
-Each limit is checked *before* the resource is spent: a file's size before it is read,
-a sweep's size from its axis specifications before any value is built, the nesting and
-the alias expansion of a YAML document while it is composed, before any object is made.
-"""
+"""Every resource limit of the input side (docs/reliability.md, section Input), each checked
+before the resource is spent."""
 from __future__ import annotations
 
 # --- YAML input (scenario/loader.py) ------------------------------------------------

@@ -188,11 +188,6 @@ def count(cfg: SweepConfig) -> int:
     return n
 
 
-def value_rows(cfg: SweepConfig) -> list[dict[str, Any]]:
-    """Every job's swept values as a list (small sweeps; :class:`Rows` is the lazy form)."""
-    return list(Rows(cfg))
-
-
 def apply(base: dict, values: dict[str, Any], origins: dict[str, str] | None = None) -> dict:
     """The base with ``values`` set (dotted keys); ``origins`` name where each key was
     given, for its errors (default ``axis KEY``)."""
