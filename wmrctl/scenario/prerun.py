@@ -19,10 +19,8 @@ def loop_gain(sc: Scenario) -> float:
     the laws design.  DSC divides by the nominal :math:`k` ((34), (35)), so
     :math:`\kappa = k_{true}/k` = ``plant.k_scale``; NNDSC multiplies by
     :math:`\hat k/(\hat k^2+\varepsilon)` ((25), (32)), so
-    :math:`\kappa = k_{true}\,\hat k(0)/(\hat k(0)^2+\varepsilon)` at the start (about
-    ``k_scale`` for the paper's :math:`\varepsilon`; :math:`\hat k` then moves, which no
-    check before the run can follow).  The velocity loop's rate is then
-    :math:`\kappa k_1` and the heading-rate loop's :math:`\kappa k_3`."""
+    :math:`\kappa = k_{true}\,\hat k(0)/(\hat k(0)^2+\varepsilon)` at the start.  The loops'
+    rates are then :math:`\kappa k_1` and :math:`\kappa k_3`."""
     pl, ct = sc.plant, sc.controller
     k_true = pl.k_nominal * pl.k_scale
     if not isinstance(ct, NNDSC):
@@ -106,12 +104,9 @@ SAMPLED_ACCURACY = 1.0  # warn when a controller rate times the controller perio
 
 
 def sampling_warnings(sc: Scenario) -> list[str]:
-    """Sampled-data control (project's addition): a warning if the controller period T is
-    long for a rate of the controller's own laws, which run by forward Euler at T and act
-    through a zero-order hold ((D1) in engine/sampled.py; a rate lambda with lambda T
-    near 2 makes the Euler step unstable; the loops' rates are kappa k1 and kappa k3, the
-    plant's own damping being integrated exactly between samples).  The filter (29) is discretised exactly and
-    the plant stays RK4 at dt, so neither is judged here."""
+    """Sampled-data control (project's addition): a warning if the controller period T is long
+    for a rate of the controller's own laws, updated by forward Euler at T ((D1) in
+    engine/sampled.py; unstable near lambda T = 2); the filter (29) and the plant are not judged."""
     if sc.rate_hz is None:
         return []
     T = 1.0 / sc.rate_hz
@@ -128,9 +123,7 @@ def gain_warnings(sc: Scenario) -> list[str]:
     r"""NNDSC only: a warning when :math:`\varepsilon` caps the gain
     :math:`\hat k/(\hat k^2+\varepsilon)` of (25)/(32) below the inverse of the plant's true
     drive gain.  Its largest value over :math:`\hat k > 0` is :math:`1/(2\sqrt\varepsilon)`,
-    at :math:`\hat k = \sqrt\varepsilon`; the loop gain :math:`k\,\hat k/(\hat k^2+\varepsilon)`
-    that (25) and (32) presume to be 1 is then at most :math:`k/(2\sqrt\varepsilon) < 1`,
-    whatever :math:`\hat k` does (paper's eps = 0.01 and k = 2: at most 10)."""
+    so the loop gain that (25) and (32) presume to be 1 is at most :math:`k/(2\sqrt\varepsilon) < 1`."""
     ct = sc.controller
     if not isinstance(ct, NNDSC):
         return []
@@ -172,9 +165,8 @@ def output_errors(sc: Scenario, copies: int = 1, what: str = "timeseries.csv") -
 
 
 def advise(scenarios: list[Scenario], path, ts_copies: int = 1) -> list[str]:
-    """Step-size, controller-rate and gain-cap warnings of ``scenarios``, each once (one
-    per message, whatever run it names: a sweep's jobs share it); raise a :class:`ConfigError` naming
-    ``path`` if the time series to write would be too large."""
+    """The warnings of ``scenarios``, each message once whatever run it names; a
+    :class:`ConfigError` naming ``path`` if the time series to write would be too large."""
     from .document import ConfigError
 
     seen, out = set(), []

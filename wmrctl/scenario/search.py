@@ -13,7 +13,6 @@ which is negative exactly when some bound is violated.
 from __future__ import annotations
 
 from pathlib import Path
-from types import SimpleNamespace
 from typing import Any, ClassVar, Literal, Optional
 
 from pydantic import Field, PrivateAttr, field_validator, model_validator
@@ -195,14 +194,12 @@ class FalsifyConfig(_SearchFile):
 
 
 def base_doc(cfg, path: Path | None):
-    """The base scenario of a search as a document: read (relative to the search file) if
-    it is a path (a scenario file: see :func:`loader.read_base`), with its ``--set base.KEY``
-    overrides (:func:`base_scenario.base_document`); without ``expect:``."""
+    """The base scenario of a search as a document, with its ``--set base.KEY`` overrides
+    (:func:`base_scenario.base_document`); without ``expect:``."""
     from .base_scenario import base_document
 
     owner = cfg._source
-    holder = SimpleNamespace(base=cfg.base, _source=owner, _base_set=cfg._base_set)
-    doc = base_document(holder, path, of=f"a {owner.data.get('kind', 'search') if owner is not None else 'search'} file", head="base.")
+    doc = base_document(cfg, path, of=f"a {owner.data.get('kind', 'search') if owner is not None else 'search'} file", head="base.")
     doc.data.pop("expect", None)
     return doc
 
