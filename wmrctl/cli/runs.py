@@ -208,12 +208,7 @@ def plot(
     with guarded():
         with _refused():   # a folder that cannot be read or drawn, an unknown signal
             folders = [resolve(r, results_dir) for r in runs_]
-            sig = tuple(s.strip() for s in signals.split(",") if s.strip()) if signals is not None else None
-            if signals is not None and not sig:
-                raise ValueError(f"--signals: no signal given ({signals!r}); give them comma-separated, e.g. v,phi,k_hat")
-            target, n, tm = plot_folders(folders, results_dir, out=out, signals=sig, formats=parse_formats(format_))
+            target, n, tm = plot_folders(folders, results_dir, out=out, signals=signals, formats=parse_formats(format_))
         console.print(f"{n} figure(s) from {len(folders)} folder(s), drawing {tm['plot_s']:.2f} s, engine 0 s")
         console.print(str(target), markup=False, soft_wrap=True)
 
-
-__all__ = ["runs", "show", "diff", "plot"]

@@ -41,11 +41,11 @@ NO_SERIES = {"sweep": "a sweep saved without --save-timeseries holds no time ser
 
 
 def plot_folders(folders: list[Path], results_dir: Path, out: Path | None = None,
-                 signals: tuple[str, ...] | None = None, command: list[str] | None = None, formats=("png",)):
+                 signals: str | None = None, command: list[str] | None = None, formats=("png",)):
     """Draw the runs of ``folders`` overlaid; return ``(folder, n_figures, timings)``."""
     t0 = time.perf_counter()
     runs, names = collect(folders)
-    if signals:
+    if signals is not None:   # comma-separated names
         signals = check_signals(list(runs.values()), signals, "--signals")
     t_read = time.perf_counter() - t0
     if out is None:    # before any figure is drawn (--out is checked, and made, below)

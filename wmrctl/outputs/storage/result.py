@@ -127,9 +127,8 @@ def check_signals(runs, signals, option: str = "signals") -> tuple[str, ...]:
     """``signals`` as a tuple of names (a string is comma-separated: ``"v,phi"``), each
     a column of at least one of ``runs``; else a ValueError naming ``option``, the
     unknown names and the signals the runs have."""
-    if isinstance(signals, str):
-        signals = signals.split(",")
-    sig = tuple(dict.fromkeys(str(s).strip() for s in signals if str(s).strip()))
+    names = signals.split(",") if isinstance(signals, str) else signals
+    sig = tuple(dict.fromkeys(str(s).strip() for s in names if str(s).strip()))
     if not sig:
         raise ValueError(f"{option}: no signal given ({signals!r}); give them comma-separated, e.g. v,phi,k_hat")
     unknown = [s for s in sig if not any(s in r.signals for r in runs)]
