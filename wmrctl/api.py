@@ -5,9 +5,8 @@ r"""The Python API: the same functions the command line calls, returning data ob
 >>> res.outcome, round(float(res.t[-1]), 6)
 ('ok', 2.0)
 
-Nothing is written unless asked: ``save_to=DIR`` writes the same timestamped results
-folder as ``wmrctl simulate -o DIR``, and :func:`open_run` reads any such folder back
-into the same objects.  See ``docs/api.md``.
+Nothing is written unless asked (``save_to=DIR``); :func:`open_run` reads a results folder
+back into the same objects.  See ``docs/api.md``.
 """
 from __future__ import annotations
 
@@ -88,10 +87,8 @@ _OVERRIDES = "'dotted.key=value' strings"
 
 
 def load_scenario(path: str | Path, overrides: Iterable[str] = ()) -> Scenario:
-    """Read and validate a scenario file, with ``dotted.key=value`` overrides applied.
-
-    Raises :class:`wmrctl.scenario.loader.ConfigError` naming file, line and field; a
-    ``TypeError`` naming the argument given a value of the wrong type."""
+    """Read and validate a scenario file, with ``dotted.key=value`` overrides applied; raises
+    :class:`wmrctl.scenario.loader.ConfigError` naming file, line and field."""
     from .scenario.loader import load
 
     return load(_path("path", path), Scenario, _texts("overrides", overrides, _OVERRIDES))
@@ -103,8 +100,7 @@ def _scenario(s: ScenarioLike, overrides: Iterable[str]) -> Scenario:
         raise TypeError(f"scenario: expected a Scenario, a path to a YAML file (str or pathlib.Path) or a mapping "
                         f"of settings, got {_got(s)}")
     if isinstance(s, Scenario):
-        # validated again: the documented way to change a loaded scenario is to assign its
-        # fields (sc.controller.k1 = 8), which pydantic does not check (k1 = -5 ran and diverged)
+        # validated again: assigning a field (sc.controller.k1 = -5) is not checked by pydantic
         s = s.model_dump(mode="json", warnings=False)
     if isinstance(s, Mapping):
         from .scenario import loader
@@ -156,6 +152,7 @@ def compare(controllers: Iterable[str] | None = None, config: str | Path | None 
     ``config`` is a compare or scenario file (default: the paper's nominal case);
     ``controllers`` defaults to the file's list."""
     from .experiments import compare as C
+    from .scenario.formats import load_compare
 
     overrides = _texts("overrides", overrides, _OVERRIDES)
     ctrls = _texts("controllers", controllers, "controller names ('dsc', 'nndsc', ...)") or None
@@ -163,13 +160,13 @@ def compare(controllers: Iterable[str] | None = None, config: str | Path | None 
         raise ValueError("controllers: an empty list; give at least one controller name, or None for the file's list")
     path = _path("config", config, optional=True)
     save_to, plots = _path("save_to", save_to, optional=True), _flag("plots", plots)
-    cfg = C.load(path, overrides, ctrls)
+    cfg = load_compare(path, overrides, ctrls)
     if save_to is not None:
-        folder, runs, _ = C.compare_to_folder(cfg, Path(save_to), None, path, ["wmrctl.compare"], plots,
+        folder, runs, _ = C.compare_to_folder(cfg, Path(save_to), path, ["wmrctl.compare"], plots,
                                               overrides=overrides)
     else:
         folder = None
-        _, _, runs = C.run_compare(cfg, None, path)
+        _, _, runs = C.run_compare(cfg, path)
     rows = [{"run": r.label, "controller": r.scenario.controller.type, "outcome": r.outcome,
              "outcome_t": float(r.outcome_t), "reason": r.reason, **r.metrics} for r in runs]
     return Results("compare", [_result(r, folder) for r in runs], rows, folder)

@@ -16,10 +16,8 @@ from .simulate import results_folder
 
 
 def collect(folders: list[Path]) -> tuple[dict[str, Result], list[str]]:
-    """Every run with a time series in ``folders``, by a unique label (the scenario name and
-    its overrides in short form, ``nominal-nndsc k_scale=2``, then the run's own label when
-    the folder holds several), and each folder's name; folders of kinds that cannot be
-    drawn together are refused."""
+    """Every run with a time series in ``folders`` by a unique label (``nominal-nndsc
+    k_scale=2``), and each folder's name; kinds that cannot be drawn together are refused."""
     saved = [read_folder(f) for f in folders]
     comparable([s.kind for s in saved], "plot")
     out: dict[str, Result] = {}
@@ -43,11 +41,11 @@ NO_SERIES = {"sweep": "a sweep saved without --save-timeseries holds no time ser
 
 
 def plot_folders(folders: list[Path], results_dir: Path, out: Path | None = None,
-                 signals: tuple[str, ...] | None = None, command: list[str] | None = None, formats=("png",)):
+                 signals: str | None = None, command: list[str] | None = None, formats=("png",)):
     """Draw the runs of ``folders`` overlaid; return ``(folder, n_figures, timings)``."""
     t0 = time.perf_counter()
     runs, names = collect(folders)
-    if signals:
+    if signals is not None:   # comma-separated names
         signals = check_signals(list(runs.values()), signals, "--signals")
     t_read = time.perf_counter() - t0
     if out is None:    # before any figure is drawn (--out is checked, and made, below)

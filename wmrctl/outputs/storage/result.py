@@ -1,11 +1,6 @@
-r"""Results as data objects, the same whether a run was just made or read back from disk.
-
-:class:`Result` is one run (one scenario under one controller): its time axis ``t``,
-its sampled ``signals`` (name -> array, as in ``timeseries.csv``), its ``metrics``,
-its ``outcome`` and the scenario it ran.  :class:`Results` holds the runs of a compare,
-sweep or reproduction with a ``summary`` table.  ``to_pandas()`` imports pandas only when
-called (``pip install pandas``); ``plot()`` draws with matplotlib's object API the figure
-``wmrctl plot --signals`` draws (one implementation: :mod:`wmrctl.outputs.report.figures.overlay`).
+r"""Results as data objects, the same whether a run was just made or read back from disk:
+:class:`Result` (one run) and :class:`Results` (the runs of a compare, sweep or
+reproduction, with a ``summary`` table); pandas is imported only by ``to_pandas()``.
 """
 from __future__ import annotations
 
@@ -132,9 +127,8 @@ def check_signals(runs, signals, option: str = "signals") -> tuple[str, ...]:
     """``signals`` as a tuple of names (a string is comma-separated: ``"v,phi"``), each
     a column of at least one of ``runs``; else a ValueError naming ``option``, the
     unknown names and the signals the runs have."""
-    if isinstance(signals, str):
-        signals = signals.split(",")
-    sig = tuple(dict.fromkeys(str(s).strip() for s in signals if str(s).strip()))
+    names = signals.split(",") if isinstance(signals, str) else signals
+    sig = tuple(dict.fromkeys(str(s).strip() for s in names if str(s).strip()))
     if not sig:
         raise ValueError(f"{option}: no signal given ({signals!r}); give them comma-separated, e.g. v,phi,k_hat")
     unknown = [s for s in sig if not any(s in r.signals for r in runs)]
@@ -145,10 +139,8 @@ def check_signals(runs, signals, option: str = "signals") -> tuple[str, ...]:
 
 
 def figure_run(r: Result, label: str | None = None):
-    """What the figure code reads of a run (label, columns, scenario, outcome); a scenario
-    kept as plain data (a folder read back) is validated, and one that no longer
-    validates, or none, falls back to the defaults of its controller type (the figures
-    then lose only what depends on it)."""
+    """What the figure code reads of a run; a scenario kept as plain data is validated, and
+    one that does not validate falls back to the defaults of its controller type."""
     from types import SimpleNamespace
 
     from ...scenario.schema import Scenario
