@@ -9,7 +9,7 @@ from __future__ import annotations
 import os
 import sys
 
-from . import run, sweep, search, check, runs, configs  # noqa: F401 - registers the commands, in this order
+from . import run, sweep, search, check, runs, configs, warmup  # noqa: F401 - registers the commands, in this order
 from .app import EXIT_HUP, EXIT_INT, EXIT_TERM, app
 
 __all__ = ["app", "main"]
