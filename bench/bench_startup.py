@@ -1,9 +1,16 @@
-"""Start-up benchmark.  First, on an empty kernel cache (``WMRCTL_CACHE_DIR`` pointed at a
-fresh folder): the first ``simulate configs/example.yaml --no-plots``, the first
-``compare dsc nndsc nndsc-obs --no-plots`` and the first robot-loop (sampled-data)
-compare ``configs/robot/pioneer-3dx-100hz.yaml``, each then warm (min of ``--runs``), with
-the compile line's place in the cold run's stderr; against ``python -c "import numba"``
-and ``python -c "import numba; numba.njit(lambda: 0)()"``, measured in the same run.
+"""Start-up benchmark.  In one run, against ``python -c "import numba"`` and ``python -c
+"import numba; numba.njit(lambda: 0)()"`` (min of ``--runs``):
+
+1. the README's set-up: on an empty kernel cache (``WMRCTL_CACHE_DIR`` pointed at a fresh
+   folder), ``wmrctl warmup`` (wall and CPU), then a second ``warmup`` (warm); then the
+   first ``simulate configs/example.yaml --no-plots`` after it (target: at most 5 s and at
+   most 3x the warm run), the first ``compare dsc nndsc nndsc-obs --no-plots`` and the first
+   robot-loop compare ``configs/robot/pioneer-3dx-100hz.yaml``, each then warm (min of
+   ``--runs``), with whether any of them printed the compile line; on the warm runs, the
+   ``total`` a command prints against the wall time the benchmark measures;
+2. without the pre-build step: the same three commands each first on another empty cache,
+   then warm, with the compile line's place in the cold run's stderr.
+
 Then `wmrctl --help` and `wmrctl validate` against a bare `python -c pass` (the
 baseline, run the same way in the same process), and which heavy modules each command
 imports (none of numba, matplotlib, scipy may load).
@@ -12,6 +19,7 @@ imports (none of numba, matplotlib, scipy may load).
 """
 from __future__ import annotations
 
+import re
 import statistics
 import subprocess
 import sys
@@ -42,27 +50,53 @@ def heavy_imports(argv: list[str]) -> list[str]:
     return [m for m in line[len("HEAVY:"):].split(",") if m]
 
 
-def _timed(args: list[str], env: dict) -> tuple[float, float, str]:
-    """Wall and CPU seconds (user + system, children included) of one run, and its stderr."""
+def _timed(args: list[str], env: dict, out: bool = False) -> tuple:
+    """Wall and CPU seconds (user + system, children included) of one run, and its stderr
+    (``out``: and its stdout)."""
     import os
     import resource
 
     r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
-    done = subprocess.run(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
-                          env={**os.environ, **env}, cwd=ROOT, check=False)
+    done = subprocess.run(args, stdout=subprocess.PIPE if out else subprocess.DEVNULL, stderr=subprocess.PIPE,
+                          text=True, env={**os.environ, **env}, cwd=ROOT, check=False)
     t = time.perf_counter() - t0
     r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return t, (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime), done.stderr
+    cpu = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
+    return (t, cpu, done.stderr, done.stdout) if out else (t, cpu, done.stderr)
+
+
+COMPILE_LINE = "compiling the simulation kernels"
+TOTAL = re.compile(r"total (\d+\.\d+) s")
+
+
+def _total(text: str) -> float | None:
+    """The ``total`` a command printed, in seconds (None: it prints none)."""
+    found = TOTAL.findall(text)
+    return float(found[-1]) if found else None
+
+
+def _warm(args: list[str], env: dict, runs: int) -> tuple[float, bool, list[float]]:
+    """Min wall of ``runs`` warm runs; whether any printed the compile line; wall less the
+    printed total of each run that prints one."""
+    walls, said, gaps = [], False, []
+    for _ in range(runs):
+        t, _c, err, out = _timed(args, env, out=True)
+        walls.append(t)
+        said |= COMPILE_LINE in err
+        total = _total(out + err)
+        if total is not None:
+            gaps.append(t - total)
+    return min(walls), said, gaps
 
 
 def first_runs(runs: int) -> None:
-    """Each command once on an empty kernel cache, then warm; the numba baselines."""
+    """The README's set-up (warmup, then each command's first run and warm runs), then each
+    command first on an empty kernel cache without it; the numba baselines."""
     import os
     import tempfile
 
     with tempfile.TemporaryDirectory() as tmp:
-        env = {"WMRCTL_CACHE_DIR": str(Path(tmp) / "cache")}
         out = str(Path(tmp) / "results")
         wm = [sys.executable, "-m", "wmrctl"]
         cases = {
@@ -74,18 +108,42 @@ def first_runs(runs: int) -> None:
                                                                 "-o", out],
         }
         load0 = os.getloadavg()
+        env = {"WMRCTL_CACHE_DIR": str(Path(tmp) / "cache-warmup")}
         imp = min(_timed([sys.executable, "-c", "import numba"], env)[0] for _ in range(runs))
         njit = min(_timed([sys.executable, "-c", "import numba; numba.njit(lambda: 0)()"], env)[0]
                    for _ in range(runs))
         for label, t in (('python -c "import numba"', imp), ('python -c "import numba; numba.njit(lambda: 0)()"', njit)):
             print(f"{label:52s} {t:6.2f}s (min of {runs})")
+
+        print("\n1. the README's set-up: wmrctl warmup on an empty kernel cache, then each command")
+        tw, cw, err, said = _timed(wm + ["warmup"], env, out=True)
+        lines = [ln for ln in err.splitlines() if COMPILE_LINE in ln]
+        print(f"{'wmrctl warmup (empty cache)':52s} {tw:6.2f}s {cw:5.1f}s CPU; compile line printed {len(lines)} time(s); "
+              f"{said.strip().split('; cache ')[0]}")
+        tw2, warm_said, _ = _warm(wm + ["warmup"], env, runs)
+        print(f"{'wmrctl warmup again (warm cache)':52s} {tw2:6.2f}s (min of {runs})"
+              f"{'; printed the compile line' if warm_said else ''}")
+        print(f"{'command, after warmup':52s} {'first':>7s} {'warm':>7s} {'first/warm':>10s} {'warm/njit':>9s}  "
+              f"{'compile line':14s} {'wall - total (warm)':s}")
+        for name, args in cases.items():
+            t1, _c, err = _timed(args, env)
+            warm, again, gaps = _warm(args, env, runs)
+            said = COMPILE_LINE in err or again
+            gap = (f"median {statistics.median(gaps):+.3f} s, largest {max(gaps, key=abs):+.3f} s of {len(gaps)}"
+                   if gaps else "prints no total")
+            target = (f"; target <= 5 s and <= 3x warm: {'met' if t1 <= 5.0 and t1 <= 3 * warm else 'missed'}"
+                      if name.startswith("simulate") else "")
+            print(f"{name:52s} {t1:6.2f}s {warm:6.2f}s {t1 / warm:9.1f}x {warm / njit:8.2f}x  "
+                  f"{'printed' if said else 'not printed':14s} {gap}{target}")
+
+        print("\n2. without the pre-build step: each command first on another empty kernel cache, then warm")
+        env = {"WMRCTL_CACHE_DIR": str(Path(tmp) / "cache-cold")}
         print(f"{'command (empty kernel cache first)':52s} {'first':>7s} {'CPU':>6s} {'warm':>7s} {'first/warm':>10s} "
               f"{'warm/njit':>9s}  compile line")
         for name, args in cases.items():
             t1, c1, err = _timed(args, env)
-            said = [ln for ln in err.splitlines() if "compiling the simulation kernels" in ln]
-            warm = min(_timed(args, env)[0] for _ in range(runs))
-            again = any("compiling" in _timed(args, env)[2] for _ in range(1))
+            said = [ln for ln in err.splitlines() if COMPILE_LINE in ln]
+            warm, again, _ = _warm(args, env, runs)
             print(f"{name:52s} {t1:6.2f}s {c1:5.1f}s {warm:6.2f}s {t1 / warm:9.1f}x {warm / njit:8.2f}x  "
                   f"{'printed once' if len(said) == 1 else f'printed {len(said)} times'}"
                   f"{', and again when warm' if again else ''}")

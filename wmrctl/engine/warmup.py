@@ -177,8 +177,9 @@ def warm_up(jobs: int | None = None, on_event=None) -> Built:
     ctx = mp.get_context("fork")   # no thread runs yet; the workers inherit numba, imported and set up
     events = ctx.Queue()
     n_compiled, told = 0, False
-    with ProcessPoolExecutor(jobs, mp_context=ctx, initializer=_init,
-                             initargs=(os.getpid(), events, os.path.join(cache, ".warmup.lock"))) as pool:
+    pool = ProcessPoolExecutor(jobs, mp_context=ctx, initializer=_init,
+                               initargs=(os.getpid(), events, os.path.join(cache, ".warmup.lock")))
+    try:
         pending = {pool.submit(_build, k, todo[k]) for k in order}
         while pending:
             done, pending = wait(pending, timeout=0.1, return_when=FIRST_COMPLETED)
@@ -199,5 +200,11 @@ def warm_up(jobs: int | None = None, on_event=None) -> Built:
                 if said.strip():
                     built.notes.append(said.rstrip("\n"))
                 notify("kernel", len(built.kernels), len(order))
+    except BaseException:
+        # interrupted (or a worker failed): do not wait for the other compiles; the
+        # workers end with this process (die_with_parent), a save in progress is atomic
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown()
     built.seconds = time.perf_counter() - t0
     return built
