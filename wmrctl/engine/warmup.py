@@ -42,7 +42,6 @@ class Built:
     """What :func:`warm_up` did."""
 
     kernels: list = field(default_factory=list)   # (controller type, sampled, functions compiled, seconds)
-    seconds: float = 0.0
     cache: str | None = None                      # the cache folder; None: no cache (nothing kept)
     notes: list = field(default_factory=list)     # what the workers printed on stderr, besides the compile line
 
@@ -164,7 +163,6 @@ def warm_up(jobs: int | None = None, on_event=None) -> Built:
 
     from ..physics import jit
 
-    t0 = time.perf_counter()
     cache = os.environ.get("NUMBA_CACHE_DIR") if jit.CACHING else None
     built = Built(cache=cache)
     if cache is None:
@@ -206,5 +204,4 @@ def warm_up(jobs: int | None = None, on_event=None) -> Built:
         pool.shutdown(wait=False, cancel_futures=True)
         raise
     pool.shutdown()
-    built.seconds = time.perf_counter() - t0
     return built
