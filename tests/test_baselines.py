@@ -9,6 +9,7 @@ import pytest
 from wmrctl.physics.coefficients import coefficients
 from wmrctl.physics.controllers import backstepping, pid, smc
 from wmrctl.scenario.baselines import PID, SMC, Backstepping
+from wmrctl.scenario.controllers import spec_of
 from wmrctl.scenario.plant import Plant
 
 
@@ -24,8 +25,9 @@ M = nominal()
 
 
 def pack(model) -> np.ndarray:
-    """The law's p: the model's fields in their order."""
-    return np.array([float(getattr(model, f)) for f in type(model).model_fields])
+    """The law's p, as the engine packs it: the model's fields in their order, without
+    the engine's (type, rate_hz, delay_samples)."""
+    return np.array(spec_of(model).params(model, None))
 
 
 def ref(vd=1.0, phi=lambda t: (0.0, 0.0, 0.0)):

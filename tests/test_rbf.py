@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from wmrctl.engine.pack import rbf_constants
+from wmrctl.scenario.controllers import rbf_constants
 from wmrctl.physics import rbf
 from wmrctl.scenario.schema import Rbf
 

@@ -5,8 +5,8 @@ import time
 
 import numpy as np
 
-from ..physics.slots import (CTRL_NNDSC, N_OUT, O_T, P_CTRL, P_DIV_LIMIT, P_K_MAX, P_K_MIN, P_KPROJ, P_STEP_RATE,
-                             STATUS_DIVERGED, STATUS_OK, X_K_HAT)
+from ..physics.slots import N_OUT, O_T, P_CTRL, P_DIV_LIMIT, P_N_EXTRA, P_S, P_STEP_RATE, STATUS_DIVERGED, STATUS_OK, X_S
+from ..scenario.controllers import spec_of
 from .loop import N_AUX, _record, rhs
 from .rk4 import Batch, Result
 
@@ -27,7 +27,8 @@ def run_solve_ivp(batch: Batch, method: str = "RK45", rtol: float = 1e-6,
     steps = np.arange(S) * batch.sample_every
     t_eval = steps / rate if rate > 0.0 else steps * batch.dt  # the sample times of the RK4 engine
     T = batch.n_steps * batch.dt
-    out = np.full((B, S, N_OUT), np.nan)
+    extra = int(batch.P[:, P_N_EXTRA].max()) if B else 0
+    out = np.full((B, S, N_OUT + extra), np.nan)
     status = np.zeros(B, dtype=np.int64)
     t_end = np.zeros(B)
     t0 = time.perf_counter()
@@ -51,15 +52,17 @@ def run_solve_ivp(batch: Batch, method: str = "RK45", rtol: float = 1e-6,
 
         sol = solve_ivp(f, (0.0, T), batch.x0[b], method=method, t_eval=t_eval,
                         rtol=rtol, atol=atol, max_step=max_step, events=blow_up)
-        has_khat = ctrl == CTRL_NNDSC
         dx = np.empty(n)
-        if has_khat and p[P_KPROJ] > 0.5:
-            # (P2) as the RK4 engine clamps its state after every step: the projected law
-            # (P1) keeps the exact k_hat inside [k_min, k_max]; an adaptive step may overshoot
-            np.clip(sol.y[X_K_HAT], p[P_K_MIN], p[P_K_MAX], out=sol.y[X_K_HAT])
+        project = spec_of(ctrl).project
         for s in range(sol.t.shape[0]):
-            closed(sol.t[s], sol.y[:, s], p, table, u, dx, aux)
-            _record(out[b], s, sol.t[s], sol.y[:, s], aux, has_khat)
+            y = np.ascontiguousarray(sol.y[:, s])
+            if project is not None:
+                # as the RK4 engine projects its states after every step (NNDSC's (P2): the
+                # projected law (P1) keeps the exact k_hat inside [k_min, k_max]; an
+                # adaptive step may overshoot)
+                project(y[X_S:], p[P_S:])
+            closed(sol.t[s], y, p, table, u, dx, aux)
+            _record(out[b], s, sol.t[s], y, aux, p)
         out[b, :, O_T] = t_eval
         ok = sol.status == 0 and sol.t.shape[0] == S and np.all(np.isfinite(sol.y))
         status[b] = STATUS_OK if ok else STATUS_DIVERGED

@@ -57,6 +57,7 @@ def make_tasks(scenarios: list, job_ids: list[str], workers: int, save_dir: Path
                 bands=[sc.metrics.settling_band_v for sc in scs],
                 ss=[sc.metrics.steady_state_start for sc in scs],
                 obs=[sc.has_observer for sc in scs],
+                cols=[assemble.columns(sc) for sc in scs],
                 limits=[oc.limits(sc) for sc in scs],
                 save_dir=str(save_dir) if save_dir is not None else None,
             ))
@@ -65,7 +66,7 @@ def make_tasks(scenarios: list, job_ids: list[str], workers: int, save_dir: Path
 
 def run_chunk(task: dict) -> dict:
     """Integrate, measure (and optionally write) one chunk; runs inside a worker."""
-    from ..physics.slots import OUT_COLUMNS, STATUS_OK
+    from ..physics.slots import STATUS_OK
     from . import rk4 as engine
     from .runner import output_fault
 
@@ -78,8 +79,9 @@ def run_chunk(task: dict) -> dict:
     rows = []
     for j in range(len(task["idx"])):
         ok = res.status[j] == STATUS_OK
-        fault = output_fault(res.out[j]) if ok else None  # NaN from the fault on, as the kernel does
-        ts = {c: res.out[j, :, k] for k, c in enumerate(OUT_COLUMNS)}
+        cols = task["cols"][j]
+        fault = output_fault(res.out[j], cols) if ok else None  # NaN from the fault on, as the kernel does
+        ts = {c: res.out[j, :, k] for k, c in enumerate(cols)}
         ok = ok and fault is None
         m = metrics.compute(ts, task["bands"][j], task["ss"][j], task["obs"][j]) if ok else \
             {k: math.nan for k in metrics.METRIC_COLUMNS}
@@ -93,7 +95,7 @@ def run_chunk(task: dict) -> dict:
 
         d = Path(task["save_dir"])
         for j, jid in enumerate(task["job_ids"]):
-            write_columns(d / f"{jid}.csv", {c: res.out[j, :, k] for k, c in enumerate(OUT_COLUMNS)})
+            write_columns(d / f"{jid}.csv", {c: res.out[j, :, k] for k, c in enumerate(task["cols"][j])})
     t3 = time.perf_counter()
     return dict(idx=task["idx"], rows=rows, engine_s=res.engine_s, chunk_s=t1 - t0,
                 metrics_s=t2 - t1, write_s=t3 - t2)

@@ -29,6 +29,6 @@ def plain_python_engine():
         jit = types.ModuleType(NAME + ".physics.jit")
         jit.njit = lambda *a, **k: a[0] if a and callable(a[0]) else (lambda f: f)
         jit.borrow = lambda a: a
-        jit.by_code = lambda laws: lambda code, *args: laws[int(code)](*args)
+        jit.by_code = lambda laws, nargs, default=None: lambda code, *args: laws.get(int(code), default)(*args)
         sys.modules[NAME + ".physics.jit"] = jit
     return importlib.import_module(NAME + ".engine.rk4")

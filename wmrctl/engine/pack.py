@@ -1,6 +1,6 @@
 """Turn validated scenarios into the flat arrays the compiled engine reads.
 
-Scenarios that share ``(dt, n_steps, sample_every, RBF node count)`` go into one
+Scenarios that share ``(dt, n_steps, sample_every, number of controller states)`` go into one
 :class:`~wmrctl.engine.Batch`; :func:`group` does the grouping for ``compare`` and
 ``sweep``.
 """
@@ -12,7 +12,8 @@ import numpy as np
 
 from ..physics import slots as L
 from ..physics.plant import coefficients
-from ..scenario.schema import NNDSC, ConstantRef, Friction, RampRef, Scenario, SineDist, SineRef, StepDist, StepRef
+from ..scenario.controllers import spec_of
+from ..scenario.schema import ConstantRef, Friction, RampRef, Scenario, SineDist, SineRef, StepDist, StepRef
 
 
 def _ref(ref) -> list[float]:
@@ -38,18 +39,37 @@ def _dist(dist) -> list[float]:
     raise TypeError(type(dist))
 
 
-def rbf_constants(r) -> tuple[float, float, float, float]:
-    """First centre, spacing, 1/sigma^2 and the recurrence factor exp(-2 h^2/sigma^2)."""
-    import math
-
-    mu0 = r.centre_min if r.nodes > 1 else 0.5 * (r.centre_min + r.centre_max)
-    h = (r.centre_max - r.centre_min) / (r.nodes - 1) if r.nodes > 1 else 0.0
-    inv = 1.0 / (r.sigma * r.sigma)
-    return mu0, h, inv, math.exp(-2.0 * h * h * inv)
+def n_states(sc: Scenario) -> int:
+    """The number of the controller's own states."""
+    return sum(spec_of(sc.controller).state_sizes(sc.controller, sc).values())
 
 
-def n_nodes(sc: Scenario) -> int:
-    return sc.controller.rbf.nodes if isinstance(sc.controller, NNDSC) else 0
+def layout(sc: Scenario) -> dict[str, tuple[int, int]]:
+    """Where each state of the controller is in the state vector: name -> (index, size)."""
+    out, j = {}, L.X_S
+    for name, size in spec_of(sc.controller).state_sizes(sc.controller, sc).items():
+        out[name] = (j, size)
+        j += size
+    return out
+
+
+FIXED_STATE_COLUMNS = ("alpha_f", "k_hat")  # states with a column of OUT_COLUMNS
+
+
+def extra_columns(sc: Scenario) -> tuple[str, ...]:
+    """The controller's scalar states recorded after OUT_COLUMNS, by name: the run of
+    state slots from its first scalar state without a fixed column to its last."""
+    lay = layout(sc)
+    own = [n for n, (_, size) in lay.items() if size == 1 and n not in FIXED_STATE_COLUMNS]
+    if not own:
+        return ()
+    names = list(lay)
+    return tuple(names[names.index(own[0]):names.index(own[-1]) + 1])
+
+
+def columns(sc: Scenario) -> tuple[str, ...]:
+    """The time-series columns of a run of ``sc``: OUT_COLUMNS, then its controller's own."""
+    return L.OUT_COLUMNS + extra_columns(sc)
 
 
 def step_rate(dt: float) -> float:
@@ -68,33 +88,41 @@ def params(sc: Scenario) -> np.ndarray:
     k_true = k * pl.k_scale
     c_true = c * pl.c_scale
     ct = sc.controller
-    p = np.zeros(L.N_PARAMS)
+    spec = spec_of(ct)
+    own = [float(v) for v in spec.params(ct, sc)]
+    p = np.zeros(L.N_PARAMS + len(own))
     p[L.P_A1C_TRUE] = co.a1 * c_true
     p[L.P_B1K_TRUE] = co.b1 * k_true
     p[L.P_A2C_TRUE] = co.a2 * c_true
     p[L.P_B2K_TRUE] = co.b2 * k_true
+    p[L.P_M:L.P_M + 4] = co.a1 * c, co.b1 * k, co.a2 * c, co.b2 * k
     p[L.P_A1], p[L.P_B1], p[L.P_A2], p[L.P_B2] = co.a1, co.b1, co.a2, co.b2
     p[L.P_K] = k
     p[L.P_C] = c
-    p[L.P_K1], p[L.P_K2], p[L.P_K3], p[L.P_TAU] = ct.k1, ct.k2, ct.k3, ct.tau
-    if isinstance(ct, NNDSC):
-        p[L.P_CTRL] = L.CTRL_NNDSC
-        p[L.P_M1], p[L.P_M2], p[L.P_M3] = ct.m1, ct.m2, ct.m3
-        p[L.P_ETA1], p[L.P_ETA2], p[L.P_ETA3] = ct.eta1, ct.eta2, ct.eta3
-        p[L.P_EPS] = ct.eps
-        p[L.P_NODES] = ct.rbf.nodes
-        p[L.P_MU_MIN], p[L.P_MU_MAX], p[L.P_SIGMA] = ct.rbf.centre_min, ct.rbf.centre_max, ct.rbf.sigma
-        p[L.P_RBF_MU0], p[L.P_RBF_H], p[L.P_RBF_INV], p[L.P_RBF_Q] = rbf_constants(ct.rbf)
-        if ct.k_projection.enabled:
-            p[L.P_KPROJ] = 1.0
-        p[L.P_K_MIN], p[L.P_K_MAX] = sc.k_bounds
-    else:
-        p[L.P_CTRL] = L.CTRL_DSC
+    p[L.P_CTRL] = spec.code
+    lay = layout(sc)
+    for slot, name in ((L.P_S_ALPHA_F, "alpha_f"), (L.P_S_KHAT, "k_hat"), (L.P_S_TH1, "theta1_hat"),
+                       (L.P_S_TH2, "theta2_hat")):
+        p[slot] = lay[name][0] if name in lay else -1.0
+    p[L.P_S_NTH] = lay["theta1_hat"][1] if "theta1_hat" in lay else 0.0
+    p[L.P_FILT], p[L.P_FILT_TAU] = -1.0, 0.0
+    if spec.filter is not None:
+        p[L.P_FILT], p[L.P_FILT_TAU] = lay[spec.filter[0]][0], getattr(ct, spec.filter[1])
+    p[L.P_FREEZE_LO] = p[L.P_FREEZE_HI] = L.X_S
+    if spec.adaptive:
+        spans = [lay[n] for n in spec.adaptive]
+        p[L.P_FREEZE_LO] = min(i for i, _ in spans)
+        p[L.P_FREEZE_HI] = max(i + size for i, size in spans)
+    p[L.P_N_S] = sum(size for _, size in lay.values())
+    extra = extra_columns(sc)
+    p[L.P_EXTRA0] = lay[extra[0]][0] if extra else L.X_S
+    p[L.P_N_EXTRA] = len(extra)
+    p[L.P_S:] = own
     obs = getattr(ct, "observer", None)
     if obs is not None:
         p[L.P_OBS] = 1.0
         p[L.P_C1], p[L.P_C2] = obs.c1, obs.c2
-        p[L.P_UD_KHAT] = 1.0 if (obs.compensation_k == "k_hat" and isinstance(ct, NNDSC)) else 0.0
+        p[L.P_UD_KHAT] = 1.0 if (obs.compensation_k == "k_hat" and "k_hat" in lay) else 0.0
     p[L.P_DIV_LIMIT] = sc.simulation.divergence_limit
     p[L.P_PATH] = 1.0
     p[L.P_STEP_RATE] = step_rate(sc.simulation.dt)
@@ -124,32 +152,28 @@ def disturbance_table(sc: Scenario, rows: int | None = None) -> np.ndarray:
 
 
 def initial(sc: Scenario, p: np.ndarray) -> np.ndarray:
-    from .rk4 import initial_state
+    """The initial state: the plant's, the controller's declared initial values completed
+    by its ``init`` at t = 0 (DSC's alpha_f(0) = alpha(0)), and Z(0) from d_hat(0)."""
+    from ..physics import observer
+    from ..physics.references import reference
 
     s0 = sc.initial_state
-    ct = sc.controller
-    n = n_nodes(sc)
-    k_hat0 = 0.0
-    th1 = th2 = 0.0
-    if isinstance(ct, NNDSC):
-        k_hat0 = sc.plant.k_nominal if ct.k_hat0 is None else ct.k_hat0
-        if ct.k_projection.enabled:  # (P2) the state starts inside [k_min, k_max]
-            lo, hi = sc.k_bounds
-            k_hat0 = min(max(k_hat0, lo), hi)
-        th1, th2 = ct.theta1_hat0, ct.theta2_hat0
-    obs = getattr(ct, "observer", None)
-    d_hat0 = obs.d_hat0 if obs is not None else 0.0
-    x = np.zeros(L.N_FIXED + 2 * n)
+    spec = spec_of(sc.controller)
+    values = [np.atleast_1d(np.asarray(v, dtype=float)) for v in spec.states(sc.controller, sc).values()]
+    x = np.zeros(L.X_S + sum(v.size for v in values))
     x[L.X_V], x[L.X_PHI], x[L.X_OMEGA], x[L.X_POSX], x[L.X_POSY] = s0.v, s0.phi, s0.omega, s0.x, s0.y
-    x[L.X_K_HAT] = k_hat0
-    x[L.N_FIXED:L.N_FIXED + n] = th1
-    x[L.N_FIXED + n:] = th2
-    initial_state(x, p, d_hat0)  # alpha_f(0) and Z(0), by the laws themselves
+    if values:
+        x[L.X_S:] = np.concatenate(values)
+    if spec.init is not None:
+        r = np.array(reference(0.0, p, L.P_VREF) + reference(0.0, p, L.P_PHIREF))
+        spec.init(x[:3], r, p[L.P_M:L.P_M + L.M_WIDTH], x[L.X_S:], p[L.P_S:])
+    obs = getattr(sc.controller, "observer", None)
+    x[L.X_Z] = observer.Z0(x, p, obs.d_hat0 if obs is not None else 0.0)
     return x
 
 
 def group_key(sc: Scenario) -> tuple:
-    return (sc.simulation.dt, sc.simulation.n_steps, sc.sample_every, n_nodes(sc))
+    return (sc.simulation.dt, sc.simulation.n_steps, sc.sample_every, n_states(sc))
 
 
 def batch(scenarios: list[Scenario]):
@@ -158,9 +182,12 @@ def batch(scenarios: list[Scenario]):
 
     keys = {group_key(s) for s in scenarios}
     if len(keys) != 1:
-        raise ValueError(f"scenarios of one batch must share dt, steps, sampling and node count; got {sorted(keys)}")
+        raise ValueError(f"scenarios of one batch must share dt, steps, sampling and state count; got {sorted(keys)}")
     rows = max(max(len(s.disturbances) for s in scenarios), 1)
-    P = np.stack([params(s) for s in scenarios])
+    own = [params(s) for s in scenarios]
+    P = np.zeros((len(own), max(q.size for q in own)))
+    for i, q in enumerate(own):
+        P[i, :q.size] = q
     D = np.stack([disturbance_table(s, rows) for s in scenarios])
     X0 = np.stack([initial(s, P[i]) for i, s in enumerate(scenarios)])
     sc = scenarios[0]

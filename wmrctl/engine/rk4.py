@@ -24,16 +24,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..physics import observer
-from ..physics.controllers.common import virtual_control
 from ..physics.jit import borrow, njit
-from ..physics.references import reference
 from ..physics.sensors import ENC_WIDTH
-from ..physics.slots import (
-    CTRL_NNDSC, N_OUT, P_CTRL, P_CTRL_EVERY, P_DELAY, P_DIV_LIMIT, P_K_MAX, P_K_MIN,
-    P_KPROJ, P_PHIREF, STATUS_DIVERGED, STATUS_OK, X_ALPHA_F, X_K_HAT, X_Z,
-)
-from .loop import N_AUX, _fill_diverged, _record, closed_loop, step_time
+from ..physics.slots import N_OUT, P_CTRL, P_CTRL_EVERY, P_DELAY, P_DIV_LIMIT, P_N_EXTRA, P_S, STATUS_DIVERGED, STATUS_OK, X_S
+from ..scenario.controllers import spec_of
+from .loop import N_AUX, _fill_diverged, _record, closed_loop, project_states, step_time
 
 
 @njit(cache=True)
@@ -50,10 +45,6 @@ def rk4_core(x, xt, dx, acc, u, aux, p, table, dt, n_steps, sample_every, out, c
     x, xt, dx, acc, u, aux, p, table, out = (borrow(x), borrow(xt), borrow(dx), borrow(acc), borrow(u),
                                               borrow(aux), borrow(p), borrow(table), borrow(out))
     n = x.shape[0]
-    has_khat = ctrl == CTRL_NNDSC
-    k_proj = has_khat and p[P_KPROJ] == 1.0
-    k_min = p[P_K_MIN]
-    k_max = p[P_K_MAX]
     limit = p[P_DIV_LIMIT]
     h6 = dt / 6.0
     next_sample = 0  # step index of the next sample (no modulo in the loop)
@@ -71,7 +62,7 @@ def rk4_core(x, xt, dx, acc, u, aux, p, table, dt, n_steps, sample_every, out, c
             closed_loop(t + a, xt, p, table, u, dx, aux, ctrl)
             if s == 0:
                 if i == next_sample:
-                    _record(out, i // sample_every, t, x, aux, has_khat)
+                    _record(out, i // sample_every, t, x, aux, p)
                     next_sample += sample_every
                 if i == n_steps:
                     break
@@ -90,9 +81,7 @@ def rk4_core(x, xt, dx, acc, u, aux, p, table, dt, n_steps, sample_every, out, c
             x[j] = x[j] + h6 * acc[j]
             if not (abs(x[j]) < limit):  # also catches NaN
                 bad = True
-        if k_proj:
-            # (P2) project's safeguard: the k_hat state itself stays in [k_min, k_max]
-            x[X_K_HAT] = min(max(x[X_K_HAT], k_min), k_max)
+        project_states(ctrl, x[X_S:], p[P_S:])  # the controller's projection, e.g. NNDSC's (P2)
         if bad:
             _fill_diverged(out, i, sample_every, dt, p)
             return STATUS_DIVERGED, step_time(i + 1, dt, p)
@@ -125,10 +114,11 @@ def _work(n: int, sampled: bool, delay: int) -> tuple:
 _KERNELS: dict = {}
 
 
-def kernel(ctrl: int, sampled: bool):
-    """The compiled kernel of controller ``ctrl`` for the loop kind (sampled-data or
-    continuous); made, and compiled or loaded from the disk cache, when first asked for."""
-    key = (int(ctrl), bool(sampled))
+def kernel(ctrl, sampled: bool):
+    """The compiled kernel of controller ``ctrl`` (a registered id, or its code) for the
+    loop kind (sampled-data or continuous); made, and compiled or loaded from the disk
+    cache, when first asked for.  The ids: ``wmrctl.scenario.controllers.REGISTRY``."""
+    key = (spec_of(ctrl).code, bool(sampled))
     k = _KERNELS.get(key)
     if k is None:
         from .sampled import make_sampled
@@ -177,15 +167,6 @@ def rk4_one(x0, p, table, dt, n_steps, sample_every, out):
     return status[0], t_end[0]
 
 
-@njit(cache=True)
-def initial_state(x, p, d_hat0):
-    """Complete the initial state ``x`` (plant, k_hat and weights set) in place:
-    alpha_f(0) = alpha(0) (29), Z(0) from d_hat(0)."""
-    yr, yr_dot, _ = reference(0.0, p, P_PHIREF)
-    x[X_ALPHA_F] = virtual_control(x, p, yr, yr_dot)  # (29) alpha_f(0) = alpha(0)
-    x[X_Z] = observer.Z0(x, p, d_hat0)
-
-
 @dataclass
 class Batch:
     """Scenarios that share a time grid and a state size, as flat arrays."""
@@ -206,7 +187,7 @@ class Batch:
 class Result:
     """Sampled trajectories of a batch: ``out[b, s, OUT_COLUMNS.index(name)]``."""
 
-    out: np.ndarray         # (B, n_samples, N_OUT)
+    out: np.ndarray         # (B, n_samples, N_OUT + the controllers' own columns)
     status: np.ndarray      # (B,) int
     t_end: np.ndarray       # (B,) time reached (duration, or divergence time)
     engine_s: float = 0.0
@@ -219,7 +200,8 @@ def run_rk4(batch: Batch) -> Result:
     B = batch.x0.shape[0]
     x0, P, D = (np.ascontiguousarray(a) for a in (batch.x0, batch.P, batch.D))
     dt, n_steps, every = float(batch.dt), int(batch.n_steps), int(batch.sample_every)
-    out = np.empty((B, batch.n_samples, N_OUT))
+    extra = int(P[:, P_N_EXTRA].max()) if B else 0  # the controllers' own columns after OUT_COLUMNS
+    out = np.empty((B, batch.n_samples, N_OUT + extra))
     status = np.zeros(B, dtype=np.int64)
     t_end = np.zeros(B)
     kinds: dict[tuple, list[int]] = {}

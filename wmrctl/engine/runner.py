@@ -12,14 +12,13 @@ from ..physics.slots import OUT_COLUMNS, STATUS_OK
 from ..scenario.schema import Scenario
 from . import crosscheck, pack, rk4
 
-TS_COLUMNS = OUT_COLUMNS
 
 # |output| beyond which its square (control energy, RMS errors) is not representable:
 # sqrt(1.8e308) = 1.3e154, with room for the sums over samples.
 OUTPUT_LIMIT = 1e150
 
 
-def output_fault(out: np.ndarray) -> tuple[str, float] | None:
+def output_fault(out: np.ndarray, columns: tuple[str, ...] = OUT_COLUMNS) -> tuple[str, float] | None:
     r"""Floating-point trouble in a run the kernel finished: ``(reason, t)`` of the first
     sample where an output (a control, an error, an estimate) is infinite, NaN or beyond
     :data:`OUTPUT_LIMIT`, or ``None``.  ``out`` is one run's ``(samples, columns)``; a
@@ -36,8 +35,8 @@ def output_fault(out: np.ndarray) -> tuple[str, float] | None:
         return None
     rows = np.flatnonzero(bad.any(axis=1))
     i = int(rows[0])
-    col = [c for c, u in zip(OUT_COLUMNS, used) if u][int(np.flatnonzero(bad[i])[0])]
-    v = out[i, OUT_COLUMNS.index(col)]
+    col = [c for c, u in zip(columns, used) if u][int(np.flatnonzero(bad[i])[0])]
+    v = out[i, columns.index(col)]
     t = float(out[i, 0])
     what = "became non-finite" if not np.isfinite(v) else f"reached {v:.3g} (beyond {OUTPUT_LIMIT:g})"
     out[i:, 1:] = np.nan
@@ -113,8 +112,9 @@ def run_scenarios(scenarios: list[Scenario], labels: list[str] | None = None,
                 timings.n_steps += len(members) * b.n_steps
             for j, i in enumerate(members):
                 ok, t_end = res.status[j] == STATUS_OK, float(res.t_end[j])
-                fault = output_fault(res.out[j]) if ok else None
-                ts = {c: res.out[j, :, k].copy() for k, c in enumerate(TS_COLUMNS)}
+                cols = pack.columns(scenarios[i])
+                fault = output_fault(res.out[j], cols) if ok else None
+                ts = {c: res.out[j, :, k].copy() for k, c in enumerate(cols)}
                 if fault is not None:
                     ok, t_end = False, fault[1]
                 runs[i] = Run(scenario=scenarios[i], label=labels[i], ts=ts,

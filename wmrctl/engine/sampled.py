@@ -43,11 +43,10 @@ from ..physics.jit import borrow, njit
 from ..physics.plant import plant_rhs
 from ..physics.references import reference
 from ..physics.slots import (
-    CTRL_NNDSC, N_FIXED, P_CTRL_EVERY, P_DELAY, P_DIV_LIMIT, P_K_MAX, P_K_MIN,
-    P_KPROJ, P_OBS, P_PHIREF, P_SAT, P_SAT_FREEZE, P_TAU, P_VREF, STATUS_DIVERGED, STATUS_OK,
-    X_ALPHA_F, X_K_HAT, X_PHI, X_POSX, X_V, X_Z,
+    P_CTRL_EVERY, P_DELAY, P_DIV_LIMIT, P_FILT, P_FILT_TAU, P_OBS, P_PHIREF, P_S, P_SAT, P_SAT_FREEZE, P_VREF,
+    STATUS_DIVERGED, STATUS_OK, X_PHI, X_POSX, X_S, X_V, X_Z,
 )
-from .loop import _fill_diverged, _record, control_law, step_time
+from .loop import _fill_diverged, _record, control_law, project_states, step_time
 
 N_PLANT = X_POSX + 2  # v, phi, omega, x, y: the slots the plant integrates
 
@@ -65,14 +64,13 @@ def sampled_core(x, xt, dx, acc, u, aux, xm, dxc, ubuf, enc, p, table, dt, n_ste
     N = int(p[P_CTRL_EVERY])
     T = N * dt
     D = int(p[P_DELAY])
-    has_khat = ctrl == CTRL_NNDSC
-    k_proj = has_khat and p[P_KPROJ] == 1.0
     sat_on = p[P_SAT] == 1.0
     obs = p[P_OBS] == 1.0
     obs_applied = sat_on or D > 0  # the observer is fed what is applied, when it differs
     freeze = p[P_SAT_FREEZE] == 1.0
     limit = p[P_DIV_LIMIT]
-    tau = p[P_TAU]
+    f = int(p[P_FILT])  # the controller's filter state (alpha_f), -1: none
+    tau = p[P_FILT_TAU]
     filt = tau * (1.0 - np.exp(-T / tau))  # (D1) exact filter step: alpha_f += filt * alpha_f'
     h6 = dt / 6.0
     enc[sensors.ENC_PHI0] = x[X_PHI]
@@ -105,29 +103,26 @@ def sampled_core(x, xt, dx, acc, u, aux, xm, dxc, ubuf, enc, p, table, dt, n_ste
                 z1, z2 = (ur_a + ul_a, ul_a) if obs_applied else (u1, u2)
                 dxc[X_Z] = observer.Z_dot(xm, z1, z2, p)  # (19)
             if saturated and freeze:
-                actuator.freeze_adaptation(dxc)  # (A2)
+                actuator.freeze_adaptation(dxc, p)  # (A2)
             aux[0] = u1
             aux[1] = u2
             aux[2] = ur_a
             aux[3] = ul_a
             aux[5] = dh
-            aux[13] = ur_c
-            aux[14] = ul_c
+            aux[15] = ur_c
+            aux[16] = ul_c
         if i == next_sample:
             aux[4] = disturbance(t, x, table)
             aux[6] = reference(t, p, P_VREF)[0]
             aux[7] = reference(t, p, P_PHIREF)[0]
-            _record(out, i // sample_every, t, x, aux, has_khat)
+            _record(out, i // sample_every, t, x, aux, p)
             next_sample += sample_every
         if ctrl_now:
             # (D1) the controller states advance by one period
-            x[X_ALPHA_F] += filt * dxc[X_ALPHA_F]
-            x[X_K_HAT] += T * dxc[X_K_HAT]
-            if k_proj:
-                x[X_K_HAT] = min(max(x[X_K_HAT], p[P_K_MIN]), p[P_K_MAX])  # (P2)
             x[X_Z] += T * dxc[X_Z]
-            for j in range(N_FIXED, n):
-                x[j] += T * dxc[j]
+            for j in range(X_S, n):
+                x[j] += (filt if j == f else T) * dxc[j]
+            project_states(ctrl, x[X_S:], p[P_S:])  # e.g. NNDSC's (P2)
             next_ctrl += N
         if i == n_steps:
             break

@@ -15,7 +15,7 @@ held while a wheel saturates (a simple anti-windup, (A2): :math:`\dot{\hat\theta
 from __future__ import annotations
 
 from .jit import njit
-from .slots import N_FIXED, P_UL_MAX, P_UL_MIN, P_UR_MAX, P_UR_MIN, X_K_HAT
+from .slots import P_FREEZE_HI, P_FREEZE_LO, P_UL_MAX, P_UL_MIN, P_UR_MAX, P_UR_MIN
 
 
 @njit(cache=True, inline="always")
@@ -27,8 +27,8 @@ def saturate(u_r, u_l, p):
 
 
 @njit(cache=True, inline="always")
-def freeze_adaptation(dx):
-    """(A2) zero the rates of k_hat and of every theta_hat entry in ``dx``."""
-    dx[X_K_HAT] = 0.0
-    for j in range(N_FIXED, dx.shape[0]):
+def freeze_adaptation(dx, p):
+    """(A2) zero the rates of the controller's adaptive states (k_hat and every theta_hat
+    entry of NNDSC), ``dx[P_FREEZE_LO:P_FREEZE_HI]``."""
+    for j in range(int(p[P_FREEZE_LO]), int(p[P_FREEZE_HI])):
         dx[j] = 0.0

@@ -102,7 +102,7 @@ class _Announce(_event.Listener):
     @staticmethod
     def _ours(event) -> bool:
         func = getattr(event.data.get("dispatcher"), "py_func", None)
-        return getattr(func, "__module__", "").split(".")[0] == __name__.split(".")[0]
+        return (getattr(func, "__module__", None) or "").split(".")[0] == __name__.split(".")[0]
 
     def on_start(self, event):
         if self._ours(event):
@@ -160,27 +160,24 @@ references to each array (atomic operations) wherever a law receives it, which c
 kernels about a third of their time."""
 
 
-def by_code(laws: dict):
-    """A function ``call(code, *args)`` that runs ``laws[code](*args)``.  In compiled code
-    called with ``code`` a constant of the kernel (a literal argument), only that law is
-    compiled into it: one kernel per controller, none of the others' code."""
+def by_code(laws: dict, nargs: int, default=None):
+    """A function ``call(code, a0, ..., a{nargs-1})`` that runs ``laws[code](a0, ...)``.  In
+    compiled code called with ``code`` a constant of the kernel (a literal argument), only
+    that law is compiled into it: one kernel per controller, none of the others' code.
+    ``laws`` is read when a kernel is compiled, so laws added to it later are found; a
+    code it does not hold runs ``default``."""
     from numba import types
     from numba.extending import overload
 
-    def call(code, t, x, p, yd, yd_dot, yr, yr_dot, dx):
-        return laws[int(code)](t, x, p, yd, yd_dot, yr, yr_dot, dx)
-
-    @overload(call, prefer_literal=True)
-    def _call(code, t, x, p, yd, yd_dot, yr, yr_dot, dx):
-        if not isinstance(code, types.IntegerLiteral):
-            return None
-        law = laws[code.literal_value]
-
-        def impl(code, t, x, p, yd, yd_dot, yr, yr_dot, dx):
-            return law(t, x, p, yd, yd_dot, yr, yr_dot, dx)
-        return impl
-
-    return call
+    names = ", ".join(f"a{i}" for i in range(nargs))
+    ns = {"laws": laws, "types": types, "default": default, "__name__": __name__}
+    exec(f"def call(code, {names}):\n    return laws.get(int(code), default)({names})\n"  # noqa: S102 (fixed text)
+         f"def typer(code, {names}):\n"
+         f"    if not isinstance(code, types.IntegerLiteral):\n        return None\n"
+         f"    law = laws.get(code.literal_value, default)\n"
+         f"    def impl(code, {names}):\n        return law({names})\n    return impl\n", ns)
+    overload(ns["call"], prefer_literal=True)(ns["typer"])
+    return ns["call"]
 
 
 __all__ = ["njit", "borrow", "by_code", "cache_dir", "source_hash", "jit_sources"]

@@ -1,8 +1,15 @@
-"""Controller blocks: DSC (50), NNDSC (49), the observer (19)-(22) and their parts."""
+"""Controller blocks: DSC (50), NNDSC (49), the observer (19)-(22) and their parts, and
+the registry of controllers (:func:`register`): each id with its parameter model, its
+states by name with their initial values and its compiled law (docs/controllers.md)."""
 from __future__ import annotations
 
+import hashlib
+import inspect
 import math
-from typing import Annotated, Literal, Optional, Union
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Annotated, Any, Literal, Optional, Union
+from collections.abc import Callable
 
 from pydantic import Field, model_validator
 
@@ -144,6 +151,133 @@ class NNDSCObs(NNDSC):
     observer: Observer = Field(default_factory=Observer, description="Disturbance observer.")
 
 
-CONTROLLER_MODELS = {m.model_fields["type"].default: m for m in (DSC, DSCObs, NNDSC, NNDSCObs)}
+# --- the registry -------------------------------------------------------------------
+
+# fields of every controller model that the engine reads, not the law
+ENGINE_FIELDS = ("type", "rate_hz", "delay_samples", "observer")
+
+
+def _field_params(ct, sc) -> list[float]:
+    """The law's ``p`` by default: the model's fields in order, without ENGINE_FIELDS."""
+    return [float(getattr(ct, f)) for f in type(ct).model_fields if f not in ENGINE_FIELDS]
+
+
+@dataclass(frozen=True)
+class ControllerSpec:
+    """One registered controller (docs/controllers.md).
+
+    ``states(ct, sc)`` gives the initial value of each state by name, a float or a list of
+    floats (a vector state, recorded as its norm ``<name>_norm`` where the time series has
+    one); ``params(ct, sc)`` the law's ``p``.  ``init(x, r, m, s, p)`` (compiled, optional)
+    completes the initial states at t = 0; ``project(s, p)`` (compiled, optional) is applied
+    to the states after every step; ``filter`` names a state and the parameter of its time
+    constant, a first-order filter the sampled-data loop steps exactly; ``adaptive`` the
+    states the actuator's freeze_adaptation holds (contiguous in ``states``); ``rates(ct, sc)``
+    the rates (1/s) its gains set, by the field that sets each (``controller.`` first),
+    for the step-size and controller-rate warnings (none: DSC's and NNDSC's own)."""
+
+    id: str
+    model: type
+    law: Any
+    states: Callable[[Any, Any], dict]
+    params: Callable[[Any, Any], list] = _field_params
+    init: Any = None
+    project: Any = None
+    filter: Optional[tuple[str, str]] = None
+    adaptive: tuple[str, ...] = ()
+    observer: bool = False
+    rates: Optional[Callable[[Any, Any], dict]] = None
+    source: str = ""
+    code: int = field(default=0, compare=False)
+
+    def state_sizes(self, ct, sc) -> dict[str, int]:
+        return {k: (len(v) if isinstance(v, (list, tuple)) else 1) for k, v in self.states(ct, sc).items()}
+
+
+REGISTRY: dict[str, ControllerSpec] = {}
+BY_CODE: dict[int, ControllerSpec] = {}
+LAWS: dict[int, Any] = {}       # code -> law, read when a kernel is compiled
+PROJECTS: dict[int, Any] = {}   # code -> project(s, p)
+
+
+def _code(law, base: str) -> tuple[int, str]:
+    """A controller's code: 48 bits of the sha256 of its id and the source of its law's
+    file, so that a kernel compiled for one source is never taken for another's."""
+    src = Path(inspect.getsourcefile(getattr(law, "py_func", law))).read_bytes()
+    h = hashlib.sha256(base.encode() + b"\0" + src).hexdigest()
+    return int(h[:12], 16), h[:16]
+
+
+def register(spec: ControllerSpec) -> ControllerSpec:
+    """Add ``spec`` to the registry (its code computed here); an id given twice is refused."""
+    if spec.id in REGISTRY:
+        raise ValueError(f"controller id {spec.id!r} is registered twice")
+    base = spec.id[:-4] if spec.observer else spec.id
+    code, src = _code(spec.law, base)
+    spec = ControllerSpec(**{**spec.__dict__, "code": code, "source": src})
+    REGISTRY[spec.id] = spec
+    BY_CODE.setdefault(code, spec)
+    LAWS[code] = spec.law
+    if spec.project is not None:
+        PROJECTS[code] = spec.project
+    CONTROLLER_MODELS[spec.id] = spec.model
+    return spec
+
+
+def spec_of(ctrl) -> ControllerSpec:
+    """The spec of a controller id, code or model instance."""
+    if isinstance(ctrl, str):
+        return REGISTRY[ctrl]
+    if isinstance(ctrl, (int, float)):
+        return BY_CODE[int(ctrl)]
+    return REGISTRY[ctrl.type]
+
+
+def _dsc_states(ct, sc) -> dict:
+    return {"alpha_f": 0.0}
+
+
+def _nndsc_states(ct, sc) -> dict:
+    k_hat0 = sc.plant.k_nominal if ct.k_hat0 is None else ct.k_hat0
+    if ct.k_projection.enabled:  # (P2) the state starts inside [k_min, k_max]
+        lo, hi = sc.k_bounds
+        k_hat0 = min(max(k_hat0, lo), hi)
+    n = ct.rbf.nodes
+    return {"alpha_f": 0.0, "k_hat": k_hat0, "theta1_hat": [ct.theta1_hat0] * n, "theta2_hat": [ct.theta2_hat0] * n}
+
+
+def rbf_constants(r) -> tuple[float, float, float, float]:
+    """First centre, spacing, 1/sigma^2 and the recurrence factor exp(-2 h^2/sigma^2)."""
+    mu0 = r.centre_min if r.nodes > 1 else 0.5 * (r.centre_min + r.centre_max)
+    h = (r.centre_max - r.centre_min) / (r.nodes - 1) if r.nodes > 1 else 0.0
+    inv = 1.0 / (r.sigma * r.sigma)
+    return mu0, h, inv, math.exp(-2.0 * h * h * inv)
+
+
+def _nndsc_params(ct, sc) -> list[float]:
+    lo, hi = sc.k_bounds if ct.k_projection.enabled else (0.0, 0.0)
+    return [ct.k1, ct.k2, ct.k3, ct.tau, ct.m1, ct.m2, ct.m3, ct.eta1, ct.eta2, ct.eta3, ct.eps,
+            *rbf_constants(ct.rbf), 1.0 if ct.k_projection.enabled else 0.0, lo, hi]
+
+
+CONTROLLER_MODELS: dict[str, type] = {}
+
+
+def _builtins() -> None:
+    from ..physics.controllers import common, dsc, nndsc
+
+    for model, obs in ((DSC, False), (DSCObs, True)):
+        register(ControllerSpec(id=model.model_fields["type"].default, model=model, law=dsc.law, states=_dsc_states,
+                                init=common.init_filter, filter=("alpha_f", "tau"), observer=obs))
+    for model, obs in ((NNDSC, False), (NNDSCObs, True)):
+        register(ControllerSpec(id=model.model_fields["type"].default, model=model, law=nndsc.law,
+                                states=_nndsc_states, params=_nndsc_params, init=common.init_filter,
+                                project=nndsc.project, filter=("alpha_f", "tau"),
+                                adaptive=("k_hat", "theta1_hat", "theta2_hat"), observer=obs))
+
+
+_builtins()
+from . import baselines  # noqa: E402,F401  (registers pid, smc, backstepping)
+
 CONTROLLER_TYPES = tuple(CONTROLLER_MODELS)
 Controller = Annotated[Union[tuple(CONTROLLER_MODELS.values())], Field(discriminator="type")]

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from ..physics.coefficients import coefficients
 from ..physics.slots import N_OUT
-from .controllers import NNDSC
+from .controllers import NNDSC, spec_of
 from .schema import Scenario
 
 RK4_REAL_AXIS_LIMIT = 2.785  # |lambda * dt| at which classical RK4 becomes unstable on the real axis
@@ -50,6 +50,8 @@ def controller_rates(sc: Scenario) -> dict[str, float]:
     heading-rate loops :math:`\kappa k_1`, :math:`\kappa k_3` (:func:`loop_gain`), the
     virtual control :math:`k_2`, the observer (19) and the network's update."""
     ct = sc.controller
+    if spec_of(ct).rates is not None:  # a controller that states its own rates
+        return spec_of(ct).rates(ct, sc)
     kappa = loop_gain(sc)
     out = {
         "1/controller.tau (filter (29))": 1.0 / ct.tau,
@@ -80,6 +82,9 @@ def rates(sc: Scenario) -> dict[str, float]:
     co = coefficients(pl.M, pl.r, pl.Iw, pl.Iv, pl.L)
     c_true = pl.c * pl.c_scale
     kappa = loop_gain(sc)
+    if spec_of(sc.controller).rates is not None:
+        return {**controller_rates(sc), "|a1*c| of the plant (3)": abs(co.a1 * c_true),
+                "|a2*c| of the plant (3)": abs(co.a2 * c_true)}
     cancel1, cancel2 = (0.0, 0.0) if isinstance(sc.controller, NNDSC) else (co.a1 * pl.c, co.a2 * pl.c)
     out = controller_rates(sc)
     out[f"controller.k1 (velocity loop{_via(sc)})"] = kappa * (sc.controller.k1 + cancel1) - co.a1 * c_true

@@ -97,13 +97,20 @@ def _excursions(t, out, e_v, e_phi, out_v, out_phi) -> str:
     return ", ".join(worst) + f"; {times}, {end}"
 
 
+def has_k_hat(scenario) -> bool:
+    """The scenario's controller has a state k_hat (NNDSC, NNDSC-obs)."""
+    from ...scenario.controllers import spec_of
+
+    return "k_hat" in spec_of(scenario.controller).state_sizes(scenario.controller, scenario)
+
+
 def limits(scenario) -> dict:
     """The keyword arguments of :func:`classify` for a scenario (plain, picklable floats)."""
     m = scenario.metrics
     return dict(steady_state_start=m.steady_state_start, tracking_bound_v=m.tracking_bound_v,
                 tracking_bound_v_fraction=m.tracking_bound_v_fraction,
                 tracking_bound_phi=m.tracking_bound_phi, k_hat_collapse_fraction=m.k_hat_collapse_fraction,
-                k_nominal=scenario.plant.k_nominal, adaptive=scenario.controller.type.startswith("nndsc"),
+                k_nominal=scenario.plant.k_nominal, adaptive=has_k_hat(scenario),
                 divergence_limit=scenario.simulation.divergence_limit)
 
 
@@ -132,7 +139,8 @@ def classify(ts: dict[str, np.ndarray], *, steady_state_start: float, tracking_b
     (NaN for events that did not occur).
     """
     t = np.asarray(ts["t"], float)
-    state = [ts["v"], ts["phi"], ts["omega"], ts["alpha_f"]] + ([ts["k_hat"]] if adaptive else [])
+    own = [ts["alpha_f"]] if not math.isnan(ts["alpha_f"][0]) else []  # NaN from the start: no such state
+    state = [ts["v"], ts["phi"], ts["omega"]] + own + ([ts["k_hat"]] if adaptive else [])
     bad = np.zeros(t.shape, bool)
     for col in state:
         bad |= ~(np.abs(np.asarray(col, float)) < divergence_limit)  # also NaN, inf

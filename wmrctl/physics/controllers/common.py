@@ -7,17 +7,16 @@ r"""Laws shared by DSC and NNDSC: the heading virtual control (28) and filter (2
 from __future__ import annotations
 
 from ..jit import njit
-from ..slots import P_K2, P_TAU, X_ALPHA_F, X_PHI
 
 
 @njit(cache=True, inline="always")
-def virtual_control(x, p, yr, yr_dot):
-    """(27)-(28): alpha = -k2 S2 + yr', with S2 = x2 - yr."""
-    S2 = x[X_PHI] - yr
-    return -p[P_K2] * S2 + yr_dot
+def virtual_control(x, r, k2):
+    """(27)-(28): alpha = -k2 S2 + yr', with S2 = x2 - yr (``r`` the law's references)."""
+    S2 = x[1] - r[3]
+    return -k2 * S2 + r[4]
 
 
-@njit(cache=True, inline="always")
-def filter_rate(x, p, alpha):
-    """(29) first-order filter: tau * alpha_f' + alpha_f = alpha, returns alpha_f'."""
-    return (alpha - x[X_ALPHA_F]) / p[P_TAU]
+@njit(cache=True)
+def init_filter(x, r, m, s, p):
+    """(29) alpha_f(0) = alpha(0): the initial state of the filter, ``s[0]``, with k2 = ``p[1]``."""
+    s[0] = virtual_control(x, r, p[1])
