@@ -94,9 +94,16 @@ def _setting(key: str, value, default) -> str:
     return f"{key} = {value} (default {default})"
 
 
+def _controller_ids() -> list[str]:
+    from ..scenario.controllers import REGISTRY
+
+    return list(REGISTRY)
+
+
 Controllers = Annotated[Optional[list[str]], typer.Argument(
-    help="Controllers: dsc, dsc-obs, nndsc, nndsc-obs (default: those of the config); KEY=VALUE words are overrides.",
-    autocompletion=lambda: ["dsc", "dsc-obs", "nndsc", "nndsc-obs"])]
+    help="Controllers by id: dsc, dsc-obs, nndsc, nndsc-obs, pid, smc, backstepping (default: those of the config); "
+         "KEY=VALUE words are overrides.",
+    autocompletion=_controller_ids)]
 
 
 @app.command(epilog="Example: wmrctl compare dsc nndsc nndsc-obs --config configs/paper/5.3-friction.yaml")

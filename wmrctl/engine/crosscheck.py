@@ -6,7 +6,7 @@ import time
 import numpy as np
 
 from ..physics.slots import N_OUT, O_T, P_CTRL, P_DIV_LIMIT, P_N_EXTRA, P_S, P_STEP_RATE, STATUS_DIVERGED, STATUS_OK, X_S
-from ..scenario.controllers import spec_of
+from ..scenario.controllers import compiled
 from .loop import N_AUX, _record, rhs
 from .rk4 import Batch, Result
 
@@ -53,7 +53,7 @@ def run_solve_ivp(batch: Batch, method: str = "RK45", rtol: float = 1e-6,
         sol = solve_ivp(f, (0.0, T), batch.x0[b], method=method, t_eval=t_eval,
                         rtol=rtol, atol=atol, max_step=max_step, events=blow_up)
         dx = np.empty(n)
-        project = spec_of(ctrl).project
+        project = compiled(ctrl).project
         for s in range(sol.t.shape[0]):
             y = np.ascontiguousarray(sol.y[:, s])
             if project is not None:

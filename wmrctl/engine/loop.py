@@ -22,7 +22,7 @@ from ..physics.slots import (
     P_S_NTH, P_S_TH1, P_S_TH2, P_SAT, P_SAT_FREEZE, P_STEP_RATE, P_UD_KHAT, P_VREF, X_OMEGA, X_PHI, X_POSX,
     X_POSY, X_S, X_V, X_Z,
 )
-from ..scenario.controllers import LAWS, PROJECTS
+from ..scenario.controllers import LAWS, PROJECTS, compiled
 
 # the laws by controller code: (u1, u_ND) = law(t, x, r, m, s, p, ds)
 controller_law = by_code(LAWS, 7)
@@ -127,7 +127,7 @@ _RHS: dict = {}
 def rhs(ctrl: int):
     """:func:`closed_loop` of controller ``ctrl`` as a function to call from Python,
     ``f(t, x, p, table, u, dx, aux)`` (the ``solve_ivp`` cross-check, the benchmarks)."""
-    ctrl = int(ctrl)
+    ctrl = compiled(ctrl).code
     if ctrl not in _RHS:
         @njit(cache=True)
         def f(t, x, p, table, u, dx, aux):

@@ -12,7 +12,7 @@ import numpy as np
 
 from ..physics import slots as L
 from ..physics.plant import coefficients
-from ..scenario.controllers import spec_of
+from ..scenario.controllers import compiled, spec_of
 from ..scenario.schema import ConstantRef, Friction, RampRef, Scenario, SineDist, SineRef, StepDist, StepRef
 
 
@@ -158,7 +158,7 @@ def initial(sc: Scenario, p: np.ndarray) -> np.ndarray:
     from ..physics.references import reference
 
     s0 = sc.initial_state
-    spec = spec_of(sc.controller)
+    spec = compiled(sc.controller)
     values = [np.atleast_1d(np.asarray(v, dtype=float)) for v in spec.states(sc.controller, sc).values()]
     x = np.zeros(L.X_S + sum(v.size for v in values))
     x[L.X_V], x[L.X_PHI], x[L.X_OMEGA], x[L.X_POSX], x[L.X_POSY] = s0.v, s0.phi, s0.omega, s0.x, s0.y

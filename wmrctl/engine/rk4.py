@@ -27,7 +27,7 @@ import numpy as np
 from ..physics.jit import borrow, njit
 from ..physics.sensors import ENC_WIDTH
 from ..physics.slots import N_OUT, P_CTRL, P_CTRL_EVERY, P_DELAY, P_DIV_LIMIT, P_N_EXTRA, P_S, STATUS_DIVERGED, STATUS_OK, X_S
-from ..scenario.controllers import spec_of
+from ..scenario.controllers import compiled
 from .loop import N_AUX, _fill_diverged, _record, closed_loop, project_states, step_time
 
 
@@ -118,7 +118,7 @@ def kernel(ctrl, sampled: bool):
     """The compiled kernel of controller ``ctrl`` (a registered id, or its code) for the
     loop kind (sampled-data or continuous); made, and compiled or loaded from the disk
     cache, when first asked for.  The ids: ``wmrctl.scenario.controllers.REGISTRY``."""
-    key = (spec_of(ctrl).code, bool(sampled))
+    key = (compiled(ctrl).code, bool(sampled))
     k = _KERNELS.get(key)
     if k is None:
         from .sampled import make_sampled

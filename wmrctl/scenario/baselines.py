@@ -85,13 +85,23 @@ def _backstepping_rates(ct: Backstepping, sc) -> dict[str, float]:
     return {"controller.k1": ct.k1, "controller.k2": ct.k2, "controller.k3": ct.k3}
 
 
-def _register() -> None:
-    from ..physics.controllers import backstepping, pid, smc
+PACKAGE = __name__.split(".")[0]
 
-    for model, mod, rates in ((PID, pid, _pid_rates), (SMC, smc, _smc_rates),
-                              (Backstepping, backstepping, _backstepping_rates)):
-        register(ControllerSpec(id=model.model_fields["type"].default, model=model, law=mod.law,
-                                states=lambda ct, sc, st=mod.STATES: dict(st), rates=rates))
+
+def _states(module: str):
+    """The module's STATES (read when a run is packed, which imports the law anyway)."""
+    def states(ct, sc) -> dict:
+        import importlib
+
+        return dict(importlib.import_module(f"{PACKAGE}.physics.controllers.{module}").STATES)
+    return states
+
+
+def _register() -> None:
+    for model, rates in ((PID, _pid_rates), (SMC, _smc_rates), (Backstepping, _backstepping_rates)):
+        cid = model.model_fields["type"].default
+        register(ControllerSpec(id=cid, model=model, law=f"{PACKAGE}.physics.controllers.{cid}:law",
+                                states=_states(cid), rates=rates))
 
 
 _register()

@@ -50,7 +50,7 @@ class CompareConfig(Strict):
     scenario: dict[str, Any] = Field(default_factory=dict, description=(
         "Base scenario (same format as a scenario file). Its controller block applies to the controller of its type; "
         "without a type, to every compared controller that has the field."))
-    controllers: list[str] = Field(default_factory=lambda: ["dsc", "nndsc", "nndsc-obs"], description="Controllers to run (dsc, dsc-obs, nndsc, nndsc-obs).")
+    controllers: list[str] = Field(default_factory=lambda: ["dsc", "nndsc", "nndsc-obs"], description="Controllers to run, by id (dsc, nndsc, pid, ...).")
     gains: dict[str, dict[str, Any]] = Field(default_factory=dict, description=(
         "Per-controller overrides of the controller block, keyed by controller type (nested fields such as observer.c2 merge field by field)."))
     variants: list[Variant] = Field(default_factory=list, description="Variants run for every controller; none means the base scenario only.")

@@ -200,16 +200,36 @@ LAWS: dict[int, Any] = {}       # code -> law, read when a kernel is compiled
 PROJECTS: dict[int, Any] = {}   # code -> project(s, p)
 
 
+def load(ref):
+    """A law given as ``"module:name"`` (imported now), or the object itself."""
+    if not isinstance(ref, str):
+        return ref
+    import importlib
+
+    module, _, name = ref.partition(":")
+    return getattr(importlib.import_module(module), name)
+
+
+def _source(ref) -> bytes:
+    """The source of the file that defines ``ref`` (found without importing a module named)."""
+    if isinstance(ref, str):
+        import importlib.util
+
+        return Path(importlib.util.find_spec(ref.partition(":")[0]).origin).read_bytes()
+    return Path(inspect.getsourcefile(getattr(ref, "py_func", ref))).read_bytes()
+
+
 def _code(law, base: str) -> tuple[int, str]:
     """A controller's code: 48 bits of the sha256 of its id and the source of its law's
     file, so that a kernel compiled for one source is never taken for another's."""
-    src = Path(inspect.getsourcefile(getattr(law, "py_func", law))).read_bytes()
-    h = hashlib.sha256(base.encode() + b"\0" + src).hexdigest()
+    h = hashlib.sha256(base.encode() + b"\0" + _source(law)).hexdigest()
     return int(h[:12], 16), h[:16]
 
 
 def register(spec: ControllerSpec) -> ControllerSpec:
-    """Add ``spec`` to the registry (its code computed here); an id given twice is refused."""
+    """Add ``spec`` to the registry (its code computed here); an id given twice is refused.
+    Its law, ``init`` and ``project`` may be ``"module:name"`` strings, imported when a
+    kernel is first built (:func:`compiled`), so that reading a scenario imports no numba."""
     if spec.id in REGISTRY:
         raise ValueError(f"controller id {spec.id!r} is registered twice")
     base = spec.id[:-4] if spec.observer else spec.id
@@ -217,11 +237,20 @@ def register(spec: ControllerSpec) -> ControllerSpec:
     spec = ControllerSpec(**{**spec.__dict__, "code": code, "source": src})
     REGISTRY[spec.id] = spec
     BY_CODE.setdefault(code, spec)
-    LAWS[code] = spec.law
-    if spec.project is not None:
-        PROJECTS[code] = spec.project
     CONTROLLER_MODELS[spec.id] = spec.model
     return spec
+
+
+def compiled(ctrl) -> ControllerSpec:
+    """The spec of ``ctrl`` with its law, ``init`` and ``project`` imported, and the law
+    (and projection) entered in LAWS (PROJECTS) for the kernels to find by code."""
+    spec = spec_of(ctrl)
+    if spec.code not in LAWS:
+        LAWS[spec.code] = load(spec.law)
+        if spec.project is not None:
+            PROJECTS[spec.code] = load(spec.project)
+    return ControllerSpec(**{**spec.__dict__, "law": LAWS[spec.code], "project": PROJECTS.get(spec.code),
+                             "init": load(spec.init)})
 
 
 def spec_of(ctrl) -> ControllerSpec:
@@ -264,15 +293,15 @@ CONTROLLER_MODELS: dict[str, type] = {}
 
 
 def _builtins() -> None:
-    from ..physics.controllers import common, dsc, nndsc
-
+    law = (__name__.split(".")[0] + ".physics.controllers.{}:{}").format  # this copy's package
     for model, obs in ((DSC, False), (DSCObs, True)):
-        register(ControllerSpec(id=model.model_fields["type"].default, model=model, law=dsc.law, states=_dsc_states,
-                                init=common.init_filter, filter=("alpha_f", "tau"), observer=obs))
+        register(ControllerSpec(id=model.model_fields["type"].default, model=model, law=law("dsc", "law"),
+                                states=_dsc_states, init=law("common", "init_filter"), filter=("alpha_f", "tau"),
+                                observer=obs))
     for model, obs in ((NNDSC, False), (NNDSCObs, True)):
-        register(ControllerSpec(id=model.model_fields["type"].default, model=model, law=nndsc.law,
-                                states=_nndsc_states, params=_nndsc_params, init=common.init_filter,
-                                project=nndsc.project, filter=("alpha_f", "tau"),
+        register(ControllerSpec(id=model.model_fields["type"].default, model=model, law=law("nndsc", "law"),
+                                states=_nndsc_states, params=_nndsc_params, init=law("common", "init_filter"),
+                                project=law("nndsc", "project"), filter=("alpha_f", "tau"),
                                 adaptive=("k_hat", "theta1_hat", "theta2_hat"), observer=obs))
 
 

@@ -16,6 +16,12 @@ def virtual_control(x, r, k2):
     return -k2 * S2 + r[4]
 
 
+@njit(cache=True, inline="always")
+def filter_rate(alpha, alpha_f, tau):
+    """(29) first-order filter: tau * alpha_f' + alpha_f = alpha, returns alpha_f'."""
+    return (alpha - alpha_f) / tau
+
+
 @njit(cache=True)
 def init_filter(x, r, m, s, p):
     """(29) alpha_f(0) = alpha(0): the initial state of the filter, ``s[0]``, with k2 = ``p[1]``."""

@@ -13,7 +13,7 @@ States: the filter alpha_f (29), alpha_f(0) = alpha(0) (:func:`.common.init_filt
 from __future__ import annotations
 
 from ..jit import njit
-from .common import virtual_control
+from .common import filter_rate, virtual_control
 
 STATES = {"alpha_f": 0.0}
 # p: the fields of wmrctl.scenario.controllers.DSC in order
@@ -29,7 +29,7 @@ def law(t, x, r, m, s, p, ds):
     u1 = (-p[P_K1] * S1 - m[0] * x[0] + r[1]) / m[1]
     # (28) virtual control and (29) filter
     alpha = virtual_control(x, r, p[P_K2])
-    alpha_f_dot = (alpha - s[0]) / p[P_TAU]
+    alpha_f_dot = filter_rate(alpha, s[0], p[P_TAU])
     ds[0] = alpha_f_dot
     # (30) heading-rate surface
     S3 = x[2] - s[0]

@@ -24,7 +24,7 @@ from __future__ import annotations
 
 from .. import rbf
 from ..jit import njit
-from .common import virtual_control
+from .common import filter_rate, virtual_control
 
 # states: alpha_f, k_hat, theta1_hat[l], theta2_hat[l] (wmrctl.scenario.controllers.NNDSC)
 S_ALPHA_F, S_KHAT, S_TH = 0, 1, 2
@@ -74,7 +74,7 @@ def law(t, x, r, m, s, p, ds):
     ds[S_KHAT] = k_hat_rate(S1, u1, s[S_KHAT], p)
     # (28) virtual control and (29) filter
     alpha = virtual_control(x, r, p[P_K2])
-    alpha_f_dot = (alpha - s[S_ALPHA_F]) / p[P_TAU]
+    alpha_f_dot = filter_rate(alpha, s[S_ALPHA_F], p[P_TAU])
     ds[S_ALPHA_F] = alpha_f_dot
     b2 = m[7]
     # (32) heading control
