@@ -148,7 +148,7 @@ def test_a_field_of_another_controller_type_is_named_as_such(ctype):
     suggests the key itself."""
     own = set(CONTROLLER_MODELS[ctype].model_fields)
     foreign = sorted({f for m in CONTROLLER_MODELS.values() for f in m.model_fields} - own)
-    assert bool(foreign) == (ctype != "nndsc-obs")  # dsc lacks rbf, nndsc the observer; nndsc-obs has every field
+    assert foreign  # dsc lacks rbf, nndsc the observer, each paper's law the baselines' gains
     for name in foreign:
         owners = [t for t, m in CONTROLLER_MODELS.items() if name in m.model_fields]
         lines = _errors(f"controller:\n  type: {ctype}\n  {name}: 1\n")
@@ -212,9 +212,11 @@ def test_unknown_keys_are_never_suggested_as_themselves():
 
 @pytest.mark.parametrize("text,expected", [
     # a controller field, not one of plant: where it lives, never a plant field for it
-    ("plant: {tau: 3}\n", "<input>:1: plant.tau: not a field of plant; it is a field of controller: controller.tau"),
+    ("plant: {tau: 3}\n", "<input>:1: plant.tau: not a field of plant; it is a field of controller: controller.tau "
+     "(type dsc or dsc-obs or nndsc or nndsc-obs)"),
     # where it lives, and the plant's own k (a typo is as likely)
-    ("plant: {k1: 3}\n", "<input>:1: plant.k1: not a field of plant; it is a field of controller: controller.k1 (or did you mean 'k'?)"),
+    ("plant: {k1: 3}\n", "<input>:1: plant.k1: not a field of plant; it is a field of controller: controller.k1 "
+     "(type dsc or dsc-obs or nndsc or nndsc-obs or backstepping) (or did you mean 'k'?)"),
     ("controller: {type: dsc, kk1: 3}\n", "<input>:1: controller.kk1: unknown key; did you mean 'k1'?"),
     ("simulation: {dtt: 0.1}\n", "<input>:1: simulation.dtt: unknown key; did you mean 'dt'?"),
     # a numbered key one past the section's last: too short for a close match, so its kin are named
@@ -233,8 +235,8 @@ def test_unknown_key_suggestions_come_from_its_section(text, expected):
      "{key: value, ...}), not a single value; its 'type' is one of 'constant', 'step', 'ramp', 'sine', for example "
      "{type: constant, value: 0.8} (got 0.8)"),
     ("controller: nndsc\n", "<input>:1: controller: a section of fields is needed here (key: value lines, or "
-     "{key: value, ...}), not a single value; its 'type' is one of 'dsc', 'dsc-obs', 'nndsc', 'nndsc-obs', for example "
-     "{type: nndsc} (got 'nndsc')"),
+     "{key: value, ...}), not a single value; its 'type' is one of 'dsc', 'dsc-obs', 'nndsc', 'nndsc-obs', 'pid', "
+     "'smc', 'backstepping', for example {type: nndsc} (got 'nndsc')"),
     ("plant: 3\n", "<input>:1: plant: a section of fields is needed here (key: value lines, or {key: value, ...}), "
      "not a single value (got 3)"),
     ("controller: {type: nndsc, rbf: 5}\n", "<input>:1: controller.rbf: a section of fields is needed here (key: value "
@@ -479,12 +481,12 @@ def test_a_results_folder_given_as_a_config_points_to_its_config(runner, tmp_pat
 
 
 @pytest.mark.parametrize("text, expected", [
-    ("controller: {type: dsc, K1: 3}\n", "<input>:1: controller.K1: unknown key; did you mean 'k1'?"),
+    ("controller: {type: dsc, TAU: 3}\n", "<input>:1: controller.TAU: unknown key; did you mean 'tau'?"),
     ("disturbances:\n  - {type: friction, fc: 1}\n", "<input>:2: disturbances[0].fc: unknown key; did you mean 'Fc'?"),
     ("controller: {type: DSC}\n", "<input>:1: controller.type: unknown type 'DSC'; expected one of 'dsc', 'dsc-obs', 'nndsc', "
-                                  "'nndsc-obs'; did you mean 'dsc'?"),
+                                  "'nndsc-obs', 'pid', 'smc', 'backstepping'; did you mean 'dsc'?"),
     ("controller: {type: NNDSC-Obs}\n", "<input>:1: controller.type: unknown type 'NNDSC-Obs'; expected one of 'dsc', 'dsc-obs', "
-                                        "'nndsc', 'nndsc-obs'; did you mean 'nndsc-obs'?"),
+                                        "'nndsc', 'nndsc-obs', 'pid', 'smc', 'backstepping'; did you mean 'nndsc-obs'?"),
 ])
 def test_suggestions_ignore_letter_case(text, expected):
     """A key or a type that differs from the schema's in letter case only is suggested as
