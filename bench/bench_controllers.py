@@ -42,6 +42,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--baseline", type=Path, required=True, help="root of the other source tree")
     ap.add_argument("--runs", type=int, default=15)
+    ap.add_argument("--only", nargs="*", default=None, help="controller ids to time (default: every registered one)")
     args = ap.parse_args()
     b_rk4, b_pack, b_schema = load_tree(args.baseline.resolve(), "wmrctl_before")
     known = set(b_schema.CONTROLLER_TYPES)
@@ -49,7 +50,7 @@ def main() -> None:
     print(f"median of {args.runs} alternating runs; identical: the two trees' trajectories (the columns both "
           "record) equal to the bit")
     print(f"  {'controller':14s} {'loop':10s} {'baseline':>11s} {'this':>11s} {'this/baseline':>14s}  identical")
-    for cid in REGISTRY:
+    for cid in args.only or REGISTRY:
         for robot in (False, True):
             doc = case(cid, robot)
             this = pack.batch([Scenario.model_validate(doc)])

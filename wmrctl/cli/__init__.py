@@ -15,6 +15,37 @@ from .app import EXIT_HUP, EXIT_INT, EXIT_TERM, app
 __all__ = ["app", "main"]
 
 
+def load_plugins(argv: list[str]) -> list[str]:
+    """Load the controller plug-ins: each ``--plugin FILE`` (or ``--plugin=FILE``) of the
+    command line, which is returned without them, and the installed ones (entry points
+    of the group ``wmrctl.controllers``).  A bad plug-in is exit 2 with one line naming
+    it, before any command starts (so no results folder)."""
+    rest, files, words = [], [], iter(argv)
+    for word in words:
+        if word == "--plugin":
+            files.append(next(words, ""))
+        elif word.startswith("--plugin="):
+            files.append(word.split("=", 1)[1])
+        else:
+            rest.append(word)
+    from importlib.metadata import entry_points
+
+    if files or entry_points(group="wmrctl.controllers"):
+        from ..scenario.plugins import PluginError, load_file
+
+        try:
+            from ..scenario import controllers  # noqa: F401 - its import loads the installed ones
+
+            for f in files:
+                if not f:
+                    raise PluginError("--plugin needs a file: --plugin my_law.py")
+                load_file(f)
+        except PluginError as e:
+            sys.stderr.write(f"error: {e}\n")
+            raise SystemExit(2) from None
+    return rest
+
+
 def main():  # console-script entry point and `python -m wmrctl`
     from .streams import protect_streams, sane_mplbackend
 
@@ -25,6 +56,7 @@ def main():  # console-script entry point and `python -m wmrctl`
         if note:
             sys.stderr.write(note + "\n")
     try:
+        sys.argv[1:] = load_plugins(sys.argv[1:])
         app()
     except SystemExit as exc:
         if exc.code in (EXIT_INT, EXIT_TERM, EXIT_HUP):

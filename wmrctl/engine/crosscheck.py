@@ -42,7 +42,7 @@ def run_solve_ivp(batch: Batch, method: str = "RK45", rtol: float = 1e-6,
         closed = rhs(ctrl)
 
         def f(t, x, p=p, table=table, u=u, aux=aux, closed=closed):
-            dx = np.empty(n)
+            dx = np.zeros(n)  # a rate no law writes stays 0
             closed(t, x, p, table, u, dx, aux)
             return dx
 
@@ -52,7 +52,7 @@ def run_solve_ivp(batch: Batch, method: str = "RK45", rtol: float = 1e-6,
 
         sol = solve_ivp(f, (0.0, T), batch.x0[b], method=method, t_eval=t_eval,
                         rtol=rtol, atol=atol, max_step=max_step, events=blow_up)
-        dx = np.empty(n)
+        dx = np.zeros(n)
         project = compiled(ctrl).project
         for s in range(sol.t.shape[0]):
             y = np.ascontiguousarray(sol.y[:, s])

@@ -45,8 +45,9 @@ A_R = 9     # aux[A_R:A_R + 6]: the law's r at the time aux[A_R - 1]
 def control_law(t, x, p, dx, aux, ctrl):
     """The controller ``ctrl`` (a code of the registry) and, for the ``*-obs`` types, the
     observer output and compensation at ``(t, x)``: returns ``(u1, u2, d_hat)`` and writes
-    the rates of the controller's own states (``x[X_S:]``; 0 where the law writes none)
-    into ``dx`` and the references into ``aux``.  The rate of the observer state Z (19)
+    the rates of the controller's own states (``x[X_S:]``) into ``dx``: a law writes the
+    rate of each of its states at every call (the kernels start ``dx`` at zeros, so a state
+    whose rate the law never writes stays constant) and the references into ``aux``.  The rate of the observer state Z (19)
     is the caller's (:func:`closed_loop`, the sampled-data kernel), which knows the inputs
     applied.
 
@@ -55,8 +56,6 @@ def control_law(t, x, p, dx, aux, ctrl):
     ``ctrl`` is a constant of the compiled kernel, so only its own law is compiled.
     """
     n = x.shape[0]
-    for j in range(X_S, n):
-        dx[j] = 0.0
     dx[X_Z] = 0.0
     # references at t; RK4 asks twice for each time (t + dt/2 in stages 2 and 3, and
     # t + dt as the next step's first stage), so the last time is remembered in aux

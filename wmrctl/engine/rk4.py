@@ -96,6 +96,7 @@ def _continuous(ctrl: int):
         for b in range(X0.shape[0]):
             for j in range(x.shape[0]):
                 x[j] = X0[b, j]
+                dx[j] = 0.0  # a rate no law writes stays 0
             aux[8] = np.nan
             status[b], t_end[b] = rk4_core(x, xt, dx, acc, u, aux, P[b], D[b], dt, n_steps, sample_every,
                                            out[b], ctrl)

@@ -238,7 +238,28 @@ def register(spec: ControllerSpec) -> ControllerSpec:
     REGISTRY[spec.id] = spec
     BY_CODE.setdefault(code, spec)
     CONTROLLER_MODELS[spec.id] = spec.model
+    if "Controller" in globals():  # a plug-in, after the built-ins
+        _refresh()
     return spec
+
+
+def _refresh() -> None:
+    """The controller union and the tuple of ids, where every module holds them, and the
+    scenario model, after a controller was registered."""
+    import sys
+
+    types = tuple(CONTROLLER_MODELS)
+    union = Annotated[Union[tuple(CONTROLLER_MODELS.values())], Field(discriminator="type")]
+    pkg = __name__.split(".")[0] + "."
+    for name, module in list(sys.modules.items()):
+        if name.startswith(pkg) and getattr(module, "CONTROLLER_TYPES", None) is not None:
+            module.CONTROLLER_TYPES = types
+        if name.startswith(pkg) and getattr(module, "Controller", None) is not None:
+            module.Controller = union
+    schema = sys.modules.get(pkg + "scenario.schema")
+    if schema is not None:
+        schema.Scenario.model_fields["controller"].annotation = union
+        schema.Scenario.model_rebuild(force=True)
 
 
 def compiled(ctrl) -> ControllerSpec:
@@ -310,3 +331,18 @@ from . import baselines  # noqa: E402,F401  (registers pid, smc, backstepping)
 
 CONTROLLER_TYPES = tuple(CONTROLLER_MODELS)
 Controller = Annotated[Union[tuple(CONTROLLER_MODELS.values())], Field(discriminator="type")]
+
+
+def _plugins() -> None:
+    """The installed plug-ins (entry points of the group wmrctl.controllers), and the files
+    of ``--plugin`` in a worker process (WMRCTL_PLUGINS, which the parent set)."""
+    import os
+
+    from . import plugins
+
+    plugins.load_entry_points()
+    for path in filter(None, os.environ.get("WMRCTL_PLUGINS", "").split(os.pathsep)):
+        plugins.load_file(path)
+
+
+_plugins()

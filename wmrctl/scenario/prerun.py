@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from ..physics.coefficients import coefficients
 from ..physics.slots import N_OUT
-from .controllers import NNDSC, spec_of
+from .controllers import DSC, NNDSC, spec_of
 from .schema import Scenario
 
 RK4_REAL_AXIS_LIMIT = 2.785  # |lambda * dt| at which classical RK4 becomes unstable on the real axis
@@ -50,8 +50,9 @@ def controller_rates(sc: Scenario) -> dict[str, float]:
     heading-rate loops :math:`\kappa k_1`, :math:`\kappa k_3` (:func:`loop_gain`), the
     virtual control :math:`k_2`, the observer (19) and the network's update."""
     ct = sc.controller
-    if spec_of(ct).rates is not None:  # a controller that states its own rates
-        return spec_of(ct).rates(ct, sc)
+    if not isinstance(ct, (DSC, NNDSC)):  # another law: the rates it states, if any
+        rates = spec_of(ct).rates
+        return rates(ct, sc) if rates is not None else {}
     kappa = loop_gain(sc)
     out = {
         "1/controller.tau (filter (29))": 1.0 / ct.tau,
@@ -82,7 +83,7 @@ def rates(sc: Scenario) -> dict[str, float]:
     co = coefficients(pl.M, pl.r, pl.Iw, pl.Iv, pl.L)
     c_true = pl.c * pl.c_scale
     kappa = loop_gain(sc)
-    if spec_of(sc.controller).rates is not None:
+    if not isinstance(sc.controller, (DSC, NNDSC)):
         return {**controller_rates(sc), "|a1*c| of the plant (3)": abs(co.a1 * c_true),
                 "|a2*c| of the plant (3)": abs(co.a2 * c_true)}
     cancel1, cancel2 = (0.0, 0.0) if isinstance(sc.controller, NNDSC) else (co.a1 * pl.c, co.a2 * pl.c)
@@ -121,6 +122,8 @@ def sampling_warnings(sc: Scenario) -> list[str]:
         return []
     T = 1.0 / sc.rate_hz
     ctrl = {k: v for k, v in controller_rates(sc).items() if k.startswith("controller.")}   # not the filter (29)
+    if not ctrl:
+        return []
     name, lam = max(ctrl.items(), key=lambda kv: kv[1])
     if lam * T <= SAMPLED_ACCURACY:
         return []
