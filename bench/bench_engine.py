@@ -81,6 +81,7 @@ def rk4_plain(batch: engine.Batch, eng):
     (x + a k_{s-1}, x + dt/6 (k0 + 2 k1 + 2 k2 + k3)); returns phi at the samples."""
     p, table = batch.P[0], batch.D[0]
     ctrl = int(p[P_CTRL])
+    eng.kernel(ctrl, False)  # enters the controller's law in the registry's table
     dt, n_steps, every = float(batch.dt), int(batch.n_steps), int(batch.sample_every)
     u = np.empty(3)
     aux = np.full(engine.N_AUX, np.nan)

@@ -82,7 +82,7 @@ def test_set_overrides_and_are_recorded(runner, tmp_path):
     ("controller:\n  type: nndsc\n  kk1: 3\n", "did you mean 'k1'"),
     ("plant:\n  M: 0\n", "plant.M"),
     ("simulation:\n  dt: 0.5\n  duration: 0.1\n", "longer than the duration"),
-    ("controller:\n  type: pid\n", "unknown type 'pid'"),
+    ("controller:\n  type: lqr\n", "unknown type 'lqr'"),
     ("name: ../escape\n", "name"),
     ("plant:\n  M: .nan\n", "not a finite number"),
     ("plant: [1, 2\n", "invalid YAML"),

@@ -107,3 +107,43 @@ def test_a_scenario_naming_a_plugin_loads_no_code(tmp_path):
     res = wmrctl("validate", str(cfg), cwd=tmp_path)
     assert res.returncode == 2
     assert "pd-ff" in res.stderr or "pd-ff" in res.stdout
+
+
+def test_the_python_api_loads_a_plugin_file_and_runs_it(tmp_path):
+    code = ("import wmrctl\n"
+            f"cid = wmrctl.load_plugin({str(EXAMPLE)!r})\n"
+            "r = wmrctl.simulate({'controller': {'type': cid, 'kv': 6.0}, 'simulation': {'duration': 6},"
+            " 'metrics': {'steady_state_start': 3}})\n"
+            "print(cid, r.outcome, 'z_phi' in r.to_frame().columns if hasattr(r, 'to_frame') else True)\n"
+            "try:\n    wmrctl.load_plugin('no_such_file.py')\nexcept ValueError as e:\n    print(e)\n")
+    env = {k: v for k, v in os.environ.items() if k != "WMRCTL_PLUGINS"}
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=tmp_path, env=env)
+    assert res.returncode == 0, res.stderr
+    assert res.stdout.splitlines() == ["pd-ff ok True", "plug-in no_such_file.py: no such file"]
+
+
+@pytest.mark.slow
+def test_the_example_package_installs_and_runs_through_compare_sweep_and_tune(tmp_path):
+    """pip installs the example (offline: no build isolation, no dependencies); its entry
+    point registers pd-ff in every command without --plugin; uninstalled afterwards."""
+    pkg = ROOT / "examples" / "wmrctl-pd-feedforward"
+    pip = [sys.executable, "-m", "pip", "-q"]
+    subprocess.run(pip + ["install", "--no-deps", "--no-build-isolation", "--no-index", str(pkg)], check=True,
+                   capture_output=True, cwd=tmp_path)
+    try:
+        assert "pd-ff" in wmrctl("schema", cwd=tmp_path).stdout
+        res = wmrctl("compare", "nndsc", "pd-ff", "-o", str(tmp_path / "c"), "--no-plots",
+                     "--set", "simulation.duration=6", "--set", "metrics.steady_state_start=3", cwd=tmp_path)
+        assert res.returncode == 0, res.stderr
+        cfg = tmp_path / "s.yaml"
+        cfg.write_text("controller: {type: pd-ff}\nsimulation: {duration: 6}\nmetrics: {steady_state_start: 3}\n")
+        res = wmrctl("sweep", str(cfg), "--axis", "controller.kv=[2,8]", "-o", str(tmp_path / "s"), cwd=tmp_path)
+        assert res.returncode == 0, res.stderr
+        tune = tmp_path / "t.yaml"
+        tune.write_text("kind: tune\nname: t\nbase:\n  controller: {type: pd-ff}\n  simulation: {duration: 6}\n"
+                        "  metrics: {steady_state_start: 3}\nparams:\n  controller.kv: {low: 1, high: 10}\n"
+                        "objective:\n  terms: {rms_error_v: 1.0}\nsearch: {seed: 1, generations: 2, population: 5}\n")
+        res = wmrctl("tune", str(tune), "-o", str(tmp_path / "t"), cwd=tmp_path)
+        assert res.returncode == 0, res.stdout + res.stderr
+    finally:
+        subprocess.run(pip + ["uninstall", "-y", "wmrctl-pd-feedforward"], capture_output=True)

@@ -8,7 +8,7 @@ simulation or a plot needs them.
 from ._version import __version__
 
 # The Python API (see docs/api.md), loaded on first use so that `import wmrctl` stays light.
-_API = ("load_scenario", "simulate", "compare", "sweep", "open_run", "find_runs", "Result", "Results")
+_API = ("load_plugin", "load_scenario", "simulate", "compare", "sweep", "open_run", "find_runs", "Result", "Results")
 __all__ = ["__version__", *_API]
 
 

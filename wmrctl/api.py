@@ -87,6 +87,20 @@ def _jobs(value) -> int:
 _OVERRIDES = "'dotted.key=value' strings"
 
 
+def load_plugin(path: str | Path) -> str:
+    """Load the controller plug-in file ``path`` (docs/controllers.md) and return its id,
+    the ``controller.type`` that scenarios then take.  A plug-in that cannot be used
+    raises ``ValueError`` with one line naming it.  Installed plug-ins (entry points of
+    the group ``wmrctl.controllers``) need no call."""
+    from .scenario.plugins import PluginError, load_file
+
+    path = _path("path", path)
+    try:
+        return load_file(path).id
+    except PluginError as e:
+        raise ValueError(str(e)) from None
+
+
 def load_scenario(path: str | Path, overrides: Iterable[str] = ()) -> Scenario:
     """Read and validate a scenario file, with ``dotted.key=value`` overrides applied.
 

@@ -15,35 +15,19 @@ from .app import EXIT_HUP, EXIT_INT, EXIT_TERM, app
 __all__ = ["app", "main"]
 
 
-def load_plugins(argv: list[str]) -> list[str]:
-    """Load the controller plug-ins: each ``--plugin FILE`` (or ``--plugin=FILE``) of the
-    command line, which is returned without them, and the installed ones (entry points
-    of the group ``wmrctl.controllers``).  A bad plug-in is exit 2 with one line naming
-    it, before any command starts (so no results folder)."""
-    rest, files, words = [], [], iter(argv)
-    for word in words:
-        if word == "--plugin":
-            files.append(next(words, ""))
-        elif word.startswith("--plugin="):
-            files.append(word.split("=", 1)[1])
-        else:
-            rest.append(word)
+def installed_plugins() -> None:
+    """Load the installed controller plug-ins (entry points of the group
+    ``wmrctl.controllers``), if any, before the command: a bad one is exit 2, one line."""
     from importlib.metadata import entry_points
 
-    if files or entry_points(group="wmrctl.controllers"):
-        from ..scenario.plugins import PluginError, load_file
+    if entry_points(group="wmrctl.controllers"):
+        from ..scenario.plugins import PluginError
 
         try:
-            from ..scenario import controllers  # noqa: F401 - its import loads the installed ones
-
-            for f in files:
-                if not f:
-                    raise PluginError("--plugin needs a file: --plugin my_law.py")
-                load_file(f)
+            from ..scenario import controllers  # noqa: F401 - its import loads them
         except PluginError as e:
             sys.stderr.write(f"error: {e}\n")
             raise SystemExit(2) from None
-    return rest
 
 
 def main():  # console-script entry point and `python -m wmrctl`
@@ -56,7 +40,7 @@ def main():  # console-script entry point and `python -m wmrctl`
         if note:
             sys.stderr.write(note + "\n")
     try:
-        sys.argv[1:] = load_plugins(sys.argv[1:])
+        installed_plugins()
         app()
     except SystemExit as exc:
         if exc.code in (EXIT_INT, EXIT_TERM, EXIT_HUP):

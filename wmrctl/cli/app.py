@@ -209,6 +209,25 @@ JsonOpt = Annotated[bool, typer.Option("--json", help="Print the outcome and met
 SetOpt = Annotated[Optional[list[str]], typer.Option("--set", "-s", help="Override a field: dotted.key=value (repeatable).")]
 
 
+def _load_plugins(files: Optional[list[str]]):
+    """Load each --plugin file before the command starts: a bad one is exit 2, one line."""
+    if files:
+        from ..scenario.plugins import PluginError, load_file
+
+        try:
+            for f in files:
+                load_file(f)
+        except PluginError as e:
+            sys.stderr.write(f"error: {e}\n")
+            raise typer.Exit(2) from None
+    return files
+
+
+PluginOpt = Annotated[Optional[list[str]], typer.Option(
+    "--plugin", metavar="<file>", is_eager=True, callback=_load_plugins,
+    help="Load a controller plug-in file (repeatable); its ID becomes a controller.type (docs/controllers.md).")]
+
+
 
 
 def _advise(scenarios, path, ts_copies: int = 1) -> None:

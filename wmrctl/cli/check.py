@@ -6,7 +6,7 @@ from typing import Annotated, Optional
 
 import typer
 
-from .app import EXIT_CONFIG, EXIT_FAILED, EXIT_OK, EXIT_WRITE, JsonOpt, app, console, err, guarded, out_path, print_json, quiet_status
+from .app import EXIT_CONFIG, EXIT_FAILED, EXIT_OK, EXIT_WRITE, JsonOpt, app, console, err, guarded, out_path, print_json, quiet_status, PluginOpt
 
 
 @app.command(epilog="Example: wmrctl check configs/   |   wmrctl check configs/paper/nominal-dsc.yaml --update")
@@ -17,6 +17,7 @@ def check(
     junit: Annotated[Optional[Path], typer.Option("--junit", parser=out_path, metavar="<path>",
                                                   help="Also write the results as JUnit XML to this file.")] = None,
     as_json: JsonOpt = False,
+    plugin: PluginOpt = None,
 ):
     """Run every config that carries expectations; fail on any drift, naming config and metric."""
     import time

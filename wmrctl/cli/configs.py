@@ -6,12 +6,13 @@ from typing import Annotated
 
 import typer
 
-from .app import EXIT_CONFIG, EXIT_OK, app, console, err, guarded, out_path
+from .app import EXIT_CONFIG, EXIT_OK, app, console, err, guarded, out_path, PluginOpt
 
 
 @app.command(epilog="Example: wmrctl validate configs/paper/*.yaml configs/sweeps/*.yaml")
 def validate(
     configs: Annotated[list[Path], typer.Argument(help="Scenario, compare or sweep files.")],
+    plugin: PluginOpt = None,
 ):
     """Check config files without running them (and print the warnings a run would print)."""
     from ..scenario.formats import validate_any
@@ -64,6 +65,7 @@ def _check_search(kind: str, path: Path) -> None:
 def schema(
     kind: Annotated[str, typer.Argument(help="scenario, compare, sweep, tune or falsify",
                                         autocompletion=lambda: ["scenario", "compare", "sweep", "tune", "falsify"])] = "scenario",
+    plugin: PluginOpt = None,
 ):
     """Print the JSON Schema of a config format (for editors)."""
     import json

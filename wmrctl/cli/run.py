@@ -7,7 +7,7 @@ from typing import Annotated, Optional
 
 import typer
 
-from .app import EXIT_FAILED, JsonOpt, ResultsDir, SetOpt, _advise, app, console, guarded, positional_overrides, print_json, quiet_status
+from .app import EXIT_FAILED, JsonOpt, ResultsDir, SetOpt, _advise, app, console, guarded, positional_overrides, print_json, quiet_status, PluginOpt
 
 
 def _formats(value: Optional[str]):
@@ -33,6 +33,7 @@ def simulate(
     no_plots: NoPlots = False,
     as_json: JsonOpt = False,
     format_: FormatOpt = None,
+    plugin: PluginOpt = None,
 ):
     """Run one scenario and write a timestamped results folder."""
     from ..outputs.report.figures.pool import drawer as new_drawer
@@ -115,6 +116,7 @@ def compare(
     no_plots: NoPlots = False,
     as_json: JsonOpt = False,
     format_: FormatOpt = None,
+    plugin: PluginOpt = None,
 ):
     """Run one scenario under several controllers (and plant variants), side by side."""
     from ..outputs.report.figures.pool import drawer as new_drawer
@@ -150,6 +152,7 @@ def reproduce(
     set_: SetOpt = None,
     no_plots: NoPlots = False,
     format_: FormatOpt = None,
+    plugin: PluginOpt = None,
 ):
     """Run the paper's Section 5 experiments and write report.md with its numbers beside ours.
 

@@ -9,7 +9,7 @@ from typing import Annotated
 
 import typer
 
-from .app import EXIT_FAILED, ResultsDir, SetOpt, app, console, guarded
+from .app import EXIT_FAILED, ResultsDir, SetOpt, app, console, guarded, PluginOpt
 from .run import FormatOpt, NoPlots
 from .sweep import Executor, Jobs, Scheduler
 
@@ -43,6 +43,7 @@ def tune(
     results_dir: ResultsDir = Path("results"),
     no_plots: NoPlots = False,
     format_: FormatOpt = None,
+    plugin: PluginOpt = None,
 ):
     """Find the gains that minimise an objective over a scenario set, within constraints
     (differential evolution, one batched engine call per generation)."""
@@ -100,6 +101,7 @@ def falsify(
     results_dir: ResultsDir = Path("results"),
     no_plots: NoPlots = False,
     format_: FormatOpt = None,
+    plugin: PluginOpt = None,
 ):
     """Search the uncertain fields for the run that most violates a requirement; exit 1 if
     one violates it (the worst case is written as a scenario file)."""

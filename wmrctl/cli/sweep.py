@@ -8,7 +8,7 @@ from typing import Annotated, Optional
 import typer
 
 from ..scenario.limits import EXPAND_WINDOW, MAX_JOBS_WITHOUT_YES
-from .app import EXIT_CONFIG, EXIT_FAILED, ResultsDir, app, console, err, guarded
+from .app import EXIT_CONFIG, EXIT_FAILED, ResultsDir, app, console, err, guarded, PluginOpt
 from .run import FormatOpt, NoPlots
 
 
@@ -48,6 +48,7 @@ def sweep(
     yes: Annotated[bool, typer.Option("--yes", "-y", help="Run even a very large sweep.")] = False,
     no_plots: NoPlots = False,
     format_: FormatOpt = None,
+    plugin: PluginOpt = None,
 ):
     """Run a grid, paired or random sweep over any scenario field, on every core or on Dask.
 

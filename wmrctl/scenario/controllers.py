@@ -219,10 +219,19 @@ def _source(ref) -> bytes:
     return Path(inspect.getsourcefile(getattr(ref, "py_func", ref))).read_bytes()
 
 
+def _where(ref) -> str:
+    """The module and name of a law (a cached kernel refers to it by them)."""
+    if isinstance(ref, str):
+        return ref
+    f = getattr(ref, "py_func", ref)
+    return f"{f.__module__}:{f.__qualname__}"
+
+
 def _code(law, base: str) -> tuple[int, str]:
-    """A controller's code: 48 bits of the sha256 of its id and the source of its law's
-    file, so that a kernel compiled for one source is never taken for another's."""
-    h = hashlib.sha256(base.encode() + b"\0" + _source(law)).hexdigest()
+    """A controller's code: 48 bits of the sha256 of its id, the module and name of its
+    law and the source of the law's file, so that a kernel compiled for one is never
+    taken for another's."""
+    h = hashlib.sha256(base.encode() + b"\0" + _where(law).encode() + b"\0" + _source(law)).hexdigest()
     return int(h[:12], 16), h[:16]
 
 
