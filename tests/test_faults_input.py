@@ -251,8 +251,8 @@ CASES = {
                                        ["tune", "{d}/t.yaml", "-o", "{d}/../results"], 2, CFG,
                                        "t.yaml:3: scenarios[0].set.plant.k_scale: Input should be greater than or equal to 0.001", 0),
     "msg-compare-a-file-as-a-controller": ({"c.yaml": "name: c\n"}, ["compare", "{d}/c.yaml", "-o", "{d}/../results"], 2, CFG,
-                                           "is unknown; choose from dsc, dsc-obs, nndsc, nndsc-obs "
-                                           "('{d}/c.yaml' is a file: pass it with --config/-c {d}/c.yaml)", 0),
+                                           "is unknown; choose from dsc, dsc-obs, nndsc, nndsc-obs, pid, smc, "
+                                           "backstepping ('{d}/c.yaml' is a file: pass it with --config/-c {d}/c.yaml)", 0),
     # an index into a list that is not there, or past its end: how many entries, which index
     "msg-set-index-of-missing-list": ({"c.yaml": "name: x\n"}, ["simulate", "{d}/c.yaml", "--set", "disturbances.0.Fc=2"], 2, CFG,
                                       "--set disturbances.0.Fc: disturbances does not exist, so it has no entry 0", 0),

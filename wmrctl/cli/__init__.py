@@ -24,7 +24,7 @@ def installed_plugins() -> None:
         from ..scenario.plugins import PluginError
 
         try:
-            from ..scenario import controllers  # noqa: F401 - its import loads them
+            from ..scenario import schema  # noqa: F401 - its import loads them
         except PluginError as e:
             sys.stderr.write(f"error: {e}\n")
             raise SystemExit(2) from None

@@ -96,9 +96,9 @@ def _setting(key: str, value, default) -> str:
 
 
 def _controller_ids() -> list[str]:
-    from ..scenario.controllers import REGISTRY
+    from ..scenario.schema import CONTROLLER_TYPES
 
-    return list(REGISTRY)
+    return list(CONTROLLER_TYPES)
 
 
 Controllers = Annotated[Optional[list[str]], typer.Argument(

@@ -220,9 +220,10 @@ def _source(ref) -> bytes:
 
 
 def _where(ref) -> str:
-    """The module and name of a law (a cached kernel refers to it by them)."""
+    """The module and name of a law (a cached kernel refers to it by them); a built-in's
+    without the package's own name, which its plain-Python copy renames."""
     if isinstance(ref, str):
-        return ref
+        return ref.partition(".")[2]
     f = getattr(ref, "py_func", ref)
     return f"{f.__module__}:{f.__qualname__}"
 
@@ -266,7 +267,7 @@ def _refresh() -> None:
         if name.startswith(pkg) and getattr(module, "Controller", None) is not None:
             module.Controller = union
     schema = sys.modules.get(pkg + "scenario.schema")
-    if schema is not None:
+    if getattr(schema, "Scenario", None) is not None:  # not while schema itself is imported
         schema.Scenario.model_fields["controller"].annotation = union
         schema.Scenario.model_rebuild(force=True)
 
@@ -336,22 +337,5 @@ def _builtins() -> None:
 
 
 _builtins()
-from . import baselines  # noqa: E402,F401  (registers pid, smc, backstepping)
-
 CONTROLLER_TYPES = tuple(CONTROLLER_MODELS)
 Controller = Annotated[Union[tuple(CONTROLLER_MODELS.values())], Field(discriminator="type")]
-
-
-def _plugins() -> None:
-    """The installed plug-ins (entry points of the group wmrctl.controllers), and the files
-    of ``--plugin`` in a worker process (WMRCTL_PLUGINS, which the parent set)."""
-    import os
-
-    from . import plugins
-
-    plugins.load_entry_points()
-    for path in filter(None, os.environ.get("WMRCTL_PLUGINS", "").split(os.pathsep)):
-        plugins.load_file(path)
-
-
-_plugins()

@@ -81,6 +81,7 @@ def register_module(module, where: str):
 
     from pydantic import BaseModel, ConfigDict, Field, create_model
 
+    from . import baselines  # noqa: F401 - every built-in is registered before a plug-in
     from .controllers import (DELAY_DESCRIPTION, ENGINE_FIELDS, RATE_DESCRIPTION, REGISTRY, ControllerSpec, RateHz,
                               register)
 
@@ -151,3 +152,13 @@ def load_entry_points() -> list:
             raise PluginError(f"{where}: import failed: {type(e).__name__}: {e}") from None
         out.append(register_module(module, where))
     return out
+
+
+def load_installed() -> None:
+    """The installed plug-ins (entry points of the group wmrctl.controllers), and the files
+    of ``--plugin`` in a worker process (WMRCTL_PLUGINS, which the parent set)."""
+    import os
+
+    load_entry_points()
+    for path in filter(None, os.environ.get("WMRCTL_PLUGINS", "").split(os.pathsep)):
+        load_file(path)

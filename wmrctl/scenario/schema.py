@@ -19,6 +19,10 @@ from .controllers import (
 from .hardware import Actuator, Encoders, Noise, Sensors, WheelLimit
 from .plant import DEFAULT_PRESET, HARDWARE, PRESETS, InitialState, Motor, Plant
 from .signals import ConstantRef, Disturbance, Friction, RampRef, References, SineDist, SineRef, StepDist, StepRef
+from . import baselines  # noqa: F401 - registers pid, smc, backstepping (Controller, CONTROLLER_TYPES then hold them)
+from .plugins import load_installed
+
+load_installed()  # the installed plug-ins, and a sweep worker's --plugin files
 
 __all__ = [
     "NAME_RE", "Strict", "Pos", "NonNeg", "PresetOr", "PRESETS", "DEFAULT_PRESET", "Motor", "Plant", "InitialState",
