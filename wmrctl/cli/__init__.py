@@ -12,6 +12,21 @@ from .app import EXIT_HUP, EXIT_INT, EXIT_TERM, app
 __all__ = ["app", "main"]
 
 
+def installed_plugins() -> None:
+    """Load the installed controller plug-ins (entry points of the group
+    ``wmrctl.controllers``), if any, before the command: a bad one is exit 2, one line."""
+    from importlib.metadata import entry_points
+
+    if entry_points(group="wmrctl.controllers"):
+        from ..scenario.plugins import PluginError
+
+        try:
+            from ..scenario import schema  # noqa: F401 - its import loads them
+        except PluginError as e:
+            sys.stderr.write(f"error: {e}\n")
+            raise SystemExit(2) from None
+
+
 def main():  # console-script entry point and `python -m wmrctl`
     from .streams import protect_streams, sane_mplbackend
 
@@ -22,6 +37,7 @@ def main():  # console-script entry point and `python -m wmrctl`
         if note:
             sys.stderr.write(note + "\n")
     try:
+        installed_plugins()
         app()
     except SystemExit as exc:
         if exc.code in (EXIT_INT, EXIT_TERM, EXIT_HUP):

@@ -1,8 +1,15 @@
-"""Controller blocks: DSC (50), NNDSC (49), the observer (19)-(22) and their parts."""
+"""Controller blocks: DSC (50), NNDSC (49), the observer (19)-(22) and their parts, and
+the registry of controllers (:func:`register`): each id with its parameter model, its
+states by name with their initial values and its compiled law (docs/controllers.md)."""
 from __future__ import annotations
 
+import hashlib
+import inspect
 import math
-from typing import Annotated, Literal, Optional, Union
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Annotated, Any, Literal, Optional, Union
+from collections.abc import Callable
 
 from pydantic import Field, model_validator
 
@@ -144,6 +151,191 @@ class NNDSCObs(NNDSC):
     observer: Observer = Field(default_factory=Observer, description="Disturbance observer.")
 
 
-CONTROLLER_MODELS = {m.model_fields["type"].default: m for m in (DSC, DSCObs, NNDSC, NNDSCObs)}
+# --- the registry -------------------------------------------------------------------
+
+# fields of every controller model that the engine reads, not the law
+ENGINE_FIELDS = ("type", "rate_hz", "delay_samples", "observer")
+
+
+def _field_params(ct, sc) -> list[float]:
+    """The law's ``p`` by default: the model's fields in order, without ENGINE_FIELDS."""
+    return [float(getattr(ct, f)) for f in type(ct).model_fields if f not in ENGINE_FIELDS]
+
+
+@dataclass(frozen=True)
+class ControllerSpec:
+    """One registered controller (docs/controllers.md).
+
+    ``states(ct, sc)`` gives the initial value of each state by name, a float or a list of
+    floats (a vector state, recorded as its norm ``<name>_norm`` where the time series has
+    one); ``params(ct, sc)`` the law's ``p``.  ``init(x, r, m, s, p)`` (compiled, optional)
+    completes the initial states at t = 0; ``project(s, p)`` (compiled, optional) is applied
+    to the states after every step; ``filter`` names a state and the parameter of its time
+    constant, a first-order filter the sampled-data loop steps exactly; ``adaptive`` the
+    states the actuator's freeze_adaptation holds (contiguous in ``states``); ``rates(ct, sc)``
+    the rates (1/s) its gains set, by the field that sets each (``controller.`` first),
+    for the step-size and controller-rate warnings (none: DSC's and NNDSC's own)."""
+
+    id: str
+    model: type
+    law: Any
+    states: Callable[[Any, Any], dict]
+    params: Callable[[Any, Any], list] = _field_params
+    init: Any = None
+    project: Any = None
+    filter: Optional[tuple[str, str]] = None
+    adaptive: tuple[str, ...] = ()
+    observer: bool = False
+    rates: Optional[Callable[[Any, Any], dict]] = None
+    source: str = ""
+    code: int = field(default=0, compare=False)
+
+    def state_sizes(self, ct, sc) -> dict[str, int]:
+        return {k: (len(v) if isinstance(v, (list, tuple)) else 1) for k, v in self.states(ct, sc).items()}
+
+
+REGISTRY: dict[str, ControllerSpec] = {}
+BY_CODE: dict[int, ControllerSpec] = {}
+LAWS: dict[int, Any] = {}       # code -> law, read when a kernel is compiled
+PROJECTS: dict[int, Any] = {}   # code -> project(s, p)
+
+
+def load(ref):
+    """A law given as ``"module:name"`` (imported now), or the object itself."""
+    if not isinstance(ref, str):
+        return ref
+    import importlib
+
+    module, _, name = ref.partition(":")
+    return getattr(importlib.import_module(module), name)
+
+
+def _source(ref) -> bytes:
+    """The source of the file that defines ``ref`` (found without importing a module named)."""
+    if isinstance(ref, str):
+        import importlib.util
+
+        return Path(importlib.util.find_spec(ref.partition(":")[0]).origin).read_bytes()
+    return Path(inspect.getsourcefile(getattr(ref, "py_func", ref))).read_bytes()
+
+
+def _where(ref) -> str:
+    """The module and name of a law (a cached kernel refers to it by them); a built-in's
+    without the package's own name, which its plain-Python copy renames."""
+    if isinstance(ref, str):
+        return ref.partition(".")[2]
+    f = getattr(ref, "py_func", ref)
+    return f"{f.__module__}:{f.__qualname__}"
+
+
+def _code(law, base: str) -> tuple[int, str]:
+    """A controller's code: 48 bits of the sha256 of its id, the module and name of its
+    law and the source of the law's file, so that a kernel compiled for one is never
+    taken for another's."""
+    h = hashlib.sha256(base.encode() + b"\0" + _where(law).encode() + b"\0" + _source(law)).hexdigest()
+    return int(h[:12], 16), h[:16]
+
+
+def register(spec: ControllerSpec) -> ControllerSpec:
+    """Add ``spec`` to the registry (its code computed here); an id given twice is refused.
+    Its law, ``init`` and ``project`` may be ``"module:name"`` strings, imported when a
+    kernel is first built (:func:`compiled`), so that reading a scenario imports no numba."""
+    if spec.id in REGISTRY:
+        raise ValueError(f"controller id {spec.id!r} is registered twice")
+    base = spec.id[:-4] if spec.observer else spec.id
+    code, src = _code(spec.law, base)
+    spec = ControllerSpec(**{**spec.__dict__, "code": code, "source": src})
+    REGISTRY[spec.id] = spec
+    BY_CODE.setdefault(code, spec)
+    CONTROLLER_MODELS[spec.id] = spec.model
+    if "Controller" in globals():  # a plug-in, after the built-ins
+        _refresh()
+    return spec
+
+
+def _refresh() -> None:
+    """The controller union and the tuple of ids, where every module holds them, and the
+    scenario model, after a controller was registered."""
+    import sys
+
+    types = tuple(CONTROLLER_MODELS)
+    union = Annotated[Union[tuple(CONTROLLER_MODELS.values())], Field(discriminator="type")]
+    pkg = __name__.split(".")[0] + "."
+    for name, module in list(sys.modules.items()):
+        if name.startswith(pkg) and getattr(module, "CONTROLLER_TYPES", None) is not None:
+            module.CONTROLLER_TYPES = types
+        if name.startswith(pkg) and getattr(module, "Controller", None) is not None:
+            module.Controller = union
+    schema = sys.modules.get(pkg + "scenario.schema")
+    if getattr(schema, "Scenario", None) is not None:  # not while schema itself is imported
+        schema.Scenario.model_fields["controller"].annotation = union
+        schema.Scenario.model_rebuild(force=True)
+
+
+def compiled(ctrl) -> ControllerSpec:
+    """The spec of ``ctrl`` with its law, ``init`` and ``project`` imported, and the law
+    (and projection) entered in LAWS (PROJECTS) for the kernels to find by code."""
+    spec = spec_of(ctrl)
+    if spec.code not in LAWS:
+        LAWS[spec.code] = load(spec.law)
+        if spec.project is not None:
+            PROJECTS[spec.code] = load(spec.project)
+    return ControllerSpec(**{**spec.__dict__, "law": LAWS[spec.code], "project": PROJECTS.get(spec.code),
+                             "init": load(spec.init)})
+
+
+def spec_of(ctrl) -> ControllerSpec:
+    """The spec of a controller id, code or model instance."""
+    if isinstance(ctrl, str):
+        return REGISTRY[ctrl]
+    if isinstance(ctrl, (int, float)):
+        return BY_CODE[int(ctrl)]
+    return REGISTRY[ctrl.type]
+
+
+def _dsc_states(ct, sc) -> dict:
+    return {"alpha_f": 0.0}
+
+
+def _nndsc_states(ct, sc) -> dict:
+    k_hat0 = sc.plant.k_nominal if ct.k_hat0 is None else ct.k_hat0
+    if ct.k_projection.enabled:  # (P2) the state starts inside [k_min, k_max]
+        lo, hi = sc.k_bounds
+        k_hat0 = min(max(k_hat0, lo), hi)
+    n = ct.rbf.nodes
+    return {"alpha_f": 0.0, "k_hat": k_hat0, "theta1_hat": [ct.theta1_hat0] * n, "theta2_hat": [ct.theta2_hat0] * n}
+
+
+def rbf_constants(r) -> tuple[float, float, float, float]:
+    """First centre, spacing, 1/sigma^2 and the recurrence factor exp(-2 h^2/sigma^2)."""
+    mu0 = r.centre_min if r.nodes > 1 else 0.5 * (r.centre_min + r.centre_max)
+    h = (r.centre_max - r.centre_min) / (r.nodes - 1) if r.nodes > 1 else 0.0
+    inv = 1.0 / (r.sigma * r.sigma)
+    return mu0, h, inv, math.exp(-2.0 * h * h * inv)
+
+
+def _nndsc_params(ct, sc) -> list[float]:
+    lo, hi = sc.k_bounds if ct.k_projection.enabled else (0.0, 0.0)
+    return [ct.k1, ct.k2, ct.k3, ct.tau, ct.m1, ct.m2, ct.m3, ct.eta1, ct.eta2, ct.eta3, ct.eps,
+            *rbf_constants(ct.rbf), 1.0 if ct.k_projection.enabled else 0.0, lo, hi]
+
+
+CONTROLLER_MODELS: dict[str, type] = {}
+
+
+def _builtins() -> None:
+    law = (__name__.split(".")[0] + ".physics.controllers.{}:{}").format  # this copy's package
+    for model, obs in ((DSC, False), (DSCObs, True)):
+        register(ControllerSpec(id=model.model_fields["type"].default, model=model, law=law("dsc", "law"),
+                                states=_dsc_states, init=law("common", "init_filter"), filter=("alpha_f", "tau"),
+                                observer=obs))
+    for model, obs in ((NNDSC, False), (NNDSCObs, True)):
+        register(ControllerSpec(id=model.model_fields["type"].default, model=model, law=law("nndsc", "law"),
+                                states=_nndsc_states, params=_nndsc_params, init=law("common", "init_filter"),
+                                project=law("nndsc", "project"), filter=("alpha_f", "tau"),
+                                adaptive=("k_hat", "theta1_hat", "theta2_hat"), observer=obs))
+
+
+_builtins()
 CONTROLLER_TYPES = tuple(CONTROLLER_MODELS)
 Controller = Annotated[Union[tuple(CONTROLLER_MODELS.values())], Field(discriminator="type")]
