@@ -21,12 +21,12 @@ def kernel_scenarios() -> dict:
     """``{(controller code, sampled): scenario}``: one small scenario for each kernel a
     config can use, every controller type continuous and sampled-data."""
     from ..physics.slots import P_CTRL, P_CTRL_EVERY
-    from ..scenario.controllers import CONTROLLER_TYPES
+    from ..scenario import schema   # registers the baselines (and the registry has the plug-ins)
     from ..scenario.schema import Scenario
     from .pack import params
 
     out: dict = {}
-    for kind in CONTROLLER_TYPES:
+    for kind in schema.CONTROLLER_TYPES:
         for rate_hz in (None, 100.0):
             sc = Scenario.model_validate({"controller": {"type": kind, "rate_hz": rate_hz},
                                           "simulation": {"dt": 0.001, "duration": 0.002},
