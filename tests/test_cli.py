@@ -26,7 +26,7 @@ def _short(tmp_path, src: Path, duration=6.0) -> Path:
 
 @pytest.mark.parametrize("cfg", NOMINAL, ids=lambda p: p.stem)
 def test_simulate_each_shipped_config_writes_a_complete_folder(runner, tmp_path, cfg):
-    res = runner.invoke(app, ["simulate", str(cfg), "--results-dir", str(tmp_path / "r")])
+    res = runner.invoke(app, ["simulate", str(cfg), "--results-dir", str(tmp_path / "r"), "--figures", "all"])
     assert res.exit_code == 0, res.output
     (folder,) = _folders(tmp_path / "r")
     assert res.output.strip().splitlines()[-1] == str(folder)
@@ -137,7 +137,7 @@ def test_compare_default_is_the_papers_nominal_case(runner, tmp_path):
     assert [r.split(",")[0] for r in rows[1:]] == ["dsc", "nndsc", "nndsc-obs"]
     for lab in ("dsc", "nndsc", "nndsc-obs"):
         assert (folder / f"timeseries-{lab}.csv").exists()
-    assert (folder / "path.png").exists()
+    assert (folder / "fig4_velocity.png").exists()
 
 
 def test_validate_prints_the_warnings_the_run_would_print(runner, tmp_path):

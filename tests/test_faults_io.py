@@ -708,7 +708,7 @@ def test_bad_mplbackend_is_ignored_with_one_line(tmp_path):
     assert stderr == ("warning: MPLBACKEND='nonsense' is not a matplotlib backend; ignored "
                       "(wmrctl draws its figures into files with Agg)\n")
     (final,) = os.listdir(tmp_path / "r")
-    assert {"fig4_velocity.png", "path.png", "manifest.json"} <= set(os.listdir(tmp_path / "r" / final))
+    assert {"fig4_velocity.png", "fig5_heading.png", "manifest.json"} <= set(os.listdir(tmp_path / "r" / final))
 
 
 # ---------------------------------------------------------------- 8. no writable kernel cache

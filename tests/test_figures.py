@@ -309,7 +309,7 @@ def test_format_svg_writes_every_figure_and_bad_format_exits_2(runner, tmp_path)
     cfg = tmp_path / "s.yaml"
     cfg.write_text((ROOT / "configs" / "example.yaml").read_text().split("# Expected")[0]
                    .replace("duration: 20", "duration: 6"))
-    res = runner.invoke(app, ["simulate", str(cfg), "-o", str(tmp_path / "r"), "--format", "svg,png"])
+    res = runner.invoke(app, ["simulate", str(cfg), "-o", str(tmp_path / "r"), "--format", "svg,png", "--figures", "all"])
     assert res.exit_code == 0, res.output
     (folder,) = list((tmp_path / "r").iterdir())
     svgs, pngs = sorted(p.stem for p in folder.glob("*.svg")), sorted(p.stem for p in folder.glob("*.png"))

@@ -63,6 +63,20 @@ def test_workers_write_the_same_bytes_in_the_jobs_order(run, tmp_path):
         assert a[0].read_bytes() == b[0].read_bytes(), a[0].name
 
 
+def test_paper_choice_draws_the_numbered_figures_and_the_html_shows_what_was_drawn(run, tmp_path):
+    from wmrctl.outputs.report.html_report import write_html
+
+    jobs = _jobs(run, tmp_path / "f")
+    assert {j.kind for j in jobs} >= {"k_hat", "inputs", "path"}   # beyond the paper: no number
+    pool.Drawer(0, figures="paper").draw(jobs)
+    drawn = sorted(p.name for p in (tmp_path / "f").glob("*.png"))
+    assert drawn == sorted(f"{j.stem.name}.png" for j in jobs if j.paper_fig) and drawn
+    text = write_html(tmp_path / "f", "t", jobs).read_text()
+    assert text.count("<figure>") == len(drawn) and "Beyond the paper" not in text
+    pool.Drawer(0, figures="all").draw(jobs)
+    assert len(list((tmp_path / "f").glob("*.png"))) == len(jobs)
+
+
 @linux
 def test_released_workers_draw_nothing_more(run, tmp_path):
     with pool.Drawer(1) as d:

@@ -2,7 +2,7 @@
 script's own entry (``wmrctl._entry.main``, which prestarts the workers): a worker that
 dies is exit 3 and one line naming it; a signal
 before a command's guarded block is 130 / 143 and one line; no process is left behind and
-nothing half-written is kept.  The cases are rows 60-71 of docs/reliability.md."""
+nothing half-written is kept.  The cases are the figure-drawing worker rows of docs/reliability.md."""
 from __future__ import annotations
 
 import errno
@@ -178,7 +178,8 @@ def test_too_many_open_files_names_the_limit(tmp_path):
     failed = []
     for n in (16, 14, 12, 10):
         (tmp_path / str(n)).mkdir()
-        code, err, listing, left = drive(tmp_path / str(n), "none", ["simulate", str(_config(tmp_path))], limit_fds=n)
+        code, err, listing, left = drive(tmp_path / str(n), "none", ["simulate", str(_config(tmp_path)), "--figures", "all"],
+                                         limit_fds=n)
         assert left == [], n
         if code == 0:
             (folder,) = {p.split("/")[0] for p in listing}

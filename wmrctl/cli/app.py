@@ -96,7 +96,7 @@ def _internal(exc: BaseException, mark: int) -> None:
 
     from .._process import raised_at
 
-    drawing = getattr(exc, "wmrctl_drawing", None)     # raised while drawing a figure (see figures.worker.mark_drawing)
+    drawing = getattr(exc, "wmrctl_drawing", None)     # raised while drawing a figure (see figures.pool.draw_one)
     at = raised_at(exc.__traceback__)
     where = f" (at {at})" if at else ""
     if isinstance(drawing, dict):

@@ -24,6 +24,18 @@ FormatOpt = Annotated[Optional[str], typer.Option(
 NoPlots = Annotated[bool, typer.Option("--no-plots", help="Skip the figures.")]
 
 
+def _figures(value: str) -> str:
+    from ..outputs.report.figures.pool import CHOICES
+
+    if value not in CHOICES:
+        raise typer.BadParameter(f"{value!r}: choose {' or '.join(CHOICES)}")
+    return value
+
+
+FiguresOpt = Annotated[str, typer.Option("--figures", callback=_figures, help=(
+    "Which figures: paper (the paper's numbered Figures 4-10) or all (also k_hat, inputs, path). Default paper."))]
+
+
 @app.command(epilog="Example: wmrctl simulate configs/paper/nominal-nndsc.yaml controller.k1=8 --set simulation.duration=5")
 def simulate(
     config: Annotated[Path, typer.Argument(help="Scenario YAML file.")],
@@ -33,12 +45,13 @@ def simulate(
     no_plots: NoPlots = False,
     as_json: JsonOpt = False,
     format_: FormatOpt = None,
+    figures: FiguresOpt = "paper",
 ):
     """Run one scenario and write a timestamped results folder."""
     from ..outputs.report.figures.pool import drawer as new_drawer
 
     # the drawing workers start now and import matplotlib while the engine loads
-    with guarded(), new_drawer(0 if no_plots else 2, format_) as drawer:
+    with guarded(), new_drawer(0 if no_plots else 2, format_, figures) as drawer:
         set_ = positional_overrides(overrides) + list(set_ or [])
         from ..experiments.simulate import simulate_to_folder
         from ..outputs.report.tables import print_metrics
@@ -108,13 +121,14 @@ def compare(
     no_plots: NoPlots = False,
     as_json: JsonOpt = False,
     format_: FormatOpt = None,
+    figures: FiguresOpt = "paper",
 ):
     """Run one scenario under several controllers (and plant variants), side by side."""
     from ..outputs.report.figures.pool import drawer as new_drawer
 
     words = list(controllers or [])
     controllers = [w for w in words if "=" not in w] or None
-    with guarded(), new_drawer(0 if no_plots else 2, format_) as drawer:
+    with guarded(), new_drawer(0 if no_plots else 2, format_, figures) as drawer:
         set_ = positional_overrides([w for w in words if "=" in w]) + list(set_ or [])
         from ..experiments.compare import compare_to_folder, load, scenarios
         from ..outputs.report.tables import print_metrics
@@ -143,6 +157,7 @@ def reproduce(
     set_: SetOpt = None,
     no_plots: NoPlots = False,
     format_: FormatOpt = None,
+    figures: FiguresOpt = "paper",
 ):
     """Run the paper's Section 5 experiments and write report.md with its numbers beside ours.
 
@@ -150,7 +165,7 @@ def reproduce(
     measured on a run that diverged, collapsed or lost tracking reproduces nothing."""
     from ..outputs.report.figures.pool import drawer as new_drawer
 
-    with guarded(), new_drawer(0 if no_plots else 2, format_) as drawer:
+    with guarded(), new_drawer(0 if no_plots else 2, format_, figures) as drawer:
         from rich.table import Table
 
         from ..experiments.reproduce import claims_table, default_config_dir, orderings, reproduce_to_folder

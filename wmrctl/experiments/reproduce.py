@@ -167,15 +167,27 @@ def write_report(folder: Path, done, config_dir: Path | None = None, overrides: 
     return path
 
 
-def _figures_and_html(folder: Path, done, formats, drawer, command, tm, where: tuple[str, str]) -> None:
-    """The paper's Figures 4-10 with its values drawn in, and ``report.html``."""
+def _figures(folder: Path, done, formats, drawer, command, tm):
+    """Hand the paper's Figures 4-10, with its values drawn in, to ``drawer`` (the caller
+    writes its other files meanwhile); return ``(drawer, ticket, jobs)`` for :func:`_html`."""
     from ..outputs.report import figures as P
     from ..outputs.report.figures.reproduce_set import jobs as figure_jobs
-    from ..outputs.report.html_report import write_html
 
     t0 = time.perf_counter()
     figs = figure_jobs(done, folder, CLAIMS, P.overrides_text(command))
-    P.draw(figs, formats, drawer)
+    d = drawer or P.Drawer(0, formats)
+    ticket = d.submit(figs, formats)
+    tm.plot_s += time.perf_counter() - t0
+    return d, ticket, figs
+
+
+def _html(folder: Path, done, drawn, command, tm, where: tuple[str, str]) -> None:
+    """Wait for the figures of :func:`_figures`, then write ``report.html``."""
+    from ..outputs.report.html_report import write_html
+
+    t0 = time.perf_counter()
+    d, ticket, figs = drawn
+    d.result(ticket)
     notes = [f"{what}: {'holds' if ok else 'does not hold'} ({ev})." for what, ok, ev in orderings(done)]
     write_html(folder, "Reproduction of Luo, Wu, Liu, Guan (2014), Section 5", figs, claims_table(done), notes,
                command, intro=f"Every number is measured by wmrctl on {where[0]}. {where[1]}".replace("`", "") + "Ratio = ours / paper. "
@@ -191,15 +203,17 @@ def reproduce_to_folder(config_dir: Path, results_dir: Path, overrides: list[str
         scenarios(cfg, path)
     with results_folder(results_dir, "reproduce", "paper-reproduction", overrides or [], command) as w:
         done = run_all(config_dir, overrides, w.timings)
+        for name in done:
+            (w.tmp / name).mkdir()
+        drawn = _figures(w.tmp, done, formats, drawer, w.command, w.timings) if plots else None
         all_runs = []
         for name, (cfg, scs, labels, runs) in done.items():
-            (w.tmp / name).mkdir()
             write_compare(w.tmp / name, cfg, None, scs, labels, runs, False, w.timings)
             all_runs += [(name, r) for r in runs]
         rows = [[name] + row for (name, _), row in zip(all_runs, metrics_rows([r for _, r in all_runs]))]
         results.write_csv(w.tmp / "metrics.csv", ["experiment"] + METRICS_HEADER, rows)
         results.write_csv(w.tmp / "claims.csv", CLAIMS_CSV, claims_csv_rows(done))
         if plots:
-            _figures_and_html(w.tmp, done, formats, drawer, w.command, w.timings, provenance(config_dir, overrides))
+            _html(w.tmp, done, drawn, w.command, w.timings, provenance(config_dir, overrides))
         write_report(w.tmp, done, config_dir, overrides)
     return w.path, done, w.timings

@@ -47,19 +47,20 @@ def versions() -> dict[str, str]:
     return out
 
 
-def _img(folder: Path, stem: Path) -> str:
-    png = Path(stem).parent / (Path(stem).name + ".png")
-    if png.exists():
-        data = base64.b64encode(png.read_bytes()).decode("ascii")
-        return f'<img alt="{html.escape(png.name)}" src="data:image/png;base64,{data}">'
-    for ext in (".svg", ".pdf"):
-        p = Path(stem).parent / (Path(stem).name + ext)
-        if p.exists():
-            rel = p.relative_to(folder).as_posix()
-            if ext == ".svg":
-                return f'<img alt="{html.escape(p.name)}" src="{html.escape(rel)}">'
-            return f'<a href="{html.escape(rel)}">{html.escape(rel)}</a>'
-    return "<em>(figure not written)</em>"
+def _written(stem: Path) -> Path | None:
+    """The figure's file shown: its PNG, else its SVG or PDF; None when it was not drawn."""
+    return next((p for ext in (".png", ".svg", ".pdf") if (p := Path(stem).parent / (Path(stem).name + ext)).exists()),
+                None)
+
+
+def _img(folder: Path, p: Path) -> str:
+    if p.suffix == ".png":
+        data = base64.b64encode(p.read_bytes()).decode("ascii")
+        return f'<img alt="{html.escape(p.name)}" src="data:image/png;base64,{data}">'
+    rel = p.relative_to(folder).as_posix()
+    if p.suffix == ".svg":
+        return f'<img alt="{html.escape(p.name)}" src="{html.escape(rel)}">'
+    return f'<a href="{html.escape(rel)}">{html.escape(rel)}</a>'
 
 
 def _num(x) -> str:
@@ -89,14 +90,16 @@ def write_html(folder: Path, title: str, figures, claims=None, notes=(), command
 
     ``figures`` are :class:`~wmrctl.outputs.report.figures.sets.FigJob` (stem, paper_fig,
     caption); those with a paper number are grouped under it in the paper's order, the
-    others follow under "Beyond the paper".  ``claims`` are rows of the claims table
+    others follow under "Beyond the paper"; a figure not drawn (``--figures paper``) is
+    left out.  ``claims`` are rows of the claims table
     (``claim`` with section, what, run, paper, unit; ``measured``, ``ratio``, ``within3``
     or ``verdict``); ``notes`` are paragraphs (plain text).
     """
     folder = Path(folder)
     groups: dict[str, list] = {}
     for j in figures:
-        groups.setdefault(j.paper_fig or "", []).append(j)
+        if (p := _written(j.stem)) is not None:
+            groups.setdefault(j.paper_fig or "", []).append((j, p))
     order = sorted((k for k in groups if k), key=int) + ([""] if "" in groups else [])
     parts = [f"<!doctype html><html lang=en><head><meta charset=utf-8><title>{html.escape(title)}</title>",
              f"<style>{CSS}</style></head><body><h1>{html.escape(title)}</h1>"]
@@ -112,9 +115,9 @@ def write_html(folder: Path, title: str, figures, claims=None, notes=(), command
     for k in order:
         head = PAPER_CAPTIONS.get(k, f"Figure {k}") if k else "Beyond the paper"
         parts.append(f'<h2 id="{"fig" + k if k else "beyond"}">{html.escape(head)}</h2>')
-        for j in groups[k]:
+        for j, p in groups[k]:
             rel = Path(j.stem).relative_to(folder).as_posix()
-            parts.append(f"<figure>{_img(folder, j.stem)}<figcaption><b>{html.escape(rel)}</b>: "
+            parts.append(f"<figure>{_img(folder, p)}<figcaption><b>{html.escape(rel)}</b>: "
                          f"{html.escape(j.caption)}</figcaption></figure>")
     v = versions()
     parts.append("<h2>How this was made</h2>")

@@ -10,6 +10,10 @@ heaviest first (:func:`cost`) and a free worker takes the next one.  A drawing t
 raises carries the figure and where it was raised (``exc.wmrctl_drawing``); a worker that
 dies is :class:`WorkerDied`, naming its pid and how it ended.  Where no worker can be
 started, the figures are drawn in the calling process.
+
+A drawer draws the figures it is given (``figures="all"``) or only the paper's numbered
+ones (``figures="paper"``, :data:`CHOICES`, the command line's default ``--figures``):
+k_hat, inputs and path cost a third of the drawing time of ``simulate``.
 """
 from __future__ import annotations
 
@@ -27,6 +31,7 @@ from ...._process import draws
 from .style import DPI
 
 FORMATS = ("png", "svg", "pdf")
+CHOICES = ("paper", "all")      # --figures: the paper's Figures 4-10 only, or every figure
 
 # kind -> (module, function) of the drawing functions
 DRAW = {
@@ -190,8 +195,9 @@ def _pid() -> int:
 class Drawer:
     """Worker processes that draw figures; ``workers=0`` draws in the calling process."""
 
-    def __init__(self, workers: int = 1, formats=("png",)):
+    def __init__(self, workers: int = 1, formats=("png",), figures: str = "all"):
         self.formats = tuple(formats or ("png",))
+        self.figures = figures
         self.workers = max(0, int(workers))
         self._pool, self._procs, self._open, self._released = None, [], False, False
         self._starting = None
@@ -236,10 +242,10 @@ class Drawer:
         return self.result(self.submit(jobs, formats))
 
     def submit(self, jobs, formats=None):
-        """Hand ``jobs`` to the workers, heaviest first, and return at once (the caller can
-        write its other files meanwhile); :meth:`result` waits for them.  Without workers
-        the jobs are drawn here, now.  One batch at a time."""
-        jobs, formats = list(jobs), tuple(formats or self.formats)
+        """Hand the :meth:`chosen` of ``jobs`` to the workers, heaviest first, and return at
+        once (the caller can write its other files meanwhile); :meth:`result` waits for
+        them.  Without workers the jobs are drawn here, now.  One batch at a time."""
+        jobs, formats = self.chosen(jobs), tuple(formats or self.formats)
         if not jobs or not self._started():
             return [draw_one(j, formats) for j in jobs]
         if self._open:
@@ -256,6 +262,10 @@ class Drawer:
         self._procs += [p for p in mp.active_children() if p not in self._before and p not in self._procs]
         self._open = True
         return futures
+
+    def chosen(self, jobs) -> list:
+        """The jobs this drawer draws: all, or with ``figures="paper"`` those with a paper number."""
+        return [j for j in jobs if self.figures == "all" or j.paper_fig]
 
     def result(self, ticket) -> list[list]:
         """The paths of a :meth:`submit`, in the order of its jobs; re-raises a drawing's error."""
@@ -331,13 +341,13 @@ def prestart(argv: list[str], workers: int = 2) -> None:
         _PRESTARTED = Drawer(workers)
 
 
-def drawer(workers: int, formats=None) -> Drawer:
+def drawer(workers: int, formats=None, figures: str = "paper") -> Drawer:
     """The prestarted drawer when there is one and workers are wanted, else a new one."""
     global _PRESTARTED
     d, _PRESTARTED = _PRESTARTED, None
     if d is not None:
         if workers:
-            d.formats = tuple(formats or ("png",))
+            d.formats, d.figures = tuple(formats or ("png",)), figures
             return d
         d.kill()
-    return Drawer(workers, formats)
+    return Drawer(workers, formats, figures)
