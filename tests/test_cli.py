@@ -192,7 +192,7 @@ def test_an_internal_error_is_exit_70_with_one_line_and_nothing_kept(runner, tmp
         raise ValueError("boom from a figure")
 
     monkeypatch.setattr(extra, "path", boom)    # drawn here: forkserver workers would not see the patch
-    monkeypatch.setattr(pool, "drawer", lambda workers, formats=None: pool.Drawer(0, formats))
+    monkeypatch.setattr(pool, "drawer", lambda workers, formats=None, figures="paper": pool.Drawer(0, formats, "all"))
     if debug:
         monkeypatch.setenv("WMRCTL_DEBUG", "1")
     res = runner.invoke(app, ["simulate", str(ROOT / "configs" / "example.yaml"), "-o", str(tmp_path / "r"),

@@ -123,6 +123,7 @@ def test_a_killed_worker_is_an_error_naming_it_not_a_hang(run, tmp_path):
     jobs = _jobs(run, tmp_path / "f")
     before = set(mp.active_children())
     d = pool.Drawer(2)
+    d.draw(jobs[:1])                   # started: the worker dies while it waits for work
     victim = _workers(before)[0]
     os.kill(victim.pid, signal.SIGKILL)
     t0 = time.monotonic()
