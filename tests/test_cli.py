@@ -27,7 +27,7 @@ def _short(tmp_path, src: Path, duration=6.0) -> Path:
 @pytest.mark.parametrize("cfg", NOMINAL, ids=lambda p: p.stem)
 @pytest.mark.slow
 def test_simulate_each_shipped_config_writes_a_complete_folder(runner, tmp_path, cfg):
-    res = runner.invoke(app, ["simulate", str(cfg), "--results-dir", str(tmp_path / "r")])
+    res = runner.invoke(app, ["simulate", str(cfg), "--results-dir", str(tmp_path / "r"), "--figures", "all"])
     assert res.exit_code == 0, res.output
     (folder,) = _folders(tmp_path / "r")
     assert res.output.strip().splitlines()[-1] == str(folder)
@@ -139,7 +139,7 @@ def test_compare_default_is_the_papers_nominal_case(runner, tmp_path):
     assert [r.split(",")[0] for r in rows[1:]] == ["dsc", "nndsc", "nndsc-obs"]
     for lab in ("dsc", "nndsc", "nndsc-obs"):
         assert (folder / f"timeseries-{lab}.csv").exists()
-    assert (folder / "path.png").exists()
+    assert (folder / "fig4_velocity.png").exists()
 
 
 def test_validate_prints_the_warnings_the_run_would_print(runner, tmp_path):
@@ -195,7 +195,7 @@ def test_an_internal_error_is_exit_70_with_one_line_and_nothing_kept(runner, tmp
         raise ValueError("boom from a figure")
 
     monkeypatch.setattr(extra, "path", boom)    # drawn here: forkserver workers would not see the patch
-    monkeypatch.setattr(pool, "drawer", lambda workers, formats=None: pool.Drawer(0, formats))
+    monkeypatch.setattr(pool, "drawer", lambda workers, formats=None, figures="paper": pool.Drawer(0, formats, "all"))
     if debug:
         monkeypatch.setenv("WMRCTL_DEBUG", "1")
     res = runner.invoke(app, ["simulate", str(ROOT / "configs" / "example.yaml"), "-o", str(tmp_path / "r"),
