@@ -136,8 +136,9 @@ from numba.core import event
 compiled = []
 class Listener(event.Listener):
     def on_start(self, ev):
-        f = ev.data["dispatcher"].py_func
-        compiled.append(f.__module__ + "." + f.__qualname__)
+        d = ev.data["dispatcher"]    # two overloads' impl closures can share a qualname
+        f = d.py_func
+        compiled.append((f.__module__ + "." + f.__qualname__ + "#" + str(id(d)), str(ev.data.get("args"))))
     def on_end(self, ev):
         pass
 event.register("numba:compile", Listener())
@@ -145,16 +146,19 @@ from helpers import scenario
 from wmrctl.engine import pack, rk4
 rk4.run_rk4(pack.batch([scenario(controller={"type": sys.argv[1]}, simulation={"duration": 0.01},
                                  output={"sample_interval": 0.01}, metrics={"steady_state_start": 0.0})]))
-for name, n in collections.Counter(compiled).items():
-    print(n, name)
+signatures = collections.defaultdict(set)   # numba compiles a builtin overload again for each
+for name, sig in compiled:                   # calling module, with the same types: not a duplicate
+    signatures[name].add(sig)
+for name, sigs in signatures.items():
+    print(len(sigs), name)
 """
 
 
 @pytest.mark.slow
 def test_a_kernel_compiles_its_own_controller_law_once_and_no_other(tmp_path):
     """One kernel per controller: a DSC run compiles the DSC law and not NNDSC's, an
-    NNDSC run the reverse, and no function is compiled twice (for another type of a
-    constant argument)."""
+    NNDSC run the reverse, and no function is compiled for two argument types (a constant
+    argument typed as a literal, a loop counter typed as the constant 0)."""
     import subprocess
     import sys
     from pathlib import Path
@@ -164,9 +168,9 @@ def test_a_kernel_compiles_its_own_controller_law_once_and_no_other(tmp_path):
                              ("nndsc", "controllers.nndsc.law", "controllers.dsc.law")):
         out = subprocess.run([sys.executable, "-c", COUNT_COMPILES, ctrl], capture_output=True, text=True,
                              check=True, env=env).stdout.splitlines()
-        counts = {line.split(" ", 1)[1]: int(line.split(" ", 1)[0]) for line in out}
-        assert any(name.endswith(own) for name in counts), counts
-        assert not any(name.endswith(other) for name in counts), counts
+        counts = {line.split(" ", 1)[1].split("#")[0] + "#" + str(i): int(line.split(" ", 1)[0]) for i, line in enumerate(out)}
+        assert any(name.split("#")[0].endswith(own) for name in counts), counts
+        assert not any(name.split("#")[0].endswith(other) for name in counts), counts
         assert max(counts.values()) == 1, counts
 
 

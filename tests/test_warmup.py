@@ -71,13 +71,17 @@ def test_after_warmup_neither_a_second_warmup_nor_simulate_compiles(tmp_path):
     first = _wmrctl(["warmup", "--jobs", "2"], env, tmp_path)
     assert first.returncode == 0, first.stderr
     assert first.stderr.count(COMPILE_LINE) == 1           # one line, though two workers compiled
-    assert "compiled 4 of 4 kernels" in first.stdout
+    from wmrctl.scenario import schema  # noqa: F401 - registers the baselines
+    from wmrctl.scenario.controllers import REGISTRY
+
+    n = 2 * len({spec.code for spec in REGISTRY.values()})   # continuous and sampled-data; *-obs shares its base's law
+    assert f"compiled {n} of {n} kernels" in first.stdout
     assert str(tmp_path / "cache") in first.stdout          # says where the cache is
 
     again = _wmrctl(["warmup"], env, tmp_path)
     assert again.returncode == 0, again.stderr
     assert COMPILE_LINE not in again.stderr
-    assert "already compiled: 4 loaded" in again.stdout
+    assert f"already compiled: {n} loaded" in again.stdout
 
     for args in (["simulate", "configs/example.yaml"], ["compare", "--config", "configs/robot/pioneer-3dx-100hz.yaml"]):
         run = _wmrctl([*args, "--no-plots", "-o", str(tmp_path / "results")], env, tmp_path)
