@@ -1,19 +1,12 @@
 r"""Drawing figures: a :class:`~.sets.FigJob` (plain data) to its figure and files, in this
-process or in worker processes (:class:`Drawer`).
-
-The workers are a :class:`concurrent.futures.ProcessPoolExecutor` on a ``forkserver``
-context whose server imports matplotlib and the figure modules once (:data:`PRELOAD`,
-``set_forkserver_preload``); each worker is forked from it.  A drawer is made as soon as
-the command line names a command that draws (:func:`prestart`, from the console script),
-so that import overlaps the command's own imports and simulation.  Jobs are submitted
-heaviest first (:func:`cost`) and a free worker takes the next one.  A drawing that
-raises carries the figure and where it was raised (``exc.wmrctl_drawing``); a worker that
-dies is :class:`WorkerDied`, naming its pid and how it ended.  Where no worker can be
-started, the figures are drawn in the calling process.
-
-A drawer draws the figures it is given (``figures="all"``) or only the paper's numbered
-ones (``figures="paper"``, :data:`CHOICES`, the command line's default ``--figures``):
-k_hat, inputs and path cost a third of the drawing time of ``simulate``.
+process or in worker processes (:class:`Drawer`): a ``ProcessPoolExecutor`` on a
+``forkserver`` context whose server imports the figure modules once (:data:`PRELOAD`).
+A drawer starts when the command line names a command that draws (:func:`prestart`), so
+that import overlaps the command's own; jobs go heaviest first (:func:`cost`).  A drawing
+that raises carries the figure and where (``exc.wmrctl_drawing``); a dead worker is
+:class:`WorkerDied`; where no worker can start, the figures are drawn here.
+``figures="paper"`` (:data:`CHOICES`, the default ``--figures``) draws only the paper's
+numbered figures: k_hat, inputs and path cost a third of the drawing of ``simulate``.
 """
 from __future__ import annotations
 
@@ -177,9 +170,8 @@ def _how(code) -> str:
 
 
 def _init() -> None:
-    """A drawing worker leaves Ctrl-C and a hang-up to the command, which stops it, and
-    ends when the command's process ends, however it ends: a forkserver worker is not the
-    command's child, and the pool's workers would else wait for work forever."""
+    """A worker leaves Ctrl-C and hang-ups to the command and ends when the command's
+    process ends (a forkserver worker is not its child and would wait for ever)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGHUP, signal.SIG_IGN)
     threading.Thread(target=_end_with, args=(mp.parent_process(),), daemon=True).start()
@@ -281,8 +273,7 @@ class Drawer:
             self._open = False
 
     def _died(self) -> WorkerDied:
-        """The error of a broken pool: the worker that ended first by itself (the pool
-        stops the others with SIGTERM once one has died)."""
+        """A broken pool's error: the worker that ended first (the pool SIGTERMs the rest)."""
         for p in self._procs:
             p.join(1.0)
         dead = [p for p in self._procs if p.exitcode is not None]
@@ -290,8 +281,7 @@ class Drawer:
         return WorkerDied(first.pid if first else "unknown", _how(first.exitcode if first else None))
 
     def release(self) -> None:
-        """Let the workers end once they are idle, without waiting (the caller prints its
-        summary meanwhile); nothing can be drawn after it."""
+        """Let the workers end once idle, without waiting; nothing can be drawn after it."""
         if self._started() and not self._released:
             self._released = True
             self._pool.shutdown(wait=False)
