@@ -82,7 +82,7 @@ def test_adaptation_collapse_applies_only_to_controllers_with_a_k_hat():
 @pytest.mark.parametrize("config", [None, "configs/paper/5.3-friction.yaml"])
 def test_compare_runs_the_paper_controllers_beside_the_baselines(runner, tmp_path, config):
     ids = ["dsc", "nndsc", "nndsc-obs", "pid", "smc", "backstepping"]
-    args = ["compare", *ids, "-o", str(tmp_path), "--set", "simulation.duration=6",
+    args = ["compare", *ids, "--figures", "all", "-o", str(tmp_path), "--set", "simulation.duration=6",
             "--set", "metrics.steady_state_start=3"] + (["-c", config] if config else [])
     res = runner.invoke(app, args)
     assert res.exit_code == 0, res.output
